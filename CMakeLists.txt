@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because FindHDF5 (C component) needs it.
+project(shockdem VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SHOCKDEM_BUILD_TESTS "Build the Catch2 unit tests" ON)
+
+# Every dependency is a Debian package found through its own config file or CMake's module.
+find_package(SUNDIALS 6 REQUIRED CONFIG)
+find_package(Eigen3 3.3 REQUIRED CONFIG)
+find_package(GSL REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus 3 REQUIRED CONFIG)
+find_package(CLI11 2 REQUIRED CONFIG)
+find_package(fmt 9 REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+
+# One warnings target every shockdem target links to.
+add_library(shockdem_warnings INTERFACE)
+target_compile_options(shockdem_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+add_subdirectory(src)
+add_subdirectory(verification)
+
+if(SHOCKDEM_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED CONFIG)
+  include(CTest)
+  include(Catch)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,99 @@
+// shockdem verify: run the verification suite (verification/), print one row per check, exit 1 on any FAIL.
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+#include "io/table.hpp"
+#include "io/verification_report.hpp"
+#include "verification/registry.hpp"
+
+#include <cstdlib>
+#include <fmt/format.h>
+#include <iostream>
+
+#ifndef SHOCKDEM_SOURCE_DIR
+#define SHOCKDEM_SOURCE_DIR "."
+#endif
+
+namespace shockdem::cli {
+namespace {
+
+struct VerifyArgs {
+    bool quick = false;
+    std::string only;
+    std::string report_dir;
+    std::string format = "human";
+};
+
+void print_human(const verify::RunSummary& run) {
+    io::Table t([] {
+        auto c = io::verification_columns();
+        c.push_back("note");
+        return c;
+    }());
+    std::vector<std::string> notes;
+    for (const auto& c : run.cases)
+        for (const auto& r : c.rows) {
+            auto cells = io::verification_cells(r);
+            if (!r.note.empty()) {
+                notes.push_back(r.note);
+                cells.push_back(fmt::format("[{}]", notes.size()));
+            }
+            t.add_row(std::move(cells));
+        }
+    t.print(std::cout, io::TableFormat::Human);
+    std::cout << '\n';
+    for (std::size_t i = 0; i < notes.size(); ++i) std::cout << fmt::format("[{}] {}\n", i + 1, notes[i]);
+}
+
+void run_verify(const VerifyArgs& a, CliState& state) {
+    const auto cases = verification::all_cases();
+    const auto run = verify::run_cases(cases, a.quick, a.only);
+    if (run.cases.empty()) throw InputError(fmt::format("--only: no verification case id contains '{}'", a.only));
+    if (a.format == "csv") {
+        io::Table t([] {
+            auto c = io::verification_columns();
+            c.push_back("note");
+            return c;
+        }());
+        for (const auto& c : run.cases)
+            for (const auto& r : c.rows) {
+                auto cells = io::verification_cells(r);
+                cells.push_back(r.note);
+                t.add_row(std::move(cells));
+            }
+        t.print(std::cout, io::TableFormat::Csv);
+    } else {
+        print_human(run);
+    }
+    std::ostream& summary = a.format == "csv" ? std::cerr : std::cout;
+    summary << fmt::format("\nverify: {} cases; {} PASS, {} FAIL, {} REPORT\n", run.cases.size(), run.passed, run.failed,
+                           run.reported);
+    if (!a.report_dir.empty()) {
+        const auto figures = io::write_verification_report(a.report_dir, run);
+        if (!figures.empty()) {
+            const std::string script = std::string(SHOCKDEM_SOURCE_DIR) + "/scripts/plot_report.py";
+            const std::string cmd = fmt::format("python3 '{}' '{}'", script, a.report_dir);
+            if (std::system(cmd.c_str()) != 0)
+                throw std::runtime_error(fmt::format("--report: '{}' failed; the CSV/JSON/markdown report is in {} but the "
+                                                     "figures were not drawn (needs python3-matplotlib)",
+                                                     cmd, a.report_dir));
+        }
+        summary << fmt::format("report written to {}/report.md\n", a.report_dir);
+    }
+    state.exit_code = run.failed > 0 ? 1 : 0;
+}
+
+} // namespace
+
+void add_verify_command(CLI::App& app, CliState& state) {
+    auto args = std::make_shared<VerifyArgs>();
+    auto* c = app.add_subcommand("verify", "run the verification suite: one row per check (id, quantity, measured, "
+                                           "reference, tolerance, unit, PASS/FAIL/REPORT); exit 1 if any check fails");
+    c->add_flag("--quick", args->quick, "smaller sizes for the expensive cases (CI)");
+    c->add_option("--only", args->only, "run only cases whose id contains one of these comma-separated patterns");
+    c->add_option("--report", args->report_dir, "also write CSV, JSON, figures (PNG) and report.md to this directory");
+    c->add_option("--format", args->format, "human (aligned table with numbered notes) or csv")
+        ->check(CLI::IsMember({"human", "csv"}));
+    c->callback([args, &state] { run_verify(*args, state); });
+}
+
+} // namespace shockdem::cli

@@ -1,0 +1,154 @@
+#include "io/material_file.hpp"
+
+#include "core/error.hpp"
+#include "io/toml_reader.hpp"
+#include "thermo/phase_boundary.hpp"
+
+#include <fmt/format.h>
+
+#ifndef SHOCKDEM_SOURCE_DIR
+#define SHOCKDEM_SOURCE_DIR "."
+#endif
+
+namespace shockdem::io {
+namespace {
+
+using units::Dimension;
+
+void require(bool ok, const TomlTable& t, std::string_view key, std::string_view why) {
+    if (!ok) throw InputError(fmt::format("{}: {}", t.where(key), why));
+}
+
+void note_source(MaterialFile& out, const TomlTable& t, std::string_view key) {
+    if (auto s = t.source_of(key); !s.empty()) out.sources[t.path() + "." + std::string(key)] = s;
+}
+
+// Reads one [phase.<name>] table; H0 may be absent here when it is derived from an equilibrium point.
+thermo::PhaseData read_phase(const TomlTable& t, const std::string& name, MaterialFile& out) {
+    thermo::PhaseData p;
+    p.name = name;
+    p.rho0_kg_m3 = t.quantity("density", Dimension::Density);
+    require(p.rho0_kg_m3 > 0, t, "density", "must be positive");
+    p.gamma0 = t.quantity("gruneisen_gamma0", Dimension::Dimensionless);
+    require(p.gamma0 >= 0, t, "gruneisen_gamma0", "must not be negative");
+    p.cv_J_kgK = t.quantity("heat_capacity_cv", Dimension::SpecificHeat);
+    require(p.cv_J_kgK > 0, t, "heat_capacity_cv", "must be positive");
+    p.S0_J_kgK = t.quantity("entropy_S0", Dimension::SpecificHeat);
+    p.KT_Pa = t.quantity("bulk_modulus_KT", Dimension::Pressure);
+    require(p.KT_Pa > 0, t, "bulk_modulus_KT", "must be positive");
+    p.beta = t.quantity("murnaghan_beta", Dimension::Dimensionless);
+    // Eq. 9 divides by (beta - 1); a Murnaghan solid has beta > 1 in any case.
+    require(p.beta > 1, t, "murnaghan_beta", "must be greater than 1 (Eq. 9 divides by beta - 1)");
+    for (const char* key : {"density", "gruneisen_gamma0", "heat_capacity_cv", "entropy_S0", "bulk_modulus_KT", "murnaghan_beta"})
+        note_source(out, t, key);
+    return p;
+}
+
+MaterialFile load(TomlDocument doc) {
+    MaterialFile out;
+    out.file = doc.file_name();
+    const TomlTable root = doc.root();
+    auto& m = out.material;
+
+    const TomlTable mat = root.require_table("material");
+    m.name = mat.string("name");
+    m.T0_K = mat.quantity("reference_temperature", Dimension::Temperature);
+    require(m.T0_K > 0, mat, "reference_temperature", "must be positive (kelvin)");
+    note_source(out, mat, "reference_temperature");
+    const std::string parent_name = mat.string("parent_phase");
+    const std::string product_name = mat.string("product_phase");
+    require(parent_name != product_name, mat, "product_phase", "must differ from parent_phase");
+
+    const TomlTable phases = root.require_table("phase");
+    for (const auto& k : phases.keys())
+        if (k != parent_name && k != product_name)
+            throw InputError(fmt::format("{}: phase '{}' is neither parent_phase '{}' nor product_phase '{}'",
+                                         phases.where(k), k, parent_name, product_name));
+    const TomlTable tp = phases.require_table(parent_name);
+    const TomlTable tq = phases.require_table(product_name);
+    thermo::PhaseData parent = read_phase(tp, parent_name, out);
+    thermo::PhaseData product = read_phase(tq, product_name, out);
+
+    // The parent's H0 must be given; the product's may instead be derived from a known equilibrium point.
+    parent.H0_J_kg = tp.quantity("enthalpy_H0", Dimension::SpecificEnergy);
+    note_source(out, tp, "enthalpy_H0");
+    m.parent = thermo::Phase(parent, m.T0_K);
+    const auto H0_given = tq.optional_quantity("enthalpy_H0", Dimension::SpecificEnergy);
+    const auto eq = tq.table("enthalpy_H0_from_equilibrium");
+    if (H0_given && eq)
+        throw InputError(fmt::format("{}: give either enthalpy_H0 or [{}.enthalpy_H0_from_equilibrium], not both",
+                                     tq.where("enthalpy_H0"), tq.path()));
+    if (H0_given) {
+        product.H0_J_kg = *H0_given;
+        note_source(out, tq, "enthalpy_H0");
+    } else if (eq) {
+        const double p = eq->quantity("pressure", Dimension::Pressure);
+        const double T = eq->quantity("temperature", Dimension::Temperature);
+        require(T > 0, *eq, "temperature", "must be positive (kelvin)");
+        if (auto s = eq->optional_string("source")) out.sources[eq->path()] = *s;
+        product.H0_J_kg = thermo::reference_enthalpy_for_equilibrium(m.parent, product, m.T0_K, p, T);
+        out.derivations.push_back(fmt::format("H0({}) = {:.4f} J/g, derived so that G_{} = G_{} at {} GPa, {} K", product_name,
+                                              product.H0_J_kg / units::J_per_g, parent_name, product_name,
+                                              p / units::GPa, T));
+    } else {
+        throw InputError(fmt::format("{}: missing enthalpy_H0 (or an [{}.enthalpy_H0_from_equilibrium] table)",
+                                     out.file, tq.path()));
+    }
+    m.product = thermo::Phase(product, m.T0_K);
+
+    // Thresholds: energies, or critical pressures at a temperature.
+    const TomlTable tr = root.require_table("transition");
+    const bool by_energy = tr.has("forward_threshold_dG") || tr.has("reverse_threshold_dG");
+    const bool by_pressure = tr.has("forward_critical_pressure") || tr.has("reverse_critical_pressure");
+    if (by_energy && by_pressure)
+        throw InputError(fmt::format("{}: give thresholds either as energies (forward_threshold_dG, reverse_threshold_dG) "
+                                     "or as critical pressures, not both",
+                                     tr.where(tr.has("forward_critical_pressure") ? "forward_critical_pressure"
+                                                                                  : "reverse_critical_pressure")));
+    if (by_pressure) {
+        const double pf = tr.quantity("forward_critical_pressure", Dimension::Pressure);
+        const double pb = tr.quantity("reverse_critical_pressure", Dimension::Pressure);
+        const double Tc = tr.quantity("critical_temperature", Dimension::Temperature);
+        require(Tc > 0, tr, "critical_temperature", "must be positive (kelvin)");
+        m.thresholds.dG_forward_J_kg = thermo::threshold_energy(m, pf, Tc);
+        m.thresholds.dG_reverse_J_kg = thermo::threshold_energy(m, pb, Tc);
+        out.derivations.push_back(fmt::format("dG_forward = {:.4f} J/g from the critical pressure {} GPa at {} K",
+                                              m.thresholds.dG_forward_J_kg / units::J_per_g, pf / units::GPa, Tc));
+        out.derivations.push_back(fmt::format("dG_reverse = {:.4f} J/g from the critical pressure {} GPa at {} K",
+                                              m.thresholds.dG_reverse_J_kg / units::J_per_g, pb / units::GPa, Tc));
+    } else {
+        m.thresholds.dG_forward_J_kg = tr.quantity("forward_threshold_dG", Dimension::SpecificEnergy);
+        m.thresholds.dG_reverse_J_kg = tr.quantity("reverse_threshold_dG", Dimension::SpecificEnergy);
+        note_source(out, tr, "forward_threshold_dG");
+        note_source(out, tr, "reverse_threshold_dG");
+    }
+    if (!(m.thresholds.dG_forward_J_kg > m.thresholds.dG_reverse_J_kg))
+        throw InputError(fmt::format("{}: the forward threshold must exceed the reverse threshold (got {} <= {} J/g)",
+                                     out.file, m.thresholds.dG_forward_J_kg / units::J_per_g,
+                                     m.thresholds.dG_reverse_J_kg / units::J_per_g));
+    m.transformation_speed_m_s = tr.quantity("transformation_speed", Dimension::Velocity);
+    require(m.transformation_speed_m_s > 0, tr, "transformation_speed", "must be positive");
+    note_source(out, tr, "transformation_speed");
+    const long long order = tr.integer("kinetics_order");
+    require(order == 1 || order == 2, tr, "kinetics_order", "must be 1 (first order) or 2 (second order)");
+    m.kinetics_order = order == 1 ? thermo::KineticsOrder::First : thermo::KineticsOrder::Second;
+
+    doc.reject_unknown_keys();
+    return out;
+}
+
+} // namespace
+
+MaterialFile load_material_file(const std::filesystem::path& file) { return load(TomlDocument::parse_file(file)); }
+
+MaterialFile load_material_string(std::string_view toml_text, std::string display_name) {
+    return load(TomlDocument::parse_string(toml_text, std::move(display_name)));
+}
+
+std::filesystem::path default_material_path() {
+    // SHOCKDEM_MATERIAL_DIR overrides; otherwise the source tree this binary was built from.
+    if (const char* dir = std::getenv("SHOCKDEM_MATERIAL_DIR")) return std::filesystem::path(dir) / "iron.toml";
+    return std::filesystem::path(SHOCKDEM_SOURCE_DIR) / "materials" / "iron.toml";
+}
+
+} // namespace shockdem::io

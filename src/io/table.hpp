@@ -1,0 +1,32 @@
+#pragma once
+// Tabular output for every CLI command: an aligned human table (default) or CSV with a header row
+// (--format csv), so one code path serves both people and scripts.
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace shockdem::io {
+
+enum class TableFormat { Human, Csv };
+
+TableFormat parse_table_format(const std::string& name);  // "human" | "csv"; throws InputError otherwise
+
+class Table {
+public:
+    explicit Table(std::vector<std::string> columns) : columns_(std::move(columns)) {}
+    void add_row(std::vector<std::string> cells);
+    void print(std::ostream& out, TableFormat format) const;
+    const std::vector<std::string>& columns() const { return columns_; }
+    const std::vector<std::vector<std::string>>& rows() const { return rows_; }
+
+private:
+    std::vector<std::string> columns_;
+    std::vector<std::vector<std::string>> rows_;
+};
+
+// Round-trippable but short: %.*g with `digits` significant digits.
+std::string format_number(double v, int digits = 6);
+// CSV cell with RFC 4180 quoting where needed.
+std::string csv_escape(const std::string& cell);
+
+} // namespace shockdem::io

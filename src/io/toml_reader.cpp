@@ -1,0 +1,194 @@
+#include "io/toml_reader.hpp"
+
+#include "core/error.hpp"
+
+#include <fmt/format.h>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace shockdem::io {
+namespace {
+
+std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    default: return "a date/time";
+    }
+}
+
+} // namespace
+
+// ---- TomlDocument ---------------------------------------------------------------------------------------
+
+TomlDocument::~TomlDocument() = default;
+TomlDocument::TomlDocument(TomlDocument&&) noexcept = default;
+TomlDocument& TomlDocument::operator=(TomlDocument&&) noexcept = default;
+
+TomlDocument TomlDocument::parse_string(std::string_view text, std::string display_name) {
+    TomlDocument doc;
+    doc.name_ = std::move(display_name);
+    try {
+        doc.root_ = std::make_unique<toml::table>(toml::parse(text, doc.name_));
+    } catch (const toml::parse_error& e) {
+        const auto& b = e.source().begin;
+        throw InputError(fmt::format("{}:{}:{}: malformed TOML: {}", doc.name_, b.line, b.column, e.description()));
+    }
+    return doc;
+}
+
+TomlDocument TomlDocument::parse_file(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw InputError(fmt::format("{}: cannot open file for reading", file.string()));
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) throw InputError(fmt::format("{}: read error", file.string()));
+    return parse_string(ss.str(), file.string());
+}
+
+TomlTable TomlDocument::root() const { return TomlTable(this, root_.get(), ""); }
+
+void TomlDocument::reject_unknown_keys() const {
+    // Walk in file order; report the earliest unused key. A used key covers its whole subtree only if it is
+    // a leaf value or an inline {value, source} quantity (which the reader consumed as one).
+    struct Hit {
+        std::string key;
+        toml::source_position pos;
+    };
+    std::optional<Hit> first;
+    std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& t, const std::string& prefix) {
+        for (const auto& [k, v] : t) {
+            const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+            if (!used_.count(key)) {
+                const auto pos = k.source().begin;
+                if (!first || pos.line < first->pos.line || (pos.line == first->pos.line && pos.column < first->pos.column))
+                    first = Hit{key, pos};
+                continue;
+            }
+            if (const auto* sub = v.as_table(); sub && !used_.count(key + "#leaf")) walk(*sub, key);
+        }
+    };
+    walk(*root_, "");
+    if (first)
+        throw InputError(fmt::format("{}:{}:{}: unknown key '{}'", name_, first->pos.line, first->pos.column, first->key));
+}
+
+// ---- TomlTable ------------------------------------------------------------------------------------------
+
+std::string TomlTable::dotted(std::string_view key) const {
+    return prefix_.empty() ? std::string(key) : prefix_ + "." + std::string(key);
+}
+
+std::string TomlTable::where_node(const toml::node& n, std::string_view key) const {
+    const auto& b = n.source().begin;
+    return fmt::format("{}:{}:{}: key '{}'", doc_->name_, b.line, b.column, dotted(key));
+}
+
+std::string TomlTable::where(std::string_view key) const {
+    if (const toml::node* n = t_->get(key)) return where_node(*n, key);
+    return fmt::format("{}: key '{}'", doc_->name_, dotted(key));
+}
+
+const toml::node* TomlTable::node(std::string_view key) const {
+    const toml::node* n = t_->get(key);
+    if (n) doc_->used_.insert(dotted(key));
+    return n;
+}
+
+bool TomlTable::has(std::string_view key) const { return t_->contains(key); }
+
+std::vector<std::string> TomlTable::keys() const {
+    std::vector<std::string> out;
+    for (const auto& [k, v] : *t_) out.emplace_back(k.str());
+    return out;
+}
+
+std::optional<TomlTable> TomlTable::table(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    const auto* t = n->as_table();
+    if (!t) throw InputError(fmt::format("{}: expected a table, found {}", where_node(*n, key), type_name(*n)));
+    return TomlTable(doc_, t, dotted(key));
+}
+
+TomlTable TomlTable::require_table(std::string_view key) const {
+    if (auto t = table(key)) return *t;
+    throw InputError(fmt::format("{}: missing table [{}]", doc_->name_, dotted(key)));
+}
+
+std::optional<double> TomlTable::optional_quantity(std::string_view key, units::Dimension d) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    const std::string loc = where_node(*n, key);
+    const toml::node* value = n;
+    if (const auto* t = n->as_table()) {
+        // { value = "...", source = "..." }: consumed as one leaf; any other member is an error.
+        doc_->used_.insert(dotted(key) + "#leaf");
+        for (const auto& [k, v] : *t)
+            if (k.str() != "value" && k.str() != "source")
+                throw InputError(fmt::format("{}: unknown member '{}' (a quantity table has 'value' and 'source')", loc,
+                                             k.str()));
+        value = t->get("value");
+        if (!value) throw InputError(fmt::format("{}: quantity table has no 'value'", loc));
+    }
+    if (const auto* s = value->as_string()) return units::parse_quantity(s->get(), d, loc);
+    if (value->is_number()) {
+        const double x = value->value<double>().value();
+        if (d == units::Dimension::Dimensionless) return x;
+        throw InputError(fmt::format("{}: {} has no unit; write it as a string with one of: {} (e.g. \"{} {}\")", loc, x,
+                                     units::accepted_units(d), x,
+                                     units::accepted_units(d).substr(0, units::accepted_units(d).find(','))));
+    }
+    throw InputError(fmt::format("{}: expected a {} , found {}", loc, units::dimension_name(d), type_name(*value)));
+}
+
+double TomlTable::quantity(std::string_view key, units::Dimension d) const {
+    if (auto q = optional_quantity(key, d)) return *q;
+    throw InputError(fmt::format("{}: missing key '{}' ({})", doc_->name_, dotted(key), units::dimension_name(d)));
+}
+
+std::string TomlTable::source_of(std::string_view key) const {
+    const toml::node* n = t_->get(key);
+    if (!n || !n->is_table()) return {};
+    if (const auto* s = n->as_table()->get("source"); s && s->is_string()) return s->value<std::string>().value();
+    return {};
+}
+
+std::optional<std::string> TomlTable::optional_string(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    if (const auto* s = n->as_string()) return s->get();
+    throw InputError(fmt::format("{}: expected a string, found {}", where_node(*n, key), type_name(*n)));
+}
+
+std::string TomlTable::string(std::string_view key) const {
+    if (auto s = optional_string(key)) return *s;
+    throw InputError(fmt::format("{}: missing key '{}' (a string)", doc_->name_, dotted(key)));
+}
+
+std::optional<long long> TomlTable::optional_integer(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    if (const auto* i = n->as_integer()) return i->get();
+    throw InputError(fmt::format("{}: expected an integer, found {}", where_node(*n, key), type_name(*n)));
+}
+
+long long TomlTable::integer(std::string_view key) const {
+    if (auto i = optional_integer(key)) return *i;
+    throw InputError(fmt::format("{}: missing key '{}' (an integer)", doc_->name_, dotted(key)));
+}
+
+std::optional<bool> TomlTable::optional_boolean(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    if (const auto* b = n->as_boolean()) return b->get();
+    throw InputError(fmt::format("{}: expected true or false, found {}", where_node(*n, key), type_name(*n)));
+}
+
+} // namespace shockdem::io

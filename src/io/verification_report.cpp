@@ -1,0 +1,111 @@
+#include "io/verification_report.hpp"
+
+#include "core/error.hpp"
+#include "io/table.hpp"
+
+#include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace shockdem::io {
+namespace {
+
+std::ofstream open_out(const std::filesystem::path& file) {
+    std::ofstream out(file);
+    if (!out) throw InputError(fmt::format("{}: cannot open for writing", file.string()));
+    return out;
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+} // namespace
+
+std::vector<std::string> verification_columns() {
+    return {"id", "quantity", "measured", "reference", "tolerance", "unit", "verdict"};
+}
+
+std::vector<std::string> verification_cells(const verify::CheckRow& r) {
+    return {r.id, r.quantity, format_number(r.measured, 7), format_number(r.reference, 7), verify::format_tolerance(r), r.unit,
+            verify::verdict_name(r.verdict)};
+}
+
+std::vector<std::filesystem::path> write_verification_report(const std::filesystem::path& dir, const verify::RunSummary& run) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir / "figures", ec);
+    std::filesystem::create_directories(dir / "tables", ec);
+    if (ec) throw InputError(fmt::format("{}: cannot create report directory: {}", dir.string(), ec.message()));
+
+    {   // results.csv
+        Table t([] {
+            auto c = verification_columns();
+            c.push_back("note");
+            return c;
+        }());
+        for (const auto& c : run.cases)
+            for (const auto& r : c.rows) {
+                auto cells = verification_cells(r);
+                cells.push_back(r.note);
+                t.add_row(std::move(cells));
+            }
+        auto out = open_out(dir / "results.csv");
+        t.print(out, TableFormat::Csv);
+    }
+    {   // results.json
+        nlohmann::json j;
+        j["summary"] = {{"passed", run.passed}, {"failed", run.failed}, {"reported", run.reported}};
+        for (const auto& c : run.cases) {
+            nlohmann::json jc{{"id", c.info.id}, {"title", c.info.title}, {"seconds", c.seconds}};
+            for (const auto& r : c.rows)
+                jc["rows"].push_back({{"id", r.id}, {"quantity", r.quantity}, {"measured", number_or_null(r.measured)},
+                                      {"reference", number_or_null(r.reference)},
+                                      {"tolerance", r.verdict == verify::Verdict::Report ? nlohmann::json(nullptr)
+                                                                                         : nlohmann::json(r.tolerance.value)},
+                                      {"tolerance_relative", r.tolerance.relative}, {"unit", r.unit},
+                                      {"verdict", verify::verdict_name(r.verdict)}, {"note", r.note}});
+            j["cases"].push_back(jc);
+        }
+        open_out(dir / "results.json") << j.dump(2) << '\n';
+    }
+    std::vector<std::filesystem::path> figure_files;
+    std::ofstream md = open_out(dir / "report.md");
+    md << "# shockdem verification report\n\n"
+       << fmt::format("{} PASS, {} FAIL, {} REPORT. REPORT rows show a statement of the study next to what its "
+                      "equations give; they neither pass nor fail.\n\n",
+                      run.passed, run.failed, run.reported);
+    for (const auto& c : run.cases) {
+        md << "## " << c.info.id << " — " << c.info.title << "\n\n"
+           << "| id | quantity | measured | reference | tolerance | unit | verdict |\n|---|---|---|---|---|---|---|\n";
+        for (const auto& r : c.rows) {
+            auto cells = verification_cells(r);
+            md << "|";
+            for (const auto& s : cells) md << ' ' << s << " |";
+            md << '\n';
+        }
+        md << '\n';
+        for (const auto& r : c.rows)
+            if (!r.note.empty()) md << "- `" << r.id << "`: " << r.note << '\n';
+        md << '\n';
+        for (const auto& t : c.tables) {
+            Table out(t.columns);
+            for (const auto& row : t.rows) {
+                std::vector<std::string> cells;
+                for (double v : row) cells.push_back(format_number(v, 8));
+                out.add_row(std::move(cells));
+            }
+            auto f = open_out(dir / "tables" / (t.id + ".csv"));
+            out.print(f, TableFormat::Csv);
+            md << "Table [`tables/" << t.id << ".csv`](tables/" << t.id << ".csv): " << t.title << "\n\n";
+        }
+        for (const auto& fig : c.figures) {
+            nlohmann::json j{{"id", fig.id}, {"title", fig.title}, {"xlabel", fig.xlabel}, {"ylabel", fig.ylabel}};
+            for (const auto& s : fig.series) j["series"].push_back({{"label", s.label}, {"x", s.x}, {"y", s.y}, {"style", s.style}});
+            const auto file = dir / "figures" / (fig.id + ".json");
+            open_out(file) << j.dump() << '\n';
+            figure_files.push_back(file);
+            md << "![" << fig.title << "](figures/" << fig.id << ".png)\n\n" << fig.caption << "\n\n";
+        }
+    }
+    return figure_files;
+}
+
+} // namespace shockdem::io

@@ -1,0 +1,20 @@
+#pragma once
+// Writes a verification run to a report directory:
+//   results.csv, results.json  - every row (id, quantity, measured, reference, tolerance, unit, verdict, note)
+//   tables/<id>.csv            - data tables the cases produced (e.g. the phase boundary)
+//   figures/<id>.json          - figure data; scripts/plot_report.py renders figures/<id>.png from them
+//   report.md                  - the table, the notes, and the figures embedded
+#include "verify/runner.hpp"
+
+#include <filesystem>
+
+namespace shockdem::io {
+
+// Rows in the order printed, with their columns as text (shared by the CLI table and the CSV file).
+std::vector<std::string> verification_columns();
+std::vector<std::string> verification_cells(const verify::CheckRow& r);
+
+// Writes everything but the PNGs; returns the figure JSON files written.
+std::vector<std::filesystem::path> write_verification_report(const std::filesystem::path& dir, const verify::RunSummary& run);
+
+} // namespace shockdem::io

@@ -1,0 +1,52 @@
+#pragma once
+// Thermodynamics of one solid phase (study Eqs. 3, 8-10; spec §2-3). SI units throughout.
+//
+// With x = p/B0 + 1 and T0 the reference temperature of the data (Table 1):
+//   H(p,T) = H0 + cv (T - T0) - gamma0 cv T0 [x^(1/beta) - 1] + beta V0 B0/(beta - 1) [x^(1 - 1/beta) - 1]
+//   S(p,T) = S0 + cv ln(T/T0) - gamma0 cv [x^(1/beta) - 1]
+//   G = H - T S
+//   T_r(p) = T0 exp{gamma0 [x^(1/beta) - 1]}     (isentrope through (0, T0), Eq. 3)
+// Note dG/dp = V_M(p) + (T - T0) gamma0 cv x^(1/beta - 1) / (beta B0): at T != T0 the model's Gibbs energy
+// implies a thermal expansion on top of the isothermal Murnaghan volume V_M. gibbs_volume() returns it, so the
+// Clausius-Clapeyron identity can be checked exactly.
+#include "thermo/murnaghan.hpp"
+
+#include <string>
+
+namespace shockdem::thermo {
+
+struct PhaseData {
+    std::string name;          // "alpha", "epsilon", ... (used in messages and output only)
+    double rho0_kg_m3 = 0.0;
+    double gamma0 = 0.0;       // Grueneisen parameter
+    double cv_J_kgK = 0.0;     // specific heat
+    double H0_J_kg = 0.0;      // enthalpy at (p = 0, T0)
+    double S0_J_kgK = 0.0;     // entropy at (p = 0, T0)
+    double KT_Pa = 0.0;        // isothermal bulk modulus at p = 0
+    double beta = 0.0;         // Murnaghan exponent dK/dp
+};
+
+class Phase {
+public:
+    Phase() = default;
+    Phase(PhaseData data, double T0_K);
+
+    const PhaseData& data() const { return data_; }
+    const MurnaghanEos& eos() const { return eos_; }
+    double T0() const { return T0_; }
+
+    double volume(double p_Pa) const { return eos_.volume(p_Pa); }
+    double enthalpy(double p_Pa, double T_K) const;
+    double entropy(double p_Pa, double T_K) const;
+    double gibbs(double p_Pa, double T_K) const;
+    // dG/dp at fixed T, the volume the Gibbs energy implies (equals volume(p) at T = T0).
+    double gibbs_volume(double p_Pa, double T_K) const;
+    double isentrope_temperature(double p_Pa) const;
+
+private:
+    PhaseData data_;
+    double T0_ = 0.0;
+    MurnaghanEos eos_;
+};
+
+} // namespace shockdem::thermo

@@ -1,0 +1,37 @@
+#pragma once
+// A material with two solid phases: the parent (stable at low pressure; alpha for iron) and the product
+// (stable at high pressure; epsilon for iron). lambda is always the product mass fraction.
+// Holds what the thermodynamics and the kinetics need; nothing here knows about files or particles.
+#include "thermo/phase.hpp"
+
+#include <string>
+
+namespace shockdem::thermo {
+
+enum class KineticsOrder { First = 1, Second = 2 };
+
+// Activation thresholds on dG = G_parent - G_product (study §2.3): forward parent->product only while
+// dG > dG_forward, reverse only while dG < dG_reverse, frozen in between.
+struct TransitionThresholds {
+    double dG_forward_J_kg = 0.0;
+    double dG_reverse_J_kg = 0.0;
+};
+
+struct TwoPhaseMaterial {
+    std::string name;
+    double T0_K = 300.0;  // reference temperature of the phase data and initial temperature
+    Phase parent;
+    Phase product;
+    TransitionThresholds thresholds;
+    double transformation_speed_m_s = 1000.0;  // v_m: tau = element diameter / v_m
+    KineticsOrder kinetics_order = KineticsOrder::First;
+
+    // dG = G_parent - G_product; > 0 where the product is stable.
+    double gibbs_difference(double p_Pa, double T_K) const { return parent.gibbs(p_Pa, T_K) - product.gibbs(p_Pa, T_K); }
+    // Lowest pressure at which both phases have a volume (p > -B0 of each).
+    double min_pressure() const;
+    // The phase with this name, or nullptr.
+    const Phase* phase_named(const std::string& phase_name) const;
+};
+
+} // namespace shockdem::thermo

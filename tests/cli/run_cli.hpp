@@ -1,0 +1,49 @@
+#pragma once
+// Runs the built shockdem binary and captures stdout, stderr and the exit code (tests of the CLI contract).
+#include <array>
+#include <cstdlib>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace shockdem::test {
+
+struct CliResult {
+    int exit_code = -1;
+    std::string out, err;
+};
+
+inline std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+inline CliResult run_shockdem(const std::string& args) {
+    char out_name[] = "/tmp/shockdem_cli_out_XXXXXX";
+    char err_name[] = "/tmp/shockdem_cli_err_XXXXXX";
+    close(mkstemp(out_name));
+    close(mkstemp(err_name));
+    const std::string cmd = std::string("'") + SHOCKDEM_BINARY + "' " + args + " >" + out_name + " 2>" + err_name;
+    const int status = std::system(cmd.c_str());
+    CliResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(out_name);
+    r.err = slurp(err_name);
+    std::remove(out_name);
+    std::remove(err_name);
+    return r;
+}
+
+inline int count_lines(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+} // namespace shockdem::test

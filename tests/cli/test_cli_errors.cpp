@@ -1,0 +1,57 @@
+// The CLI's bad-input contract: one line on stderr, exit code 2, no stack trace or abort.
+#include "run_cli.hpp"
+
+#include <catch2/catch.hpp>
+#include <fstream>
+
+using shockdem::test::count_lines;
+using shockdem::test::run_shockdem;
+
+namespace {
+void expect_input_error(const std::string& args, const std::string& fragment) {
+    INFO("shockdem " << args);
+    const auto r = run_shockdem(args);
+    CHECK(r.exit_code == 2);
+    CHECK(count_lines(r.err) == 1);
+    CHECK_THAT(r.err, Catch::Contains(fragment));
+    CHECK(r.out.empty());
+}
+} // namespace
+
+TEST_CASE("unknown subcommands and options exit 2 with one line", "[cli][errors]") {
+    expect_input_error("frobnicate", "frobnicate");
+    expect_input_error("thermo point --p 10 --T 300 --bogus 1", "--bogus");
+    expect_input_error("thermo point --p 10", "--T");
+    expect_input_error("thermo point --p --T 300", "--p");
+    expect_input_error("thermo point --p ten --T 300", "ten");
+    expect_input_error("thermo point --p 10 --T 300 --format xml", "xml");
+}
+
+TEST_CASE("out-of-range numbers exit 2 with the option and the limit", "[cli][errors]") {
+    expect_input_error("thermo point --p 10 --T 0", "--T: temperature must be a positive");
+    expect_input_error("thermo point --p 10 --T -5", "--T: temperature must be a positive");
+    expect_input_error("thermo point --p -40 --T 300", "--p: pressure must exceed -31.73 GPa");
+    expect_input_error("thermo boundary --T-from 300 --T-to 200 --T-step 10", "--T-to");
+    expect_input_error("thermo boundary --T-from 300 --T-to 400 --T-step 0", "--T-step");
+    expect_input_error("thermo threshold --dG 13.4", "exactly one of --T");
+    expect_input_error("thermo threshold --dG 13.4 --isentrope gamma", "unknown phase 'gamma'");
+    expect_input_error("thermo threshold --dG 13.4 --p 13 --T 300", "either --dG");
+}
+
+TEST_CASE("bad material files exit 2 naming file, line and key", "[cli][errors]") {
+    expect_input_error("thermo point --p 10 --T 300 --material /nonexistent.toml", "/nonexistent.toml: cannot open");
+    const std::string bad = "/tmp/shockdem_test_bad_material.toml";
+    {
+        std::ofstream f(bad);
+        f << "[material]\nname = \"x\"\nnonsense = = 3\n";
+    }
+    expect_input_error("thermo point --p 10 --T 300 --material " + bad, bad + ":3:");
+    std::remove(bad.c_str());
+}
+
+TEST_CASE("a threshold with no solution is a one-line error, exit 1", "[cli][errors]") {
+    const auto r = run_shockdem("thermo threshold --dG 1e7 --T 300");
+    CHECK(r.exit_code == 1);
+    CHECK(count_lines(r.err) == 1);
+    CHECK_THAT(r.err, Catch::Contains("no pressure with dG"));
+}

@@ -1,0 +1,97 @@
+#include "core/error.hpp"
+#include "io/material_file.hpp"
+#include "thermo/phase_boundary.hpp"
+
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <sstream>
+
+using namespace shockdem;
+
+namespace {
+
+std::string shipped_iron() {
+    std::ifstream in(std::string(SHOCKDEM_SOURCE_DIR) + "/materials/iron.toml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+    const auto pos = s.find(from);
+    REQUIRE(pos != std::string::npos);
+    return s.replace(pos, from.size(), to);
+}
+
+std::string error_of(const std::string& text) {
+    try {
+        (void)io::load_material_string(text, "iron.toml");
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+} // namespace
+
+TEST_CASE("the shipped iron file loads Table 1 in SI and derives H0(epsilon)", "[io][material]") {
+    const auto mf = io::load_material_string(shipped_iron(), "iron.toml");
+    const auto& m = mf.material;
+    CHECK(m.parent.data().name == "alpha");
+    CHECK(m.product.data().name == "epsilon");
+    CHECK(m.parent.data().KT_Pa == Approx(166e9));
+    CHECK(m.product.data().cv_J_kgK == Approx(446.0));
+    CHECK(m.thresholds.dG_forward_J_kg == Approx(13.40e3));
+    CHECK(m.thresholds.dG_reverse_J_kg == Approx(-8.24e3));
+    CHECK(m.transformation_speed_m_s == Approx(1000.0));
+    // Derived: G_alpha = G_epsilon at 11.15 GPa, 300 K (closed form evaluated by hand: 168.9945 J/g).
+    CHECK(m.product.data().H0_J_kg / 1e3 == Approx(168.9945).margin(1e-3));
+    REQUIRE(mf.derivations.size() == 1);
+    CHECK_THAT(mf.derivations[0], Catch::Contains("H0(epsilon) = 168.99"));
+    CHECK(mf.sources.at("phase.alpha.bulk_modulus_KT").find("Table 1") != std::string::npos);
+}
+
+TEST_CASE("material file errors name file, line and key", "[io][material]") {
+    const std::string base = shipped_iron();
+    SECTION("unknown key") {
+        const auto msg = error_of(replace(base, "murnaghan_beta   = { value = 4.25", "murnaghan_betta  = { value = 4.25"));
+        CHECK_THAT(msg, Catch::Contains("unknown key 'phase.alpha.murnaghan_betta'"));
+        CHECK_THAT(msg, Catch::StartsWith("iron.toml:"));
+    }
+    SECTION("wrong unit") {
+        const auto msg = error_of(replace(base, "\"166 GPa\"", "\"166 J/g\""));
+        CHECK_THAT(msg, Catch::Contains("key 'phase.alpha.bulk_modulus_KT'"));
+        CHECK_THAT(msg, Catch::Contains("is a specific energy, but a pressure is expected"));
+    }
+    SECTION("non-physical value") {
+        const auto msg = error_of(replace(base, "\"7.87 g/cm^3\"", "\"-7.87 g/cm^3\""));
+        CHECK_THAT(msg, Catch::Contains("key 'phase.alpha.density': must be positive"));
+    }
+    SECTION("missing key") {
+        const auto msg = error_of(replace(base, "kinetics_order = 1", ""));
+        CHECK(msg == "iron.toml: missing key 'transition.kinetics_order' (an integer)");
+    }
+    SECTION("both H0 and its derivation") {
+        const auto msg = error_of(replace(base, "[phase.epsilon]\n", "[phase.epsilon]\nenthalpy_H0 = \"169 J/g\"\n"));
+        CHECK_THAT(msg, Catch::Contains("not both"));
+    }
+    SECTION("thresholds out of order") {
+        const auto msg = error_of(replace(base, "\"-8.24 J/g\"", "\"20 J/g\""));
+        CHECK_THAT(msg, Catch::Contains("forward threshold must exceed the reverse"));
+    }
+    SECTION("bad kinetics order") {
+        const auto msg = error_of(replace(base, "kinetics_order = 1", "kinetics_order = 3"));
+        CHECK_THAT(msg, Catch::Contains("kinetics_order': must be 1"));
+    }
+}
+
+TEST_CASE("thresholds given as critical pressures are converted to energies", "[io][material]") {
+    std::string text = replace(shipped_iron(), "forward_threshold_dG = { value = \"13.40 J/g\",",
+                               "forward_critical_pressure = \"13.37 GPa\"\ncritical_temperature = \"300 K\"\n#");
+    text = replace(text, "reverse_threshold_dG = { value = \"-8.24 J/g\",", "reverse_critical_pressure = \"9.80 GPa\"\n#");
+    const auto mf = io::load_material_string(text, "p.toml");
+    // Energy at the given pressure, then the pressure at that energy: the identity to solver tolerance.
+    CHECK(thermo::threshold_pressure_isothermal(mf.material, mf.material.thresholds.dG_forward_J_kg, 300.0) ==
+          Approx(13.37e9).margin(1e3));
+    CHECK(mf.derivations.size() == 3);
+}

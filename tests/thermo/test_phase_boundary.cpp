@@ -1,0 +1,66 @@
+#include "core/error.hpp"
+#include "iron_data.hpp"
+#include "thermo/phase_boundary.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+using namespace shockdem;
+
+TEST_CASE("reference enthalpy from an equilibrium point matches the T = T0 closed form", "[thermo][boundary]") {
+    const auto m = test::table1_iron();
+    const double p = 11.15e9;
+    auto w = [&](const thermo::Phase& ph) {
+        const auto& e = ph.eos();
+        return e.beta * e.V0_m3_kg * e.B0_Pa / (e.beta - 1.0) * (std::pow(e.x(p), 1.0 - 1.0 / e.beta) - 1.0);
+    };
+    const double closed = 79.3e3 - 300.0 * (489.0 - 539.0) + w(m.parent) - w(m.product);
+    const double H0 = thermo::reference_enthalpy_for_equilibrium(m.parent, test::epsilon_data(), 300.0, p, 300.0);
+    CHECK(H0 == Approx(closed).margin(1e-6));
+    CHECK(H0 / 1e3 == Approx(168.99454).margin(1e-4));  // hand/Python evaluation of the closed form
+}
+
+TEST_CASE("equilibrium pressure and temperature are inverse", "[thermo][boundary]") {
+    const auto m = test::table1_iron();
+    for (double T : {200.0, 300.0, 600.0, 900.0}) {
+        const double p = thermo::equilibrium_pressure(m, T);
+        CHECK(std::abs(m.gibbs_difference(p, T)) < 1e-6);  // J/kg: p solved to ~1e-9 GPa, dG/dp ~ 6e-6 J/kg/Pa
+        CHECK(thermo::equilibrium_temperature(m, p) == Approx(T).epsilon(1e-9));
+    }
+}
+
+TEST_CASE("threshold pressures satisfy their definitions", "[thermo][boundary]") {
+    const auto m = test::table1_iron();
+    const double p = thermo::threshold_pressure_isothermal(m, 13.40e3, 300.0);
+    CHECK(m.gibbs_difference(p, 300.0) == Approx(13.40e3).margin(1e-4));
+    const double pi = thermo::threshold_pressure_isentrope(m, 13.40e3, m.parent);
+    CHECK(m.gibbs_difference(pi, m.parent.isentrope_temperature(pi)) == Approx(13.40e3).margin(1e-4));
+    CHECK(pi < p);  // heating along the isentrope lowers the threshold (dG/dT > 0 here since S_eps > S_alpha)
+    CHECK(thermo::threshold_energy(m, p, 300.0) == Approx(13.40e3).margin(1e-4));
+}
+
+TEST_CASE("Clausius-Clapeyron slope equals the boundary's finite-difference slope", "[thermo][boundary]") {
+    const auto m = test::table1_iron();
+    const double T = 500.0, h = 0.5;
+    const double fd = 2 * h / (thermo::equilibrium_pressure(m, T + h) - thermo::equilibrium_pressure(m, T - h));
+    CHECK(thermo::clapeyron_slope_K_per_Pa(m, thermo::equilibrium_pressure(m, T), T) == Approx(fd).epsilon(1e-6));
+}
+
+TEST_CASE("bracketing failures throw SolverError with the quantity and the ends", "[thermo][boundary][errors]") {
+    const auto m = test::table1_iron();
+    try {
+        (void)thermo::threshold_pressure_isothermal(m, 1e9, 300.0);  // 1e6 J/g: no such pressure below 1 TPa
+        FAIL("no error");
+    } catch (const SolverError& e) {
+        const std::string msg = e.what();
+        CHECK_THAT(msg, Catch::Contains("no pressure with dG"));
+        CHECK_THAT(msg, Catch::Contains("GPa"));
+    }
+    CHECK_THROWS_AS(thermo::equilibrium_temperature(m, 500e9), SolverError);
+    // A product phase 1 MJ/g above the parent never becomes stable: no equilibrium pressure at all.
+    auto never = m;
+    auto d = test::epsilon_data();
+    d.H0_J_kg = 1e9;
+    never.product = thermo::Phase(d, 300.0);
+    CHECK_THROWS_AS(thermo::equilibrium_pressure(never, 300.0), SolverError);
+}

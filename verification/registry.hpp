@@ -1,0 +1,16 @@
+#pragma once
+// Every verification case shockdem has, in the order `shockdem verify` runs them.
+#include "verify/check.hpp"
+
+#include <vector>
+
+namespace shockdem::verification {
+
+std::vector<verify::Case> all_cases();
+
+// One function per file of cases; registry.cpp calls them in order.
+void add_thermo_reference_enthalpy_cases(std::vector<verify::Case>& out);
+void add_thermo_phase_boundary_cases(std::vector<verify::Case>& out);
+void add_thermo_threshold_cases(std::vector<verify::Case>& out);
+
+} // namespace shockdem::verification

@@ -1,0 +1,22 @@
+#pragma once
+// The material of the study (materials/iron.toml, as shipped), loaded once for all cases. Verification
+// always checks the shipped file, whatever a user passes elsewhere.
+#include "io/material_file.hpp"
+
+namespace shockdem::verification {
+
+const io::MaterialFile& study_iron();
+
+// The study's printed numbers that cases compare with (Liu et al. 2014; see docs/verification.md).
+namespace study {
+inline constexpr double H0_epsilon_J_g = 169.0;           // Table 1
+inline constexpr double p_eq_300K_GPa = 11.15;            // Table 1 note (a)
+inline constexpr double dG_forward_J_g = 13.40;           // §2.3
+inline constexpr double dG_reverse_J_g = -8.24;           // §2.3
+inline constexpr double p_forward_300K_GPa = 13.37;       // §2.3: "corresponds to a 300 K critical pressure of 13.37 GPa"
+inline constexpr double p_reverse_GPa = 9.80;             // §2.3: "corresponds to 9.80 GPa"
+inline constexpr double p_shock_threshold_GPa = 12.95;    // §3.1: threshold on the simulated Hugoniot
+inline constexpr double shock_heating_drop_GPa = 0.42;    // §3.1: "0.42 GPa below 13.37 because of shock heating"
+} // namespace study
+
+} // namespace shockdem::verification
