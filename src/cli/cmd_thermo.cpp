@@ -35,7 +35,7 @@ struct PointArgs {
 };
 
 void run_point(const PointArgs& a) {
-    const auto mf = a.material.load(a.format.notes_stream());
+    const auto mf = a.material.load();
     const auto& m = mf.material;
     require_pressure(m, a.p_GPa, "--p");
     require_temperature(a.T_K, "--T");
@@ -47,6 +47,7 @@ void run_point(const PointArgs& a) {
                    format_number(ph->enthalpy(p, T) / J_per_g, 8), format_number(ph->entropy(p, T) / units::J_per_gK, 8),
                    format_number(ph->gibbs(p, T) / J_per_g, 8), format_number(ph->isentrope_temperature(p), 8),
                    format_number(dG / J_per_g, 8)});
+    MaterialOption::print_derivations(mf, a.format.notes_stream());
     t.print(std::cout, a.format.format());
 }
 
@@ -63,12 +64,13 @@ void run_boundary(const BoundaryArgs& a) {
     if (a.T_to < a.T_from) throw InputError(fmt::format("--T-to: {} K is below --T-from {} K", a.T_to, a.T_from));
     const double n_steps = std::floor((a.T_to - a.T_from) / a.T_step + 1e-9);
     if (n_steps > 1e6) throw InputError(fmt::format("--T-step: {} K gives more than a million rows", a.T_step));
-    const auto mf = a.material.load(a.format.notes_stream());
+    const auto mf = a.material.load();
     io::Table t({"T_K", "p_GPa"});
     for (long i = 0; i <= static_cast<long>(n_steps); ++i) {
         const double T = a.T_from + static_cast<double>(i) * a.T_step;
         t.add_row({format_number(T), format_number(thermo::equilibrium_pressure(mf.material, T) / GPa, 8)});
     }
+    MaterialOption::print_derivations(mf, a.format.notes_stream());
     t.print(std::cout, a.format.format());
 }
 
@@ -83,7 +85,7 @@ void run_threshold(const ThresholdArgs& a) {
     const bool energy_mode = a.dG_J_g.has_value();
     if (energy_mode == a.p_GPa.has_value())
         throw InputError("thermo threshold: give either --dG (and --T or --isentrope) or --p with --T");
-    const auto mf = a.material.load(a.format.notes_stream());
+    const auto mf = a.material.load();
     const auto& m = mf.material;
     if (!energy_mode) {
         if (!a.T_K) throw InputError("thermo threshold: --p needs --T");
@@ -92,6 +94,7 @@ void run_threshold(const ThresholdArgs& a) {
         require_temperature(*a.T_K, "--T");
         io::Table t({"dG_J_g"});
         t.add_row({format_number(thermo::threshold_energy(m, *a.p_GPa * GPa, *a.T_K) / J_per_g, 8)});
+        MaterialOption::print_derivations(mf, a.format.notes_stream());
         t.print(std::cout, a.format.format());
         return;
     }
@@ -99,6 +102,7 @@ void run_threshold(const ThresholdArgs& a) {
     if (a.T_K.has_value() == !a.isentrope.empty())
         throw InputError("thermo threshold: --dG needs exactly one of --T <K> or --isentrope <phase>");
     double p = 0.0;
+    std::string note;
     if (a.T_K) {
         require_temperature(*a.T_K, "--T");
         p = thermo::threshold_pressure_isothermal(m, *a.dG_J_g * J_per_g, *a.T_K);
@@ -108,11 +112,12 @@ void run_threshold(const ThresholdArgs& a) {
             throw InputError(fmt::format("--isentrope: unknown phase '{}' (this material has {} and {})", a.isentrope,
                                          m.parent.data().name, m.product.data().name));
         p = thermo::threshold_pressure_isentrope(m, *a.dG_J_g * J_per_g, *path);
-        a.format.notes_stream() << fmt::format("# temperature on the {} isentrope at that pressure: {:.6g} K\n",
+        note = fmt::format("# temperature on the {} isentrope at that pressure: {:.6g} K\n",
                                                path->data().name, path->isentrope_temperature(p));
     }
     io::Table t({"p_GPa"});
     t.add_row({format_number(p / GPa, 8)});
+    MaterialOption::print_derivations(mf, a.format.notes_stream());
     t.print(std::cout, a.format.format());
 }
 

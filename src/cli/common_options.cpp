@@ -8,10 +8,12 @@ void MaterialOption::add_to(CLI::App& cmd) {
     cmd.add_option("--material", path, "two-phase material file (TOML); default: the shipped materials/iron.toml");
 }
 
-io::MaterialFile MaterialOption::load(std::ostream& notes) const {
-    io::MaterialFile m = io::load_material_file(path.empty() ? io::default_material_path() : std::filesystem::path(path));
-    for (const auto& d : m.derivations) notes << "# " << d << '\n';
-    return m;
+io::MaterialFile MaterialOption::load() const {
+    return io::load_material_file(path.empty() ? io::default_material_path() : std::filesystem::path(path));
+}
+
+void MaterialOption::print_derivations(const io::MaterialFile& m, std::ostream& out) {
+    for (const auto& d : m.derivations) out << "# " << d << '\n';
 }
 
 void FormatOption::add_to(CLI::App& cmd) {

@@ -13,8 +13,10 @@ namespace shockdem::cli {
 struct MaterialOption {
     std::string path;  // empty: the shipped materials/iron.toml
     void add_to(CLI::App& cmd);
-    // Loads the material and writes its derivations ("# H0(epsilon) = ...") to `notes`.
-    io::MaterialFile load(std::ostream& notes) const;
+    io::MaterialFile load() const;
+    // Writes the file's derivations ("# H0(epsilon) = ... derived ...") to `out`; commands call it right before
+    // their table, so a rejected input prints nothing on stdout.
+    static void print_derivations(const io::MaterialFile& m, std::ostream& out);
 };
 
 struct FormatOption {

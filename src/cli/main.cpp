@@ -12,6 +12,17 @@ int main(int argc, char** argv) {
     shockdem::cli::add_thermo_commands(app, state);
     shockdem::cli::add_verify_command(app, state);
     try {
+        // CLI11 reports an unknown command as "A subcommand is required"; name it instead.
+        if (argc > 1 && argv[1][0] != '-') {
+            bool known = false;
+            for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; })) known |= sub->get_name() == argv[1];
+            if (!known) {
+                std::string names;
+                for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; }))
+                    names += (names.empty() ? "" : ", ") + sub->get_name();
+                throw shockdem::InputError(std::string("unknown command '") + argv[1] + "' (commands: " + names + ")");
+            }
+        }
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);

@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -21,6 +22,19 @@ std::string type_name(const toml::node& n) {
     case toml::node_type::boolean: return "a boolean";
     default: return "a date/time";
     }
+}
+
+// Levenshtein distance, for "did you mean" on misspelt keys.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+    std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j)
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        std::swap(prev, cur);
+    }
+    return prev[b.size()];
 }
 
 } // namespace
@@ -75,8 +89,43 @@ void TomlDocument::reject_unknown_keys() const {
         }
     };
     walk(*root_, "");
+    if (first && overrides_.count(first->key))
+        throw InputError(fmt::format("{}: unknown key '{}'", overrides_.at(first->key), first->key));
     if (first)
         throw InputError(fmt::format("{}:{}:{}: unknown key '{}'", name_, first->pos.line, first->pos.column, first->key));
+}
+
+void TomlDocument::set_override(std::string_view dotted_key, std::string_view value, const std::string& origin) {
+    std::vector<std::string> parts;
+    for (std::size_t start = 0;;) {
+        const std::size_t dot = dotted_key.find('.', start);
+        parts.emplace_back(dotted_key.substr(start, dot == std::string_view::npos ? std::string_view::npos : dot - start));
+        if (parts.back().empty()) throw InputError(fmt::format("{}: malformed key '{}'", origin, dotted_key));
+        if (dot == std::string_view::npos) break;
+        start = dot + 1;
+    }
+    toml::table* cur = root_.get();
+    std::string path;
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+        path += (path.empty() ? "" : ".") + parts[i];
+        toml::node* sub = cur->get(parts[i]);
+        if (!sub) {
+            cur->insert(parts[i], toml::table{});
+            sub = cur->get(parts[i]);
+        }
+        if (!sub->is_table())
+            throw InputError(fmt::format("{}: '{}' is a value, not a table, in {}", origin, path, name_));
+        cur = sub->as_table();
+    }
+    toml::table parsed;
+    try {
+        parsed = toml::parse(fmt::format("v = {}", value), origin);
+    } catch (const toml::parse_error&) {
+        parsed = toml::table{};
+        parsed.insert("v", std::string(value));  // not a TOML value: a bare string such as 9um
+    }
+    parsed.get("v")->visit([&](auto&& v) { cur->insert_or_assign(parts.back(), std::move(v)); });
+    overrides_[std::string(dotted_key)] = origin;
 }
 
 // ---- TomlTable ------------------------------------------------------------------------------------------
@@ -86,6 +135,8 @@ std::string TomlTable::dotted(std::string_view key) const {
 }
 
 std::string TomlTable::where_node(const toml::node& n, std::string_view key) const {
+    if (auto it = doc_->overrides_.find(dotted(key)); it != doc_->overrides_.end())
+        return fmt::format("{}: key '{}'", it->second, dotted(key));
     const auto& b = n.source().begin;
     return fmt::format("{}:{}:{}: key '{}'", doc_->name_, b.line, b.column, dotted(key));
 }
@@ -99,6 +150,17 @@ const toml::node* TomlTable::node(std::string_view key) const {
     const toml::node* n = t_->get(key);
     if (n) doc_->used_.insert(dotted(key));
     return n;
+}
+
+std::string TomlTable::missing(std::string_view key, std::string_view what) const {
+    std::string msg = fmt::format("{}: missing key '{}' ({})", doc_->name_, dotted(key), what);
+    // A misspelt key is usually what is behind a missing one: name the closest unread key of this table.
+    for (const auto& [k, v] : *t_) {
+        if (doc_->used_.count(dotted(k.str())) || edit_distance(k.str(), key) > 3) continue;
+        msg += fmt::format("; did you mean '{}' (line {})?", k.str(), k.source().begin.line);
+        break;
+    }
+    return msg;
 }
 
 bool TomlTable::has(std::string_view key) const { return t_->contains(key); }
@@ -150,7 +212,7 @@ std::optional<double> TomlTable::optional_quantity(std::string_view key, units::
 
 double TomlTable::quantity(std::string_view key, units::Dimension d) const {
     if (auto q = optional_quantity(key, d)) return *q;
-    throw InputError(fmt::format("{}: missing key '{}' ({})", doc_->name_, dotted(key), units::dimension_name(d)));
+    throw InputError(missing(key, units::dimension_name(d)));
 }
 
 std::string TomlTable::source_of(std::string_view key) const {
@@ -169,7 +231,7 @@ std::optional<std::string> TomlTable::optional_string(std::string_view key) cons
 
 std::string TomlTable::string(std::string_view key) const {
     if (auto s = optional_string(key)) return *s;
-    throw InputError(fmt::format("{}: missing key '{}' (a string)", doc_->name_, dotted(key)));
+    throw InputError(missing(key, "a string"));
 }
 
 std::optional<long long> TomlTable::optional_integer(std::string_view key) const {
@@ -181,7 +243,7 @@ std::optional<long long> TomlTable::optional_integer(std::string_view key) const
 
 long long TomlTable::integer(std::string_view key) const {
     if (auto i = optional_integer(key)) return *i;
-    throw InputError(fmt::format("{}: missing key '{}' (an integer)", doc_->name_, dotted(key)));
+    throw InputError(missing(key, "an integer"));
 }
 
 std::optional<bool> TomlTable::optional_boolean(std::string_view key) const {

@@ -8,6 +8,7 @@
 #include "core/units.hpp"
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -55,6 +56,7 @@ private:
     TomlTable(const TomlDocument* doc, const toml::table* t, std::string prefix) : doc_(doc), t_(t), prefix_(std::move(prefix)) {}
     const toml::node* node(std::string_view key) const;  // marks the key used
     std::string dotted(std::string_view key) const;
+    std::string missing(std::string_view key, std::string_view what) const;  // message, with a did-you-mean
     std::string where_node(const toml::node& n, std::string_view key) const;
 
     const TomlDocument* doc_;
@@ -75,6 +77,11 @@ public:
     const std::string& file_name() const { return name_; }
     // Throws InputError naming the first key (in file order) that no reader used.
     void reject_unknown_keys() const;
+    // Command-line override (`shockdem run --set a.b.key=value`): replaces or adds the value at a dotted key,
+    // before anything reads it. `value` is parsed as a TOML value; if it is not one it is taken as a string, so
+    // `--set geometry.element_diameter=9um` works without shell quoting. Messages about that key then name
+    // `origin` (e.g. "--set geometry.element_diameter=9um") instead of file:line:col.
+    void set_override(std::string_view dotted_key, std::string_view value, const std::string& origin);
 
 private:
     friend class TomlTable;
@@ -82,6 +89,7 @@ private:
     std::string name_;
     std::unique_ptr<toml::table> root_;
     mutable std::set<std::string> used_;  // dotted keys that were read
+    std::map<std::string, std::string> overrides_;  // dotted key -> origin of a command-line override
 };
 
 } // namespace shockdem::io

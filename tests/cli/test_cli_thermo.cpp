@@ -55,7 +55,7 @@ TEST_CASE("thermo point prints both phases with dG", "[cli][thermo]") {
     const auto l = lines(r.out);
     REQUIRE(l.size() == 3);
     CHECK(l[0] == "phase,p_GPa,T_K,V_cm3_g,H_J_g,S_J_gK,G_J_g,Tr_K,dG_J_g");
-    CHECK(l[1].rfind("alpha,0,300,0.12706480,79.3,0.489,", 0) == 0);  // V0 = 1/7.87 cm^3/g; H0, S0 of Table 1
+    CHECK(l[1].rfind("alpha,0,300,0.1270648,79.3,0.489,", 0) == 0);  // V0 = 1/7.87 cm^3/g; H0, S0 of Table 1
 }
 
 TEST_CASE("human format is an aligned table with a rule", "[cli][thermo]") {

@@ -55,7 +55,9 @@ TEST_CASE("material file errors name file, line and key", "[io][material]") {
     const std::string base = shipped_iron();
     SECTION("unknown key") {
         const auto msg = error_of(replace(base, "murnaghan_beta   = { value = 4.25", "murnaghan_betta  = { value = 4.25"));
-        CHECK_THAT(msg, Catch::Contains("unknown key 'phase.alpha.murnaghan_betta'"));
+        // The required key is missing, and the message points at the misspelt one next to it.
+        CHECK_THAT(msg, Catch::Contains("missing key 'phase.alpha.murnaghan_beta'"));
+        CHECK_THAT(msg, Catch::Contains("did you mean 'murnaghan_betta'"));
         CHECK_THAT(msg, Catch::StartsWith("iron.toml:"));
     }
     SECTION("wrong unit") {

@@ -31,7 +31,7 @@ TEST_CASE("an unread key is reported with file, line, column and dotted name", "
     auto doc = io::TomlDocument::parse_string("[a]\np = \"2 GPa\"\n\n[b]\nx = 1\n", "deck.toml");
     (void)doc.root().require_table("a").quantity("p", Dimension::Pressure);
     const auto msg = error_of([&] { doc.reject_unknown_keys(); });
-    CHECK(msg == "deck.toml:4:1: unknown key 'b'");
+    CHECK(msg == "deck.toml:4:2: unknown key 'b'");  // toml++ points at the key inside [b]
 }
 
 TEST_CASE("malformed TOML names the file and line", "[io][toml]") {

@@ -41,7 +41,8 @@ TEST_CASE("dG/dT = -S and dG/dp = gibbs_volume", "[thermo][phase]") {
 }
 
 TEST_CASE("isentrope temperature matches Eq. 3 by hand", "[thermo][phase]") {
-    // alpha at 13 GPa: x = 13/39.0588 + 1 = 1.332831, x^(1/4.25) = 1.069935, T = 300 exp(1.68 * 0.069935) = 337.40 K.
+    // alpha at 13 GPa: x = 13/39.0588 + 1 = 1.332831, x^(1/4.25) = exp(0.287305/4.25) = 1.069938,
+    // T = 300 exp(1.68 * 0.069938) = 337.403 K (hand arithmetic to 6 digits, hence the 2 mK margin).
     const thermo::Phase a(test::alpha_data(), 300.0);
-    CHECK(a.isentrope_temperature(13e9) == Approx(337.40).epsilon(1e-5));
+    CHECK(a.isentrope_temperature(13e9) == Approx(337.403).margin(2e-3));
 }

@@ -56,7 +56,8 @@ TEST_CASE("bracketing failures throw SolverError with the quantity and the ends"
         CHECK_THAT(msg, Catch::Contains("no pressure with dG"));
         CHECK_THAT(msg, Catch::Contains("GPa"));
     }
-    CHECK_THROWS_AS(thermo::equilibrium_temperature(m, 500e9), SolverError);
+    // At 20 GPa dG > 60 J/g from 1 K to 1e5 K (epsilon stable at every temperature): no boundary temperature.
+    CHECK_THROWS_AS(thermo::equilibrium_temperature(m, 20e9), SolverError);
     // A product phase 1 MJ/g above the parent never becomes stable: no equilibrium pressure at all.
     auto never = m;
     auto d = test::epsilon_data();

@@ -1,0 +1,98 @@
+#pragma once
+// Simulation decks (cases/*.toml; format in docs/deck.md) read into plain parameter structs, SI units.
+//
+// Every key is read through io::TomlTable and checked: unknown keys, quantities without or with the wrong
+// unit, and non-physical values (negative lengths, a Courant number beyond the Verlet stability limit, ...)
+// are InputErrors naming file:line:col and the key. `--set key=value` overrides are applied to the TOML
+// before anything is read, so they are validated exactly like the file and their errors name `--set`.
+// Nothing here knows about particles; src/run/ turns a Deck into a simulation.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace shockdem::io {
+
+enum class SetupKind {
+    FlyerPlate,  // flyer (left) moving at +impact_speed into a target at rest; periodic y, free x
+    RigidWall,   // one body moving at -impact_speed into a rigid wall on its left; free on the right
+};
+enum class BondLawKind {
+    UniaxialTable,  // Option A': tabulated, uniaxial-strain Hugoniot calibrated (default)
+    Hydrostatic,    // Option A: closed-form hydrostatic Murnaghan bond
+};
+enum class CalibrationOrientation {
+    RowsAlongY,  // close-packed rows along y, bonds at +-30 and 90 deg to x (the study's flyer plate)
+    BondAlongX,  // one bond family along x
+};
+enum class LeftBoundary { Free, Wall, Piston };
+enum class WallKind { Reflecting, Stiff };
+
+struct MaterialDeck {
+    std::filesystem::path file;  // resolved relative to the deck's directory
+    std::string phase = "alpha"; // the phase the bodies start in (a phase name of the material file)
+    bool transition = false;     // phase transition coupling; not available yet (issue 4 is mechanics only)
+};
+
+struct GeometryDeck {
+    SetupKind setup = SetupKind::FlyerPlate;
+    double element_diameter_m = 0.0;
+    double thickness_m = 0.0;        // h of the plane-strain discs; default: element_diameter
+    double lattice_angle_deg = 0.0;  // 0: close-packed rows along y
+    double width_m = 0.0;            // periodic extent along y
+    double flyer_length_m = 0.0;     // flyer_plate only
+    double target_length_m = 0.0;    // flyer_plate only
+    double body_length_m = 0.0;      // rigid_wall only
+    double gap_m = 0.0;              // flyer_plate: initial surface gap between flyer and target
+    double impact_speed_m_s = 0.0;   // flyer speed (flyer_plate) or body speed toward the wall (rigid_wall)
+};
+
+struct BondLawDeck {
+    BondLawKind model = BondLawKind::UniaxialTable;
+    CalibrationOrientation calibration = CalibrationOrientation::RowsAlongY;
+    double damping_ratio = 0.0;             // c_n as a fraction of the pair's critical damping
+    std::optional<double> break_strain;     // tensile bond strain at which a bond becomes a contact; absent: off
+};
+
+struct BoundaryDeck {
+    LeftBoundary left = LeftBoundary::Free;
+    WallKind wall = WallKind::Reflecting;
+    double piston_speed_m_s = 0.0;  // left = piston: prescribed x velocity of the leftmost column
+};
+
+struct RunDeck {
+    double end_time_s = 0.0;
+    double courant = 0.2;             // dt = courant * d / c_L (Verlet limit of the linear lattice: 0.866)
+    double snapshot_interval_s = 0.0; // particle snapshot + profile cadence
+    long long timeseries_every_steps = 50;
+    long long checkpoint_every_steps = 0;  // 0: only at the end
+    double profile_bin_m = 0.0;       // default: 3 element diameters
+    long long progress_every_s = 2;   // seconds between progress lines (runs longer than that)
+};
+
+struct Deck {
+    std::string file;                 // as given (for messages)
+    std::string text;                 // the deck file's text (stored in output and checkpoints)
+    std::vector<std::string> overrides;  // the --set arguments, in order
+    std::string title;
+    MaterialDeck material;
+    GeometryDeck geometry;
+    BondLawDeck bond_law;
+    BoundaryDeck boundary;
+    RunDeck run;
+};
+
+// Verlet stability limit of the linear triangular lattice as a Courant number c_L dt / d:
+// dt_crit = 2/omega_max, omega_max = sqrt(6 k/m), c_L = (3/(2 sqrt 2)) d sqrt(k/m) -> 3/sqrt(12).
+inline constexpr double kCourantVerletLimit = 0.8660254037844386;
+
+// `overrides`: "dotted.key=value" strings from --set.
+Deck load_deck(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+Deck load_deck_string(std::string_view text, const std::string& display_name, const std::filesystem::path& base_dir,
+                      const std::vector<std::string>& overrides = {});
+
+std::string_view setup_name(SetupKind k);
+std::string_view bond_law_name(BondLawKind k);
+
+} // namespace shockdem::io
