@@ -13,6 +13,10 @@ function(shockdem_add_tests name)
 endfunction()
 
 add_subdirectory(deps)
+
+# The verification suite at its CI size: every PASS/FAIL row must pass (REPORT rows never fail).
+add_test(NAME verification:quick COMMAND shockdem verify --quick)
+set_tests_properties(verification:quick PROPERTIES LABELS verification)
 shockdem_add_tests(test_core SOURCES core/test_units.cpp LIBS shockdem_thermo)
 shockdem_add_tests(test_thermo
   SOURCES thermo/test_murnaghan.cpp thermo/test_phase.cpp thermo/test_mixture.cpp thermo/test_phase_boundary.cpp

@@ -6,6 +6,7 @@
 #include "verification/registry.hpp"
 
 #include <cstdlib>
+#include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
 
@@ -71,11 +72,14 @@ void run_verify(const VerifyArgs& a, CliState& state) {
         const auto figures = io::write_verification_report(a.report_dir, run);
         if (!figures.empty()) {
             const std::string script = std::string(SHOCKDEM_SOURCE_DIR) + "/scripts/plot_report.py";
-            const std::string cmd = fmt::format("python3 '{}' '{}'", script, a.report_dir);
+            // Debian's interpreter has python3-matplotlib; a user's PATH may put another python3 first.
+            const char* env = std::getenv("SHOCKDEM_PYTHON");
+            const std::string python = env ? env : (std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
+            const std::string cmd = fmt::format("'{}' '{}' '{}'", python, script, a.report_dir);
             if (std::system(cmd.c_str()) != 0)
-                throw std::runtime_error(fmt::format("--report: '{}' failed; the CSV/JSON/markdown report is in {} but the "
-                                                     "figures were not drawn (needs python3-matplotlib)",
-                                                     cmd, a.report_dir));
+                throw std::runtime_error(fmt::format("--report: {} scripts/plot_report.py failed; the CSV, JSON and markdown "
+                                                     "report is in {} but the figures were not drawn (needs python3-matplotlib)",
+                                                     python, a.report_dir));
         }
         summary << fmt::format("report written to {}/report.md\n", a.report_dir);
     }

@@ -27,7 +27,7 @@ double solve_pressure(const TwoPhaseMaterial& m, const std::function<double(doub
 
 PressureBracket pressure_search_bracket(const TwoPhaseMaterial& m) {
     // In deep tension the softer product phase's Murnaghan volume overtakes the parent's (for iron near
-    // -20 GPa): below that point d(dG)/dp = V_parent - V_product < 0 and dG turns up again, giving a second,
+    // -19 GPa): below that point d(dG)/dp = V_parent - V_product < 0 and dG turns up again, giving a second,
     // unphysical crossing. Searches stay on the physical branch above the pressure where the two volumes are
     // equal (if there is one); otherwise 0.95 of the way to -B0, where x = p/B0 + 1 >= 0.05.
     const double edge = 0.95 * m.min_pressure();

@@ -65,3 +65,13 @@ TEST_CASE("bracketing failures throw SolverError with the quantity and the ends"
     never.product = thermo::Phase(d, 300.0);
     CHECK_THROWS_AS(thermo::equilibrium_pressure(never, 300.0), SolverError);
 }
+
+TEST_CASE("pressure searches stay above the deep-tension branch where V_alpha = V_epsilon", "[thermo][boundary]") {
+    const auto m = test::table1_iron();
+    const auto b = thermo::pressure_search_bracket(m);
+    // V_alpha(p) = V_epsilon(p) at p = -18.998 GPa (bisection by hand in Python on the Murnaghan volumes).
+    CHECK(b.lo_Pa / 1e9 == Approx(-18.998).margin(1e-3));
+    CHECK(m.parent.volume(b.lo_Pa) == Approx(m.product.volume(b.lo_Pa)).epsilon(1e-9));
+    // Below it dG has a second, unphysical zero (dG(-30 GPa, 300 K) = -6 J/g but dG(-29 GPa) ~ -50 J/g).
+    CHECK(m.gibbs_difference(-30e9, 300.0) > m.gibbs_difference(-25e9, 300.0));
+}

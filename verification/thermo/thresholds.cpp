@@ -104,7 +104,7 @@ void energies(verify::CaseContext& ctx) {
 void dG_figure(verify::CaseContext& ctx) {
     const auto& m = study_iron().material;
     verify::Series iso{"300 K", {}, {}, "line"}, ia{"alpha isentrope", {}, {}, "line"}, ie{"epsilon isentrope", {}, {}, "line"};
-    for (double p = 5.0; p <= 20.0 + 1e-9; p += 0.25) {
+    for (double p = 9.0; p <= 14.0 + 1e-9; p += 0.05) {
         iso.x.push_back(p);
         iso.y.push_back(m.gibbs_difference(p * GPa, 300.0) / J_per_g);
         ia.x.push_back(p);
@@ -112,8 +112,8 @@ void dG_figure(verify::CaseContext& ctx) {
         ie.x.push_back(p);
         ie.y.push_back(m.gibbs_difference(p * GPa, m.product.isentrope_temperature(p * GPa)) / J_per_g);
     }
-    const verify::Series fwd{"dG_f = 13.40 J/g", {5.0, 20.0}, {study::dG_forward_J_g, study::dG_forward_J_g}, "line"};
-    const verify::Series rev{"dG_b = -8.24 J/g", {5.0, 20.0}, {study::dG_reverse_J_g, study::dG_reverse_J_g}, "line"};
+    const verify::Series fwd{"dG_f = 13.40 J/g", {9.0, 14.0}, {study::dG_forward_J_g, study::dG_forward_J_g}, "line"};
+    const verify::Series rev{"dG_b = -8.24 J/g", {9.0, 14.0}, {study::dG_reverse_J_g, study::dG_reverse_J_g}, "line"};
     const verify::Series claims{"study: 13.37 and 9.80 GPa at 300 K",
                                 {study::p_forward_300K_GPa, study::p_reverse_GPa},
                                 {study::dG_forward_J_g, study::dG_reverse_J_g}, "markers"};

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# shockdem set-up and entry point for a fresh Debian 12 machine (run as root, or with sudo available).
+#
+#   bash scripts/dev.sh run [shockdem verify options]   install what is missing, build (Release), run `shockdem verify`
+#   bash scripts/dev.sh test [ctest options]            install what is missing, build (Release), run the test suite
+#   bash scripts/dev.sh build                           install what is missing and build only
+#
+# Idempotent: packages already installed are not reinstalled, and the build is incremental.
+set -euo pipefail
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${SHOCKDEM_BUILD_DIR:-$repo/build}
+jobs=$(nproc 2>/dev/null || echo 2)
+
+# Debian packages shockdem builds and runs with (README "Dependencies").
+packages=(
+  build-essential cmake pkg-config
+  libsundials-dev libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools
+  libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev catch2
+  python3 python3-matplotlib python3-numpy python3-h5py
+)
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "shockdem: installing ${missing[*]}" >&2
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+build_release() {
+  cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build" -j "$jobs"
+}
+
+cmd=${1:-run}
+[ $# -gt 0 ] && shift
+case "$cmd" in
+  run)
+    install_missing
+    build_release
+    exec "$build/shockdem" verify "$@"
+    ;;
+  test)
+    install_missing
+    build_release
+    # The default run excludes studies labelled `long` (run them with: ctest --test-dir build -L long).
+    exec ctest --test-dir "$build" --output-on-failure -j "$jobs" -LE long "$@"
+    ;;
+  build)
+    install_missing
+    build_release
+    ;;
+  *)
+    echo "usage: bash scripts/dev.sh run|test|build [options]" >&2
+    exit 2
+    ;;
+esac
