@@ -25,19 +25,90 @@ add_library(shockdem_io STATIC
   io/material_file.cpp
   io/table.cpp
   io/verification_report.cpp
+  io/deck.cpp
+  io/pressure_history.cpp
 )
 target_link_libraries(shockdem_io PUBLIC shockdem_thermo shockdem_verify tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json PRIVATE shockdem_warnings)
 target_compile_definitions(shockdem_io PRIVATE SHOCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Simulation output and checkpoints in HDF5 (C API) with an XDMF index; time-series CSV.
+add_library(shockdem_output STATIC
+  io/hdf5_file.cpp
+  io/hdf5_snapshot_writer.cpp
+  io/xdmf_writer.cpp
+  io/timeseries_writer.cpp
+  io/checkpoint_archive.cpp
+)
+target_include_directories(shockdem_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shockdem_output PUBLIC fmt::fmt HDF5::HDF5 PRIVATE shockdem_warnings)
+
+# Shock analysis on 1D profiles: fronts, wave speeds, plateau states, Rankine-Hugoniot helpers. No file formats.
+add_library(shockdem_analysis STATIC
+  analysis/profile.cpp
+  analysis/fronts.cpp
+  analysis/hugoniot.cpp
+)
+target_include_directories(shockdem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shockdem_analysis PUBLIC shockdem_thermo PRIVATE shockdem_warnings)
+
+# Per-element transformation kinetics and temperature (SUNDIALS CVODE); no geometry, no files.
+add_library(shockdem_kinetics STATIC
+  kinetics/element_model.cpp
+  kinetics/cvode_element_solver.cpp
+  kinetics/kinetics_engine.cpp
+  kinetics/element_history.cpp
+)
+target_include_directories(shockdem_kinetics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shockdem_kinetics PUBLIC shockdem_thermo SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+                      SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared PRIVATE shockdem_warnings)
+
+# DEM mechanics: particles, lattice builders, bond laws, contacts, velocity-Verlet stepper, diagnostics.
+# Knows no iron, files or CLI. -fno-math-errno lets sqrt inline in the pair loop (portable; no -march).
+option(SHOCKDEM_NATIVE_ARCH "Compile the DEM kernels with -march=native (not for CI/portable builds)" OFF)
+add_library(shockdem_dem STATIC
+  dem/particles.cpp
+  dem/bond_law.cpp
+  dem/geometry/lattice.cpp
+  dem/diagnostics.cpp
+  dem/lattice_response.cpp
+  dem/simulation.cpp
+)
+target_include_directories(shockdem_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shockdem_dem PUBLIC shockdem_thermo Eigen3::Eigen GSL::gsl PRIVATE shockdem_warnings)
+target_compile_options(shockdem_dem PRIVATE -fno-math-errno)
+if(SHOCKDEM_NATIVE_ARCH)
+  target_compile_options(shockdem_dem PRIVATE -march=native)
+endif()
+
+# The run pipeline: deck -> simulation -> snapshots, profiles, time series, checkpoints (shockdem run, hugoniot).
+add_library(shockdem_run STATIC
+  run/build_simulation.cpp
+  run/runner.cpp
+  run/progress.cpp
+)
+target_include_directories(shockdem_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shockdem_run PUBLIC shockdem_dem shockdem_io shockdem_output shockdem_analysis PRIVATE shockdem_warnings)
+
 # The command-line program.
 add_executable(shockdem
+  cli/cmd_run.cpp
+  cli/cmd_hugoniot.cpp
   cli/main.cpp
   cli/common_options.cpp
   cli/cmd_thermo.cpp
   cli/cmd_verify.cpp
+  cli/bench_command.cpp
+  cli/cmd_bench_thermo.cpp
+  cli/cmd_element.cpp
+  cli/cmd_bench.cpp
+  cli/cmd_bench_mechanics.cpp
+  cli/cmd_export_lammps.cpp
 )
 target_link_libraries(shockdem PRIVATE shockdem_io shockdem_verification CLI11::CLI11 shockdem_warnings)
+target_link_libraries(shockdem PRIVATE shockdem_kinetics)
+target_link_libraries(shockdem PRIVATE shockdem_dem)
+target_link_libraries(shockdem PRIVATE shockdem_run)
 target_compile_definitions(shockdem PRIVATE SHOCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The program users run sits at the top of the build tree: build/shockdem.
 set_target_properties(shockdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -23,5 +23,24 @@ shockdem_add_tests(test_thermo
   LIBS shockdem_thermo)
 shockdem_add_tests(test_io SOURCES io/test_toml_reader.cpp io/test_material_file.cpp io/test_table.cpp LIBS shockdem_io)
 shockdem_add_tests(test_verify SOURCES verify/test_check.cpp LIBS shockdem_verify)
-shockdem_add_tests(test_cli SOURCES cli/test_cli_errors.cpp cli/test_cli_thermo.cpp LIBS fmt::fmt)
+shockdem_add_tests(test_cli SOURCES cli/test_cli_errors.cpp cli/test_cli_thermo.cpp cli/test_cli_verify.cpp LIBS fmt::fmt)
 add_dependencies(test_cli shockdem)
+# Run pipeline (issue 4): decks, HDF5/XDMF output and checkpoints, shock analysis.
+shockdem_add_tests(test_deck SOURCES io/test_deck.cpp LIBS shockdem_io)
+shockdem_add_tests(test_output SOURCES io/test_output.cpp LIBS shockdem_output shockdem_thermo)
+shockdem_add_tests(test_analysis SOURCES analysis/test_fronts.cpp LIBS shockdem_analysis)
+shockdem_add_tests(test_run SOURCES run/test_progress.cpp LIBS shockdem_run)
+shockdem_add_tests(test_cli_run SOURCES cli/test_cli_run.cpp LIBS shockdem_output)
+add_dependencies(test_cli_run shockdem)
+# ParaView 5.11 opens the XDMF of a run (pvpython, headless); skipped with a message where pvpython is absent.
+add_test(NAME paraview:xdmf COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_xdmf_ctest.sh $<TARGET_FILE:shockdem>
+         ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paraview_xdmf_check)
+set_tests_properties(paraview:xdmf PROPERTIES SKIP_RETURN_CODE 77 LABELS paraview TIMEOUT 300)
+# DEM mechanics (issue 4): bond laws, lattice builders, cell list, stepper.
+shockdem_add_tests(test_dem
+  SOURCES dem/test_bond_law.cpp dem/test_lattice.cpp dem/test_simulation.cpp
+  LIBS shockdem_dem)
+# Per-element kinetics and temperature (issue 3).
+shockdem_add_tests(test_kinetics SOURCES kinetics/test_element_model.cpp kinetics/test_engine.cpp LIBS shockdem_kinetics)
+shockdem_add_tests(test_cli_element SOURCES cli/test_cli_element.cpp LIBS fmt::fmt)
+add_dependencies(test_cli_element shockdem)

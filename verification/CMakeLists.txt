@@ -5,6 +5,19 @@ add_library(shockdem_verification STATIC
   thermo/reference_enthalpy.cpp
   thermo/phase_boundary.cpp
   thermo/thresholds.cpp
+  dem/energy_momentum.cpp
+  dem/wave_speed.cpp
+  dem/static_response.cpp
+  shock/shock_runs.cpp
+  shock/rankine_hugoniot.cpp
+  shock/validation.cpp
+  kinetics/closed_form.cpp
+  kinetics/ramp.cpp
+  kinetics/temperature.cpp
 )
 target_include_directories(shockdem_verification PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shockdem_verification PUBLIC shockdem_verify shockdem_io PRIVATE shockdem_warnings)
+target_link_libraries(shockdem_verification PUBLIC shockdem_kinetics)
+target_link_libraries(shockdem_verification PUBLIC shockdem_dem)
+target_link_libraries(shockdem_verification PUBLIC shockdem_run)
+target_compile_definitions(shockdem_verification PRIVATE SHOCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,6 +7,14 @@ std::vector<verify::Case> all_cases() {
     add_thermo_reference_enthalpy_cases(out);
     add_thermo_phase_boundary_cases(out);
     add_thermo_threshold_cases(out);
+    add_kinetics_closed_form_cases(out);
+    add_kinetics_ramp_cases(out);
+    add_kinetics_temperature_cases(out);
+    add_dem_energy_momentum_cases(out);
+    add_dem_wave_speed_cases(out);
+    add_dem_static_cases(out);
+    add_shock_rankine_hugoniot_cases(out);
+    add_shock_validation_cases(out);
     return out;
 }
 

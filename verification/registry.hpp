@@ -12,5 +12,13 @@ std::vector<verify::Case> all_cases();
 void add_thermo_reference_enthalpy_cases(std::vector<verify::Case>& out);
 void add_thermo_phase_boundary_cases(std::vector<verify::Case>& out);
 void add_thermo_threshold_cases(std::vector<verify::Case>& out);
+void add_kinetics_closed_form_cases(std::vector<verify::Case>& out);
+void add_kinetics_ramp_cases(std::vector<verify::Case>& out);
+void add_kinetics_temperature_cases(std::vector<verify::Case>& out);
+void add_dem_energy_momentum_cases(std::vector<verify::Case>& out);
+void add_dem_wave_speed_cases(std::vector<verify::Case>& out);
+void add_dem_static_cases(std::vector<verify::Case>& out);
+void add_shock_rankine_hugoniot_cases(std::vector<verify::Case>& out);
+void add_shock_validation_cases(std::vector<verify::Case>& out);
 
 } // namespace shockdem::verification

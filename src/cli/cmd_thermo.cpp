@@ -22,7 +22,8 @@ void require_temperature(double T, const char* option) {
 }
 
 void require_pressure(const thermo::TwoPhaseMaterial& m, double p_GPa, const char* option) {
-    if (!std::isfinite(p_GPa) || p_GPa * GPa <= m.min_pressure())
+    if (!std::isfinite(p_GPa)) throw InputError(fmt::format("{}: pressure must be a finite number of GPa", option));
+    if (p_GPa * GPa <= m.min_pressure())
         throw InputError(fmt::format("{}: pressure must exceed {:.4g} GPa (-B0 of the softer phase, where the Murnaghan "
                                      "EOS has no volume); got {} GPa",
                                      option, m.min_pressure() / GPa, p_GPa));

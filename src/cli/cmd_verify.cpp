@@ -51,13 +51,13 @@ void run_verify(const VerifyArgs& a, CliState& state) {
     if (run.cases.empty()) throw InputError(fmt::format("--only: no verification case id contains '{}'", a.only));
     if (a.format == "csv") {
         io::Table t([] {
-            auto c = io::verification_columns();
+            auto c = io::verification_columns(true);
             c.push_back("note");
             return c;
         }());
         for (const auto& c : run.cases)
             for (const auto& r : c.rows) {
-                auto cells = io::verification_cells(r);
+                auto cells = io::verification_cells(r, true);
                 cells.push_back(r.note);
                 t.add_row(std::move(cells));
             }

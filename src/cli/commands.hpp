@@ -14,5 +14,16 @@ struct CliState {
 
 void add_thermo_commands(CLI::App& app, CliState& state);
 void add_verify_command(CLI::App& app, CliState& state);
+void add_run_command(CLI::App& app, CliState& state);       // shockdem run (src/cli/cmd_run.cpp)
+void add_hugoniot_command(CLI::App& app, CliState& state);  // shockdem hugoniot (src/cli/cmd_hugoniot.cpp)
+
+// The shared `shockdem bench` parent (src/cli/bench_command.cpp): returns it, creating it on first use. Each
+// benchmark family adds its own sub-subcommand to it (bench thermo, bench kinetics, bench mechanics).
+CLI::App& bench_command(CLI::App& app);
+void add_bench_thermo_command(CLI::App& app, CliState& state);
+void add_element_command(CLI::App& app, CliState& state);         // shockdem element (src/cli/cmd_element.cpp)
+void add_bench_kinetics_command(CLI::App& app, CliState& state);  // shockdem bench kinetics (src/cli/cmd_bench.cpp)
+void add_bench_mechanics_command(CLI::App& app, CliState& state);  // shockdem bench mechanics (src/cli/cmd_bench_mechanics.cpp)
+void add_export_lammps_command(CLI::App& app, CliState& state);    // shockdem export-lammps-table (src/cli/cmd_export_lammps.cpp)
 
 } // namespace shockdem::cli

@@ -5,24 +5,55 @@
 
 #include <iostream>
 
+namespace {
+
+std::string subcommand_names(CLI::App& app) {
+    std::string names;
+    for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; }))
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+    return names;
+}
+
+// CLI11 reports both an unknown and a missing command as "A subcommand is required". Walk the command words
+// first and name the problem: "unknown command 'x' for 'shockdem thermo' (choose: point, boundary, threshold)".
+void check_command_words(CLI::App& app, int argc, char** argv) {
+    for (int i = 1; i < argc; ++i)
+        if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") return;
+    CLI::App* cur = &app;
+    std::string path = "shockdem";
+    for (int i = 1; i < argc; ++i) {
+        const std::string word = argv[i];
+        if (word.empty() || word[0] == '-' || subcommand_names(*cur).empty()) break;
+        CLI::App* next = nullptr;
+        for (auto* sub : cur->get_subcommands([](CLI::App*) { return true; }))
+            if (sub->get_name() == word) next = sub;
+        if (!next)
+            throw shockdem::InputError("unknown command '" + word + "' for '" + path + "' (choose: " +
+                                       subcommand_names(*cur) + ")");
+        cur = next;
+        path += " " + word;
+    }
+    if (cur->get_require_subcommand_min() > 0)
+        throw shockdem::InputError("'" + path + "' needs a command: " + subcommand_names(*cur) + " (see --help)");
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
     CLI::App app{"shockdem: discrete-element simulation of shock-induced solid-solid phase transitions"};
     app.require_subcommand(1);
     shockdem::cli::CliState state;
     shockdem::cli::add_thermo_commands(app, state);
     shockdem::cli::add_verify_command(app, state);
+    shockdem::cli::add_run_command(app, state);
+    shockdem::cli::add_hugoniot_command(app, state);
+    shockdem::cli::add_bench_thermo_command(app, state);
+    shockdem::cli::add_element_command(app, state);
+    shockdem::cli::add_bench_kinetics_command(app, state);
+    shockdem::cli::add_bench_mechanics_command(app, state);
+    shockdem::cli::add_export_lammps_command(app, state);
     try {
-        // CLI11 reports an unknown command as "A subcommand is required"; name it instead.
-        if (argc > 1 && argv[1][0] != '-') {
-            bool known = false;
-            for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; })) known |= sub->get_name() == argv[1];
-            if (!known) {
-                std::string names;
-                for (const auto* sub : app.get_subcommands([](CLI::App*) { return true; }))
-                    names += (names.empty() ? "" : ", ") + sub->get_name();
-                throw shockdem::InputError(std::string("unknown command '") + argv[1] + "' (commands: " + names + ")");
-            }
-        }
+        check_command_words(app, argc, argv);
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);

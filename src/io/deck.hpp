@@ -6,6 +6,8 @@
 // are InputErrors naming file:line:col and the key. `--set key=value` overrides are applied to the TOML
 // before anything is read, so they are validated exactly like the file and their errors name `--set`.
 // Nothing here knows about particles; src/run/ turns a Deck into a simulation.
+#include "io/material_file.hpp"
+
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -19,37 +21,38 @@ enum class SetupKind {
     RigidWall,   // one body moving at -impact_speed into a rigid wall on its left; free on the right
 };
 enum class BondLawKind {
-    UniaxialTable,  // Option A': tabulated, uniaxial-strain Hugoniot calibrated (default)
-    Hydrostatic,    // Option A: closed-form hydrostatic Murnaghan bond
+    UniaxialTabulated,     // Option A': tabulated, uniaxial-strain Hugoniot calibrated (default)
+    MurnaghanHydrostatic,  // Option A: closed-form hydrostatic Murnaghan bond
 };
 enum class CalibrationOrientation {
     RowsAlongY,  // close-packed rows along y, bonds at +-30 and 90 deg to x (the study's flyer plate)
     BondAlongX,  // one bond family along x
 };
 enum class LeftBoundary { Free, Wall, Piston };
-enum class WallKind { Reflecting, Stiff };
+enum class WallKind { Reflecting, Mirror };  // mirror: stiff one-sided bond with the mirror image
 
 struct MaterialDeck {
     std::filesystem::path file;  // resolved relative to the deck's directory
     std::string phase = "alpha"; // the phase the bodies start in (a phase name of the material file)
     bool transition = false;     // phase transition coupling; not available yet (issue 4 is mechanics only)
+    MaterialFile data;           // the loaded material file
+    const thermo::Phase& initial_phase() const { return *data.material.phase_named(phase); }
 };
 
 struct GeometryDeck {
     SetupKind setup = SetupKind::FlyerPlate;
     double element_diameter_m = 0.0;
     double thickness_m = 0.0;        // h of the plane-strain discs; default: element_diameter
-    double lattice_angle_deg = 0.0;  // 0: close-packed rows along y
+    double lattice_angle_deg = 30.0; // direction of one bond family from +x; 30: close-packed rows along y (study)
     double width_m = 0.0;            // periodic extent along y
     double flyer_length_m = 0.0;     // flyer_plate only
     double target_length_m = 0.0;    // flyer_plate only
     double body_length_m = 0.0;      // rigid_wall only
-    double gap_m = 0.0;              // flyer_plate: initial surface gap between flyer and target
     double impact_speed_m_s = 0.0;   // flyer speed (flyer_plate) or body speed toward the wall (rigid_wall)
 };
 
 struct BondLawDeck {
-    BondLawKind model = BondLawKind::UniaxialTable;
+    BondLawKind model = BondLawKind::UniaxialTabulated;
     CalibrationOrientation calibration = CalibrationOrientation::RowsAlongY;
     double damping_ratio = 0.0;             // c_n as a fraction of the pair's critical damping
     std::optional<double> break_strain;     // tensile bond strain at which a bond becomes a contact; absent: off
@@ -63,7 +66,7 @@ struct BoundaryDeck {
 
 struct RunDeck {
     double end_time_s = 0.0;
-    double courant = 0.2;             // dt = courant * d / c_L (Verlet limit of the linear lattice: 0.866)
+    double courant = 0.1;             // dt = courant * d / c_L (Verlet limit of the linear lattice: 0.866)
     double snapshot_interval_s = 0.0; // particle snapshot + profile cadence
     long long timeseries_every_steps = 50;
     long long checkpoint_every_steps = 0;  // 0: only at the end

@@ -20,13 +20,19 @@ nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 
 } // namespace
 
-std::vector<std::string> verification_columns() {
+std::vector<std::string> verification_columns(bool machine) {
+    if (machine) return {"id", "quantity", "measured", "reference", "tolerance", "tolerance_kind", "unit", "verdict"};
     return {"id", "quantity", "measured", "reference", "tolerance", "unit", "verdict"};
 }
 
-std::vector<std::string> verification_cells(const verify::CheckRow& r) {
-    return {r.id, r.quantity, format_number(r.measured, 7), format_number(r.reference, 7), verify::format_tolerance(r), r.unit,
-            verify::verdict_name(r.verdict)};
+std::vector<std::string> verification_cells(const verify::CheckRow& r, bool machine) {
+    if (!machine)
+        return {r.id, r.quantity, format_number(r.measured, 7), format_number(r.reference, 7), verify::format_tolerance(r),
+                r.unit, verify::verdict_name(r.verdict)};
+    const bool report = r.verdict == verify::Verdict::Report;
+    return {r.id, r.quantity, fmt::format("{}", r.measured), fmt::format("{}", r.reference),
+            report ? "" : fmt::format("{}", r.tolerance.value), report ? "" : (r.tolerance.relative ? "relative" : "absolute"),
+            r.unit, verify::verdict_name(r.verdict)};
 }
 
 std::vector<std::filesystem::path> write_verification_report(const std::filesystem::path& dir, const verify::RunSummary& run) {
@@ -37,13 +43,13 @@ std::vector<std::filesystem::path> write_verification_report(const std::filesyst
 
     {   // results.csv
         Table t([] {
-            auto c = verification_columns();
+            auto c = verification_columns(true);
             c.push_back("note");
             return c;
         }());
         for (const auto& c : run.cases)
             for (const auto& r : c.rows) {
-                auto cells = verification_cells(r);
+                auto cells = verification_cells(r, true);
                 cells.push_back(r.note);
                 t.add_row(std::move(cells));
             }

@@ -11,8 +11,11 @@
 namespace shockdem::io {
 
 // Rows in the order printed, with their columns as text (shared by the CLI table and the CSV file).
-std::vector<std::string> verification_columns();
-std::vector<std::string> verification_cells(const verify::CheckRow& r);
+// Machine form (CSV): tolerance is a plain number (empty for REPORT) followed by a tolerance_kind column
+// (absolute | relative); human form: one tolerance column such as "±0.005" or "0.5 %".
+std::vector<std::string> verification_columns(bool machine = false);
+// Machine form: shortest round-trip digits; human form: 7 significant digits.
+std::vector<std::string> verification_cells(const verify::CheckRow& r, bool machine = false);
 
 // Writes everything but the PNGs; returns the figure JSON files written.
 std::vector<std::filesystem::path> write_verification_report(const std::filesystem::path& dir, const verify::RunSummary& run);

@@ -6,8 +6,8 @@
 //
 // Method: V(p) is a sum of convex, decreasing functions of p, so Newton's method from any point inside the
 // domain never overshoots the root from the left and, after at most one step, approaches it monotonically.
-// The start is each phase's exact inverse at its share of the volume, which is exact for lambda = 0 or 1;
-// two or three Newton steps then reach round-off. A step that would leave the domain p > -B0 is halved
+// From the cold start (each phase's exact inverse at its share of the volume, exact for lambda = 0 or 1) two
+// or three Newton steps reach ~1e-12 relative (see the stopping rule below); from a warm start, one or two. A step that would leave the domain p > -B0 is halved
 // towards the domain edge instead (the safeguard).
 #include "thermo/murnaghan.hpp"
 
@@ -22,21 +22,17 @@ struct MixturePressureResult {
     bool converged = false;
 };
 
-inline MixturePressureResult mixture_pressure(const MurnaghanEos& parent, const MurnaghanEos& product,
-                                              double V_m3_kg, double lambda) {
-    MixturePressureResult r;
-    if (!(V_m3_kg > 0.0) || !(lambda >= 0.0 && lambda <= 1.0)) return r;
+// Newton iteration from a given start pressure (any p > -B0 of both phases). The DEM calls this with the
+// element's pressure of the previous step, which is usually within a few MPa of the answer.
+inline MixturePressureResult mixture_pressure_from(const MurnaghanEos& parent, const MurnaghanEos& product,
+                                                   double V_m3_kg, double lambda, double p_start_Pa) {
+    if (!(V_m3_kg > 0.0) || !(lambda >= 0.0 && lambda <= 1.0)) return {};
     const double w0 = 1.0 - lambda;
     const double w1 = lambda;
     if (w1 == 0.0) return {parent.pressure(V_m3_kg), 0, true};
     if (w0 == 0.0) return {product.pressure(V_m3_kg), 0, true};
-    // Domain: both volumes finite.
-    const double p_min = std::max(-parent.B0_Pa, -product.B0_Pa);
-    // Start: scale V to each phase's reference volume and invert exactly, then weight.
-    const double V0mix = w0 * parent.V0_m3_kg + w1 * product.V0_m3_kg;
-    const double ratio = V_m3_kg / V0mix;
-    double p = w0 * parent.pressure_at_ratio(ratio) + w1 * product.pressure_at_ratio(ratio);
-    if (!(p > p_min)) p = 0.5 * (p_min + std::max(0.0, p_min + 1.0));
+    const double p_min = std::max(-parent.B0_Pa, -product.B0_Pa);  // both volumes finite above it
+    double p = p_start_Pa > p_min ? p_start_Pa : 0.5 * p_min;
     const double scale = std::max(parent.B0_Pa, product.B0_Pa);
     for (int it = 1; it <= 50; ++it) {
         const double xa = p / parent.B0_Pa + 1.0;
@@ -46,14 +42,30 @@ inline MixturePressureResult mixture_pressure(const MurnaghanEos& parent, const 
         const double f = w0 * Va + w1 * Vb - V_m3_kg;
         const double df = -(w0 * Va / (parent.beta * parent.B0_Pa * xa) + w1 * Vb / (product.beta * product.B0_Pa * xb));
         double p_new = p - f / df;
-        if (!(p_new > p_min)) p_new = 0.5 * (p + p_min);  // safeguard: stay inside the domain
+        bool clamped = false;
+        if (!(p_new > p_min)) {  // safeguard: stay inside the domain
+            p_new = 0.5 * (p + p_min);
+            clamped = true;
+        }
         const double step = std::abs(p_new - p);
         p = p_new;
-        if (step <= 1.0e-14 * (std::abs(p) + scale)) return {p, it, true};
+        // Quadratic convergence: the error left after a Newton step s is ~ s^2 |f''/(2 f')| ~ s^2 / K (K the
+        // bulk modulus, > B0). A step below 1e-6 B0 (~40 kPa for iron) therefore leaves an error of order
+        // 1e-12 B0 (~0.04 Pa), so we stop after applying it instead of paying for one more confirming step.
+        if (!clamped && step <= 1.0e-6 * scale) return {p, it, true};
     }
-    r.p_Pa = p;
-    r.iterations = 50;
-    return r;
+    return {p, 50, false};
+}
+
+// Cold start: scale V to each phase's reference volume, invert each Murnaghan law exactly and weight the two
+// pressures (exact for lambda = 0 or 1, within ~50 MPa otherwise), then Newton.
+inline MixturePressureResult mixture_pressure(const MurnaghanEos& parent, const MurnaghanEos& product,
+                                              double V_m3_kg, double lambda) {
+    if (!(V_m3_kg > 0.0) || !(lambda >= 0.0 && lambda <= 1.0)) return {};
+    const double V0mix = (1.0 - lambda) * parent.V0_m3_kg + lambda * product.V0_m3_kg;
+    const double ratio = V_m3_kg / V0mix;
+    const double guess = (1.0 - lambda) * parent.pressure_at_ratio(ratio) + lambda * product.pressure_at_ratio(ratio);
+    return mixture_pressure_from(parent, product, V_m3_kg, lambda, guess);
 }
 
 // Mixture volume at a given pressure, the forward map of mixture_pressure().

@@ -32,3 +32,16 @@ TEST_CASE("invalid mixture inputs are reported, not NaN", "[thermo][mixture]") {
     CHECK_FALSE(thermo::mixture_pressure(m.parent.eos(), m.product.eos(), -1.0, 0.5).converged);
     CHECK_FALSE(thermo::mixture_pressure(m.parent.eos(), m.product.eos(), 1e-4, 1.5).converged);
 }
+
+TEST_CASE("warm start from a nearby pressure converges to the same root", "[thermo][mixture]") {
+    const auto m = test::table1_iron();
+    const auto& a = m.parent.eos();
+    const auto& e = m.product.eos();
+    const double V = thermo::mixture_volume(a, e, 14e9, 0.3);
+    for (double start : {14.005e9, 13e9, 0.0, -25e9, -1e12}) {  // the last is outside the domain: restarts inside
+        const auto r = thermo::mixture_pressure_from(a, e, V, 0.3, start);
+        REQUIRE(r.converged);
+        CHECK(r.p_Pa == Approx(14e9).margin(1.0));
+    }
+    CHECK(thermo::mixture_pressure_from(a, e, V, 0.3, 14.005e9).iterations <= 2);
+}

@@ -1,0 +1,150 @@
+#include "analysis/fronts.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace shockdem::analysis {
+namespace {
+
+struct Bin {
+    double x, up, s, rho, p;
+};
+
+} // namespace
+
+WaveProfile find_fronts(const Profile& p, const FrontOptions& opt) {
+    WaveProfile w;
+    w.time_s = p.time_s;
+    // Occupied bins, dropping the first and last (partly filled at the body's surfaces).
+    std::vector<Bin> b;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.count[i] > 0) b.push_back({p.x_m[i], p.up_m_s[i], p.sigma_xx_Pa[i], p.density_kg_m3[i], p.pressure_Pa[i]});
+    if (b.size() < 3) return w;
+    b.erase(b.begin());
+    b.pop_back();
+    const int n = static_cast<int>(b.size());
+    double umin = b[0].up, umax = b[0].up;
+    for (const auto& x : b) {
+        umin = std::min(umin, x.up);
+        umax = std::max(umax, x.up);
+    }
+    const double range = umax - umin;
+    std::vector<char> flat(n, 0);
+    if (range < opt.min_jump_m_s) {
+        std::fill(flat.begin(), flat.end(), 1);
+    } else {
+        for (int i = 0; i < n; ++i) {
+            const int lo = std::max(0, i - opt.window), hi = std::min(n - 1, i + opt.window);
+            double a = b[i].up, c = b[i].up;
+            for (int k = lo; k <= hi; ++k) {
+                a = std::min(a, b[k].up);
+                c = std::max(c, b[k].up);
+            }
+            flat[i] = (c - a) < opt.flat_fraction * range;
+        }
+    }
+    // Runs of flat bins, scanned from the right (ahead) to the left (behind).
+    std::vector<Plateau> runs;
+    for (int i = n - 1; i >= 0;) {
+        if (!flat[i]) {
+            --i;
+            continue;
+        }
+        int j = i;
+        while (j - 1 >= 0 && flat[j - 1]) --j;
+        if (i - j + 1 >= opt.min_plateau_bins) {
+            Plateau pl;
+            pl.x_left = b[j].x;
+            pl.x_right = b[i].x;
+            pl.bins = i - j + 1;
+            for (int k = j; k <= i; ++k) {
+                pl.up_m_s += b[k].up;
+                pl.sigma_xx_Pa += b[k].s;
+                pl.density_kg_m3 += b[k].rho;
+                pl.pressure_Pa += b[k].p;
+            }
+            pl.up_m_s /= pl.bins;
+            pl.sigma_xx_Pa /= pl.bins;
+            pl.density_kg_m3 /= pl.bins;
+            pl.pressure_Pa /= pl.bins;
+            runs.push_back(pl);
+        }
+        i = j - 1;
+    }
+    // Merge neighbours with nearly equal levels (bin-weighted means), keeping the extent of both.
+    for (const auto& r : runs) {
+        if (!w.plateaus.empty() && std::abs(r.up_m_s - w.plateaus.back().up_m_s) < opt.merge_fraction * range) {
+            Plateau& q = w.plateaus.back();
+            const double a = q.bins, c = r.bins;
+            auto mix = [&](double u, double v) { return (a * u + c * v) / (a + c); };
+            q.up_m_s = mix(q.up_m_s, r.up_m_s);
+            q.sigma_xx_Pa = mix(q.sigma_xx_Pa, r.sigma_xx_Pa);
+            q.density_kg_m3 = mix(q.density_kg_m3, r.density_kg_m3);
+            q.pressure_Pa = mix(q.pressure_Pa, r.pressure_Pa);
+            q.bins += r.bins;
+            q.x_left = r.x_left;
+            continue;
+        }
+        w.plateaus.push_back(r);
+    }
+    // The ahead state must touch the right end; otherwise the leading wave has left the body (reflected).
+    if (w.plateaus.empty()) return w;
+    const double bin = b.size() > 1 ? b[1].x - b[0].x : 0.0;
+    if (w.plateaus.front().x_right < b.back().x - 2.5 * bin) {
+        w.plateaus.clear();
+        return w;
+    }
+    // Fronts: between plateau k (ahead) and k+1 (behind), the rightmost crossing of the mid level at or left of
+    // plateau k's left edge (the leading edge of the wave).
+    for (std::size_t k = 0; k + 1 < w.plateaus.size(); ++k) {
+        const Plateau& ahead = w.plateaus[k];
+        const Plateau& behind = w.plateaus[k + 1];
+        const double level = 0.5 * (ahead.up_m_s + behind.up_m_s);
+        const double sign = behind.up_m_s > ahead.up_m_s ? 1.0 : -1.0;
+        Front f{std::nan(""), level};
+        for (int i = n - 1; i > 0; --i) {
+            if (b[i].x > ahead.x_left || b[i - 1].x < behind.x_right) continue;
+            const double g1 = sign * (b[i].up - level), g0 = sign * (b[i - 1].up - level);
+            if (g1 <= 0.0 && g0 > 0.0) {
+                f.x_m = b[i - 1].x + (b[i].x - b[i - 1].x) * g0 / (g0 - g1);
+                break;
+            }
+        }
+        if (std::isnan(f.x_m)) break;  // no clean crossing: stop at the waves found so far
+        w.fronts.push_back(f);
+    }
+    w.plateaus.resize(w.fronts.size() + 1);
+    return w;
+}
+
+LineFit fit_line(const std::vector<double>& t, const std::vector<double>& x) {
+    if (t.size() != x.size()) throw std::invalid_argument("fit_line: sizes differ");
+    LineFit f;
+    f.points = static_cast<int>(t.size());
+    if (t.size() < 2) return f;
+    double tm = 0, xm = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        tm += t[i];
+        xm += x[i];
+    }
+    tm /= static_cast<double>(t.size());
+    xm /= static_cast<double>(t.size());
+    double stt = 0, stx = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        stt += (t[i] - tm) * (t[i] - tm);
+        stx += (t[i] - tm) * (x[i] - xm);
+    }
+    if (stt == 0.0) return f;
+    f.speed = stx / stt;
+    f.intercept = xm - f.speed * tm;
+    double r2 = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        const double r = x[i] - (f.intercept + f.speed * t[i]);
+        r2 += r * r;
+    }
+    f.rms_residual = std::sqrt(r2 / static_cast<double>(t.size()));
+    return f;
+}
+
+} // namespace shockdem::analysis

@@ -1,0 +1,105 @@
+// shockdem bench mechanics: throughput of the DEM stepper on the flyer-plate workload, in particle-steps per
+// second. The geometry mirrors the LAMMPS reference deck (../shared/bench/lammps/in.flyer): two plates of a
+// triangular lattice with a bond along x (angle 0), nx sites per row and 2 ny rows each (N = 4 nx ny),
+// periodic in y, free in x, the flyer moving into the target; d = 9 um alpha iron, Option A' (the default law),
+// damping off, the default Courant number. Only the stepping loop is timed (LAMMPS's "Loop time").
+#include "cli/commands.hpp"
+#include "cli/common_options.hpp"
+#include "core/error.hpp"
+#include "dem/simulation.hpp"
+#include "io/table.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <iostream>
+
+namespace shockdem::cli {
+namespace {
+
+constexpr double sqrt3 = 1.7320508075688772;
+
+struct BenchMechanicsArgs {
+    MaterialOption material;
+    FormatOption format;
+    long n = 25200;
+    long steps = 0;  // 0: about 2e8 particle-steps
+    double speed_m_s = 500.0;
+    double damping = 0.0;
+    std::string law = "uniaxial_tabulated";
+};
+
+// The reference deck's sizes (nx, ny) for its four particle counts; other N get ny ~ sqrt(N / 20.6) (the
+// 25k aspect ratio), at least 2.
+void lattice_size(long n, long& nx, long& ny) {
+    struct P { long n, nx, ny; };
+    for (const P& p : {P{5000, 625, 2}, P{25200, 180, 35}, P{250000, 500, 125}, P{1000000, 1000, 250}})
+        if (std::abs(static_cast<double>(n - p.n)) <= 0.02 * static_cast<double>(p.n)) {
+            nx = p.nx;
+            ny = p.ny;
+            return;
+        }
+    ny = std::max(2L, std::lround(std::sqrt(static_cast<double>(n) / 20.6)));
+    nx = std::max(2L, std::lround(static_cast<double>(n) / (4.0 * static_cast<double>(ny))));
+}
+
+void run(const BenchMechanicsArgs& a) {
+    if (a.n < 100 || a.n > 50'000'000) throw InputError(fmt::format("--n: {} must lie in [100, 5e7]", a.n));
+    if (a.steps < 0) throw InputError("--steps: must be >= 0");
+    if (!(a.speed_m_s > 0) || !std::isfinite(a.speed_m_s)) throw InputError("--speed: must be a positive number of m/s");
+    const auto mf = a.material.load();
+    const auto& m = mf.material;
+    long nx = 0, ny = 0;
+    lattice_size(a.n, nx, ny);
+    const double d = 9e-6;
+    dem::FlyerPlateParams fp;
+    fp.density = m.parent.data().rho0_kg_m3;
+    fp.diameter = d;
+    fp.angle_deg = 0.0;
+    fp.width = static_cast<double>(ny) * sqrt3 * d;
+    fp.flyer_length = static_cast<double>(nx) * d;
+    fp.target_length = fp.flyer_length;
+    fp.impact_speed = a.speed_m_s;
+    dem::SimulationParams sp;
+    sp.bond_law.kind = dem::parse_bond_law_kind(a.law, "--law");
+    sp.damping_fraction = a.damping;
+    const auto t_setup = std::chrono::steady_clock::now();
+    dem::Simulation sim(dem::build_flyer_plate(fp), {m.parent.eos(), m.product.eos()}, sp);
+    const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
+    const long N = static_cast<long>(sim.particles().size());
+    const long steps = a.steps > 0 ? a.steps : std::max(50L, static_cast<long>(2e8 / static_cast<double>(N)));
+    const auto e0 = sim.totals().energy();
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.advance(steps);
+    const double loop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto tot = sim.totals();
+    const double rate = static_cast<double>(N) * static_cast<double>(steps) / loop_s;
+    io::Table t({"N", "nx", "ny", "steps", "setup_s", "loop_s", "particle_steps_per_s", "ns_per_particle_step",
+                 "contact_builds", "rel_energy_error"});
+    t.add_row({std::to_string(N), std::to_string(nx), std::to_string(ny), std::to_string(steps), io::format_number(setup_s, 4),
+               io::format_number(loop_s, 5), io::format_number(rate, 5), io::format_number(1e9 / rate, 4),
+               std::to_string(sim.contacts().builds), io::format_number((tot.energy() - e0) / e0, 3)});
+    a.format.notes_stream() << fmt::format("# flyer impact at {} m/s, {} bonds, dt = {:.4g} s (Courant {}), law {}, one thread\n",
+                                           a.speed_m_s, sim.bonds().size(), sim.dt(), sp.courant, a.law);
+    t.print(std::cout, a.format.format());
+}
+
+} // namespace
+
+void add_bench_mechanics_command(CLI::App& app, CliState& /*state*/) {
+    auto args = std::make_shared<BenchMechanicsArgs>();
+    auto* c = bench_command(app).add_subcommand(
+        "mechanics", "DEM stepper throughput on the flyer-plate workload (particle-steps per second, one thread).\n"
+                     "Columns: N,nx,ny,steps,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,"
+                     "rel_energy_error");
+    c->add_option("--n", args->n, "number of particles (5000, 25200, 250000, 1000000 match the LAMMPS deck)");
+    c->add_option("--steps", args->steps, "steps to time (default: about 2e8 particle-steps)");
+    c->add_option("--speed", args->speed_m_s, "flyer speed [m/s]");
+    c->add_option("--damping", args->damping, "central damping as a fraction of critical (default 0)");
+    c->add_option("--law", args->law, "bond law: uniaxial_tabulated (default) or murnaghan_hydrostatic");
+    args->material.add_to(*c);
+    args->format.add_to(*c);
+    c->callback([args] { run(*args); });
+}
+
+} // namespace shockdem::cli

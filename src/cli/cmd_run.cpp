@@ -1,0 +1,72 @@
+// shockdem run <deck>: one simulation from a deck, with HDF5/XDMF snapshots, profiles, a time series and
+// checkpoints (src/run/runner.hpp); --restart continues a run bit-identically from its checkpoint.
+#include "analysis/hugoniot.hpp"
+#include "cli/commands.hpp"
+#include "io/deck.hpp"
+#include "run/runner.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <iostream>
+
+namespace shockdem::cli {
+namespace {
+
+struct RunArgs {
+    std::string deck;
+    std::string out;
+    std::vector<std::string> sets;
+    std::string restart;
+    bool quiet = false;
+};
+
+void run_command(const RunArgs& a) {
+    const io::Deck deck = io::load_deck(a.deck, a.sets);
+    run::RunOptions opt;
+    opt.out_dir = a.out.empty() ? std::filesystem::path("out") / std::filesystem::path(a.deck).stem() : std::filesystem::path(a.out);
+    if (!a.restart.empty()) opt.restart_from = a.restart;
+    opt.quiet = a.quiet;
+    const run::RunResult r = run::run_deck(deck, opt);
+    const double e0 = r.initial.energy(), e1 = r.final.energy();
+    std::cout << fmt::format("run {}: {} elements, dt = {:.4g} ns (c_L = {:.4g} km/s), {} steps to t = {:.4g} us, "
+                             "{} snapshots\n",
+                             deck.file, r.particles, r.dt_s * 1e9, r.wave_speed_m_s * 1e-3, r.steps, r.final_time_s * 1e6,
+                             r.snapshots);
+    std::cout << fmt::format("  energy (kinetic + potential + dissipated - piston work): {:.6g} J -> {:.6g} J "
+                             "(relative change {:.2e}); momentum x {:.6g} -> {:.6g} kg m/s\n",
+                             e0, e1, e0 != 0 ? (e1 - e0) / std::abs(e0) : 0.0, r.initial.px, r.final.px);
+    // The shock in the analysed body (the target, or the block in a wall impact), as `shockdem hugoniot` measures it.
+    analysis::ShockOptions so;
+    so.rho0_kg_m3 = r.rho0_kg_m3;
+    so.t_min_s = 0.1 * deck.run.end_time_s;
+    const analysis::ShockMeasurement m = analysis::measure_shock(r.analysed_profiles, so);
+    for (std::size_t k = 0; k < m.waves.size(); ++k)
+        std::cout << fmt::format("  wave {}: Us = {:.4g} km/s, up = {:.4g} km/s, sigma_xx = {:.4g} GPa, V/V0 = {:.5f} "
+                                 "({} snapshots from {:.3g} to {:.3g} us)\n",
+                                 k + 1, m.waves[k].us_m_s * 1e-3, m.waves[k].up_m_s * 1e-3, m.waves[k].sigma_xx_Pa * 1e-9,
+                                 m.waves[k].v_over_v0, m.snapshots_used, m.t_first_s * 1e6, m.t_last_s * 1e6);
+    if (m.waves.empty()) std::cout << "  no shock front found: " << m.note << '\n';
+    std::cout << fmt::format("  {:.3g} M particle-steps/s, {:.2f} s; output in {}/ (particles.xdmf, timeseries.csv, "
+                             "checkpoint.h5)\n",
+                             r.particle_steps_per_s * 1e-6, r.wall_s, opt.out_dir.string());
+}
+
+} // namespace
+
+void add_run_command(CLI::App& app, CliState& state) {
+    auto a = std::make_shared<RunArgs>();
+    auto* c = app.add_subcommand("run", "run a simulation deck (cases/*.toml): HDF5 snapshots + XDMF for ParaView, "
+                                        "profiles, time series, checkpoints");
+    c->add_option("deck", a->deck, "the deck (TOML; format in docs/deck.md)")->required();
+    c->add_option("--out", a->out, "output directory (default: out/<deck name>)");
+    c->add_option("--set", a->sets, "override a deck key before validation, e.g. --set run.end_time=0.5us "
+                                    "(repeatable)");
+    c->add_option("--restart", a->restart, "continue from this checkpoint (checkpoint.h5 of an earlier run of the deck)");
+    c->add_flag("--quiet", a->quiet, "no progress line on stderr");
+    c->callback([a, &state] {
+        run_command(*a);
+        state.exit_code = 0;
+    });
+}
+
+} // namespace shockdem::cli

@@ -1,0 +1,325 @@
+#include "dem/bond_law.hpp"
+
+#include "core/error.hpp"
+
+#include <fmt/format.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_spline.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+namespace shockdem::dem {
+namespace {
+
+constexpr double sqrt3 = 1.7320508075688772;
+
+// Angle reduced to [0, 60).
+double reduce_angle(double deg) {
+    double a = std::fmod(deg, 60.0);
+    if (a < 0) a += 60.0;
+    return a;
+}
+
+} // namespace
+
+BondLawKind parse_bond_law_kind(const std::string& name, const std::string& where) {
+    if (name == "murnaghan_hydrostatic" || name == "A") return BondLawKind::HydrostaticMurnaghan;
+    if (name == "uniaxial_tabulated" || name == "A'") return BondLawKind::UniaxialTabulated;
+    throw InputError(fmt::format("{}: unknown bond law '{}' (expected murnaghan_hydrostatic (Option A) or "
+                                 "uniaxial_tabulated (Option A', default))",
+                                 where, name));
+}
+
+const char* bond_law_kind_name(BondLawKind k) {
+    return k == BondLawKind::HydrostaticMurnaghan ? "murnaghan_hydrostatic" : "uniaxial_tabulated";
+}
+
+// ---------------------------------------------------------------- CubicTable
+
+CubicTable::CubicTable(double s_min, double s_max, const std::vector<double>& phi) {
+    const std::size_t n_nodes = phi.size();
+    if (n_nodes < 4 || !(s_max > s_min)) throw SolverError("bond table: need at least 4 nodes on a non-empty range");
+    s_min_ = s_min;
+    s_max_ = s_max;
+    n_ = static_cast<double>(n_nodes - 1);
+    ds_ = (s_max - s_min) / n_;
+    inv_ds_ = 1.0 / ds_;
+    std::vector<double> s(n_nodes);
+    for (std::size_t k = 0; k < n_nodes; ++k) s[k] = s_min + static_cast<double>(k) * ds_;
+    s.back() = s_max;
+    gsl_error_handler_t* old = gsl_set_error_handler_off();
+    std::unique_ptr<gsl_spline, decltype(&gsl_spline_free)> sp(gsl_spline_alloc(gsl_interp_cspline, n_nodes),
+                                                               &gsl_spline_free);
+    std::unique_ptr<gsl_interp_accel, decltype(&gsl_interp_accel_free)> acc(gsl_interp_accel_alloc(),
+                                                                           &gsl_interp_accel_free);
+    const int rc = gsl_spline_init(sp.get(), s.data(), phi.data(), n_nodes);
+    if (rc != GSL_SUCCESS) {
+        gsl_set_error_handler(old);
+        throw SolverError(fmt::format("bond table: GSL spline init failed: {}", gsl_strerror(rc)));
+    }
+    y_ = phi;
+    m_.resize(n_nodes);
+    for (std::size_t k = 0; k < n_nodes; ++k) {
+        double d2 = 0.0;
+        // Natural spline: zero curvature at the ends; GSL's deriv2 at the interior nodes.
+        if (k > 0 && k + 1 < n_nodes) gsl_spline_eval_deriv2_e(sp.get(), s[k], acc.get(), &d2);
+        m_[k] = d2;
+    }
+    gsl_set_error_handler(old);
+    cumulative_.resize(n_nodes);
+    cumulative_[0] = 0.0;
+    for (std::size_t k = 0; k + 1 < n_nodes; ++k)
+        cumulative_[k + 1] = cumulative_[k] + ds_ * 0.5 * (y_[k] + y_[k + 1]) - ds_ * ds_ * ds_ / 24.0 * (m_[k] + m_[k + 1]);
+    primitive_at_one_ = primitive(1.0);
+    h2_6_ = ds_ * ds_ / 6.0;
+    ds_6_ = ds_ / 6.0;
+    ym_.resize(2 * n_nodes);
+    for (std::size_t k = 0; k < n_nodes; ++k) {
+        ym_[2 * k] = y_[k];
+        ym_[2 * k + 1] = m_[k];
+    }
+}
+
+BondValue CubicTable::extrapolate(double s) const {
+    // Linear continuation with the end slope (value and slope continuous).
+    const bool low = s < s_min_;
+    const double s_end = low ? s_min_ : s_max_;
+    const std::size_t k = low ? 0 : y_.size() - 1;
+    double slope;
+    if (low) slope = (y_[1] - y_[0]) * inv_ds_ - ds_ / 6.0 * (2.0 * m_[0] + m_[1]);
+    else slope = (y_[k] - y_[k - 1]) * inv_ds_ + ds_ / 6.0 * (m_[k - 1] + 2.0 * m_[k]);
+    return {y_[k] + slope * (s - s_end), slope};
+}
+
+double CubicTable::primitive(double s) const {
+    if (s <= s_min_) {
+        const BondValue v = extrapolate(s);
+        // integral from s_min down to s of a linear function, negated
+        return -0.5 * (v.phi + y_[0]) * (s_min_ - s);
+    }
+    if (s >= s_max_) {
+        const BondValue v = extrapolate(s);
+        return cumulative_.back() + 0.5 * (v.phi + y_.back()) * (s - s_max_);
+    }
+    const double t = (s - s_min_) * inv_ds_;
+    std::size_t k = static_cast<std::size_t>(t);
+    if (k >= y_.size() - 1) k = y_.size() - 2;
+    const double b = t - static_cast<double>(k), a = 1.0 - b;
+    const double h = ds_;
+    const double a2 = a * a, b2 = b * b;
+    return cumulative_[k] + h * (y_[k] * (b - 0.5 * b2) + y_[k + 1] * 0.5 * b2 +
+                                 h * h / 6.0 * (m_[k] * (-0.25 * a2 * a2 + 0.5 * a2 - 0.25) + m_[k + 1] * (0.25 * b2 * b2 - 0.5 * b2)));
+}
+
+double CubicTable::energy(double s) const { return primitive_at_one_ - primitive(s); }
+
+// ---------------------------------------------------------------- ForceTable
+
+void ForceTable::build(double q_min, double q_max, const std::vector<double>& psi) {
+    const CubicTable spline(q_min, q_max, psi);  // the same GSL natural spline, in q
+    const std::size_t n = psi.size() - 1;
+    q_min_ = q_min;
+    q_max_ = q_max;
+    n_ = static_cast<double>(n);
+    const double dq = (q_max - q_min) / n_;
+    inv_dq_ = 1.0 / dq;
+    c_.resize(4 * n);
+    for (std::size_t k = 0; k < n; ++k) {
+        // S(b) = y0 + b (y1 - y0) + H [m0 (-2b + 3b^2 - b^3) + m1 (b^3 - b)], H = dq^2 / 6: Horner coefficients.
+        // y and m from the spline's value and second derivative (exact for a cubic: m from two evaluations).
+        const double qk = q_min + dq * static_cast<double>(k);
+        const double y0 = psi[k], y1 = psi[k + 1];
+        const double m0 = spline.second_derivative_at_node(k), m1 = spline.second_derivative_at_node(k + 1);
+        const double H = dq * dq / 6.0;
+        (void)qk;
+        c_[4 * k + 0] = y0;
+        c_[4 * k + 1] = (y1 - y0) + H * (-2.0 * m0 - m1);
+        c_[4 * k + 2] = 3.0 * H * m0;
+        c_[4 * k + 3] = H * (m1 - m0);
+    }
+    const BondValue lo = spline.eval(q_min), hi = spline.eval(q_max);
+    lo_value_ = lo.phi;
+    lo_slope_ = spline.eval(q_min).dphi_ds;
+    hi_value_ = hi.phi;
+    hi_slope_ = spline.eval(q_max - 1e-12 * (q_max - q_min)).dphi_ds;
+}
+
+double ForceTable::extrapolate(double q) const {
+    return q < q_min_ ? lo_value_ + lo_slope_ * (q - q_min_) : hi_value_ + hi_slope_ * (q - q_max_);
+}
+
+// ---------------------------------------------------------------- Option A
+
+HydrostaticMurnaghanBond::HydrostaticMurnaghanBond(const BondLawMaterial& m) {
+    parent_ = {m.parent.B0_Pa / sqrt3, 2.0 * m.parent.beta};
+    product_ = m.product ? Coeff{m.product->B0_Pa / sqrt3, 2.0 * m.product->beta} : parent_;
+}
+
+BondValue HydrostaticMurnaghanBond::eval_phase(const Coeff& c, double s) {
+    const double q = std::pow(s, -c.two_beta);
+    return {c.B0_over_sqrt3 * s * (q - 1.0), c.B0_over_sqrt3 * ((1.0 - c.two_beta) * q - 1.0)};
+}
+
+double HydrostaticMurnaghanBond::energy_phase(const Coeff& c, double s) {
+    // integral_s^1 (B0/sqrt3) (s'^(1 - 2 beta) - s') ds'
+    const double e = 2.0 - c.two_beta;
+    return c.B0_over_sqrt3 * ((1.0 - std::pow(s, e)) / e - 0.5 * (1.0 - s * s));
+}
+
+double HydrostaticMurnaghanBond::energy(double s, double lam) const {
+    const double e = energy_phase(parent_, s);
+    return lam == 0.0 ? e : e + lam * (energy_phase(product_, s) - e);
+}
+
+double HydrostaticMurnaghanBond::rest_stiffness() const { return parent_.B0_over_sqrt3 * parent_.two_beta; }
+
+// ---------------------------------------------------------------- Option A'
+
+std::vector<double> UniaxialTabulatedBond::calibrate(const thermo::MurnaghanEos& eos, double angle_deg, double s_min,
+                                                     double s_max, std::size_t intervals) {
+    const double dsn = (s_max - s_min) / static_cast<double>(intervals);
+    std::vector<double> phi(intervals + 1, 0.0);
+    auto s_at = [&](std::size_t k) { return s_min + static_cast<double>(k) * dsn; };
+    const double a0 = reduce_angle(angle_deg);
+    if (std::abs(a0 - 30.0) < 1e-9) {
+        // Bonds at 30, 90, 150 deg; uniaxial strain a along x: the 90 deg bond keeps its length and
+        // l = d0 sqrt(3/4 a^2 + 1/4) for the others. sigma_xx = p(a) gives phi(s) = p(a) s / (sqrt3 a).
+        for (std::size_t k = 0; k <= intervals; ++k) {
+            const double s = s_at(k);
+            const double a = std::sqrt((s * s - 0.25) / 0.75);
+            phi[k] = std::abs(s - 1.0) < 1e-15 ? 0.0 : eos.pressure_at_ratio(a) * s / (sqrt3 * a);
+        }
+        return phi;
+    }
+    // Bond along x; uniaxial strain a: the x bond has s = a, the +-60 deg bonds s60 = sqrt(a^2/4 + 3/4), and
+    // sigma_xx = [2 a phi(a) + a^2 phi(s60) / s60] / (sqrt3 a) = p(a)  =>
+    // phi(a) = (sqrt3/2) p(a) - a phi(s60) / (2 s60). s60 lies between a and 1, so march outward from s = 1
+    // (a node: the caller puts 1 on the grid); phi(s60) comes from a cubic through this node and the three
+    // already computed nodes nearer 1, and the implicit dependence on this node is resolved by fixed-point
+    // iteration (contraction factor < 1/2).
+    const double k1d = (1.0 - s_min) / dsn;
+    const std::size_t k1 = static_cast<std::size_t>(std::llround(k1d));
+    if (std::abs(k1d - static_cast<double>(k1)) > 1e-6)
+        throw SolverError("bond table: s = 1 must be a grid node for the 0 deg calibration");
+    phi[k1] = 0.0;
+    auto solve_node = [&](std::size_t k, int dir) {  // dir = +1: compression side (nodes above k computed)
+        const double s = s_at(k);
+        const double s60 = std::sqrt(0.25 * s * s + 0.75);
+        const double target = 0.5 * sqrt3 * eos.pressure_at_ratio(s);
+        // Interpolation: a cubic through the four grid nodes around s60, the window shifted to stay inside the
+        // computed range between node k and s = 1 (fewer nodes while that range is short). The window contains
+        // node k only near s = 1, where the fixed-point iteration resolves the implicit dependence.
+        const long lo_ok = dir > 0 ? static_cast<long>(k) : static_cast<long>(k1);
+        const long hi_ok = dir > 0 ? static_cast<long>(k1) : static_cast<long>(k);
+        const long avail = hi_ok - lo_ok + 1;
+        const int nq = static_cast<int>(std::min<long>(4, avail));
+        long first = static_cast<long>(std::floor((s60 - s_min) / dsn)) - 1;
+        first = std::clamp(first, lo_ok, hi_ok - nq + 1);
+        std::size_t idx[4];
+        for (int q = 0; q < nq; ++q) idx[q] = static_cast<std::size_t>(first + q);
+        double w[4];
+        for (int q = 0; q < nq; ++q) {
+            double L = 1.0;
+            for (int r = 0; r < nq; ++r)
+                if (r != q) L *= (s60 - s_at(idx[r])) / (s_at(idx[q]) - s_at(idx[r]));
+            w[q] = L;
+        }
+        double v = target;
+        for (int it = 0; it < 200; ++it) {
+            double interp = 0.0;
+            for (int q = 0; q < nq; ++q) interp += w[q] * (idx[q] == k ? v : phi[idx[q]]);
+            const double v_new = target - s * interp / (2.0 * s60);
+            const bool done = std::abs(v_new - v) <= 1e-15 * (std::abs(v_new) + 1.0);
+            v = v_new;
+            if (done) break;
+        }
+        phi[k] = v;
+    };
+    for (std::size_t k = k1; k-- > 0;) solve_node(k, +1);
+    for (std::size_t k = k1 + 1; k <= intervals; ++k) solve_node(k, -1);
+    return phi;
+}
+
+namespace {
+
+// Uniform grid with s = 1 on a node: (s_min, s_max_adjusted, intervals).
+struct Grid {
+    double s_min, s_max;
+    std::size_t intervals;
+};
+Grid make_grid(const BondLawParams& p) {
+    const double span = p.s_max - p.s_min;
+    std::size_t below = static_cast<std::size_t>(std::llround(static_cast<double>(p.table_intervals) * (1.0 - p.s_min) / span));
+    below = std::max<std::size_t>(below, 4);
+    const double ds = (1.0 - p.s_min) / static_cast<double>(below);
+    const std::size_t above = std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil((p.s_max - 1.0) / ds - 1e-9)));
+    return {p.s_min, 1.0 + static_cast<double>(above) * ds, below + above};
+}
+
+} // namespace
+
+UniaxialTabulatedBond::UniaxialTabulatedBond(const BondLawMaterial& m, const BondLawParams& p)
+    : angle_deg_(reduce_angle(p.calibration_angle_deg)) {
+    const Grid g = make_grid(p);
+    parent_ = CubicTable(g.s_min, g.s_max, calibrate(m.parent, angle_deg_, g.s_min, g.s_max, g.intervals));
+    product_ = m.product ? CubicTable(g.s_min, g.s_max, calibrate(*m.product, angle_deg_, g.s_min, g.s_max, g.intervals))
+                         : parent_;
+    // The force loop's table psi(q) = phi(s)/s on a uniform grid in q = s^2, sampled from the s-spline (itself
+    // accurate to ~1e-10 of the calibration), with twice the intervals because q spans a wider range.
+    // q = 1 is put on a node so that psi(1) = 0 exactly (a contact switches on without a jump).
+    const double q_lo = g.s_min * g.s_min, q_hi = g.s_max * g.s_max;
+    const std::size_t nq = 2 * g.intervals;
+    const std::size_t below = std::max<std::size_t>(
+        4, static_cast<std::size_t>(std::llround(static_cast<double>(nq) * (1.0 - q_lo) / (q_hi - q_lo))));
+    const double dq = (1.0 - q_lo) / static_cast<double>(below);
+    const std::size_t above = std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil((q_hi - 1.0) / dq - 1e-9)));
+    const double q_top = 1.0 + static_cast<double>(above) * dq;
+    parent_force_ = ForceTable(q_lo, q_top, below + above, [&](double s) { return parent_.eval(s).phi; });
+    product_force_ = ForceTable(q_lo, q_top, below + above, [&](double s) { return product_.eval(s).phi; });
+}
+
+double UniaxialTabulatedBond::energy(double s, double lam) const {
+    const double e = parent_.energy(s);
+    return lam == 0.0 ? e : e + lam * (product_.energy(s) - e);
+}
+
+double UniaxialTabulatedBond::rest_stiffness() const { return -parent_.eval(1.0).dphi_ds; }
+
+// ---------------------------------------------------------------- factory and helpers
+
+BondLaw make_bond_law(const BondLawParams& p, const BondLawMaterial& m) {
+    if (!(m.parent.B0_Pa > 0) || !(m.parent.beta > 0) || !(m.parent.V0_m3_kg > 0))
+        throw InputError("bond law: the parent phase needs positive V0, B0 and beta");
+    if (p.kind == BondLawKind::HydrostaticMurnaghan) return HydrostaticMurnaghanBond(m);
+    const double a = reduce_angle(p.calibration_angle_deg);
+    if (!(std::abs(a) < 1e-9 || std::abs(a - 30.0) < 1e-9))
+        throw InputError(fmt::format("bond law: calibration_angle {} deg: must be 0 (a bond along x) or 30 (rows along "
+                                     "y, the study's flyer plate), modulo 60",
+                                     p.calibration_angle_deg));
+    const double s_floor = std::abs(a - 30.0) < 1e-9 ? 0.5 : 0.0;
+    if (!(p.s_min > s_floor && p.s_min < 0.95))
+        throw InputError(fmt::format("bond law: table s_min {} must lie in ({}, 0.95)", p.s_min, s_floor));
+    if (!(p.s_max > 1.05 && p.s_max < 3.0))
+        throw InputError(fmt::format("bond law: table s_max {} must lie in (1.05, 3)", p.s_max));
+    if (p.table_intervals < 64 || p.table_intervals > 10000000)
+        throw InputError(fmt::format("bond law: table_intervals {} must lie in [64, 1e7]", p.table_intervals));
+    return UniaxialTabulatedBond(m, p);
+}
+
+BondValue bond_value(const BondLaw& law, double s, double lam) {
+    return std::visit([&](const auto& l) { return l.eval(s, lam); }, law);
+}
+double bond_energy(const BondLaw& law, double s, double lam) {
+    return std::visit([&](const auto& l) { return l.energy(s, lam); }, law);
+}
+double bond_rest_stiffness(const BondLaw& law) {
+    return std::visit([&](const auto& l) { return l.rest_stiffness(); }, law);
+}
+
+double lattice_wave_speed(const BondLaw& law, double rho0_kg_m3) {
+    return std::sqrt(3.0 * sqrt3 * bond_rest_stiffness(law) / (4.0 * rho0_kg_m3));
+}
+
+} // namespace shockdem::dem

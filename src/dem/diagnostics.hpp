@@ -1,0 +1,48 @@
+#pragma once
+// Per-element and global diagnostics (spec §1 req. 3, issue 4 "Per-element diagnostics").
+//
+// Sign convention: stresses are positive in compression (like pressure), so sigma_xx behind a shock is > 0.
+//  - Virial stress of element i: sigma_i = 1/(2 A_i h) sum_j F_ij l_ij n_ij n_ij^T, F_ij the total central
+//    force of the pair (potential + damping, positive = repulsive), A_i = cell_area_i * J_i the current cell area.
+//    The mirror wall counts as a pair whose image takes the other half. Meaningful inside a body (a surface
+//    element misses neighbours).
+//  - Volume ratio J_i = det F_i, F_i the least-squares deformation gradient over i's bonded neighbours:
+//    F = (sum_b dx_b dX_b^T)(sum_b dX_b dX_b^T)^-1 (Eigen 2x2), dX the reference and dx the current bond
+//    vector (minimum image). Frame invariant; exact for a homogeneous deformation. An element with bonds
+//    spanning less than 2D (fewer than 2 non-parallel bonds) gets J = 1.
+//  - Pressure p_i from the mixture EOS at the element's specific volume V_i = J_i V0_parent and lambda_i
+//    (thermo::mixture_pressure). In uniaxial strain along the calibration direction of Option A', p_i equals
+//    sigma_xx by construction.
+#include "dem/bond_law.hpp"
+#include "dem/box.hpp"
+#include "dem/pairs.hpp"
+#include "dem/particles.hpp"
+
+#include <vector>
+
+namespace shockdem::dem {
+
+struct ElementDiagnostics {
+    std::vector<double> sxx, syy, sxy;  // [Pa], compression positive
+    std::vector<double> J;              // current / reference area
+    std::vector<double> pressure;       // [Pa] from the EOS at J
+};
+
+struct Totals {
+    double kinetic = 0.0;      // sum 1/2 m v^2 [J]
+    double potential = 0.0;    // bonds + contacts + mirror wall [J]
+    double dissipated = 0.0;   // accumulated damping work [J]
+    double piston_work = 0.0;  // work done on the system by the piston [J]
+    double px = 0.0, py = 0.0; // momentum [kg m/s]
+    double mass = 0.0;         // [kg]
+    // Conserved: kinetic + potential + dissipated - piston_work.
+    double energy() const { return kinetic + potential + dissipated - piston_work; }
+};
+
+// J per element (see above). Usable by an ElementModel from its StepContext.
+void compute_volume_ratio(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
+
+// Pressure from the EOS at J and lambda (parent EOS only when `m.product` is absent).
+double element_pressure(const BondLawMaterial& m, double J, double lambda);
+
+} // namespace shockdem::dem

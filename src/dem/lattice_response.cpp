@@ -1,0 +1,44 @@
+#include "dem/lattice_response.hpp"
+
+#include "dem/pair_kernel.hpp"
+
+#include <cmath>
+
+namespace shockdem::dem {
+
+LatticeStress homogeneous_lattice_stress(const BondLaw& law, double angle_deg, double F11, double F12, double F21,
+                                         double F22, double lambda) {
+    // One element of a perfect lattice (d = 1, h = 1: the stress does not depend on either) and its six
+    // neighbours, each bond deformed affinely; sigma = 1/(2 A) sum F l n n, A = (sqrt3/2) det F.
+    constexpr double pi = 3.14159265358979323846;
+    LatticeStress out;
+    out.J = F11 * F22 - F12 * F21;
+    const double A = 0.5 * std::sqrt(3.0) * out.J;
+    double e = 0.0;
+    std::visit(
+        [&](const auto& l) {
+            for (int k = 0; k < 6; ++k) {
+                const double th = (angle_deg + 60.0 * k) * pi / 180.0;
+                const double X = std::cos(th), Y = std::sin(th);
+                const double dx = F11 * X + F12 * Y, dy = F21 * X + F22 * Y;
+                const auto r = detail::pair_interaction<false, false, true>(l, 1.0, dx, dy, 0.0, 0.0, 1.0, lambda, 0.0);
+                out.sxx += 0.5 * r.f_over_r * dx * dx;
+                out.syy += 0.5 * r.f_over_r * dy * dy;
+                out.sxy += 0.5 * r.f_over_r * dx * dy;
+                e += 0.5 * r.energy;  // each bond shared by two elements
+            }
+        },
+        law);
+    out.sxx /= A;
+    out.syy /= A;
+    out.sxy /= A;
+    out.energy_density = e / (0.5 * std::sqrt(3.0));
+    return out;
+}
+
+LatticeStress isotropic_lattice_stress(const BondLaw& law, double a, double lambda) {
+    const double f = std::sqrt(a);
+    return homogeneous_lattice_stress(law, 0.0, f, 0.0, 0.0, f, lambda);
+}
+
+} // namespace shockdem::dem

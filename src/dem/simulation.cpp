@@ -1,0 +1,512 @@
+#include "dem/simulation.hpp"
+
+#include "core/error.hpp"
+#include "dem/cell_list.hpp"
+#include "dem/pair_kernel.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace shockdem::dem {
+
+using detail::pair_interaction;
+
+namespace {
+
+// Optional per-element accumulators of the diagnostics pass (virial sums and energy).
+struct VirialSums {
+    std::vector<double>* wxx = nullptr;  // sum over pairs of 1/2 F l n n (per element)
+    std::vector<double>* wyy = nullptr;
+    std::vector<double>* wxy = nullptr;
+    double energy = 0.0;
+};
+
+// The neighbour/force loop, written once. Pairs are stored sorted by i with CSR offsets (start[i] ..
+// start[i+1] are i's pairs), so i's position, velocity and force stay in registers over its pairs and only j is
+// scattered. Template flags choose, at compile time, contacts (compression only) vs bonds, damping on/off,
+// lambda mixing on/off and the diagnostics pass (virial + energy, forces not written). Bonds read their stored
+// damping coefficient; contacts compute it from the same formula.
+template <bool CompressionOnly, bool Damped, bool Mixed, bool Diag, class Law>
+void pair_loop(const Law& law, const std::uint32_t* start, const std::uint32_t* Jn, const double* damping,
+               double contact_damping_factor, double h, const Box& box, Particles& p, VirialSums* diag) {
+    const std::size_t n = p.size();
+    const double* x = p.x.data();
+    const double* y = p.y.data();
+    const double* vx = p.vx.data();
+    const double* vy = p.vy.data();
+    const double* rad = p.radius.data();
+    const double* lam = p.lambda.data();
+    const double* m = p.mass.data();
+    double* fx = p.fx.data();
+    double* fy = p.fy.data();
+    double* pw = p.dissipated_power.data();
+    const bool per = box.periodic_y;
+    const double L = box.Ly(), halfL = 0.5 * L;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t b0 = start[i], b1 = start[i + 1];
+        if (b0 == b1) continue;
+        const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = rad[i];
+        const double lami = Mixed ? lam[i] : 0.0;
+        double fxi = 0.0, fyi = 0.0, pwi = 0.0;
+        for (std::uint32_t b = b0; b < b1; ++b) {
+            const std::uint32_t j = Jn[b];
+            const double dx = x[j] - xi;
+            double dy = y[j] - yi;
+            if (per) {
+                if (dy > halfL) dy -= L;
+                else if (dy < -halfL) dy += L;
+            }
+            const double l0 = ri + rad[j];
+            const double lm = Mixed ? 0.5 * (lami + lam[j]) : 0.0;
+            double c = 0.0;
+            if constexpr (Damped) {
+                if constexpr (CompressionOnly) {
+                    c = contact_damping_factor * std::sqrt(m[i] * m[j] / (m[i] + m[j]));
+                } else {
+                    c = damping[b];
+                }
+            }
+            const auto r = pair_interaction<CompressionOnly, Damped, Diag>(law, h, dx, dy, vx[j] - vxi, vy[j] - vyi, l0,
+                                                                            lm, c);
+            if constexpr (CompressionOnly) {
+                if (!r.active) continue;
+            }
+            if constexpr (Diag) {
+                // 1/2 F l n n for each element of the pair
+                const double wxx = 0.5 * r.f_over_r * dx * dx, wyy = 0.5 * r.f_over_r * dy * dy,
+                             wxy = 0.5 * r.f_over_r * dx * dy;
+                (*diag->wxx)[i] += wxx;
+                (*diag->wxx)[j] += wxx;
+                (*diag->wyy)[i] += wyy;
+                (*diag->wyy)[j] += wyy;
+                (*diag->wxy)[i] += wxy;
+                (*diag->wxy)[j] += wxy;
+                diag->energy += r.energy;
+            } else {
+                const double gx = r.f_over_r * dx, gy = r.f_over_r * dy;
+                fx[j] += gx;
+                fy[j] += gy;
+                fxi -= gx;
+                fyi -= gy;
+                if constexpr (Damped) {
+                    pwi += 0.5 * r.power;
+                    pw[j] += 0.5 * r.power;
+                }
+            }
+        }
+        if constexpr (!Diag) {
+            fx[i] += fxi;
+            fy[i] += fyi;
+            if constexpr (Damped) pw[i] += pwi;
+        }
+    }
+}
+
+// Mirror wall: element i against its image across x = xw (l = 2 (x_i - xw), l0 = 2 r_i), compression only.
+// The image is virtual, so element i takes the whole force, half the pair energy, half the virial and half
+// the damping power (the other halves belong to the image).
+template <bool Damped, bool Diag, class Law>
+void wall_loop(const Law& law, const std::vector<std::uint32_t>& list, double xw, double h, double damping_factor,
+               Particles& p, VirialSums* diag) {
+    for (const std::uint32_t i : list) {
+        const double dx = -2.0 * (p.x[i] - xw);
+        const double l0 = 2.0 * p.radius[i];
+        const double c = Damped ? damping_factor * std::sqrt(0.5 * p.mass[i]) : 0.0;
+        const auto r = pair_interaction<true, Damped, Diag>(law, h, dx, 0.0, -2.0 * p.vx[i], 0.0, l0, p.lambda[i], c);
+        if (!r.active || dx >= 0.0) continue;
+        if constexpr (Diag) {
+            (*diag->wxx)[i] += 0.5 * r.f_over_r * dx * dx;
+            diag->energy += 0.5 * r.energy;
+        } else {
+            p.fx[i] -= r.f_over_r * dx;
+            if constexpr (Damped) p.dissipated_power[i] += 0.5 * r.power;
+        }
+    }
+}
+
+} // namespace
+
+Simulation::Simulation(Configuration config, const BondLawMaterial& material, const SimulationParams& params)
+    : p_(std::move(config.particles)), box_(config.box), bonds_(std::move(config.bonds)), material_(material),
+      params_(params), law_(make_bond_law(params.bond_law, material)), diameter_(config.diameter),
+      thickness_(config.thickness), density_(config.density) {
+    if (p_.size() == 0) throw InputError("simulation: the configuration has no elements");
+    if (p_.size() > std::numeric_limits<std::uint32_t>::max() / 2) throw InputError("simulation: too many elements");
+    if (!(diameter_ > 0) || !(thickness_ > 0)) throw InputError("simulation: diameter and thickness must be positive");
+    if (!(density_ > 0)) density_ = 1.0 / material.parent.V0_m3_kg;
+    if (!(params.damping_fraction >= 0.0) || !std::isfinite(params.damping_fraction))
+        throw InputError(fmt::format("simulation: damping fraction {} must be >= 0", params.damping_fraction));
+    if (!(params.skin_fraction > 0.0 && params.skin_fraction <= 1.0))
+        throw InputError(fmt::format("simulation: neighbour skin fraction {} must lie in (0, 1]", params.skin_fraction));
+    if (!(params.bond_break_strain >= 0.0))
+        throw InputError(fmt::format("simulation: bond break strain {} must be >= 0 (0 = off)", params.bond_break_strain));
+    if (params.piston.enabled && (!std::isfinite(params.piston.vx) || !std::isfinite(params.piston.vy)))
+        throw InputError("simulation: piston velocity must be finite");
+    if (!material.product) {
+        for (double l : p_.lambda)
+            if (l != 0.0) throw InputError("simulation: lambda != 0 but the material has no product phase");
+    }
+    {
+        double rmax = 0.0;
+        for (double r : p_.radius) rmax = std::max(rmax, r);
+        const double reach = 2.0 * rmax + params.skin_fraction * diameter_;
+        if (box_.periodic_y && box_.Ly() < 2.0 * reach)
+            throw InputError(fmt::format("simulation: the y period {} m must be at least twice the contact reach "
+                                         "(2 r_max + skin = {} m), so no pair interacts through two images",
+                                         box_.Ly(), reach));
+    }
+    c_L_ = lattice_wave_speed(law_, density_);
+    if (params.dt > 0.0) {
+        dt_ = params.dt;
+    } else {
+        // Stability limit of the linear lattice: courant = (sqrt3/2) (see simulation.hpp).
+        if (!(params.courant > 0.0 && params.courant < 0.5 * std::sqrt(3.0)))
+            throw InputError(fmt::format("simulation: Courant number {} must lie in (0, 0.866) (the linear lattice's "
+                                         "stability limit is 0.866; default 0.1)",
+                                         params.courant));
+        dt_ = params.courant * diameter_ / c_L_;
+    }
+    sort_bonds();
+    k0_ = thickness_ * bond_rest_stiffness(law_);
+    for (std::size_t b = 0; b < bonds_.size(); ++b) {
+        const double mi = p_.mass[bonds_.i[b]], mj = p_.mass[bonds_.j[b]];
+        bonds_.damping[b] = params.damping_fraction * 2.0 * std::sqrt(k0_ * mi * mj / (mi + mj));
+    }
+    if (params.piston.enabled) {
+        for (std::size_t i = 0; i < p_.size(); ++i)
+            if (p_.body[i] == params.piston.body) {
+                p_.vx[i] = params.piston.vx;
+                p_.vy[i] = params.piston.vy;
+            }
+    }
+    derive_caches();
+    refresh();
+}
+
+namespace {
+// CSR offsets of a list of pairs sorted by i.
+void csr(const std::vector<std::uint32_t>& I, std::size_t n, std::vector<std::uint32_t>& start) {
+    start.assign(n + 1, 0);
+    for (const std::uint32_t i : I) ++start[i + 1];
+    for (std::size_t k = 0; k < n; ++k) start[k + 1] += start[k];
+}
+} // namespace
+
+void Simulation::derive_caches() {
+    const std::size_t n = p_.size();
+    inv_mass_.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool driven = params_.piston.enabled && p_.body[i] == params_.piston.body;
+        inv_mass_[i] = driven ? 0.0 : 1.0 / p_.mass[i];
+    }
+    partner_start_.assign(n + 1, 0);
+    for (std::size_t b = 0; b < bonds_.size(); ++b) {
+        ++partner_start_[bonds_.i[b] + 1];
+        ++partner_start_[bonds_.j[b] + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) partner_start_[i + 1] += partner_start_[i];
+    partner_.assign(partner_start_[n], 0);
+    std::vector<std::uint32_t> fill(partner_start_.begin(), partner_start_.end() - 1);
+    for (std::size_t b = 0; b < bonds_.size(); ++b) {
+        partner_[fill[bonds_.i[b]]++] = bonds_.j[b];
+        partner_[fill[bonds_.j[b]]++] = bonds_.i[b];
+    }
+    csr(bonds_.i, n, bond_start_);
+    csr(contacts_.i, n, contact_start_);
+    mixed_ = material_.product.has_value() &&
+             (model_ != nullptr || std::any_of(p_.lambda.begin(), p_.lambda.end(), [](double l) { return l != 0.0; }));
+}
+
+void Simulation::sort_bonds() {
+    // The force loop needs bonds sorted by (i, j) with i < j; a configuration built elsewhere may not be.
+    const std::size_t nb = bonds_.size();
+    if (bonds_.j.size() != nb || bonds_.ref_dx.size() != nb || bonds_.ref_dy.size() != nb)
+        throw InputError("simulation: bond arrays of different lengths");
+    bonds_.damping.resize(nb, 0.0);
+    std::vector<std::size_t> order(nb);
+    for (std::size_t b = 0; b < nb; ++b) {
+        if (bonds_.i[b] >= p_.size() || bonds_.j[b] >= p_.size() || bonds_.i[b] == bonds_.j[b])
+            throw InputError("simulation: a bond names an element that does not exist, or the same element twice");
+        if (bonds_.i[b] > bonds_.j[b]) {
+            std::swap(bonds_.i[b], bonds_.j[b]);
+            bonds_.ref_dx[b] = -bonds_.ref_dx[b];
+            bonds_.ref_dy[b] = -bonds_.ref_dy[b];
+        }
+        order[b] = b;
+    }
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return bonds_.i[a] != bonds_.i[b] ? bonds_.i[a] < bonds_.i[b] : bonds_.j[a] < bonds_.j[b];
+    });
+    BondList sorted;
+    for (const std::size_t b : order) {
+        sorted.i.push_back(bonds_.i[b]);
+        sorted.j.push_back(bonds_.j[b]);
+        sorted.damping.push_back(bonds_.damping[b]);
+        sorted.ref_dx.push_back(bonds_.ref_dx[b]);
+        sorted.ref_dy.push_back(bonds_.ref_dy[b]);
+    }
+    bonds_ = std::move(sorted);
+}
+
+void Simulation::state_restored() {
+    const std::size_t n = p_.size();
+    for (auto* v : {&p_.y, &p_.vx, &p_.vy, &p_.fx, &p_.fy, &p_.mass, &p_.cell_area, &p_.radius, &p_.radius0, &p_.lambda,
+                    &p_.temperature, &p_.pressure, &p_.dissipated_power, &p_.dissipated_energy})
+        if (v->size() != n) throw InputError("checkpoint: particle arrays of different lengths");
+    if (p_.body.size() != n || p_.grain.size() != n || p_.id.size() != n)
+        throw InputError("checkpoint: particle arrays of different lengths");
+    const std::size_t nb = bonds_.i.size();
+    if (bonds_.j.size() != nb || bonds_.damping.size() != nb || bonds_.ref_dx.size() != nb || bonds_.ref_dy.size() != nb)
+        throw InputError("checkpoint: bond arrays of different lengths");
+    for (std::size_t b = 0; b < nb; ++b)
+        if (bonds_.i[b] >= n || bonds_.j[b] >= n) throw InputError("checkpoint: bond index out of range");
+    if (contacts_.i.size() != contacts_.j.size() || contacts_.radius_ref.size() != n)
+        throw InputError("checkpoint: contact arrays inconsistent");
+    for (std::size_t c = 0; c < contacts_.i.size(); ++c)
+        if (contacts_.i[c] >= n || contacts_.j[c] >= n) throw InputError("checkpoint: contact index out of range");
+    for (auto w : contacts_.wall)
+        if (w >= n) throw InputError("checkpoint: wall index out of range");
+    if (!std::is_sorted(bonds_.i.begin(), bonds_.i.end()) || !std::is_sorted(contacts_.i.begin(), contacts_.i.end()))
+        throw InputError("checkpoint: bonds and contacts must be sorted by their first element");
+    if (!(dt_ > 0)) throw InputError("checkpoint: dt must be positive");
+    derive_caches();
+}
+
+void Simulation::refresh() {
+    derive_caches();
+    rebuild_contacts();
+    compute_forces();
+}
+
+void Simulation::rebuild_contacts() {
+    contacts_.i.clear();
+    contacts_.j.clear();
+    contacts_.wall.clear();
+    const double skin = params_.skin_fraction * diameter_;
+    for_each_close_pair(p_, box_, skin, [&](std::uint32_t i, std::uint32_t j, double, double) {
+        for (std::uint32_t q = partner_start_[i]; q < partner_start_[i + 1]; ++q)
+            if (partner_[q] == j) return;
+        contacts_.i.push_back(i);
+        contacts_.j.push_back(j);
+    });
+    if (params_.wall.kind == WallKind::Mirror) {
+        for (std::size_t i = 0; i < p_.size(); ++i)
+            if (p_.x[i] - params_.wall.x < p_.radius[i] + skin) contacts_.wall.push_back(static_cast<std::uint32_t>(i));
+    }
+    csr(contacts_.i, p_.size(), contact_start_);
+    contacts_.radius_ref = p_.radius;
+    contacts_.travel = 0.0;
+    ++contacts_.builds;
+}
+
+bool Simulation::contacts_stale() const {
+    double growth = 0.0;
+    if (model_) {
+        for (std::size_t i = 0; i < p_.size(); ++i) growth = std::max(growth, p_.radius[i] - contacts_.radius_ref[i]);
+    }
+    return 2.0 * (contacts_.travel + growth) > params_.skin_fraction * diameter_;
+}
+
+void Simulation::compute_forces() {
+    std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
+    std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
+    const bool damped = params_.damping_fraction > 0.0;
+    if (damped) std::fill(p_.dissipated_power.begin(), p_.dissipated_power.end(), 0.0);
+    // Contacts and the wall: c = fraction * 2 sqrt(k0 m_ij) = factor * sqrt(m_ij).
+    const double cfac = params_.damping_fraction * 2.0 * std::sqrt(k0_);
+    const double h = thickness_;
+    std::visit(
+        [&](const auto& law) {
+            auto run = [&](auto damped_tag, auto mixed_tag) {
+                constexpr bool D = decltype(damped_tag)::value, M = decltype(mixed_tag)::value;
+                pair_loop<false, D, M, false>(law, bond_start_.data(), bonds_.j.data(), bonds_.damping.data(), cfac, h, box_,
+                                              p_, nullptr);
+                pair_loop<true, D, M, false>(law, contact_start_.data(), contacts_.j.data(), nullptr, cfac, h, box_, p_,
+                                             nullptr);
+                if (params_.wall.kind == WallKind::Mirror)
+                    wall_loop<D, false>(law, contacts_.wall, params_.wall.x, h, cfac, p_, nullptr);
+            };
+            if (damped) {
+                if (mixed_) run(std::true_type{}, std::true_type{});
+                else run(std::true_type{}, std::false_type{});
+            } else {
+                if (mixed_) run(std::false_type{}, std::true_type{});
+                else run(std::false_type{}, std::false_type{});
+            }
+        },
+        law_);
+}
+
+void Simulation::break_bonds() {
+    const double lim = 1.0 + params_.bond_break_strain;
+    std::size_t keep = 0;
+    const std::size_t nb = bonds_.size();
+    for (std::size_t b = 0; b < nb; ++b) {
+        const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
+        const double dx = p_.x[j] - p_.x[i], dy = box_.min_image_dy(p_.y[j] - p_.y[i]);
+        const double l0 = p_.radius[i] + p_.radius[j];
+        if (dx * dx + dy * dy > lim * lim * l0 * l0) continue;  // broken: dropped, becomes a contact candidate
+        bonds_.i[keep] = i;
+        bonds_.j[keep] = j;
+        bonds_.damping[keep] = bonds_.damping[b];
+        bonds_.ref_dx[keep] = bonds_.ref_dx[b];
+        bonds_.ref_dy[keep] = bonds_.ref_dy[b];
+        ++keep;
+    }
+    if (keep == nb) return;
+    broken_bonds_ += static_cast<std::int64_t>(nb - keep);
+    for (auto* v : {&bonds_.damping, &bonds_.ref_dx, &bonds_.ref_dy}) v->resize(keep);
+    bonds_.i.resize(keep);
+    bonds_.j.resize(keep);
+    derive_caches();
+    contacts_.travel = std::numeric_limits<double>::infinity();  // rebuild before the next force evaluation
+}
+
+void Simulation::step() { advance(1); }
+
+void Simulation::advance(std::int64_t n_steps) {
+    if (n_steps <= 0) return;
+    const std::size_t n = p_.size();
+    const double dt = dt_, hdt = 0.5 * dt_;
+    double* x = p_.x.data();
+    double* y = p_.y.data();
+    double* vx = p_.vx.data();
+    double* vy = p_.vy.data();
+    const double* fx = p_.fx.data();
+    const double* fy = p_.fy.data();
+    const double* im = inv_mass_.data();
+    const bool per = box_.periodic_y;
+    const double ylo = box_.y_lo, yhi = box_.y_hi, L = box_.Ly();
+    const bool damped = params_.damping_fraction > 0.0;
+    const bool piston = params_.piston.enabled;
+    auto piston_power = [&]() {  // power the piston delivers against the current forces: -sum f . v_p
+        double s = 0.0;
+        for (std::size_t i = 0; i < n; ++i)
+            if (p_.body[i] == params_.piston.body) s -= fx[i] * params_.piston.vx + fy[i] * params_.piston.vy;
+        return s;
+    };
+    for (std::int64_t k = 0; k < n_steps; ++k) {
+        // 1 + 2: half kick with f(t), drift. Written as (v + hdt a) so that a split run matches an unsplit one.
+        double vmax2 = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double ux = vx[i] + hdt * fx[i] * im[i];
+            const double uy = vy[i] + hdt * fy[i] * im[i];
+            vx[i] = ux;
+            vy[i] = uy;
+            vmax2 = std::max(vmax2, ux * ux + uy * uy);
+            x[i] += dt * ux;
+            double yy = y[i] + dt * uy;
+            if (per) {
+                if (yy >= yhi) yy -= L;
+                else if (yy < ylo) yy += L;
+            }
+            y[i] = yy;
+        }
+        if (piston) piston_work_ += hdt * piston_power();
+        if (params_.wall.kind == WallKind::Reflecting) {
+            const double xw = params_.wall.x;
+            for (std::size_t i = 0; i < n; ++i)
+                if (x[i] - p_.radius[i] < xw && vx[i] < 0.0) {
+                    x[i] = 2.0 * (xw + p_.radius[i]) - x[i];
+                    vx[i] = -vx[i];
+                }
+        }
+        contacts_.travel += std::sqrt(vmax2) * dt;
+        // 3: per-element physics
+        if (model_) {
+            const StepContext ctx{time_, dt_, step_, box_, bonds_, contacts_};
+            model_->advance(ctx, p_);
+        }
+        // 4 + 5: contacts and forces at t + dt
+        if (contacts_stale()) rebuild_contacts();
+        compute_forces();
+        if (damped) {
+            double total = 0.0;
+            for (std::size_t i = 0; i < n; ++i) {
+                const double e = p_.dissipated_power[i] * dt;
+                p_.dissipated_energy[i] += e;
+                total += e;
+            }
+            dissipated_total_ += total;
+        }
+        // 6: half kick with f(t + dt)
+        for (std::size_t i = 0; i < n; ++i) {
+            vx[i] = vx[i] + hdt * fx[i] * im[i];
+            vy[i] = vy[i] + hdt * fy[i] * im[i];
+        }
+        if (piston) piston_work_ += hdt * piston_power();
+        if (params_.bond_break_strain > 0.0) break_bonds();
+        ++step_;
+        time_ += dt_;
+    }
+}
+
+Totals Simulation::totals() const {
+    Totals t;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+        const double m = p_.mass[i];
+        t.kinetic += 0.5 * m * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i]);
+        t.px += m * p_.vx[i];
+        t.py += m * p_.vy[i];
+        t.mass += m;
+    }
+    // Potential energy: the diagnostics pass of the pair loop without damping (conservative part only).
+    std::vector<double> wxx(p_.size(), 0.0), wyy(p_.size(), 0.0), wxy(p_.size(), 0.0);
+    VirialSums vs{&wxx, &wyy, &wxy, 0.0};
+    Particles& pm = const_cast<Particles&>(p_);  // the Diag pass writes only into vs
+    const double h = thickness_;
+    std::visit(
+        [&](const auto& law) {
+            pair_loop<false, false, true, true>(law, bond_start_.data(), bonds_.j.data(), nullptr, 0.0, h, box_, pm, &vs);
+            pair_loop<true, false, true, true>(law, contact_start_.data(), contacts_.j.data(), nullptr, 0.0, h, box_, pm,
+                                               &vs);
+            if (params_.wall.kind == WallKind::Mirror) wall_loop<false, true>(law, contacts_.wall, params_.wall.x, h, 0.0, pm, &vs);
+        },
+        law_);
+    t.potential = vs.energy;
+    t.dissipated = dissipated_total_;
+    t.piston_work = piston_work_;
+    return t;
+}
+
+ElementDiagnostics Simulation::element_diagnostics() const {
+    const std::size_t n = p_.size();
+    ElementDiagnostics d;
+    d.sxx.assign(n, 0.0);
+    d.syy.assign(n, 0.0);
+    d.sxy.assign(n, 0.0);
+    VirialSums vs{&d.sxx, &d.syy, &d.sxy, 0.0};
+    Particles& pm = const_cast<Particles&>(p_);  // the Diag pass writes only into vs
+    const double h = thickness_;
+    const bool damped = params_.damping_fraction > 0.0;
+    const double cfac = params_.damping_fraction * 2.0 * std::sqrt(k0_);
+    std::visit(
+        [&](const auto& law) {
+            auto run = [&](auto damped_tag) {
+                constexpr bool D = decltype(damped_tag)::value;
+                pair_loop<false, D, true, true>(law, bond_start_.data(), bonds_.j.data(), bonds_.damping.data(), cfac, h, box_,
+                                                pm, &vs);
+                pair_loop<true, D, true, true>(law, contact_start_.data(), contacts_.j.data(), nullptr, cfac, h, box_, pm, &vs);
+                if (params_.wall.kind == WallKind::Mirror)
+                    wall_loop<D, true>(law, contacts_.wall, params_.wall.x, h, cfac, pm, &vs);
+            };
+            if (damped) run(std::true_type{});
+            else run(std::false_type{});
+        },
+        law_);
+    compute_volume_ratio(p_, box_, bonds_, d.J);
+    d.pressure.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double A = p_.cell_area[i] * d.J[i] * h;
+        d.sxx[i] /= A;
+        d.syy[i] /= A;
+        d.sxy[i] /= A;
+        d.pressure[i] = element_pressure(material_, d.J[i], p_.lambda[i]);
+    }
+    return d;
+}
+
+} // namespace shockdem::dem

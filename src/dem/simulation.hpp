@@ -1,0 +1,148 @@
+#pragma once
+// The DEM mechanics: a Configuration, a bond law, damping, boundaries and a velocity-Verlet stepper with a
+// fixed time step. Nothing here knows about iron, files or the CLI; per-element physics plugs in through
+// ElementModel (element_model.hpp).
+//
+// One step (t -> t + dt):
+//   1. half kick   v += (dt/2) f / m                       (piston elements: v = prescribed)
+//   2. drift       x += dt v, wrap y; reflecting wall
+//   3. ElementModel::advance (if set): lambda, T, radius ...
+//   4. contacts    rebuild the candidate list from the cell list when two elements may have closed by more
+//                  than the skin since the last build (pairs.hpp)
+//   5. forces      bonds (tension + compression) + contacts (compression only) + mirror wall, central damping
+//                  f = -c_n v_n with v_n from the half-step velocities; dissipated power per element
+//   6. half kick   v += (dt/2) f / m; optional bond breaking; t += dt
+//
+// Time step: dt = courant * d / c_L (c_L the lattice's small-strain longitudinal speed, bond_law.hpp).
+// The linear lattice is stable up to dt = 2/omega_max = (sqrt3/2) d/c_L (courant 0.866); compression
+// stiffens bonds (K(p) = K_T + beta p: about 4.5x at V/V0 = 0.7, omega 2.1x), so the default 0.1 keeps a
+// factor > 4 of margin at V/V0 = 0.7 and gives energy errors ~1e-5 of the impact energy (verification
+// dem.energy). An explicit dt overrides it.
+//
+// Damping: c_n = damping_fraction * 2 sqrt(k0 m_ij), k0 = h * rest stiffness of the parent law, m_ij the reduced
+// mass: a fraction of the pair's critical damping at rest, so it is resolution independent. Bonds store it;
+// contacts and the mirror wall compute it from the same formula (the wall with the element's own mass).
+//
+// Restart: visit_state() names every piece of state (particles, bonds, contact candidates and their reference
+// positions, forces, step, time, accumulated energies, dt). Writing and reading use the same function; after
+// reading, call state_restored(). A run continued from restored state is bit-identical to an uninterrupted one.
+#include "dem/bond_law.hpp"
+#include "dem/boundaries.hpp"
+#include "dem/diagnostics.hpp"
+#include "dem/element_model.hpp"
+#include "dem/geometry/lattice.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shockdem::dem {
+
+struct SimulationParams {
+    BondLawParams bond_law;
+    double damping_fraction = 0.0;   // of the pair's critical damping; >= 0
+    double courant = 0.1;            // dt = courant * d / c_L, 0 < courant < 0.866
+    double dt = 0.0;                 // [s]; > 0 overrides courant
+    WallParams wall;                 // left wall (default none: free)
+    PistonParams piston;             // default off
+    double skin_fraction = 0.25;     // neighbour skin as a fraction of the nominal diameter
+    double bond_break_strain = 0.0;  // 0: bonds never break; > 0: a bond breaks when l/l0 - 1 exceeds it
+};
+
+class Simulation {
+public:
+    // Validates params (InputError on non-physical values), builds the law, sets dt and the bond damping,
+    // finds contacts and evaluates the initial forces. `material.parent` must be the phase of the
+    // configuration (its rho0 fixes c_L). Throws InputError if the configuration is empty.
+    Simulation(Configuration config, const BondLawMaterial& material, const SimulationParams& params);
+
+    void step();
+    void advance(std::int64_t n_steps);
+
+    double time() const { return time_; }
+    std::int64_t step_index() const { return step_; }
+    double dt() const { return dt_; }
+    double wave_speed() const { return c_L_; }   // small-strain c_L of the lattice [m/s]
+    double diameter() const { return diameter_; }
+    double thickness() const { return thickness_; }
+
+    const Particles& particles() const { return p_; }
+    // Mutable access between steps (initial fields, the coupling). Changing x/y/radius directly is allowed;
+    // call refresh() afterwards so contacts and forces follow.
+    Particles& particles() { return p_; }
+    const Box& box() const { return box_; }
+    const BondList& bonds() const { return bonds_; }
+    const ContactList& contacts() const { return contacts_; }
+    const BondLaw& bond_law() const { return law_; }
+    const BondLawMaterial& material() const { return material_; }
+    const SimulationParams& params() const { return params_; }
+    std::int64_t broken_bonds() const { return broken_bonds_; }
+
+    // Non-owning; nullptr removes it.
+    void set_element_model(ElementModel* m) { model_ = m; }
+
+    // Rebuilds contacts and recomputes forces from the current positions/velocities (after external edits).
+    void refresh();
+
+    // Energies (potential by one pass over the pairs) and momentum.
+    Totals totals() const;
+    // Stress, J and EOS pressure per element (Particles::pressure is left to the caller / the coupling).
+    ElementDiagnostics element_diagnostics() const;
+
+    // Checkpointing: v(name, value&) for std::vector<double|int32_t|uint32_t|int64_t>&, double& and
+    // std::int64_t&. Write: the visitor stores each; read: it replaces each (resizing vectors).
+    template <class Visitor>
+    void visit_state(Visitor&& v) {
+        v("particles/x", p_.x); v("particles/y", p_.y);
+        v("particles/vx", p_.vx); v("particles/vy", p_.vy);
+        v("particles/fx", p_.fx); v("particles/fy", p_.fy);
+        v("particles/mass", p_.mass); v("particles/cell_area", p_.cell_area);
+        v("particles/radius", p_.radius); v("particles/radius0", p_.radius0);
+        v("particles/body", p_.body); v("particles/grain", p_.grain); v("particles/id", p_.id);
+        v("particles/lambda", p_.lambda); v("particles/temperature", p_.temperature);
+        v("particles/pressure", p_.pressure);
+        v("particles/dissipated_power", p_.dissipated_power);
+        v("particles/dissipated_energy", p_.dissipated_energy);
+        v("bonds/i", bonds_.i); v("bonds/j", bonds_.j); v("bonds/damping", bonds_.damping);
+        v("bonds/ref_dx", bonds_.ref_dx); v("bonds/ref_dy", bonds_.ref_dy);
+        v("contacts/i", contacts_.i); v("contacts/j", contacts_.j);
+        v("contacts/wall", contacts_.wall); v("contacts/radius_ref", contacts_.radius_ref);
+        v("contacts/travel", contacts_.travel); v("contacts/builds", contacts_.builds);
+        v("box/y_lo", box_.y_lo); v("box/y_hi", box_.y_hi);
+        v("time", time_); v("step", step_); v("dt", dt_);
+        v("dissipated_total", dissipated_total_); v("piston_work", piston_work_);
+        v("broken_bonds", broken_bonds_);
+    }
+    // Re-derives caches (inverse masses, bonded-partner lookup) after visit_state() has read a checkpoint.
+    void state_restored();
+
+private:
+    void compute_forces();
+    void rebuild_contacts();
+    bool contacts_stale() const;
+    void break_bonds();
+    void derive_caches();
+    void sort_bonds();
+
+    Particles p_;
+    Box box_;
+    BondList bonds_;
+    ContactList contacts_;
+    BondLawMaterial material_;
+    SimulationParams params_;
+    BondLaw law_;
+    double diameter_ = 0, thickness_ = 0, density_ = 0;
+    double dt_ = 0, c_L_ = 0, time_ = 0;
+    std::int64_t step_ = 0;
+    double dissipated_total_ = 0, piston_work_ = 0;
+    std::int64_t broken_bonds_ = 0;
+    double k0_ = 0;  // rest bond stiffness h * |phi'(1)| [N/m]
+    ElementModel* model_ = nullptr;
+    // caches
+    std::vector<double> inv_mass_;
+    std::vector<std::uint32_t> partner_start_, partner_;  // CSR of bonded partners
+    std::vector<std::uint32_t> bond_start_, contact_start_;  // CSR offsets of bonds / contacts by i
+    bool mixed_ = false;  // evaluate the product phase (a model is set or some lambda != 0)
+};
+
+} // namespace shockdem::dem

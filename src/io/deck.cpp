@@ -1,0 +1,221 @@
+#include "io/deck.hpp"
+
+#include "core/error.hpp"
+#include "io/toml_reader.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace shockdem::io {
+namespace {
+
+using units::Dimension;
+
+// One of a fixed set of spellings; the message lists them.
+template <class E>
+E choice(const TomlTable& t, std::string_view key, const std::vector<std::pair<std::string, E>>& options, E fallback) {
+    const auto s = t.optional_string(key);
+    if (!s) return fallback;
+    std::string names;
+    for (const auto& [name, value] : options) {
+        if (name == *s) return value;
+        names += (names.empty() ? "" : ", ") + name;
+    }
+    throw InputError(fmt::format("{}: unknown value '{}' (one of: {})", t.where(key), *s, names));
+}
+
+double positive(const TomlTable& t, std::string_view key, double v, std::string_view what) {
+    if (!(v > 0.0) || !std::isfinite(v))
+        throw InputError(fmt::format("{}: {} must be positive and finite, got {}", t.where(key), what, v));
+    return v;
+}
+
+double non_negative(const TomlTable& t, std::string_view key, double v, std::string_view what) {
+    if (!(v >= 0.0) || !std::isfinite(v))
+        throw InputError(fmt::format("{}: {} must be zero or positive, got {}", t.where(key), what, v));
+    return v;
+}
+
+double required_positive(const TomlTable& t, std::string_view key, Dimension d, std::string_view what) {
+    return positive(t, key, t.quantity(key, d), what);
+}
+
+std::optional<double> optional_positive(const TomlTable& t, std::string_view key, Dimension d, std::string_view what) {
+    if (auto v = t.optional_quantity(key, d)) return positive(t, key, *v, what);
+    return std::nullopt;
+}
+
+void read_material(const TomlTable& root, const std::filesystem::path& base_dir, MaterialDeck& m) {
+    const auto t = root.require_table("material");
+    const std::string file = t.string("file");
+    std::filesystem::path p(file);
+    if (p.is_relative()) p = base_dir / p;
+    if (!std::filesystem::exists(p))
+        throw InputError(fmt::format("{}: material file '{}' not found (looked for {}; relative paths are relative "
+                                     "to the deck's directory)",
+                                     t.where("file"), file, p.string()));
+    m.file = p.lexically_normal();
+    m.data = load_material_file(m.file);
+    if (auto ph = t.optional_string("phase")) m.phase = *ph;
+    if (!m.data.material.phase_named(m.phase))
+        throw InputError(fmt::format("{}: unknown phase '{}' (the material file {} has '{}' and '{}')", t.where("phase"),
+                                     m.phase, m.file.string(), m.data.material.parent.data().name,
+                                     m.data.material.product.data().name));
+    m.transition = t.optional_boolean("transition").value_or(false);
+    if (m.transition)
+        throw InputError(fmt::format("{}: the phase transition is not coupled to the mechanics yet; set transition = "
+                                     "false (the bodies stay {})",
+                                     t.where("transition"), m.phase));
+}
+
+void read_geometry(const TomlTable& root, GeometryDeck& g) {
+    const auto t = root.require_table("geometry");
+    (void)t.string("setup");  // required: missing -> "missing key 'geometry.setup'"
+    g.setup = choice<SetupKind>(t, "setup", {{"flyer_plate", SetupKind::FlyerPlate}, {"rigid_wall", SetupKind::RigidWall}},
+                                SetupKind::FlyerPlate);
+    g.element_diameter_m = required_positive(t, "element_diameter", Dimension::Length, "element diameter");
+    g.thickness_m = optional_positive(t, "thickness", Dimension::Length, "thickness h").value_or(g.element_diameter_m);
+    if (auto a = t.optional_quantity("lattice_angle_deg", Dimension::Dimensionless)) {
+        if (!std::isfinite(*a) || *a < 0.0 || *a >= 60.0)
+            throw InputError(fmt::format("{}: lattice angle must be in [0, 60) degrees (the triangular lattice repeats "
+                                         "every 60), got {}",
+                                         t.where("lattice_angle_deg"), *a));
+        g.lattice_angle_deg = *a;
+    }
+    g.width_m = required_positive(t, "width", Dimension::Length, "width (periodic in y)");
+    if (g.width_m < g.element_diameter_m)
+        throw InputError(fmt::format("{}: width {} um is less than one element diameter ({} um)", t.where("width"),
+                                     g.width_m * 1e6, g.element_diameter_m * 1e6));
+    const double speed = t.quantity("impact_speed", Dimension::Velocity);
+    g.impact_speed_m_s = non_negative(t, "impact_speed", speed, "impact speed");
+    if (g.setup == SetupKind::FlyerPlate) {
+        g.flyer_length_m = required_positive(t, "flyer_length", Dimension::Length, "flyer length");
+        g.target_length_m = required_positive(t, "target_length", Dimension::Length, "target length");
+        for (auto [key, len] : {std::pair{"flyer_length", g.flyer_length_m}, std::pair{"target_length", g.target_length_m}})
+            if (len < 2.0 * g.element_diameter_m)
+                throw InputError(fmt::format("{}: {} um is shorter than two element diameters", t.where(key), len * 1e6));
+    } else {
+        g.body_length_m = required_positive(t, "body_length", Dimension::Length, "body length");
+        if (g.body_length_m < 2.0 * g.element_diameter_m)
+            throw InputError(fmt::format("{}: {} um is shorter than two element diameters", t.where("body_length"),
+                                         g.body_length_m * 1e6));
+    }
+}
+
+void read_bond_law(const TomlTable& root, BondLawDeck& b) {
+    const auto t = root.require_table("bond_law");
+    b.model = choice<BondLawKind>(t, "model",
+                                  {{"uniaxial_tabulated", BondLawKind::UniaxialTabulated},
+                                   {"murnaghan_hydrostatic", BondLawKind::MurnaghanHydrostatic}},
+                                  BondLawKind::UniaxialTabulated);
+    b.calibration = choice<CalibrationOrientation>(
+        t, "calibration", {{"rows_along_y", CalibrationOrientation::RowsAlongY}, {"bond_along_x", CalibrationOrientation::BondAlongX}},
+        CalibrationOrientation::RowsAlongY);
+    if (b.model == BondLawKind::MurnaghanHydrostatic && t.has("calibration"))
+        throw InputError(fmt::format("{}: 'calibration' applies to model = \"uniaxial_tabulated\" only", t.where("calibration")));
+    const double zeta = t.quantity("damping_ratio", Dimension::Dimensionless);
+    if (!std::isfinite(zeta) || zeta < 0.0 || zeta > 1.0)
+        throw InputError(fmt::format("{}: damping ratio (fraction of critical damping) must be in [0, 1], got {}",
+                                     t.where("damping_ratio"), zeta));
+    b.damping_ratio = zeta;
+    if (auto s = t.optional_quantity("break_strain", Dimension::Dimensionless)) {
+        if (!std::isfinite(*s) || *s <= 0.0 || *s >= 1.0)
+            throw InputError(fmt::format("{}: tensile break strain must be in (0, 1), got {}", t.where("break_strain"), *s));
+        b.break_strain = *s;
+    }
+}
+
+void read_boundary(const TomlTable& root, const GeometryDeck& g, BoundaryDeck& b) {
+    const auto t = root.table("boundary");
+    const LeftBoundary fallback = g.setup == SetupKind::RigidWall ? LeftBoundary::Wall : LeftBoundary::Free;
+    if (!t) {
+        b.left = fallback;
+        return;
+    }
+    b.left = choice<LeftBoundary>(*t, "left", {{"free", LeftBoundary::Free}, {"wall", LeftBoundary::Wall}, {"piston", LeftBoundary::Piston}},
+                                  fallback);
+    if (g.setup == SetupKind::RigidWall && b.left != LeftBoundary::Wall)
+        throw InputError(fmt::format("{}: setup rigid_wall needs left = \"wall\"", t->where("left")));
+    b.wall = choice<WallKind>(*t, "wall", {{"reflecting", WallKind::Reflecting}, {"mirror", WallKind::Mirror}}, WallKind::Reflecting);
+    if (t->has("wall") && b.left != LeftBoundary::Wall)
+        throw InputError(fmt::format("{}: 'wall' applies to left = \"wall\" only", t->where("wall")));
+    if (b.left == LeftBoundary::Piston)
+        b.piston_speed_m_s = t->quantity("piston_speed", Dimension::Velocity);
+    else if (t->has("piston_speed"))
+        throw InputError(fmt::format("{}: 'piston_speed' applies to left = \"piston\" only", t->where("piston_speed")));
+}
+
+void read_run(const TomlTable& root, const GeometryDeck& g, RunDeck& r) {
+    const auto t = root.require_table("run");
+    r.end_time_s = required_positive(t, "end_time", Dimension::Time, "end time");
+    if (auto c = t.optional_quantity("courant", Dimension::Dimensionless)) {
+        if (!(*c > 0.0) || *c >= kCourantVerletLimit)
+            throw InputError(fmt::format("{}: Courant number c_L dt/d must be in (0, {:.3f}) (velocity-Verlet limit of the "
+                                         "linear lattice; compression stiffens bonds, 0.1-0.3 is safe), got {}",
+                                         t.where("courant"), kCourantVerletLimit, *c));
+        r.courant = *c;
+    }
+    r.snapshot_interval_s = required_positive(t, "snapshot_interval", Dimension::Time, "snapshot interval");
+    if (r.snapshot_interval_s > r.end_time_s)
+        throw InputError(fmt::format("{}: snapshot interval is longer than end_time", t.where("snapshot_interval")));
+    auto count = [&](std::string_view key, long long fallback, long long min) {
+        const auto v = t.optional_integer(key);
+        if (!v) return fallback;
+        if (*v < min) throw InputError(fmt::format("{}: must be an integer >= {}, got {}", t.where(key), min, *v));
+        return *v;
+    };
+    r.timeseries_every_steps = count("timeseries_every", r.timeseries_every_steps, 1);
+    r.checkpoint_every_steps = count("checkpoint_every", r.checkpoint_every_steps, 0);
+    r.progress_every_s = count("progress_every_seconds", r.progress_every_s, 1);
+    r.profile_bin_m = optional_positive(t, "profile_bin", Dimension::Length, "profile bin width").value_or(3.0 * g.element_diameter_m);
+}
+
+std::string read_text(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw InputError(fmt::format("{}: cannot open deck for reading", file.string()));
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+} // namespace
+
+std::string_view setup_name(SetupKind k) { return k == SetupKind::FlyerPlate ? "flyer_plate" : "rigid_wall"; }
+std::string_view bond_law_name(BondLawKind k) {
+    return k == BondLawKind::UniaxialTabulated ? "uniaxial_tabulated" : "murnaghan_hydrostatic";
+}
+
+Deck load_deck_string(std::string_view text, const std::string& display_name, const std::filesystem::path& base_dir,
+                      const std::vector<std::string>& overrides) {
+    TomlDocument doc = TomlDocument::parse_string(text, display_name);
+    Deck d;
+    d.file = display_name;
+    d.text = std::string(text);
+    d.overrides = overrides;
+    for (const auto& o : overrides) {
+        const auto eq = o.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw InputError(fmt::format("--set '{}': expected key=value, e.g. --set run.end_time=\"0.5 us\"", o));
+        doc.set_override(std::string_view(o).substr(0, eq), std::string_view(o).substr(eq + 1), fmt::format("--set {}", o));
+    }
+    const TomlTable root = doc.root();
+    d.title = root.optional_string("title").value_or("");
+    read_material(root, base_dir, d.material);
+    read_geometry(root, d.geometry);
+    read_bond_law(root, d.bond_law);
+    read_boundary(root, d.geometry, d.boundary);
+    read_run(root, d.geometry, d.run);
+    doc.reject_unknown_keys();
+    return d;
+}
+
+Deck load_deck(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+    const std::string text = read_text(file);
+    const auto base = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+    return load_deck_string(text, file.string(), base, overrides);
+}
+
+} // namespace shockdem::io

@@ -1,0 +1,91 @@
+#pragma once
+// One live SUNDIALS CVODE solver (BDF, Newton, dense 2x2, analytic Jacobian, root finding) for the state
+// y = (lambda, dT_irr) of one element. The engine keeps a fixed pool of these, created at construction; in
+// the step loop a solver is only re-pointed at an element's inputs (ElementOde) and re-initialised
+// (CVodeReInit) on activation, branch switch or pressure jump. No allocation after construction.
+#include "kinetics/element_model.hpp"
+#include "kinetics/kinetics_settings.hpp"
+
+#include <array>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+#include <sundials/sundials_nvector.h>
+
+namespace shockdem::kinetics {
+
+// The problem one solver integrates over one mechanical step: p linear in t, q constant, branch fixed.
+struct ElementOde {
+    const ElementModel* model = nullptr;
+    Branch branch = Branch::Frozen;
+    double tau_s = 1.0;
+    double q_W_kg = 0.0;
+    double t0_s = 0.0, p0_Pa = 0.0, pdot_Pa_s = 0.0;
+    long rhs_evals = 0, jacobian_evals = 0, root_evals = 0;
+
+    double pressure(double t_s) const { return p0_Pa + pdot_Pa_s * (t_s - t0_s); }
+};
+
+// Root functions: g0 = dG - dG_f, g1 = dG - dG_b (thresholds; see kSwitchHysteresis_J_kg), g2 = distance of lambda past the bound the
+// branch drives towards (lambda_max forward, lambda_min reverse; a constant on the frozen branch).
+inline constexpr int kRootFunctions = 3;
+// A branch entered at a threshold is left only once dG is this far past it (1e-8 J/g: four orders above the
+// round-off of dG, ~1e-9 J/kg, and nine below the thresholds themselves). Without it, round-off right after a
+// switch can fire the same root function back (seen at rtol 1e-12, where the first step is ~1e-23 s).
+inline constexpr double kSwitchHysteresis_J_kg = 1.0e-5;
+
+// Smart-pointer-free RAII wrapper around the SUNDIALS objects one solver needs (SUNDIALS 6 API).
+class CvodeElementSolver {
+public:
+    CvodeElementSolver(SUNContext ctx, const KineticsSettings& settings);
+    ~CvodeElementSolver();
+    CvodeElementSolver(const CvodeElementSolver&) = delete;
+    CvodeElementSolver& operator=(const CvodeElementSolver&) = delete;
+
+    ElementOde& ode() { return ode_; }
+    const ElementOde& ode() const { return ode_; }
+
+    // Start a fresh integration history at (t0, lambda, dT_irr): CVodeReInit (counted in stats, which also
+    // receive the counters of the history that ends here).
+    void restart(double t0_s, double lambda, double dT_irr_K, KineticsStats& stats);
+    // Integrate towards t_end (also the stop time). Returns the CVODE flag (CV_TSTOP_RETURN, CV_SUCCESS,
+    // CV_ROOT_RETURN or a negative failure); t_reached and the state are updated.
+    int advance(double t_end_s, double& t_reached_s);
+    double lambda() const;
+    double dT_irr() const;
+    // Directions (+1 rising, -1 falling, 0 none) of the root functions that fired at the last CV_ROOT_RETURN.
+    std::array<int, kRootFunctions> roots_found() const;
+    // Adds the internal-step and failure counters accumulated since the last harvest or restart.
+    void harvest(KineticsStats& stats);
+    // The last error message CVODE reported (empty if none).
+    const char* last_error() const { return error_.data(); }
+
+private:
+    void destroy();
+    static void error_handler(int code, const char* module, const char* function, char* msg, void* self);
+
+    ElementOde ode_;
+    void* mem_ = nullptr;
+    N_Vector y_ = nullptr;
+    N_Vector abstol_ = nullptr;
+    SUNMatrix A_ = nullptr;
+    SUNLinearSolver LS_ = nullptr;
+    long seen_steps_ = 0, seen_etf_ = 0, seen_ncf_ = 0;
+    long seen_rhs_ = 0, seen_jac_ = 0, seen_g_ = 0;
+    std::array<char, 512> error_{};
+};
+
+// One SUNContext per engine (SUNDIALS 6 requires one per thread of use).
+class SundialsContext {
+public:
+    SundialsContext();
+    ~SundialsContext();
+    SundialsContext(const SundialsContext&) = delete;
+    SundialsContext& operator=(const SundialsContext&) = delete;
+    SUNContext get() const { return ctx_; }
+
+private:
+    SUNContext ctx_ = nullptr;
+};
+
+} // namespace shockdem::kinetics

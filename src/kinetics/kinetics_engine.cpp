@@ -1,0 +1,290 @@
+#include "kinetics/kinetics_engine.hpp"
+
+#include "core/error.hpp"
+#include "numerics/brent_root.hpp"
+#include "thermo/phase_boundary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cvode/cvode.h>
+#include <fmt/format.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+#include <limits>
+
+namespace shockdem::kinetics {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Band edges are solved to 1e-12 relative (~0.01 Pa at 10 GPa) and then moved inwards by 1e-9 relative + 1 Pa,
+// so the band is always inside the true one: an element the band calls "at rest" is at rest. Near an edge the
+// element simply takes the CVODE path, whose root finding locates the switch.
+constexpr double kBandRelTol = 1.0e-12;
+constexpr double kBandMarginRel = 1.0e-9;
+constexpr double kBandMarginAbs_Pa = 1.0;
+// More switches than this inside one mechanical step means the branch logic is chattering: an error.
+constexpr int kMaxRootsPerStep = 64;
+
+struct ThresholdFunction {
+    const ElementModel* model;
+    double lambda, dT, target;
+};
+double threshold_residual(double p, void* data) {
+    const auto& f = *static_cast<const ThresholdFunction*>(data);
+    return f.model->driving_force(p, f.lambda, f.dT) - f.target;
+}
+
+} // namespace
+
+KineticsEngine::KineticsEngine(ElementModel model, std::span<const double> diameters_m, KineticsSettings settings,
+                               std::size_t pool_capacity, double t_start_s)
+    : model_(std::move(model)), settings_(settings), time_(t_start_s) {
+    const std::size_t n = diameters_m.size();
+    if (!(settings_.rtol > 0.0) || !(settings_.atol_lambda > 0.0) || !(settings_.atol_dT_K > 0.0))
+        throw InputError("kinetics: tolerances must be positive");
+    if (settings_.max_internal_steps < 1) throw InputError("kinetics: max_internal_steps must be at least 1");
+    const auto bracket = thermo::pressure_search_bracket(model_.material());
+    p_search_lo_ = std::max(bracket.lo_Pa, kRestBandFloor_Pa);
+    p_search_hi_ = bracket.hi_Pa;
+    lambda_.assign(n, model_.bounds().initial);
+    dT_irr_.assign(n, 0.0);
+    tau_s_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!(diameters_m[i] > 0.0) || !std::isfinite(diameters_m[i]))
+            throw InputError(fmt::format("kinetics: element {} has diameter {} m; it must be positive", i, diameters_m[i]));
+        tau_s_[i] = model_.relaxation_time(diameters_m[i]);
+    }
+    p_last_end_.assign(n, std::numeric_limits<double>::quiet_NaN());  // NaN: classify at the first step
+    branch_.assign(n, Branch::Frozen);
+    band_.assign(n, Band{kInf, -kInf});
+    solver_of_.assign(n, kNoSolver);
+    const std::size_t cap = pool_capacity ? pool_capacity : std::min<std::size_t>(n, 1024);
+    solvers_.reserve(cap);
+    free_.reserve(cap);
+    for (std::size_t s = 0; s < cap; ++s) {
+        solvers_.push_back(std::make_unique<CvodeElementSolver>(ctx_.get(), settings_));
+        free_.push_back(static_cast<std::int32_t>(cap - 1 - s));
+    }
+    numerics::disable_gsl_abort();  // GSL failures come back as return codes, checked below
+    brent_ = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    if (!brent_) throw SolverError("kinetics: GSL could not allocate a Brent solver");
+}
+
+KineticsEngine::~KineticsEngine() {
+    if (brent_) gsl_root_fsolver_free(brent_);
+}
+
+std::size_t KineticsEngine::bytes_per_element() const {
+    return 4 * sizeof(double) + sizeof(Branch) + sizeof(Band) + sizeof(std::int32_t);
+}
+
+void KineticsEngine::set_state(std::size_t i, double lambda, double dT_irr_K) {
+    lambda_.at(i) = lambda;
+    dT_irr_[i] = dT_irr_K;
+    band_[i] = Band{kInf, -kInf};
+    p_last_end_[i] = std::numeric_limits<double>::quiet_NaN();
+    release_solver(i);
+}
+
+void KineticsEngine::release_solver(std::size_t i) {
+    if (solver_of_[i] == kNoSolver) return;
+    free_.push_back(solver_of_[i]);  // capacity reserved for the whole pool: never reallocates
+    solver_of_[i] = kNoSolver;
+}
+
+KineticsStats KineticsEngine::advance(double dt_s, const StepInputs& in, BranchEventSink* events) {
+    const std::size_t n = size();
+    if (!(dt_s > 0.0) || !std::isfinite(dt_s))
+        throw SolverError(fmt::format("kinetics: mechanical step must be positive and finite (got {} s)", dt_s));
+    if (in.p_start_Pa.size() != n || in.p_end_Pa.size() != n || in.heating_W_kg.size() != n)
+        throw SolverError(fmt::format("kinetics: step inputs have {}, {}, {} entries for {} elements", in.p_start_Pa.size(),
+                                      in.p_end_Pa.size(), in.heating_W_kg.size(), n));
+    const double t0 = time_, t1 = time_ + dt_s;
+    KineticsStats st;
+    st.element_steps = static_cast<long>(n);
+    const double* P0 = in.p_start_Pa.data();
+    const double* P1 = in.p_end_Pa.data();
+    const double* Q = in.heating_W_kg.data();
+    const Band* B = band_.data();
+    long skipped = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        // Skip path: no heat and a valid rest band containing p at both ends of the step.
+        const double p0 = P0[i], p1 = P1[i];
+        if (Q[i] == 0.0 && p0 >= B[i].lo_Pa && p0 <= B[i].hi_Pa && p1 >= B[i].lo_Pa && p1 <= B[i].hi_Pa) {
+            ++skipped;
+            continue;
+        }
+        step_element(i, t0, t1, p0, p1, Q[i], st, events);
+    }
+    st.skipped += skipped;
+    time_ = t1;
+    totals_ += st;
+    return st;
+}
+
+void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0, double p1, double q,
+                                  KineticsStats& st, BranchEventSink* events) {
+    if (!std::isfinite(p0) || !std::isfinite(p1) || !std::isfinite(q))
+        throw SolverError(fmt::format("kinetics: element {} got a non-finite input at t = {:.6g} ns (p_start = {} Pa, "
+                                      "p_end = {} Pa, q = {} W/kg)",
+                                      i, t0 * 1e9, p0, p1, q));
+    Branch br = branch_[i];
+    bool restart = false;
+    if (p0 != p_last_end_[i]) {
+        // First step, or p jumped since the end of the last step: the branch is whatever dG says now.
+        const double dG = model_.driving_force(p0, lambda_[i], dT_irr_[i]);
+        if (!std::isfinite(dG))
+            throw SolverError(fmt::format("kinetics: element {} at t = {:.6g} ns: dG is not finite at p = {:.6g} GPa "
+                                          "(outside the EOS domain p > {:.6g} GPa?)",
+                                          i, t0 * 1e9, p0 / 1e9, model_.material().min_pressure() / 1e9));
+        const Branch nb = model_.classify(dG);
+        // A switch because p jumped between steps is an event; the first classification (no previous step) is not.
+        if (nb != br && events && !std::isnan(p_last_end_[i]))
+            events->on_event({i, t0, p0, lambda_[i], dT_irr_[i], br, nb, false});
+        br = nb;
+        restart = true;
+    }
+    branch_[i] = br;
+    p_last_end_[i] = p1;
+    if (q == 0.0 && model_.kinetics_at_rest(br, lambda_[i])) {
+        Band& b = band_[i];
+        if (!(b.lo_Pa <= b.hi_Pa)) {
+            b = rest_band(br, lambda_[i], dT_irr_[i], p0);
+            ++st.band_solves;
+            release_solver(i);
+        }
+        if (p0 >= b.lo_Pa && p0 <= b.hi_Pa && p1 >= b.lo_Pa && p1 <= b.hi_Pa) {
+            ++st.skipped;
+            return;
+        }
+    }
+    band_[i] = Band{kInf, -kInf};
+    integrate(i, t0, t1, p0, p1, q, restart, st, events);
+}
+
+void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, double p1, double q, bool restart,
+                               KineticsStats& st, BranchEventSink* events) {
+    std::int32_t s = solver_of_[i];
+    if (s == kNoSolver) {
+        if (free_.empty())
+            throw SolverError(fmt::format("kinetics: all {} live CVODE solvers are in use at t = {:.6g} ns (element {} "
+                                          "needs one); construct the engine with a larger pool capacity",
+                                          solvers_.size(), t0 * 1e9, i));
+        s = free_.back();
+        free_.pop_back();
+        solver_of_[i] = s;
+        restart = true;
+    }
+    CvodeElementSolver& sol = *solvers_[static_cast<std::size_t>(s)];
+    ElementOde& ode = sol.ode();
+    ode.model = &model_;
+    ode.branch = branch_[i];
+    ode.tau_s = tau_s_[i];
+    ode.q_W_kg = q;
+    ode.t0_s = t0;
+    ode.p0_Pa = p0;
+    ode.pdot_Pa_s = (p1 - p0) / (t1 - t0);
+    if (restart || settings_.reinit_every_step) sol.restart(t0, lambda_[i], dT_irr_[i], st);
+    ++st.integrated;
+    double t = t0;
+    for (int roots = 0;; ++roots) {
+        const int flag = sol.advance(t1, t);
+        if (flag == CV_ROOT_RETURN) {
+            if (roots >= kMaxRootsPerStep)
+                throw SolverError(fmt::format("kinetics: element {} switched branch more than {} times in one step at "
+                                              "t = {:.9g} ns (chattering at a threshold)",
+                                              i, kMaxRootsPerStep, t * 1e9));
+            ++st.root_events;
+            const auto dirs = sol.roots_found();
+            const Branch from = ode.branch;
+            double lam = sol.lambda();
+            const double dT = sol.dT_irr();
+            // The root is reported just past the crossing, so dG is already on the new side; the crossing
+            // direction decides exact ties.
+            Branch to = model_.classify(model_.driving_force(ode.pressure(t), lam, dT));
+            if (dirs[0] != 0) to = dirs[0] > 0 ? Branch::Forward : Branch::Frozen;
+            if (dirs[1] != 0) to = dirs[1] < 0 ? Branch::Reverse : Branch::Frozen;
+            const bool bound = dirs[2] != 0;
+            // lambda reached the bound its branch drives to: it stops there (Eq. 11 bounds). The root is located
+            // to CVODE's root tolerance, so this moves lambda by no more than the integration error.
+            if (bound) lam = from == Branch::Forward ? model_.bounds().max : model_.bounds().min;
+            if (events) events->on_event({i, t, ode.pressure(t), lam, dT, from, to, bound});
+            ode.branch = to;
+            sol.restart(t, lam, dT, st);
+            if (t >= t1) break;
+            continue;
+        }
+        if (flag < 0) fail(i, t, ode.pressure(t), sol, flag);
+        break;  // CV_TSTOP_RETURN / CV_SUCCESS: t == t1
+    }
+    lambda_[i] = sol.lambda();
+    dT_irr_[i] = sol.dT_irr();
+    branch_[i] = ode.branch;
+    sol.harvest(st);
+}
+
+double KineticsEngine::solve_threshold(double lambda, double dT, double dG_target, double lo, double hi, bool& found) {
+    ThresholdFunction f{&model_, lambda, dT, dG_target};
+    found = false;
+    const double flo = threshold_residual(lo, &f), fhi = threshold_residual(hi, &f);
+    if (!std::isfinite(flo) || !std::isfinite(fhi) || (flo > 0.0) == (fhi > 0.0)) return 0.0;
+    if (flo == 0.0 || fhi == 0.0) {
+        found = true;
+        return flo == 0.0 ? lo : hi;
+    }
+    gsl_function F{&threshold_residual, &f};
+    if (gsl_root_fsolver_set(brent_, &F, lo, hi) != GSL_SUCCESS) return 0.0;
+    for (int it = 0; it < 200; ++it) {
+        if (gsl_root_fsolver_iterate(brent_) != GSL_SUCCESS) return 0.0;
+        const double a = gsl_root_fsolver_x_lower(brent_), b = gsl_root_fsolver_x_upper(brent_);
+        if (gsl_root_test_interval(a, b, kBandMarginAbs_Pa * 1e-3, kBandRelTol) == GSL_SUCCESS) {
+            found = true;
+            return gsl_root_fsolver_root(brent_);
+        }
+    }
+    return 0.0;
+}
+
+// The pressure interval around p_inside in which an element at rest with (lambda, dT) keeps its branch.
+// dG(p, T_r(p, lambda) + dT) increases with p between kRestBandFloor_Pa and the bracket top (tested in
+// tests/kinetics), so each threshold is crossed at one pressure. A threshold that cannot be bracketed leaves that side open up to the
+// bracket end; outside the bracket the element takes the slow path, which checks the EOS domain.
+KineticsEngine::Band KineticsEngine::rest_band(Branch b, double lambda, double dT, double p_inside) {
+    const auto inward = [](double p_edge, bool lower) {
+        const double m = kBandMarginRel * std::abs(p_edge) + kBandMarginAbs_Pa;
+        return lower ? p_edge + m : p_edge - m;
+    };
+    bool found = false;
+    Band band{p_search_lo_, p_search_hi_};
+    if (!(p_inside > p_search_lo_ && p_inside < p_search_hi_)) return Band{kInf, -kInf};
+    if (b == Branch::Frozen || b == Branch::Reverse) {
+        // Upper edge: where the element would leave its branch with rising p.
+        const double target = b == Branch::Frozen ? model_.dG_forward() : model_.dG_reverse();
+        const double p = solve_threshold(lambda, dT, target, p_inside, p_search_hi_, found);
+        if (found) band.hi_Pa = inward(p, false);
+    }
+    if (b == Branch::Frozen || b == Branch::Forward) {
+        const double target = b == Branch::Frozen ? model_.dG_reverse() : model_.dG_forward();
+        const double p = solve_threshold(lambda, dT, target, p_search_lo_, p_inside, found);
+        if (found) band.lo_Pa = inward(p, true);
+    }
+    return band;
+}
+
+void KineticsEngine::fail(std::size_t i, double t, double p, const CvodeElementSolver& s, int flag) const {
+    char* name = CVodeGetReturnFlagName(flag);
+    const std::string flag_name = name ? name : std::to_string(flag);
+    std::free(name);
+    const double lam = s.lambda(), dT = s.dT_irr();
+    const double T = model_.temperature(p, lam, dT);
+    const double dG = model_.gibbs_difference(p, T);
+    throw SolverError(fmt::format("kinetics: CVODE failed on element {} at t = {:.9g} ns ({}: {}); state lambda = {:.9g}, "
+                                  "dT_irr = {:.6g} K, p = {:.6g} GPa, T = {:.6g} K, dG = {:.6g} J/g, branch {}, "
+                                  "tau = {:.6g} ns, q = {:.6g} W/kg",
+                                  i, t * 1e9, flag_name, s.last_error()[0] ? s.last_error() : "no message", lam, dT,
+                                  p / 1e9, T, dG / 1e3, branch_name(s.ode().branch), s.ode().tau_s * 1e9, s.ode().q_W_kg));
+}
+
+} // namespace shockdem::kinetics

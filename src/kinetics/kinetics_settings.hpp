@@ -1,0 +1,57 @@
+#pragma once
+// Integrator settings and run statistics of the kinetics engine. Defaults are justified in docs/model.md §4.
+#include <cstddef>
+
+namespace shockdem::kinetics {
+
+struct KineticsSettings {
+    // CVODE relative tolerance on (lambda, dT_irr) and absolute tolerances per component.
+    // rtol = 1e-6: lambda to ~1e-6 moves an element radius (Eq. 12) by ~3e-8 relative and dG (through T_r) by
+    // ~1e-5 J/g, three orders below anything the DEM resolves. atol_lambda = rtol x 1e-3: the relative accuracy
+    // then holds down to the second-order start value lambda = 0.001 (below it the absolute floor would
+    // dominate and, since the logistic law carries relative errors unchanged, set the final error); a first-order
+    // element starting at lambda = 0 needs an absolute floor in any case. atol_dT = rtol x 1 K.
+    double rtol = 1.0e-6;
+    double atol_lambda = 1.0e-9;
+    double atol_dT_K = 1.0e-6;
+    // Internal steps allowed for one element over one mechanical step (CVodeSetMaxNumSteps). Exceeding it is a
+    // CVODE failure reported with the element's state, never a silent clamp.
+    long max_internal_steps = 5000;
+    // Study switch for benchmarks only: re-initialise every integrated element's solver at every mechanical
+    // step (what engineering-notes.md measured as ~7x slower and less accurate). Off in the engine's design.
+    bool reinit_every_step = false;
+};
+
+// Counters for one call of KineticsEngine::advance (or their totals over a run).
+struct KineticsStats {
+    long element_steps = 0;        // elements x mechanical steps seen
+    long integrated = 0;           // element-steps that went through CVODE
+    long skipped = 0;              // element-steps on the skip path (right-hand side exactly zero over the step)
+    long internal_steps = 0;       // CVODE internal steps
+    long rhs_evals = 0;            // right-hand-side evaluations
+    long jacobian_evals = 0;       // analytic Jacobian evaluations
+    long root_evals = 0;           // root (switching) function evaluations
+    long root_events = 0;          // branch switches and lambda bounds located by CVODE root finding
+    long reinits = 0;              // CVodeReInit calls (activation, branch switch, pressure jump)
+    long error_test_failures = 0;  // CVODE local error test failures (recovered by step reduction)
+    long nonlinear_failures = 0;   // CVODE Newton convergence failures (recovered by step reduction)
+    long band_solves = 0;          // frozen-band pressure solves (once per element that comes to rest)
+
+    KineticsStats& operator+=(const KineticsStats& o) {
+        element_steps += o.element_steps;
+        integrated += o.integrated;
+        skipped += o.skipped;
+        internal_steps += o.internal_steps;
+        rhs_evals += o.rhs_evals;
+        jacobian_evals += o.jacobian_evals;
+        root_evals += o.root_evals;
+        root_events += o.root_events;
+        reinits += o.reinits;
+        error_test_failures += o.error_test_failures;
+        nonlinear_failures += o.nonlinear_failures;
+        band_solves += o.band_solves;
+        return *this;
+    }
+};
+
+} // namespace shockdem::kinetics

@@ -1,0 +1,65 @@
+#include "run/build_simulation.hpp"
+
+namespace shockdem::run {
+
+dem::SimulationParams simulation_params(const io::Deck& d) {
+    dem::SimulationParams p;
+    p.bond_law.kind = d.bond_law.model == io::BondLawKind::UniaxialTabulated ? dem::BondLawKind::UniaxialTabulated
+                                                                             : dem::BondLawKind::HydrostaticMurnaghan;
+    p.bond_law.calibration_angle_deg = d.bond_law.calibration == io::CalibrationOrientation::RowsAlongY ? 30.0 : 0.0;
+    p.damping_fraction = d.bond_law.damping_ratio;
+    p.courant = d.run.courant;
+    p.bond_break_strain = d.bond_law.break_strain.value_or(0.0);
+    if (d.boundary.left == io::LeftBoundary::Wall) {
+        p.wall.kind = d.boundary.wall == io::WallKind::Reflecting ? dem::WallKind::Reflecting : dem::WallKind::Mirror;
+        p.wall.x = 0.0;
+    }
+    if (d.boundary.left == io::LeftBoundary::Piston) {
+        // The piston drives the leftmost body (the flyer) at a prescribed velocity: an infinitely heavy flyer.
+        p.piston.enabled = true;
+        p.piston.body = 0;
+        p.piston.vx = d.boundary.piston_speed_m_s;
+    }
+    return p;
+}
+
+BuiltSimulation build_simulation(const io::Deck& d) {
+    const thermo::Phase& phase = d.material.initial_phase();
+    BuiltSimulation b;
+    b.rho0_kg_m3 = phase.data().rho0_kg_m3;
+    b.impact_speed_m_s = d.geometry.impact_speed_m_s;
+    const double T0 = d.material.data.material.T0_K;
+    dem::Configuration config;
+    if (d.geometry.setup == io::SetupKind::FlyerPlate) {
+        dem::FlyerPlateParams fp;
+        fp.flyer_length = d.geometry.flyer_length_m;
+        fp.target_length = d.geometry.target_length_m;
+        fp.width = d.geometry.width_m;
+        fp.diameter = d.geometry.element_diameter_m;
+        fp.angle_deg = d.geometry.lattice_angle_deg;
+        fp.impact_speed = d.boundary.left == io::LeftBoundary::Piston ? d.boundary.piston_speed_m_s : d.geometry.impact_speed_m_s;
+        fp.thickness = d.geometry.thickness_m;
+        fp.density = b.rho0_kg_m3;
+        fp.temperature_K = T0;
+        config = dem::build_flyer_plate(fp);
+        b.analysed_body = 1;
+    } else {
+        dem::WallImpactParams wp;
+        wp.length = d.geometry.body_length_m;
+        wp.width = d.geometry.width_m;
+        wp.diameter = d.geometry.element_diameter_m;
+        wp.angle_deg = d.geometry.lattice_angle_deg;
+        wp.impact_speed = d.geometry.impact_speed_m_s;
+        wp.thickness = d.geometry.thickness_m;
+        wp.density = b.rho0_kg_m3;
+        wp.temperature_K = T0;
+        config = dem::build_wall_impact(wp);
+        b.analysed_body = 0;
+    }
+    dem::BondLawMaterial m;
+    m.parent = phase.eos();  // transition off: the bodies stay in their initial phase
+    b.sim = std::make_unique<dem::Simulation>(std::move(config), m, simulation_params(d));
+    return b;
+}
+
+} // namespace shockdem::run

@@ -1,0 +1,236 @@
+#include "run/runner.hpp"
+
+#include "core/error.hpp"
+#include "io/checkpoint_archive.hpp"
+#include "io/hdf5_snapshot_writer.hpp"
+#include "io/timeseries_writer.hpp"
+#include "run/build_simulation.hpp"
+#include "run/checkpoint.hpp"
+#include "run/progress.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+namespace shockdem::run {
+namespace {
+
+const std::vector<std::string> kSeriesColumns = {"step",      "time_s",         "kinetic_J",     "potential_J",
+                                                 "dissipated_J", "piston_work_J", "total_energy_J", "px_kg_m_s",
+                                                 "py_kg_m_s", "broken_bonds"};
+
+std::vector<double> series_row(const dem::Simulation& sim) {
+    const dem::Totals t = sim.totals();
+    return {static_cast<double>(sim.step_index()), sim.time(), t.kinetic, t.potential, t.dissipated, t.piston_work,
+            t.energy(), t.px, t.py, static_cast<double>(sim.broken_bonds())};
+}
+
+// Everything a snapshot writes, computed once from the simulation.
+struct SnapshotFields {
+    dem::ElementDiagnostics diag;
+    std::vector<double> density;
+    analysis::Profile all, analysed;
+};
+
+SnapshotFields snapshot_fields(const dem::Simulation& sim, std::int32_t analysed_body, double bin_m) {
+    SnapshotFields f;
+    // The const overload: output must not change the state (Particles::pressure belongs to the coupling).
+    f.diag = sim.element_diagnostics();
+    const auto& p = sim.particles();
+    const std::size_t n = p.size();
+    f.density.resize(n);
+    for (std::size_t i = 0; i < n; ++i) f.density[i] = p.mass[i] / (p.cell_area[i] * f.diag.J[i] * sim.thickness());
+    const analysis::ElementColumns cols{p.x, p.vx, p.mass, f.diag.sxx, f.density, f.diag.pressure};
+    f.all = analysis::bin_along_x(cols, bin_m, sim.time());
+    std::unique_ptr<bool[]> mask(new bool[n]);
+    for (std::size_t i = 0; i < n; ++i) mask[i] = p.body[i] == analysed_body;
+    f.analysed = analysis::bin_along_x(cols, bin_m, sim.time(), std::span<const bool>(mask.get(), n));
+    return f;
+}
+
+void add_profile(std::vector<io::NamedArray>& out, const std::string& prefix, const analysis::Profile& p) {
+    out.push_back({prefix + "x_m", p.x_m});
+    out.push_back({prefix + "count", p.count});
+    out.push_back({prefix + "up_m_s", p.up_m_s});
+    out.push_back({prefix + "sigma_xx_Pa", p.sigma_xx_Pa});
+    out.push_back({prefix + "density_kg_m3", p.density_kg_m3});
+    out.push_back({prefix + "pressure_Pa", p.pressure_Pa});
+}
+
+void write_snapshot(io::SnapshotSeries& series, const dem::Simulation& sim, const SnapshotFields& f) {
+    const auto& p = sim.particles();
+    io::SnapshotData s;
+    s.time_s = sim.time();
+    s.step = sim.step_index();
+    s.x = p.x;
+    s.y = p.y;
+    s.vx = p.vx;
+    s.vy = p.vy;
+    s.fields = {{"mass_kg", p.mass},
+                {"radius_m", p.radius},
+                {"lambda", p.lambda},
+                {"temperature_K", p.temperature},
+                {"pressure_Pa", f.diag.pressure},
+                {"sigma_xx_Pa", f.diag.sxx},
+                {"sigma_yy_Pa", f.diag.syy},
+                {"sigma_xy_Pa", f.diag.sxy},
+                {"J", f.diag.J},
+                {"density_kg_m3", f.density},
+                {"dissipated_energy_J", p.dissipated_energy},
+                {"dissipated_power_W", p.dissipated_power}};
+    std::vector<std::int64_t> body(p.body.begin(), p.body.end()), grain(p.grain.begin(), p.grain.end());
+    s.int_fields = {{"id", p.id}, {"body", body}, {"grain", grain}};
+    add_profile(s.profile, "profile/", f.all);
+    add_profile(s.profile, "profile_analysed/", f.analysed);
+    series.write(s);
+}
+
+void write_checkpoint(const std::filesystem::path& file, dem::Simulation& sim, RunCounters& c) {
+    io::CheckpointWriter w(file);
+    serialize(w, sim, c);
+    w.commit();
+}
+
+void write_deck_copy(const io::Deck& deck, const std::filesystem::path& out) {
+    std::ofstream f(out / "deck.toml");
+    f << "# deck " << deck.file << " as run";
+    for (const auto& o : deck.overrides) f << "\n# --set " << o << " (applied on top of the text below)";
+    f << "\n" << deck.text;
+}
+
+} // namespace
+
+std::int64_t total_steps(const io::Deck& deck, double dt) {
+    // The run ends at the step nearest end_time, the same rounding as the snapshot schedule, so a run to a
+    // snapshot time ends exactly on that snapshot (and a restart from its checkpoint continues the schedule).
+    return std::max<std::int64_t>(1, std::llround(deck.run.end_time_s / dt));
+}
+
+std::vector<std::int64_t> snapshot_steps(const io::Deck& deck, double dt) {
+    const std::int64_t n = total_steps(deck, dt);
+    std::vector<std::int64_t> s;
+    for (std::int64_t k = 0;; ++k) {
+        const std::int64_t step = std::llround(static_cast<double>(k) * deck.run.snapshot_interval_s / dt);
+        if (step >= n) break;
+        if (s.empty() || step > s.back()) s.push_back(step);
+    }
+    s.push_back(n);
+    return s;
+}
+
+RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
+    BuiltSimulation built = build_simulation(deck);
+    dem::Simulation& sim = *built.sim;
+    RunCounters counters;
+    counters.deck_text = deck.text;
+    const std::size_t n_particles = sim.particles().size();
+    if (opt.restart_from) {
+        io::CheckpointReader r(*opt.restart_from);
+        serialize(r, sim, counters);
+        if (counters.format != kCheckpointFormat)
+            throw InputError(fmt::format("{}: checkpoint format {} (this shockdem reads format {})", r.file_name(),
+                                         counters.format, kCheckpointFormat));
+        if (sim.particles().size() != n_particles)
+            throw InputError(fmt::format("{}: checkpoint has {} elements but the deck builds {}: not this deck's run",
+                                         r.file_name(), sim.particles().size(), n_particles));
+        sim.state_restored();
+    }
+    const double dt = sim.dt();
+    const std::int64_t n_total = total_steps(deck, dt);
+    const std::vector<std::int64_t> snaps = snapshot_steps(deck, dt);
+    const double bin = deck.run.profile_bin_m;
+
+    RunResult res;
+    res.particles = n_particles;
+    res.dt_s = dt;
+    res.rho0_kg_m3 = built.rho0_kg_m3;
+    res.impact_speed_m_s = built.impact_speed_m_s;
+    res.wave_speed_m_s = sim.wave_speed();
+    res.initial = sim.totals();
+
+    const bool files = !opt.out_dir.empty();
+    std::unique_ptr<io::SnapshotSeries> series;
+    std::unique_ptr<io::TimeSeriesWriter> ts;
+    const std::filesystem::path ckpt = opt.out_dir / "checkpoint.h5";
+    if (files) {
+        std::filesystem::create_directories(opt.out_dir);
+        write_deck_copy(deck, opt.out_dir);
+        series = std::make_unique<io::SnapshotSeries>(opt.out_dir, "particles");
+        const auto ts_file = opt.out_dir / "timeseries.csv";
+        if (opt.restart_from) {
+            // Re-index the earlier run's snapshots when they are in this directory (else start a new index).
+            if (std::filesystem::exists(series->file_of(0))) {
+                series->resume(static_cast<std::size_t>(counters.snapshots_written));
+                // The earlier run's end-of-run snapshot is dropped unless this run's schedule has it too.
+                const auto& idx = series->index();
+                if (!idx.empty() && !std::binary_search(snaps.begin(), snaps.end(), static_cast<std::int64_t>(idx.back().step)))
+                    series->drop_last();
+            }
+            ts = std::make_unique<io::TimeSeriesWriter>(
+                std::filesystem::exists(ts_file)
+                    ? io::TimeSeriesWriter::resume(ts_file, kSeriesColumns, sim.step_index(), deck.run.timeseries_every_steps)
+                    : io::TimeSeriesWriter(ts_file, kSeriesColumns));
+        } else {
+            ts = std::make_unique<io::TimeSeriesWriter>(ts_file, kSeriesColumns);
+        }
+    }
+    // Index into the schedule of the next snapshot to take: the first scheduled step after the current one
+    // (at the current one for a fresh run).
+    auto next_snapshot = static_cast<std::size_t>(
+        opt.restart_from ? std::upper_bound(snaps.begin(), snaps.end(), sim.step_index()) - snaps.begin() : 0);
+    std::size_t taken = 0;
+    auto take_snapshot = [&] {
+        SnapshotFields f = snapshot_fields(sim, built.analysed_body, bin);
+        if (files) {
+            write_snapshot(*series, sim, f);
+            counters.snapshots_written = static_cast<std::int64_t>(series->size());
+        }
+        res.analysed_profiles.push_back(std::move(f.analysed));
+        ++next_snapshot;
+        ++taken;
+    };
+    if (!opt.restart_from) {
+        if (ts) ts->append(series_row(sim));
+        take_snapshot();
+    }
+
+    ProgressReporter progress(sim.step_index(), n_total, n_particles, static_cast<double>(deck.run.progress_every_s),
+                              opt.quiet, opt.progress ? *opt.progress : std::cerr);
+    const std::int64_t first_step = sim.step_index();
+    const std::int64_t ts_every = deck.run.timeseries_every_steps, ck_every = deck.run.checkpoint_every_steps;
+    bool checkpoint_current = false;
+    while (sim.step_index() < n_total) {
+        const std::int64_t s = sim.step_index();
+        std::int64_t next = n_total;
+        if (next_snapshot < snaps.size()) next = std::min(next, snaps[next_snapshot]);
+        next = std::min(next, (s / ts_every + 1) * ts_every);
+        if (ck_every > 0) next = std::min(next, (s / ck_every + 1) * ck_every);
+        // Keep progress lines coming on long stretches without events.
+        next = std::min(next, s + std::max<std::int64_t>(1, 2000000 / static_cast<std::int64_t>(std::max<std::size_t>(1, n_particles))));
+        sim.advance(next - s);
+        const std::int64_t now = sim.step_index();
+        checkpoint_current = false;
+        if (ts && (now % ts_every == 0 || now == n_total)) ts->append(series_row(sim));
+        if (next_snapshot < snaps.size() && now == snaps[next_snapshot]) take_snapshot();
+        if (files && ck_every > 0 && now % ck_every == 0) {
+            write_checkpoint(ckpt, sim, counters);
+            checkpoint_current = true;
+        }
+        progress.update(now, sim.time());
+    }
+    if (files && !checkpoint_current) write_checkpoint(ckpt, sim, counters);
+    progress.finish(sim.step_index(), sim.time());
+    res.final = sim.totals();
+    res.steps = sim.step_index() - first_step;
+    res.final_step = sim.step_index();
+    res.final_time_s = sim.time();
+    res.wall_s = progress.elapsed_s();
+    res.particle_steps_per_s = progress.particle_steps_per_s(sim.step_index());
+    res.snapshots = taken;
+    return res;
+}
+
+} // namespace shockdem::run

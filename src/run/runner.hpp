@@ -1,0 +1,51 @@
+#pragma once
+// `shockdem run`: builds the simulation a deck describes, steps it to end_time and writes its output:
+//   <out>/particles_NNNNNN.h5 + particles.xdmf   snapshots (all per-element fields, stable ids) and their
+//                                                1D profiles (/profile: all elements; /profile_analysed:
+//                                                the body the shock runs into)
+//   <out>/timeseries.csv                         energies and momentum every timeseries_every steps
+//   <out>/checkpoint.h5                          every checkpoint_every steps and at the end
+//   <out>/deck.toml                              the deck as run (with the --set overrides noted)
+// A run continued with restart_from is bit-identical to an uninterrupted one.
+#include "analysis/profile.hpp"
+#include "dem/diagnostics.hpp"
+#include "io/deck.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <vector>
+
+namespace shockdem::run {
+
+struct RunOptions {
+    std::filesystem::path out_dir;                 // empty: no files at all (in-memory run, e.g. hugoniot)
+    std::optional<std::filesystem::path> restart_from;
+    bool quiet = false;
+    std::ostream* progress = nullptr;              // default std::cerr
+};
+
+struct RunResult {
+    std::vector<analysis::Profile> analysed_profiles;  // one per snapshot, the analysed body only
+    dem::Totals initial, final;
+    std::int64_t steps = 0;          // steps taken by this invocation
+    std::int64_t final_step = 0;
+    double dt_s = 0.0;
+    double final_time_s = 0.0;
+    std::size_t particles = 0;
+    double rho0_kg_m3 = 0.0;
+    double impact_speed_m_s = 0.0;
+    double wave_speed_m_s = 0.0;     // small-strain c_L of the lattice
+    double wall_s = 0.0;
+    double particle_steps_per_s = 0.0;
+    std::size_t snapshots = 0;
+};
+
+RunResult run_deck(const io::Deck& deck, const RunOptions& opt);
+
+// Step at which snapshot k is taken (k = 0 at step 0; the last at the final step) and the number of steps.
+std::int64_t total_steps(const io::Deck& deck, double dt);
+std::vector<std::int64_t> snapshot_steps(const io::Deck& deck, double dt);
+
+} // namespace shockdem::run

@@ -1,0 +1,174 @@
+// `shockdem run` and `shockdem hugoniot` through the binary: bad decks exit 2 with one precise line, the run
+// writes its outputs, and N + M steps == N steps, checkpoint, restart, M steps, bit for bit.
+#include "io/hdf5_file.hpp"
+#include "run_cli.hpp"
+
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using shockdem::test::count_lines;
+using shockdem::test::run_shockdem;
+using shockdem::test::slurp;
+
+namespace {
+
+const std::string kSource = SHOCKDEM_SOURCE_DIR;
+const std::string kFlyer = kSource + "/cases/flyer_alpha.toml";
+// The study's flyer deck shrunk to test size: 200 um flyer, 400 um target (~2300 elements... x 3 rows).
+const std::string kSmall = " --set geometry.flyer_length=200um --set geometry.target_length=400um "
+                           "--set run.snapshot_interval=10ns --set run.checkpoint_every=0 --quiet";
+
+std::filesystem::path scratch(const std::string& name) {
+    const auto d = std::filesystem::temp_directory_path() / ("shockdem_test_cli_run_" + std::to_string(::getpid())) / name;
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+    return d;
+}
+
+std::string write_deck(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+    const auto p = dir / name;
+    std::ofstream(p) << text;
+    return p.string();
+}
+
+// The shipped flyer deck with one line replaced (or appended under [geometry]).
+std::string flyer_with(const std::string& from, const std::string& to) {
+    std::string t = slurp(kFlyer);
+    const auto pos = t.find(from);
+    REQUIRE(pos != std::string::npos);
+    t.replace(pos, from.size(), to);
+    if (const auto m = t.find("../materials/iron.toml"); m != std::string::npos)
+        t.replace(m, 22, kSource + "/materials/iron.toml");
+    return t;
+}
+
+void expect_input_error(const std::string& args, const std::string& fragment) {
+    INFO("shockdem " << args);
+    const auto r = run_shockdem(args);
+    CHECK(r.exit_code == 2);
+    CHECK(count_lines(r.err) == 1);
+    CHECK_THAT(r.err, Catch::Contains(fragment));
+}
+
+} // namespace
+
+TEST_CASE("bad decks exit 2 with file, line and key", "[cli][run][errors]") {
+    const auto dir = scratch("bad_decks");
+    const std::string unknown =
+        write_deck(dir, "unknown.toml", flyer_with("impact_speed = \"500 m/s\"", "impact_speed = \"500 m/s\"\nimpact_sped = 1"));
+    expect_input_error("run " + unknown, unknown + ":21:1: unknown key 'geometry.impact_sped'");
+    const std::string unit = write_deck(dir, "unit.toml", flyer_with("element_diameter = \"9 um\"", "element_diameter = \"9 m/s\""));
+    expect_input_error("run " + unit, unit + ":14:20: key 'geometry.element_diameter'");
+    expect_input_error("run " + unit, "length");
+    const std::string neg = write_deck(dir, "neg.toml", flyer_with("element_diameter = \"9 um\"", "element_diameter = \"-9 um\""));
+    expect_input_error("run " + neg, neg + ":14:20: key 'geometry.element_diameter': element diameter must be positive");
+    expect_input_error("run " + dir.string() + "/absent.toml", "absent.toml: cannot open deck");
+    const std::string mat = write_deck(dir, "mat.toml", flyer_with("../materials/iron.toml", "/nonexistent/iron.toml"));
+    expect_input_error("run " + mat, "key 'material.file': material file '/nonexistent/iron.toml' not found");
+    expect_input_error("run " + kFlyer + " --set run.courant=2", "--set run.courant=2: key 'run.courant'");
+    expect_input_error("hugoniot " + kFlyer + " --speeds 100,abc", "--speeds: 'abc' is not a number");
+    expect_input_error("hugoniot " + kFlyer + " --speeds 300:100:50", "'to' is below 'from'");
+}
+
+TEST_CASE("a corrupted or missing restart file exits 2 naming the file", "[cli][run][errors]") {
+    const auto dir = scratch("bad_restart");
+    const std::string junk = (dir / "junk.h5").string();
+    std::ofstream(junk) << "not a checkpoint";
+    expect_input_error("run " + kFlyer + kSmall + " --out " + dir.string() + "/o --restart " + junk,
+                       junk + ": not an HDF5 file");
+    expect_input_error("run " + kFlyer + kSmall + " --out " + dir.string() + "/o --restart " + dir.string() + "/none.h5",
+                       "none.h5: no such file");
+    // A valid HDF5 file that is not a checkpoint.
+    {
+        auto f = shockdem::io::h5::File::create(dir / "other.h5");
+        const double v = 1.0;
+        f.write<double>("/v", std::span<const double>(&v, 1));
+    }
+    expect_input_error("run " + kFlyer + kSmall + " --out " + dir.string() + "/o --restart " + (dir / "other.h5").string(),
+                       "not a shockdem checkpoint");
+}
+
+TEST_CASE("run writes snapshots, XDMF, profiles, time series and a checkpoint", "[cli][run]") {
+    const auto dir = scratch("outputs");
+    const auto r = run_shockdem("run " + kFlyer + kSmall + " --set run.end_time=30ns --out " + dir.string());
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.err.empty());  // --quiet
+    for (const char* f : {"particles.xdmf", "particles_000000.h5", "particles_000003.h5", "timeseries.csv", "checkpoint.h5",
+                          "deck.toml"})
+        CHECK(std::filesystem::exists(dir / f));
+    CHECK_FALSE(std::filesystem::exists(dir / "particles_000004.h5"));  // 0, 10, 20, 30 ns
+    auto f = shockdem::io::h5::File::open_read(dir / "particles_000003.h5");
+    const auto ids = f.read<std::int64_t>("/particles/id");
+    const auto x = f.read<double>("/particles/xy");
+    CHECK(x.size() == 2 * ids.size());
+    const auto up = f.read<double>("/profile_analysed/up_m_s");
+    const auto px = f.read<double>("/profile_analysed/x_m");
+    REQUIRE(up.size() == px.size());
+    // Target only: bins behind the shock move at the symmetric-impact velocity 250 m/s, the rest at 0.
+    double umax = 0;
+    for (double u : up)
+        if (u == u) umax = std::max(umax, u);
+    CHECK(umax == Approx(250.0).epsilon(0.2));  // ringing behind a damped lattice shock: within 20 %
+}
+
+TEST_CASE("restart is bit-identical: N + M steps == N, checkpoint, restart, M", "[cli][run][restart]") {
+    const auto dir = scratch("restart");
+    const std::string a = (dir / "continuous").string(), b = (dir / "restarted").string();
+    const auto r1 = run_shockdem("run " + kFlyer + kSmall + " --set run.end_time=40ns --out " + a);
+    REQUIRE(r1.exit_code == 0);
+    const auto r2 = run_shockdem("run " + kFlyer + kSmall + " --set run.end_time=20ns --out " + b);
+    REQUIRE(r2.exit_code == 0);
+    const auto r3 = run_shockdem("run " + kFlyer + kSmall + " --set run.end_time=40ns --out " + b + " --restart " + b +
+                                 "/checkpoint.h5");
+    INFO(r3.err);
+    REQUIRE(r3.exit_code == 0);
+    auto fa = shockdem::io::h5::File::open_read(a + "/checkpoint.h5");
+    auto fb = shockdem::io::h5::File::open_read(b + "/checkpoint.h5");
+    CHECK(fa.read<std::int64_t>("/step") == fb.read<std::int64_t>("/step"));
+    // Every dataset of the checkpoint (all the state the mechanics names), byte for byte.
+    const auto names = fa.datasets();
+    CHECK(names == fb.datasets());
+    CHECK(names.size() > 20);
+    for (const auto& name : names) {
+        INFO(name);
+        CHECK(fa.read_bytes(name) == fb.read_bytes(name));
+    }
+    // The time series (written %.17g) of the restarted directory equals the continuous one line for line, and
+    // so does the XDMF index (the snapshots before the checkpoint are re-indexed from their files).
+    CHECK(slurp(a + "/timeseries.csv") == slurp(b + "/timeseries.csv"));
+    CHECK(slurp(a + "/particles.xdmf") == slurp(b + "/particles.xdmf"));
+    if (std::system("command -v h5diff >/dev/null 2>&1") == 0) {
+        // Whole last snapshot, every dataset, exact comparison.
+        const std::string cmd = "h5diff -q '" + a + "/particles_000004.h5' '" + b + "/particles_000004.h5'";
+        CHECK(std::system(cmd.c_str()) == 0);
+    }
+}
+
+TEST_CASE("hugoniot prints the issue's columns, one row per speed", "[cli][hugoniot]") {
+    const auto r = run_shockdem("hugoniot " + kFlyer +
+                                " --set geometry.flyer_length=1000um --set geometry.target_length=2000um "
+                                "--set run.end_time=0.3us --set run.snapshot_interval=20ns --speeds 300,600 --format csv --quiet");
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::StartsWith("impact_m_s,waves,up_km_s,sigma_xx_GPa,v_over_v0,us_km_s,w1_us_km_s,w1_up_km_s,"
+                                        "w1_sigma_xx_GPa,w1_v_over_v0\n"));
+    CHECK(count_lines(r.out) == 3);
+    // Symmetric impact of equal plates: the target moves at v/2 behind the shock (momentum conservation); the
+    // measured plateau is a bin average over a ringing, damped lattice: 0.5 %.
+    std::istringstream rows(r.out);
+    std::string line;
+    std::getline(rows, line);
+    for (double v : {300.0, 600.0}) {
+        REQUIRE(std::getline(rows, line));
+        double impact = 0, waves = 0, up = 0;
+        char c1 = 0, c2 = 0;
+        std::istringstream(line) >> impact >> c1 >> waves >> c2 >> up;
+        CHECK(impact == v);
+        CHECK(waves == 1);
+        CHECK(up * 1e3 == Approx(v / 2).epsilon(5e-3));
+    }
+}

@@ -1,0 +1,244 @@
+// The stepper: skin independence, restart, conservation, wall, piston, bond breaking, deformation gradient.
+#include "dem/lattice_response.hpp"
+#include "dem/pair_kernel.hpp"
+#include "dem/simulation.hpp"
+#include "dem_test_material.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <any>
+#include <cmath>
+#include <map>
+#include <string>
+
+using namespace shockdem;
+
+namespace {
+
+constexpr double sqrt3 = 1.7320508075688772;
+
+dem::Configuration small_flyer(double speed = 500.0, std::size_t cols = 60) {
+    dem::FlyerPlateParams fp;
+    fp.density = 7870.0;
+    fp.flyer_length = static_cast<double>(cols) * 0.5 * sqrt3 * 9e-6 + 1e-9;
+    fp.target_length = fp.flyer_length;
+    fp.impact_speed = speed;
+    return dem::build_flyer_plate(fp);
+}
+
+// Stores every state array by name (a checkpoint in memory), or restores them.
+struct MemoryCheckpoint {
+    std::map<std::string, std::any> data;
+    bool reading = false;
+    template <class T>
+    void operator()(const char* name, T& v) {
+        if (reading) v = std::any_cast<T>(data.at(name));
+        else data[name] = v;
+    }
+};
+
+} // namespace
+
+TEST_CASE("forces do not depend on the neighbour skin", "[dem][stepper]") {
+    dem::SimulationParams a, b;
+    a.skin_fraction = 0.05;
+    b.skin_fraction = 0.4;
+    a.damping_fraction = b.damping_fraction = 0.1;
+    dem::Simulation sa(small_flyer(), test::iron_eos(), a), sb(small_flyer(), test::iron_eos(), b);
+    sa.advance(400);
+    sb.advance(400);
+    CHECK(sa.contacts().builds > sb.contacts().builds);
+    // Summation order of contact forces may differ; 1e-9 relative to the largest force bounds round-off
+    // amplified over 400 steps of a nonlinear lattice.
+    double fmax = 0;
+    for (double f : sa.particles().fx) fmax = std::max(fmax, std::abs(f));
+    REQUIRE(fmax > 0);
+    for (std::size_t i = 0; i < sa.particles().size(); ++i) {
+        CHECK(std::abs(sa.particles().fx[i] - sb.particles().fx[i]) < 1e-9 * fmax);
+        CHECK(std::abs(sa.particles().x[i] - sb.particles().x[i]) < 1e-9 * 9e-6);
+    }
+}
+
+TEST_CASE("a run restarted from its state is bit-identical", "[dem][stepper][restart]") {
+    dem::SimulationParams sp;
+    sp.damping_fraction = 0.2;
+    dem::Simulation full(small_flyer(), test::iron_eos(), sp);
+    full.advance(300);
+    dem::Simulation first(small_flyer(), test::iron_eos(), sp);
+    first.advance(170);
+    MemoryCheckpoint ck;
+    first.visit_state(ck);
+    // A fresh simulation (different initial state) takes over the checkpoint.
+    dem::Simulation resumed(small_flyer(100.0), test::iron_eos(), sp);
+    ck.reading = true;
+    resumed.visit_state(ck);
+    resumed.state_restored();
+    resumed.advance(130);
+    REQUIRE(resumed.step_index() == full.step_index());
+    CHECK(resumed.time() == full.time());
+    const auto& p = full.particles();
+    const auto& q = resumed.particles();
+    bool identical = true;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        identical = identical && p.x[i] == q.x[i] && p.y[i] == q.y[i] && p.vx[i] == q.vx[i] && p.vy[i] == q.vy[i] &&
+                    p.fx[i] == q.fx[i] && p.dissipated_energy[i] == q.dissipated_energy[i];
+    CHECK(identical);
+    CHECK(full.totals().dissipated == resumed.totals().dissipated);
+}
+
+TEST_CASE("energy and momentum are conserved in an undamped impact", "[dem][stepper]") {
+    dem::Simulation sim(small_flyer(), test::iron_eos(), dem::SimulationParams{});
+    const auto t0 = sim.totals();
+    sim.advance(400);
+    CHECK(sim.totals().potential > 0.3 * t0.kinetic);  // the impact really happened (0.40 measured)
+    sim.advance(1600);
+    const auto t1 = sim.totals();
+    // Velocity Verlet at Courant 0.1: energy error ~3e-5 of the impact energy (dem.energy measures its order).
+    CHECK(std::abs(t1.energy() - t0.energy()) < 1e-4 * t0.kinetic);
+    // Pair forces are equal and opposite: momentum to round-off (N eps |p|).
+    CHECK(std::abs(t1.px - t0.px) < 1e-12 * std::abs(t0.px));
+    CHECK(std::abs(t1.py) < 1e-12 * std::abs(t0.px));
+}
+
+TEST_CASE("damping dissipates what the energy balance misses", "[dem][stepper]") {
+    dem::SimulationParams sp;
+    sp.damping_fraction = 0.3;
+    dem::Simulation sim(small_flyer(), test::iron_eos(), sp);
+    const auto t0 = sim.totals();
+    sim.advance(2000);
+    const auto t1 = sim.totals();
+    CHECK(t1.dissipated > 1e-3 * t0.kinetic);
+    // The damping power c v_n^2 uses the half-step velocities the force was evaluated with (the study's Eq. 7
+    // bookkeeping), a first-order estimate of the damping work: 0.6 % of the dissipated energy at Courant 0.1
+    // (0.28 % at 0.05). 2 % bounds it.
+    CHECK(std::abs(t1.energy() - t0.energy()) < 0.02 * t1.dissipated + 1e-4 * t0.kinetic);
+    double per_element = 0;
+    for (double e : sim.particles().dissipated_energy) per_element += e;
+    CHECK(per_element == Approx(t1.dissipated).epsilon(1e-10));
+}
+
+TEST_CASE("the mirror wall acts as the element's mirror image", "[dem][wall]") {
+    // One element at x from a wall at 0 against an explicit image at -x: same force from the same kernel.
+    const auto law = dem::make_bond_law(test::law_params(dem::BondLawKind::UniaxialTabulated), test::iron_eos());
+    auto c = dem::empty_configuration(0.0, 100e-6, true, 9e-6, 9e-6, 7870.0);
+    const double x = 4.0e-6, r = 4.5e-6;
+    c.particles.add(x, 50e-6, -10.0, 0.0, 1e-12, 1e-10, r, 0, 0, 0, 300);
+    dem::SimulationParams sp;
+    sp.wall.kind = dem::WallKind::Mirror;
+    sp.damping_fraction = 0.1;
+    dem::Simulation sim(std::move(c), test::iron_eos(), sp);
+    const double k0 = 9e-6 * dem::bond_rest_stiffness(law);
+    const double c_n = 0.1 * 2 * std::sqrt(k0 * 0.5e-12);  // reduced mass of element and image
+    const auto pair = dem::detail::pair_interaction<true, true, false>(std::get<dem::UniaxialTabulatedBond>(law), 9e-6,
+                                                                        -2 * x, 0.0, 20.0, 0.0, 2 * r, 0.0, c_n);
+    CHECK(sim.particles().fx[0] == Approx(-pair.f_over_r * (-2 * x)).epsilon(1e-14));
+    CHECK(sim.particles().fx[0] > 0);
+    // Away from the wall: no force.
+    auto c2 = dem::empty_configuration(0.0, 100e-6, true, 9e-6, 9e-6, 7870.0);
+    c2.particles.add(5.0e-6, 50e-6, 0.0, 0.0, 1e-12, 1e-10, r, 0, 0, 0, 300);
+    dem::Simulation sim2(std::move(c2), test::iron_eos(), sp);
+    CHECK(sim2.particles().fx[0] == 0.0);
+}
+
+TEST_CASE("a contact with a disc of growing radius tends to the flat-wall limit k0 * overlap", "[dem][wall]") {
+    // The contact law depends on s = l / (r_i + r_j): with fixed overlap delta and r_j -> inf, s -> 1 and
+    // F = h l0 phi(s) -> h |phi'(1)| delta, a linear spring (the infinite-radius limit of the pair law).
+    const auto law = dem::make_bond_law(test::law_params(dem::BondLawKind::UniaxialTabulated), test::iron_eos());
+    const auto& ev = std::get<dem::UniaxialTabulatedBond>(law);
+    const double h = 9e-6, ri = 4.5e-6, delta = 0.01e-6;
+    const double limit = h * dem::bond_rest_stiffness(law) * delta;
+    double prev_err = 1e300;
+    for (double rj : {1e-5, 1e-4, 1e-3, 1e-2}) {
+        const double l0 = ri + rj;
+        const auto r = dem::detail::pair_interaction<true, false, false>(ev, h, l0 - delta, 0.0, 0, 0, l0, 0.0, 0.0);
+        const double err = std::abs(r.f_over_r * (l0 - delta) - limit) / limit;
+        CHECK(err < prev_err);
+        prev_err = err;
+    }
+    CHECK(prev_err < 1e-5);
+}
+
+TEST_CASE("a reflecting wall reverses elements elastically", "[dem][wall]") {
+    dem::WallImpactParams wp;
+    wp.density = 7870.0;
+    wp.length = 200e-6;
+    wp.wall_gap = 5e-6;  // just off the wall
+    dem::SimulationParams sp;
+    sp.wall.kind = dem::WallKind::Reflecting;
+    dem::Simulation sim(dem::build_wall_impact(wp), test::iron_eos(), sp);
+    const auto t0 = sim.totals();
+    sim.advance(1500);
+    const auto t1 = sim.totals();
+    double xmin = 1;
+    for (std::size_t i = 0; i < sim.particles().size(); ++i) xmin = std::min(xmin, sim.particles().x[i] - sim.particles().radius[i]);
+    CHECK(xmin >= -1e-12);
+    CHECK(t1.px > t0.px);  // the wall pushed back
+    // Reflection is exact for a free element; in a compressed lattice each reflection moves an element
+    // against its bonds, an O(v dt) energy error per event (the mirror wall has none). 2 % measured; 5 % bound.
+    CHECK(std::abs(t1.energy() - t0.energy()) < 0.05 * t0.kinetic);
+}
+
+TEST_CASE("a piston drives its body at the prescribed speed and the energy balance closes", "[dem][piston]") {
+    auto c = test::strip(80, 3, 30.0);
+    for (std::size_t i = 0; i < 6; ++i) c.particles.body[i] = 7;  // first two columns: the piston (bonds kept)
+    dem::SimulationParams sp;
+    sp.piston = {true, 7, 20.0, 0.0};
+    dem::Simulation sim(std::move(c), test::iron_eos(), sp);
+    const double K0 = sim.totals().kinetic;  // the piston elements move from the start
+    sim.advance(1000);
+    const auto t = sim.totals();
+    CHECK(sim.particles().vx[0] == 20.0);
+    CHECK(sim.particles().x[0] == Approx(0.25 * sqrt3 * 9e-6 + 20.0 * sim.time()).epsilon(1e-9));
+    CHECK(t.piston_work > 0);
+    // Kinetic + potential gained = piston work (no damping), to the Verlet error (1e-3 bounds ~1e-5 seen).
+    CHECK(t.kinetic - K0 + t.potential == Approx(t.piston_work).epsilon(1e-3));
+}
+
+TEST_CASE("bonds break beyond the tensile strain and the pair becomes a compression-only contact", "[dem][bonds]") {
+    auto c = dem::empty_configuration(0.0, 100e-6, false, 9e-6, 9e-6, 7870.0);
+    const double m = 7870.0 * 0.5 * sqrt3 * 81e-12 * 9e-6;
+    c.particles.add(0.0, 0.0, -20.0, 0.0, m, 1e-10, 4.5e-6, 0, 0, 0, 300);
+    c.particles.add(9e-6, 0.0, 20.0, 0.0, m, 1e-10, 4.5e-6, 0, 0, 1, 300);
+    dem::form_bonds(c);
+    REQUIRE(c.bonds.size() == 1);
+    dem::SimulationParams sp;
+    sp.bond_break_strain = 1e-4;
+    sp.dt = 1e-10;
+    dem::Simulation sim(std::move(c), test::iron_eos(), sp);
+    sim.advance(2000);
+    CHECK(sim.bonds().size() == 0);
+    CHECK(sim.broken_bonds() == 1);
+    // Separated, flying apart freely now: no attraction.
+    CHECK(sim.particles().x[1] - sim.particles().x[0] > 9e-6 * 1.001);
+    CHECK(sim.particles().fx[1] == 0.0);
+    CHECK(sim.contacts().size() <= 1);
+}
+
+TEST_CASE("the least-squares deformation gradient gives J exactly for affine maps and rotations", "[dem][diagnostics]") {
+    auto c = test::strip(20, 3, 30.0);
+    std::vector<double> J;
+    // A rigid rotation about the strip's centre in x (y periodic images move with it only for 180 deg;
+    // use a non-periodic copy).
+    c.box.periodic_y = false;
+    const double th = 0.3, cx = 50e-6, cy = 13e-6;
+    dem::BondList bonds;
+    for (std::size_t b = 0; b < c.bonds.size(); ++b) {
+        const auto i = c.bonds.i[b], j = c.bonds.j[b];
+        if (std::abs(c.particles.y[j] - c.particles.y[i]) > 10e-6) continue;  // drop periodic bonds
+        bonds.i.push_back(i);
+        bonds.j.push_back(j);
+        bonds.damping.push_back(0);
+        bonds.ref_dx.push_back(c.bonds.ref_dx[b]);
+        bonds.ref_dy.push_back(c.bonds.ref_dy[b]);
+    }
+    auto p = c.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double X = c.particles.x[i] - cx, Y = c.particles.y[i] - cy;
+        // rotate, then compress: F = R * diag(0.8, 0.95)
+        const double x = 0.8 * X, y = 0.95 * Y;
+        p.x[i] = cx + std::cos(th) * x - std::sin(th) * y;
+        p.y[i] = cy + std::sin(th) * x + std::cos(th) * y;
+    }
+    dem::compute_volume_ratio(p, c.box, bonds, J);
+    for (std::size_t i = 0; i < p.size(); ++i) CHECK(J[i] == Approx(0.8 * 0.95).epsilon(1e-12));
+}

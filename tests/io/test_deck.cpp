@@ -1,0 +1,104 @@
+// Decks (src/io/deck.hpp): the shipped cases load; every bad key, unit or value is an InputError naming the
+// file, line, column (or the --set argument) and the key.
+#include "core/error.hpp"
+#include "io/deck.hpp"
+
+#include <catch2/catch.hpp>
+#include <string>
+
+using namespace shockdem;
+
+namespace {
+
+const std::filesystem::path kCases = std::filesystem::path(SHOCKDEM_SOURCE_DIR) / "cases";
+
+// A minimal valid deck; tests replace one line.
+std::string deck_text(const std::string& extra_geometry = "", const std::string& diameter = "\"9 um\"") {
+    return "[material]\nfile = \"" + std::string(SHOCKDEM_SOURCE_DIR) +
+           "/materials/iron.toml\"\n"
+           "[geometry]\nsetup = \"flyer_plate\"\nelement_diameter = " +
+           diameter + "\nwidth = \"27 um\"\nflyer_length = \"90 um\"\ntarget_length = \"180 um\"\nimpact_speed = \"500 m/s\"\n" +
+           extra_geometry +
+           "[bond_law]\ndamping_ratio = 0.1\n"
+           "[run]\nend_time = \"10 ns\"\nsnapshot_interval = \"5 ns\"\n";
+}
+
+io::Deck load(const std::string& text, const std::vector<std::string>& sets = {}) {
+    return io::load_deck_string(text, "test.toml", ".", sets);
+}
+
+void expect_error(const std::string& text, const std::string& fragment, const std::vector<std::string>& sets = {}) {
+    INFO(text);
+    try {
+        load(text, sets);
+        FAIL("no InputError");
+    } catch (const InputError& e) {
+        CHECK_THAT(e.what(), Catch::Contains(fragment));
+    }
+}
+
+} // namespace
+
+TEST_CASE("the shipped flyer deck is the study's geometry", "[deck]") {
+    const io::Deck d = io::load_deck(kCases / "flyer_alpha.toml");
+    CHECK(d.geometry.setup == io::SetupKind::FlyerPlate);
+    CHECK(d.geometry.element_diameter_m == Approx(9e-6).epsilon(1e-12));
+    CHECK(d.geometry.width_m == Approx(27e-6).epsilon(1e-12));
+    CHECK(d.geometry.flyer_length_m == Approx(6400e-6).epsilon(1e-12));
+    CHECK(d.geometry.target_length_m == Approx(6400e-6).epsilon(1e-12));
+    CHECK(d.geometry.impact_speed_m_s == Approx(500.0).epsilon(1e-12));
+    CHECK(d.geometry.lattice_angle_deg == 30.0);
+    CHECK(d.bond_law.model == io::BondLawKind::UniaxialTabulated);
+    CHECK_FALSE(d.material.transition);
+    CHECK(d.material.initial_phase().data().rho0_kg_m3 == Approx(7870.0).epsilon(1e-12));
+    CHECK(d.run.end_time_s == Approx(1e-6).epsilon(1e-12));
+}
+
+TEST_CASE("the shipped rigid-wall deck loads", "[deck]") {
+    const io::Deck d = io::load_deck(kCases / "wall_alpha.toml");
+    CHECK(d.geometry.setup == io::SetupKind::RigidWall);
+    CHECK(d.boundary.left == io::LeftBoundary::Wall);
+    CHECK(d.boundary.wall == io::WallKind::Mirror);
+    CHECK(d.geometry.thickness_m == d.geometry.element_diameter_m);  // default h = d
+    CHECK(d.run.profile_bin_m == Approx(27e-6).epsilon(1e-12));       // default 3 d
+}
+
+TEST_CASE("unknown keys name file, line, column and key", "[deck][errors]") {
+    expect_error(deck_text("elemnt_diameter = \"9 um\"\n"), "test.toml:10:1: unknown key 'geometry.elemnt_diameter'");
+}
+
+TEST_CASE("quantities with the wrong unit or no unit are rejected", "[deck][errors]") {
+    expect_error(deck_text("", "\"9 GPa\""), "test.toml:5:20: key 'geometry.element_diameter'");
+    expect_error(deck_text("", "\"9 GPa\""), "length");
+    expect_error(deck_text("", "9"), "has no unit");
+}
+
+TEST_CASE("non-physical values are rejected with the key", "[deck][errors]") {
+    expect_error(deck_text("", "\"-9 um\""), "key 'geometry.element_diameter': element diameter must be positive");
+    expect_error(deck_text("lattice_angle_deg = 75\n"), "lattice angle must be in [0, 60)");
+    const std::string t = deck_text();
+    expect_error(t, "Courant number", {"run.courant=0.9"});
+    expect_error(t, "damping ratio", {"bond_law.damping_ratio=-0.1"});
+    expect_error(t, "unknown value 'gold'", {"bond_law.model=gold"});
+}
+
+TEST_CASE("a missing material file is named", "[deck][errors]") {
+    std::string t = deck_text();
+    t.replace(t.find("materials/iron.toml"), 19, "materials/nope.toml");
+    expect_error(t, "material file");
+    expect_error(t, "not found");
+}
+
+TEST_CASE("command-line overrides (--set) are validated like the file and named in errors", "[deck][set]") {
+    const io::Deck d = load(deck_text(), {"geometry.impact_speed=750m/s", "run.courant=0.2"});
+    CHECK(d.geometry.impact_speed_m_s == Approx(750.0).epsilon(1e-12));
+    CHECK(d.run.courant == 0.2);
+    expect_error(deck_text(), "--set geometry.element_diameter=-9um: key 'geometry.element_diameter'",
+                 {"geometry.element_diameter=-9um"});
+    expect_error(deck_text(), "--set geometry.diamter=9um: unknown key 'geometry.diamter'", {"geometry.diamter=9um"});
+    expect_error(deck_text(), "expected key=value", {"geometry.impact_speed"});
+}
+
+TEST_CASE("the transition cannot be switched on yet", "[deck][errors]") {
+    expect_error(deck_text(), "not coupled to the mechanics yet", {"material.transition=true"});
+}

@@ -1,0 +1,130 @@
+// The per-element model: branch classification, rate laws and their bounds, Jacobian entries, the fast dG
+// against thermo::Phase, the mixture rules, and the monotonicity of dG in p that the skip path relies on.
+#include "../thermo/iron_data.hpp"
+#include "kinetics/element_model.hpp"
+#include "kinetics/kinetics_engine.hpp"
+#include "thermo/mixture_rules.hpp"
+#include "thermo/phase_boundary.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+using namespace shockdem;
+using kinetics::Branch;
+using thermo::KineticsOrder;
+
+namespace {
+const double GPa = 1e9;
+const double tau = 9e-9;
+kinetics::ElementModel model(KineticsOrder o = KineticsOrder::First) { return {test::table1_iron(), o, 300.0}; }
+} // namespace
+
+TEST_CASE("branch: forward above dG_f, reverse below dG_b, frozen between and at the thresholds", "[kinetics][branch]") {
+    const auto m = model();
+    CHECK(m.classify(13.40e3 + 1e-6) == Branch::Forward);
+    CHECK(m.classify(13.40e3) == Branch::Frozen);
+    CHECK(m.classify(0.0) == Branch::Frozen);
+    CHECK(m.classify(-8.24e3) == Branch::Frozen);
+    CHECK(m.classify(-8.24e3 - 1e-6) == Branch::Reverse);
+    // Along the 300 K isotherm of Table 1 iron: frozen at 11 GPa, forward at 20 GPa, reverse at 0 GPa.
+    CHECK(m.classify(m.driving_force(11 * GPa, 0.0, 0.0)) == Branch::Frozen);
+    CHECK(m.classify(m.driving_force(20 * GPa, 0.0, 0.0)) == Branch::Forward);
+    CHECK(m.classify(m.driving_force(0.0, 0.0, 0.0)) == Branch::Reverse);
+}
+
+TEST_CASE("rate laws of Eq. 11 and the mirror reverse law", "[kinetics][branch]") {
+    const auto m1 = model(KineticsOrder::First);
+    const auto m2 = model(KineticsOrder::Second);
+    for (double l : {0.0, 0.2, 0.7}) {
+        CHECK(m1.rate(Branch::Forward, l, tau) == Approx((1 - l) / tau).epsilon(1e-15));
+        CHECK(m1.rate(Branch::Reverse, l, tau) == Approx(-l / tau).epsilon(1e-15).margin(1e-300));
+        CHECK(m1.rate(Branch::Frozen, l, tau) == 0.0);
+    }
+    for (double l : {0.01, 0.5, 0.9}) {
+        CHECK(m2.rate(Branch::Forward, l, tau) == Approx(l * (1 - l) / tau).epsilon(1e-15));
+        CHECK(m2.rate(Branch::Reverse, l, tau) == Approx(-l * (1 - l) / tau).epsilon(1e-15));
+        CHECK(m2.rate(Branch::Frozen, l, tau) == 0.0);
+    }
+}
+
+TEST_CASE("lambda bounds: the rate vanishes at the bound its branch drives to", "[kinetics][branch][bounds]") {
+    const auto m1 = model(KineticsOrder::First);
+    const auto m2 = model(KineticsOrder::Second);
+    CHECK(m1.bounds().min == 0.0);
+    CHECK(m1.bounds().max == 1.0);
+    CHECK(m1.bounds().initial == 0.0);
+    CHECK(m2.bounds().min == 0.001);
+    CHECK(m2.bounds().max == 0.999);
+    CHECK(m2.bounds().initial == 0.001);
+    CHECK(m1.rate(Branch::Forward, 1.0, tau) == 0.0);
+    CHECK(m1.rate(Branch::Reverse, 0.0, tau) == 0.0);
+    CHECK(m2.rate(Branch::Forward, 0.999, tau) == 0.0);
+    CHECK(m2.rate(Branch::Reverse, 0.001, tau) == 0.0);
+    CHECK(m2.rate(Branch::Reverse, 0.999, tau) < 0.0);  // from the top bound it can go back
+    CHECK(m2.rate(Branch::Forward, 0.001, tau) > 0.0);  // and from the start value forward
+    CHECK(m2.kinetics_at_rest(Branch::Forward, 0.999));
+    CHECK(m2.kinetics_at_rest(Branch::Reverse, 0.001));
+    CHECK_FALSE(m2.kinetics_at_rest(Branch::Forward, 0.5));
+    CHECK(m1.kinetics_at_rest(Branch::Frozen, 0.5));
+}
+
+TEST_CASE("analytic Jacobian entry equals a central difference of the rate", "[kinetics][jacobian]") {
+    // Central difference with h = 1e-6 on a quadratic rate is exact up to round-off ~ 1e-10 relative.
+    for (auto o : {KineticsOrder::First, KineticsOrder::Second}) {
+        const auto m = model(o);
+        for (auto b : {Branch::Forward, Branch::Reverse})
+            for (double l : {0.1, 0.4, 0.8}) {
+                const double h = 1e-6;
+                const double fd = (m.rate(b, l + h, tau) - m.rate(b, l - h, tau)) / (2 * h);
+                CHECK(m.rate_derivative(b, l, tau) == Approx(fd).epsilon(1e-8));
+            }
+    }
+}
+
+TEST_CASE("fast dG equals thermo::Phase Gibbs energies", "[kinetics][gibbs]") {
+    const auto mat = test::table1_iron();
+    const auto m = model();
+    for (double p : {-5.0, 0.0, 9.8, 13.0, 40.0})
+        for (double T : {150.0, 300.0, 900.0}) {
+            INFO("p = " << p << " GPa, T = " << T << " K");
+            // dG ~ 100 J/kg-scale differences of ~1e5 J/kg terms: 1e-9 J/kg absolute is round-off.
+            CHECK(m.gibbs_difference(p * GPa, T) == Approx(mat.gibbs_difference(p * GPa, T)).margin(1e-6));
+        }
+}
+
+TEST_CASE("mixture rules: phase isentropes at lambda = 0 and 1, mass-averaged c_v", "[kinetics][mixture]") {
+    const auto mat = test::table1_iron();
+    for (double p : {0.0, 5.0, 13.0, 30.0}) {
+        CHECK(thermo::mixture_isentrope_temperature(mat.parent, mat.product, p * GPa, 0.0, 300.0) ==
+              Approx(mat.parent.isentrope_temperature(p * GPa)).epsilon(1e-14));
+        CHECK(thermo::mixture_isentrope_temperature(mat.parent, mat.product, p * GPa, 1.0, 300.0) ==
+              Approx(mat.product.isentrope_temperature(p * GPa)).epsilon(1e-14));
+    }
+    const auto m = model();
+    CHECK(m.cv(0.25) == Approx(0.75 * 441.4 + 0.25 * 446.0).epsilon(1e-15));
+    CHECK(m.cv_derivative() == Approx(446.0 - 441.4).epsilon(1e-12));
+    // T_r at lambda = 0.5 lies between the two phase isentropes (monotone rule).
+    const double Ta = mat.parent.isentrope_temperature(20 * GPa), Te = mat.product.isentrope_temperature(20 * GPa);
+    const double Tm = m.reversible_temperature(20 * GPa, 0.5);
+    CHECK(Tm > std::min(Ta, Te));
+    CHECK(Tm < std::max(Ta, Te));
+}
+
+TEST_CASE("dG(p, T_r(p, lambda) + dT) increases with p above the band floor (the skip path's band assumption)",
+          "[kinetics][band]") {
+    // Below about -18 GPa a hot element's dG turns down (the Murnaghan volumes cross near -19 GPa and the
+    // thermal part of dG/dp wins), so the engine's rest bands start at kinetics::kRestBandFloor_Pa = -5 GPa.
+    const auto m = model();
+    const double floor = kinetics::kRestBandFloor_Pa;
+    CHECK(floor == -5 * GPa);
+    for (double l : {0.0, 0.5, 1.0})
+        for (double dT : {0.0, 300.0, 1500.0}) {
+            double prev = m.driving_force(floor, l, dT);
+            for (double p = floor + 0.25 * GPa; p <= 200 * GPa; p += 0.25 * GPa) {
+                const double g = m.driving_force(p, l, dT);
+                INFO("lambda = " << l << ", dT = " << dT << " K, p = " << p / GPa << " GPa");
+                REQUIRE(g > prev);
+                prev = g;
+            }
+        }
+}

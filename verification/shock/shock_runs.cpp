@@ -1,0 +1,71 @@
+#include "verification/shock/shock_runs.hpp"
+
+#include "io/deck.hpp"
+#include "run/build_simulation.hpp"
+#include "run/runner.hpp"
+
+#include <fmt/format.h>
+#include <map>
+#include <memory>
+
+#ifndef SHOCKDEM_SOURCE_DIR
+#define SHOCKDEM_SOURCE_DIR "."
+#endif
+
+namespace shockdem::verification::shock {
+
+std::vector<double> rh_speeds(bool quick) {
+    // sigma_xx ~ rho0 Us v/2: 3.7, 7.7 and 11.8 GPa, all below the 13 GPa alpha -> epsilon transition.
+    if (quick) return {200.0, 600.0};
+    return {200.0, 400.0, 600.0};
+}
+
+namespace {
+
+std::unique_ptr<Impact> run_impact(const std::string& deck_name, double speed, std::vector<std::string> sets) {
+    sets.push_back(fmt::format("geometry.impact_speed={} m/s", speed));
+    const io::Deck deck = io::load_deck(std::filesystem::path(SHOCKDEM_SOURCE_DIR) / "cases" / deck_name, sets);
+    run::RunOptions opt;
+    opt.quiet = true;
+    const run::RunResult r = run::run_deck(deck, opt);
+    auto imp = std::make_unique<Impact>();
+    imp->speed_m_s = speed;
+    imp->rho0 = r.rho0_kg_m3;
+    analysis::ShockOptions so;
+    so.rho0_kg_m3 = r.rho0_kg_m3;
+    so.t_min_s = 0.1 * deck.run.end_time_s;
+    imp->m = analysis::measure_shock(r.analysed_profiles, so);
+    dem::BondLawMaterial mat;
+    mat.parent = deck.material.initial_phase().eos();
+    imp->law = dem::make_bond_law(run::simulation_params(deck).bond_law, mat);
+    imp->angle_deg = deck.geometry.lattice_angle_deg;
+    imp->particles = r.particles;
+    imp->end_time_s = deck.run.end_time_s;
+    return imp;
+}
+
+} // namespace
+
+const Impact& impact(double speed, bool quick) {
+    static std::map<std::pair<double, bool>, std::unique_ptr<Impact>> cache;
+    auto& slot = cache[{speed, quick}];
+    if (slot) return *slot;
+    std::vector<std::string> sets;
+    if (quick) {
+        sets.push_back("geometry.flyer_length=1500um");
+        sets.push_back("geometry.target_length=2500um");
+        sets.push_back("run.end_time=0.45us");
+        sets.push_back("run.snapshot_interval=25ns");
+    }
+    slot = run_impact("flyer_alpha.toml", speed, sets);
+    return *slot;
+}
+
+const Impact& wall_impact(double speed) {
+    static std::map<double, std::unique_ptr<Impact>> cache;
+    auto& slot = cache[speed];
+    if (!slot) slot = run_impact("wall_alpha.toml", speed, {});
+    return *slot;
+}
+
+} // namespace shockdem::verification::shock
