@@ -78,7 +78,7 @@ def main():
     ax.set_ylim(-0.03, 1.03)
     ax.set_title(f"Element hysteresis loop, order {a.order} kinetics")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="center right")
+    ax.legend(fontsize=8, loc="lower right")
     fig.tight_layout()
     fig.savefig(a.png, dpi=130)
 

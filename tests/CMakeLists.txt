@@ -38,8 +38,9 @@ add_test(NAME paraview:xdmf COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_xdmf_cte
 set_tests_properties(paraview:xdmf PROPERTIES SKIP_RETURN_CODE 77 LABELS paraview TIMEOUT 300)
 # DEM mechanics (issue 4): bond laws, lattice builders, cell list, stepper.
 shockdem_add_tests(test_dem
-  SOURCES dem/test_bond_law.cpp dem/test_lattice.cpp dem/test_simulation.cpp
-  LIBS shockdem_dem)
+  SOURCES dem/test_bond_law.cpp dem/test_lattice.cpp dem/test_simulation.cpp dem/test_dem_cli.cpp
+  LIBS shockdem_dem fmt::fmt)
+add_dependencies(test_dem shockdem)
 # Per-element kinetics and temperature (issue 3).
 shockdem_add_tests(test_kinetics SOURCES kinetics/test_element_model.cpp kinetics/test_engine.cpp LIBS shockdem_kinetics)
 shockdem_add_tests(test_cli_element SOURCES cli/test_cli_element.cpp LIBS fmt::fmt)

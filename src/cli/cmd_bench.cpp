@@ -38,6 +38,7 @@ struct BenchKineticsArgs {
     long steps = 60;
     double dt_ns = 0.3;
     long accuracy_elements = 100;
+    int repeats = 3;
     bool quick = false;
 };
 
@@ -91,13 +92,23 @@ struct ActiveResult {
 };
 
 // (b) Elements transforming at 20 GPa from their start value, diameters 8-10 um.
-ActiveResult bench_active(const kinetics::ElementModel& model, long n, long steps, double dt, bool reinit) {
+enum class Variant { Design, StopEveryStep, ReinitEveryStep };
+const char* variant_name(Variant v) {
+    switch (v) {
+    case Variant::Design: return "active path (design)";
+    case Variant::StopEveryStep: return "active path, stop time at every step end";
+    case Variant::ReinitEveryStep: return "active path, re-init every step";
+    }
+    return "?";
+}
+ActiveResult bench_active(const kinetics::ElementModel& model, long n, long steps, double dt, Variant v) {
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> diam(8.0e-6, 10.0e-6);
     std::vector<double> d(static_cast<std::size_t>(n));
     for (auto& x : d) x = diam(rng);
     kinetics::KineticsSettings s;
-    s.reinit_every_step = reinit;
+    s.reinit_every_step = v == Variant::ReinitEveryStep;
+    s.step_past_end = v == Variant::Design;
     kinetics::KineticsEngine engine(model, d, s, static_cast<std::size_t>(n));
     Inputs in;
     in.p0.assign(d.size(), 20.0 * GPa);
@@ -199,8 +210,9 @@ Accuracy bench_accuracy(const kinetics::ElementModel& model, long n, double dt) 
 }
 
 void run(const BenchKineticsArgs& a) {
-    if (a.rest_elements < 1 || a.active_elements < 1 || a.steps < 1 || a.accuracy_elements < 1)
-        throw InputError("bench kinetics: --rest-elements, --active-elements, --steps, --accuracy-elements must be >= 1");
+    if (a.rest_elements < 1 || a.active_elements < 1 || a.steps < 1 || a.accuracy_elements < 1 || a.repeats < 1)
+        throw InputError("bench kinetics: --rest-elements, --active-elements, --steps, --accuracy-elements, --repeats must "
+                         "be >= 1");
     if (!(a.dt_ns > 0.0)) throw InputError(fmt::format("--dt: must be a positive number of ns (got {})", a.dt_ns));
     const auto mf = a.material.load();
     const double dt = a.dt_ns * units::ns;
@@ -212,13 +224,19 @@ void run(const BenchKineticsArgs& a) {
     for (auto order : {thermo::KineticsOrder::First, thermo::KineticsOrder::Second}) {
         const kinetics::ElementModel model(mf.material, order, mf.material.T0_K);
         const std::string o = std::to_string(static_cast<int>(order));
-        const double skip = bench_skip(model, rest, a.steps, dt);
+        // Best of `repeats`: the machine is shared, and the minimum is the cost of the code, not of the neighbours.
+        double skip = 1e300;
+        for (int k = 0; k < a.repeats; ++k) skip = std::min(skip, bench_skip(model, rest, a.steps, dt));
         t.add_row({"skip path", o, format_number(skip, 3), "ns/element-step",
-                   fmt::format("{} resting elements x {} steps", rest, a.steps)});
-        for (bool reinit : {false, true}) {
-            const auto r = bench_active(model, active, a.steps, dt, reinit);
+                   fmt::format("{} resting elements x {} steps; thread CPU time, best of {}", rest, a.steps, a.repeats)});
+        for (Variant v : {Variant::Design, Variant::StopEveryStep, Variant::ReinitEveryStep}) {
+            ActiveResult r = bench_active(model, active, a.steps, dt, v);
+            for (int k = 1; k < a.repeats; ++k) {
+                const auto again = bench_active(model, active, a.steps, dt, v);
+                if (again.ns_per_element_step < r.ns_per_element_step) r = again;
+            }
             const double per = static_cast<double>(r.stats.integrated);
-            t.add_row({reinit ? "active path, re-init every step" : "active path (design)", o,
+            t.add_row({variant_name(v), o,
                        format_number(r.ns_per_element_step, 4), "ns/element-step",
                        fmt::format("{} elements at 20 GPa x {} steps of {} ns; per element-step {:.2f} internal steps, "
                                    "{:.2f} RHS, {:.3f} Jacobian, {:.3f} error-test fails; mean lambda at end {:.3f}",
@@ -255,6 +273,7 @@ void add_bench_kinetics_command(CLI::App& app, CliState& /*state*/) {
     c->add_option("--steps", args->steps, "timed mechanical steps (default 60)");
     c->add_option("--dt", args->dt_ns, "mechanical step [ns] (default 0.3, a 9 um element's Courant step)");
     c->add_option("--accuracy-elements", args->accuracy_elements, "elements in the accuracy study (default 100)");
+    c->add_option("--repeats", args->repeats, "timings are the best of this many runs (default 3)");
     c->add_flag("--quick", args->quick, "small sizes (smoke test)");
     args->material.add_to(*c);
     args->format.add_to(*c);

@@ -90,6 +90,8 @@ void run_element(const ElementArgs& a) {
     o.heating_W_kg = a.heating_W_kg;
     o.dt_s = a.dt_ns ? *a.dt_ns * units::ns : 0.0;
     o.settings.rtol = a.rtol;
+    o.settings.atol_lambda = 1e-3 * a.rtol;  // the engine's default ratios (kinetics_settings.hpp)
+    o.settings.atol_dT_K = a.rtol;
     const auto r = kinetics::integrate_element_history(model, history.t_s, history.p_Pa, o);
 
     std::ostream& notes = a.format.notes_stream();
@@ -133,7 +135,7 @@ void add_element_command(CLI::App& app, CliState& /*state*/) {
     c->add_option("--T0", args->T0_K, "initial temperature T0 of Eq. 3 [K] (default: the material's reference, 300)");
     c->add_option("--heating", args->heating_W_kg, "constant heating power per mass [W/kg] (default 0)");
     c->add_option("--dt", args->dt_ns, "mechanical step = output interval [ns] (default: history span / 1000)");
-    c->add_option("--rtol", args->rtol, "CVODE relative tolerance (default 1e-6)");
+    c->add_option("--rtol", args->rtol, "CVODE relative tolerance (default 1e-6); absolute tolerances follow: 1e-3 rtol on lambda, rtol K on dT_irr");
     c->add_option("--plot", args->plot, "draw the hysteresis loop lambda(p) with the Taylor et al. (1991) anchors to this PNG");
     args->material.add_to(*c);
     args->format.add_to(*c);

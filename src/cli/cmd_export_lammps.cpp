@@ -26,7 +26,7 @@ struct ExportArgs {
     double diameter_um = 9.0;
     double thickness_um = 0.0;  // 0: h = d
     long points = 2000;
-    double r_min_over_d = 0.55, r_max_over_d = 1.5;
+    double r_min_over_d = 0.55, r_max_over_d = 1.2;
 };
 
 struct UnitSystem {
@@ -81,7 +81,8 @@ void run(const ExportArgs& a) {
                      us.name, us.length_name, us.energy_name, us.force_name, a.diameter_um, h * 1e6);
     f << fmt::format("# element mass rho0 (sqrt3/2) d^2 h = {:.10g} {} (lattice cell area, not the disc area)\n",
                      mass / us.mass, us.mass_name);
-    f << "# a nearest-neighbour bond: the force is attractive beyond r = d, so use a cutoff below sqrt3 d\n";
+    f << "# a nearest-neighbour bond: attractive beyond r = d. Second neighbours of a lattice in uniaxial strain V/V0 = a\n"
+         "# sit at sqrt(9/4 a^2 + 3/4) d (1.48 d at a = 0.8), so keep the cutoff (the last r) below that\n";
     f << fmt::format("# usage: pair_style table linear {}; pair_coeff * * <this file> {} {:.10g}\n", a.points, key,
                      a.r_max_over_d * d / us.length);
     f << "\n" << key << "\n";
@@ -114,7 +115,7 @@ void add_export_lammps_command(CLI::App& app, CliState& /*state*/) {
     c->add_option("--thickness", args->thickness_um, "element thickness h [um] (default: the diameter)");
     c->add_option("--points", args->points, "table points (default 2000)");
     c->add_option("--rmin", args->r_min_over_d, "smallest r in units of d (default 0.55)");
-    c->add_option("--rmax", args->r_max_over_d, "largest r in units of d (default 1.5)");
+    c->add_option("--rmax", args->r_max_over_d, "largest r = cutoff in units of d (default 1.2: second neighbours stay outside down to V/V0 = 0.55)");
     args->material.add_to(*c);
     c->callback([args] { run(*args); });
 }

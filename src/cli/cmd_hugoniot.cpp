@@ -124,7 +124,8 @@ void add_hugoniot_command(CLI::App& app, CliState& state) {
     c->add_option("--speeds", a->speeds, "impact speeds in m/s: comma-separated (200,400) or from:to:step (100:600:100)")
         ->required();
     c->add_option("--format", a->format, "human (aligned table) or csv")->check(CLI::IsMember({"human", "csv"}));
-    c->add_option("--set", a->sets, "override a deck key for every run (repeatable)");
+    c->add_option("--set", a->sets, "override a deck key for every run (repeatable, one key=value each)")
+        ->allow_extra_args(false);
     c->add_flag("--quiet", a->quiet, "no progress lines on stderr");
     c->callback([a, &state] {
         hugoniot_command(*a);

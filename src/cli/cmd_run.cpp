@@ -60,7 +60,8 @@ void add_run_command(CLI::App& app, CliState& state) {
     c->add_option("deck", a->deck, "the deck (TOML; format in docs/deck.md)")->required();
     c->add_option("--out", a->out, "output directory (default: out/<deck name>)");
     c->add_option("--set", a->sets, "override a deck key before validation, e.g. --set run.end_time=0.5us "
-                                    "(repeatable)");
+                                    "(repeatable, one key=value each)")
+        ->allow_extra_args(false);
     c->add_option("--restart", a->restart, "continue from this checkpoint (checkpoint.h5 of an earlier run of the deck)");
     c->add_flag("--quiet", a->quiet, "no progress line on stderr");
     c->callback([a, &state] {

@@ -21,9 +21,10 @@
 //    Calibration angle 30 deg (bonds at 30, 90, 150 deg to x: close-packed rows along y, the study's flyer
 //    plate): closed form phi(s) = p(a) s / (sqrt3 a), s = sqrt(3/4 a^2 + 1/4). Calibration angle 0 deg (a bond
 //    along x): recursion marching outward from s = 1 (the +-60 deg bonds are always nearer s = 1).
-//    The table is a GSL natural cubic spline on a uniform grid in s, sampled into per-node values and second
-//    derivatives so the hot loop evaluates the same cubic without GSL's search; outside [s_min, s_max] phi is
-//    continued linearly with the end slope.
+//    The table is a GSL natural cubic spline on a uniform grid in s (values and second derivatives per node,
+//    evaluated without GSL's search; energy = the spline's exact integral); outside [s_min, s_max] phi is
+//    continued linearly with the end slope. The force loop uses psi(q) = phi(s)/s on a uniform grid in q = s^2
+//    (ForceTable), which avoids the square root and the division by l per pair.
 #include "thermo/murnaghan.hpp"
 
 #include <cmath>

@@ -17,10 +17,11 @@ struct PairResult {
     bool active = false;    // false: a contact out of touch (no force)
 };
 
-// dx, dy: x_j - x_i (minimum image); dvx, dvy: v_j - v_i; l0 = r_i + r_j; c: damping coefficient [N s/m].
+// dx, dy: x_j - x_i (minimum image); dvx, dvy: v_j - v_i; l0 = r_i + r_j; c: damping coefficient [N s/m];
+// inv_l0sq: 1 / l0^2 if precomputed (elements of one radius), else 0.
 template <bool CompressionOnly, bool Damped, bool Energy, class Law>
 inline PairResult pair_interaction(const Law& law, double h, double dx, double dy, double dvx, double dvy, double l0,
-                                   double lam, double c) {
+                                   double lam, double c, double inv_l0sq = 0.0) {
     // F / l = h psi(q) with q = (l / l0)^2 and psi(q) = phi(s)/s (bond_law.hpp): no square root on the
     // undamped force path; the damping velocity and the energy need l itself.
     PairResult out;
@@ -29,7 +30,7 @@ inline PairResult pair_interaction(const Law& law, double h, double dx, double d
     if constexpr (CompressionOnly) {
         if (r2 >= l0sq) return out;
     }
-    const double q = r2 / l0sq;
+    const double q = inv_l0sq > 0.0 ? r2 * inv_l0sq : r2 / l0sq;  // inv_l0sq: 1/l0^2 when the caller has it
     double f_over_r = h * law.psi(q, lam);
     if constexpr (Damped || Energy) {
         const double l = std::sqrt(r2);

@@ -8,9 +8,18 @@
 //    within r_i + r_j + skin found by the cell list; a pair exerts a force only while l < r_i + r_j.
 //    Contacts carry no history (central force + central damping only), so the candidate list plus the
 //    rebuild bookkeeping are the whole contact state.
-//    Rebuild criterion: `travel` is an upper bound of how far any element moved since the last build (the sum
-//    over steps of max_i |v_i| dt); with radius growth since the build, a pair can have closed by at most
-//    2 travel + 2 max growth, so the list is rebuilt when that exceeds the skin.
+//
+//    Rebuild criterion (a per-element Verlet margin with a Galilean shift). At a build every non-bonded pair
+//    closer than r_i + r_j + skin is a candidate; every other non-bonded pair within the search range has a
+//    gap g_ij = l_ij - r_i - r_j >= skin, and element i may move by reach_i = min_j g_ij / 2 (capped at half the
+//    search range; for the mirror wall also by its own gap to the wall). Since a pair closes by at most
+//    |D_i - c| + |D_j - c| + growth_i + growth_j for the displacements D since the build and ANY common vector c,
+//    no new contact can have formed while every element keeps |D_i - c| + growth_i < reach_i. c (`shift`) is the
+//    centre of the displacements' bounding box at the previous check (zero with a mirror wall, which does not
+//    move). In a lattice the nearest non-bonded neighbours sit sqrt3 d apart, so reach ~ 0.37 d instead of
+//    skin / 2, and the shift removes the common motion of a moving plate. `travel` (sum of max |v| dt since the
+//    last check) gates the exact check: while travel + growth < the slack left at that check nothing can
+//    have happened.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -28,8 +37,13 @@ struct BondList {
 struct ContactList {
     std::vector<std::uint32_t> i, j;   // candidate pairs, i < j, not bonded
     std::vector<std::uint32_t> wall;   // elements within reach of the mirror wall (empty without one)
-    std::vector<double> radius_ref;    // radii at the last rebuild (radius growth counts toward the skin)
-    double travel = 0.0;               // bound of any element's displacement since the last rebuild [m]
+    std::vector<double> radius_ref;    // radii at the last rebuild (radius growth counts toward the margin)
+    std::vector<double> x_ref, y_ref;  // positions at the last rebuild
+    std::vector<double> reach;         // allowed displacement of each element [m]
+    double min_reach = 0.0;            // smallest reach [m]
+    double shift_x = 0.0, shift_y = 0.0;  // Galilean shift c of the criterion [m]
+    double slack = 0.0;                // smallest reach_i - |D_i - c| at the last check [m]
+    double travel = 0.0;               // bound of any element's displacement since the last check [m]
     std::int64_t builds = 0;           // number of rebuilds so far (diagnostic)
     std::size_t size() const { return i.size(); }
 };

@@ -31,7 +31,11 @@ struct VirialSums {
 // damping coefficient; contacts compute it from the same formula.
 template <bool CompressionOnly, bool Damped, bool Mixed, bool Diag, class Law>
 void pair_loop(const Law& law, const std::uint32_t* start, const std::uint32_t* Jn, const double* damping,
-               double contact_damping_factor, double h, const Box& box, Particles& p, VirialSums* diag) {
+               double contact_damping_factor, double h, const Box& box, Particles& p, VirialSums* diag,
+               double uniform_radius = 0.0) {
+    // uniform_radius > 0: every element has this radius, so l0 and 1/l0^2 are constants (no load, no division).
+    const bool uniform = uniform_radius > 0.0;
+    const double l0_u = 2.0 * uniform_radius, inv_l0sq_u = uniform ? 1.0 / (l0_u * l0_u) : 0.0;
     const std::size_t n = p.size();
     const double* x = p.x.data();
     const double* y = p.y.data();
@@ -59,7 +63,7 @@ void pair_loop(const Law& law, const std::uint32_t* start, const std::uint32_t* 
                 if (dy > halfL) dy -= L;
                 else if (dy < -halfL) dy += L;
             }
-            const double l0 = ri + rad[j];
+            const double l0 = uniform ? l0_u : ri + rad[j];
             const double lm = Mixed ? 0.5 * (lami + lam[j]) : 0.0;
             double c = 0.0;
             if constexpr (Damped) {
@@ -70,7 +74,7 @@ void pair_loop(const Law& law, const std::uint32_t* start, const std::uint32_t* 
                 }
             }
             const auto r = pair_interaction<CompressionOnly, Damped, Diag>(law, h, dx, dy, vx[j] - vxi, vy[j] - vyi, l0,
-                                                                            lm, c);
+                                                                            lm, c, inv_l0sq_u);
             if constexpr (CompressionOnly) {
                 if (!r.active) continue;
             }
@@ -139,6 +143,8 @@ Simulation::Simulation(Configuration config, const BondLawMaterial& material, co
     if (!(density_ > 0)) density_ = 1.0 / material.parent.V0_m3_kg;
     if (!(params.damping_fraction >= 0.0) || !std::isfinite(params.damping_fraction))
         throw InputError(fmt::format("simulation: damping fraction {} must be >= 0", params.damping_fraction));
+    if (!(params.margin_fraction > 0.0 && params.margin_fraction <= 1.0))
+        throw InputError(fmt::format("simulation: contact margin fraction {} must lie in (0, 1]", params.margin_fraction));
     if (!(params.skin_fraction > 0.0 && params.skin_fraction <= 1.0))
         throw InputError(fmt::format("simulation: neighbour skin fraction {} must lie in (0, 1]", params.skin_fraction));
     if (!(params.bond_break_strain >= 0.0))
@@ -152,7 +158,7 @@ Simulation::Simulation(Configuration config, const BondLawMaterial& material, co
     {
         double rmax = 0.0;
         for (double r : p_.radius) rmax = std::max(rmax, r);
-        const double reach = 2.0 * rmax + params.skin_fraction * diameter_;
+        const double reach = 2.0 * rmax + params.skin_fraction * diameter_;  // interaction reach of a candidate
         if (box_.periodic_y && box_.Ly() < 2.0 * reach)
             throw InputError(fmt::format("simulation: the y period {} m must be at least twice the contact reach "
                                          "(2 r_max + skin = {} m), so no pair interacts through two images",
@@ -215,6 +221,10 @@ void Simulation::derive_caches() {
         partner_[fill[bonds_.j[b]]++] = bonds_.i[b];
     }
     csr(bonds_.i, n, bond_start_);
+    uniform_radius_ = 0.0;
+    if (model_ == nullptr && n > 0 &&
+        std::all_of(p_.radius.begin(), p_.radius.end(), [&](double r) { return r == p_.radius[0]; }))
+        uniform_radius_ = p_.radius[0];  // a model may change radii: then always the general path
     csr(contacts_.i, n, contact_start_);
     mixed_ = material_.product.has_value() &&
              (model_ != nullptr || std::any_of(p_.lambda.begin(), p_.lambda.end(), [](double l) { return l != 0.0; }));
@@ -237,6 +247,10 @@ void Simulation::sort_bonds() {
         }
         order[b] = b;
     }
+    bool in_order = true;
+    for (std::size_t b = 1; b < nb && in_order; ++b)
+        in_order = bonds_.i[b - 1] < bonds_.i[b] || (bonds_.i[b - 1] == bonds_.i[b] && bonds_.j[b - 1] < bonds_.j[b]);
+    if (in_order) return;  // the builders' order already
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
         return bonds_.i[a] != bonds_.i[b] ? bonds_.i[a] < bonds_.i[b] : bonds_.j[a] < bonds_.j[b];
     });
@@ -263,7 +277,8 @@ void Simulation::state_restored() {
         throw InputError("checkpoint: bond arrays of different lengths");
     for (std::size_t b = 0; b < nb; ++b)
         if (bonds_.i[b] >= n || bonds_.j[b] >= n) throw InputError("checkpoint: bond index out of range");
-    if (contacts_.i.size() != contacts_.j.size() || contacts_.radius_ref.size() != n)
+    if (contacts_.i.size() != contacts_.j.size() || contacts_.radius_ref.size() != n || contacts_.x_ref.size() != n ||
+        contacts_.y_ref.size() != n || contacts_.reach.size() != n)
         throw InputError("checkpoint: contact arrays inconsistent");
     for (std::size_t c = 0; c < contacts_.i.size(); ++c)
         if (contacts_.i[c] >= n || contacts_.j[c] >= n) throw InputError("checkpoint: contact index out of range");
@@ -279,40 +294,111 @@ void Simulation::refresh() {
     derive_caches();
     rebuild_contacts();
     compute_forces();
+    piston_power_prev_ = 0.0;
+    if (params_.piston.enabled)
+        for (std::size_t i = 0; i < p_.size(); ++i)
+            if (p_.body[i] == params_.piston.body)
+                piston_power_prev_ -= p_.fx[i] * params_.piston.vx + p_.fy[i] * params_.piston.vy;
 }
 
 void Simulation::rebuild_contacts() {
+    const std::size_t n = p_.size();
     contacts_.i.clear();
     contacts_.j.clear();
     contacts_.wall.clear();
     const double skin = params_.skin_fraction * diameter_;
-    for_each_close_pair(p_, box_, skin, [&](std::uint32_t i, std::uint32_t j, double, double) {
+    double range = std::max(skin, params_.margin_fraction * diameter_);
+    if (box_.periodic_y) {
+        // No pair may be in range through two images: 2 (2 r_max + range) <= Ly (>= skin by the constructor check).
+        double rmax = 0.0;
+        for (double r : p_.radius) rmax = std::max(rmax, r);
+        range = std::max(skin, std::min(range, 0.5 * box_.Ly() - 2.0 * rmax));
+    }
+    std::vector<double> gap(n, range);  // smallest gap to a non-candidate, non-bonded element
+    for_each_close_pair(p_, box_, range, [&](std::uint32_t i, std::uint32_t j, double dx, double dy) {
         for (std::uint32_t q = partner_start_[i]; q < partner_start_[i + 1]; ++q)
             if (partner_[q] == j) return;
-        contacts_.i.push_back(i);
-        contacts_.j.push_back(j);
+        const double g = std::sqrt(dx * dx + dy * dy) - p_.radius[i] - p_.radius[j];
+        if (g < skin) {
+            contacts_.i.push_back(i);
+            contacts_.j.push_back(j);
+        } else {
+            gap[i] = std::min(gap[i], g);
+            gap[j] = std::min(gap[j], g);
+        }
     });
+    contacts_.reach.resize(n);
+    for (std::size_t i = 0; i < n; ++i) contacts_.reach[i] = 0.5 * gap[i];
     if (params_.wall.kind == WallKind::Mirror) {
-        for (std::size_t i = 0; i < p_.size(); ++i)
-            if (p_.x[i] - params_.wall.x < p_.radius[i] + skin) contacts_.wall.push_back(static_cast<std::uint32_t>(i));
+        for (std::size_t i = 0; i < n; ++i) {
+            const double g = p_.x[i] - params_.wall.x - p_.radius[i];
+            if (g < skin) contacts_.wall.push_back(static_cast<std::uint32_t>(i));
+            else contacts_.reach[i] = std::min(contacts_.reach[i], g);
+        }
     }
-    csr(contacts_.i, p_.size(), contact_start_);
+    contacts_.min_reach = *std::min_element(contacts_.reach.begin(), contacts_.reach.end());
+    csr(contacts_.i, n, contact_start_);
     contacts_.radius_ref = p_.radius;
+    contacts_.x_ref = p_.x;
+    contacts_.y_ref = p_.y;
+    contacts_.shift_x = contacts_.shift_y = 0.0;
+    contacts_.slack = contacts_.min_reach;
     contacts_.travel = 0.0;
     ++contacts_.builds;
 }
 
-bool Simulation::contacts_stale() const {
+bool Simulation::contacts_stale() {
+    if (!std::isfinite(contacts_.travel)) return true;  // forced (a bond broke)
+    const std::size_t n = p_.size();
     double growth = 0.0;
     if (model_) {
-        for (std::size_t i = 0; i < p_.size(); ++i) growth = std::max(growth, p_.radius[i] - contacts_.radius_ref[i]);
+        for (std::size_t i = 0; i < n; ++i) growth = std::max(growth, p_.radius[i] - contacts_.radius_ref[i]);
     }
-    return 2.0 * (contacts_.travel + growth) > params_.skin_fraction * diameter_;
+    // Gate: since the last check no element moved more than `travel`, so nothing can have reached its margin
+    // while travel + growth stays below the smallest slack left at that check.
+    if (contacts_.travel + growth < contacts_.slack) return false;
+    const double cx = contacts_.shift_x, cy = contacts_.shift_y;
+    // Exact per-element check; also the displacements' bounding box for the next shift.
+    bool stale = false;
+    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+    const double* x = p_.x.data();
+    const double* y = p_.y.data();
+    const double* xr = contacts_.x_ref.data();
+    const double* yr = contacts_.y_ref.data();
+    const double* reach = contacts_.reach.data();
+    const double* rr = contacts_.radius_ref.data();
+    for (std::size_t i = 0; i < n; ++i) {
+        const double Dx = x[i] - xr[i], Dy = box_.min_image_dy(y[i] - yr[i]);
+        lo_x = std::min(lo_x, Dx);
+        hi_x = std::max(hi_x, Dx);
+        lo_y = std::min(lo_y, Dy);
+        hi_y = std::max(hi_y, Dy);
+        const double ex = Dx - cx, ey = Dy - cy;
+        const double g = model_ ? std::max(0.0, p_.radius[i] - rr[i]) : 0.0;
+        stale = stale || std::sqrt(ex * ex + ey * ey) + g >= reach[i];
+    }
+    if (stale) return true;
+    // Still valid: move the shift to the centre of the displacements and record the slack left with it.
+    if (params_.wall.kind != WallKind::Mirror) {
+        contacts_.shift_x = 0.5 * (lo_x + hi_x);
+        contacts_.shift_y = 0.5 * (lo_y + hi_y);
+    }
+    double slack = 1e300;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double ex = x[i] - xr[i] - contacts_.shift_x, ey = box_.min_image_dy(y[i] - yr[i]) - contacts_.shift_y;
+        const double g = model_ ? std::max(0.0, p_.radius[i] - rr[i]) : 0.0;
+        slack = std::min(slack, reach[i] - std::sqrt(ex * ex + ey * ey) - g);
+    }
+    contacts_.slack = slack;
+    contacts_.travel = 0.0;
+    return false;
 }
 
-void Simulation::compute_forces() {
-    std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
-    std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
+void Simulation::compute_forces(bool zero) {
+    if (zero) {
+        std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
+        std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
+    }
     const bool damped = params_.damping_fraction > 0.0;
     if (damped) std::fill(p_.dissipated_power.begin(), p_.dissipated_power.end(), 0.0);
     // Contacts and the wall: c = fraction * 2 sqrt(k0 m_ij) = factor * sqrt(m_ij).
@@ -323,7 +409,7 @@ void Simulation::compute_forces() {
             auto run = [&](auto damped_tag, auto mixed_tag) {
                 constexpr bool D = decltype(damped_tag)::value, M = decltype(mixed_tag)::value;
                 pair_loop<false, D, M, false>(law, bond_start_.data(), bonds_.j.data(), bonds_.damping.data(), cfac, h, box_,
-                                              p_, nullptr);
+                                              p_, nullptr, uniform_radius_);
                 pair_loop<true, D, M, false>(law, contact_start_.data(), contacts_.j.data(), nullptr, cfac, h, box_, p_,
                                              nullptr);
                 if (params_.wall.kind == WallKind::Mirror)
@@ -375,8 +461,8 @@ void Simulation::advance(std::int64_t n_steps) {
     double* y = p_.y.data();
     double* vx = p_.vx.data();
     double* vy = p_.vy.data();
-    const double* fx = p_.fx.data();
-    const double* fy = p_.fy.data();
+    double* fx = p_.fx.data();
+    double* fy = p_.fy.data();
     const double* im = inv_mass_.data();
     const bool per = box_.periodic_y;
     const double ylo = box_.y_lo, yhi = box_.y_hi, L = box_.Ly();
@@ -389,13 +475,24 @@ void Simulation::advance(std::int64_t n_steps) {
         return s;
     };
     for (std::int64_t k = 0; k < n_steps; ++k) {
-        // 1 + 2: half kick with f(t), drift. Written as (v + hdt a) so that a split run matches an unsplit one.
+        // 1 + 2: half kick with f(t), drift, and (after the first step of this call) the previous step's closing
+        // half kick fused in front of it. Written as (v + hdt a) + hdt a, exactly what separate loops compute,
+        // so a run split at any step boundary is bit-identical to an unsplit one. Forces are zeroed on the way.
+        const bool fused = k > 0;
         double vmax2 = 0.0;
         for (std::size_t i = 0; i < n; ++i) {
-            const double ux = vx[i] + hdt * fx[i] * im[i];
-            const double uy = vy[i] + hdt * fy[i] * im[i];
+            const double ax = fx[i] * im[i], ay = fy[i] * im[i];
+            double ux = vx[i], uy = vy[i];
+            if (fused) {
+                ux = ux + hdt * ax;
+                uy = uy + hdt * ay;
+            }
+            ux = ux + hdt * ax;
+            uy = uy + hdt * ay;
             vx[i] = ux;
             vy[i] = uy;
+            fx[i] = 0.0;
+            fy[i] = 0.0;
             vmax2 = std::max(vmax2, ux * ux + uy * uy);
             x[i] += dt * ux;
             double yy = y[i] + dt * uy;
@@ -405,7 +502,6 @@ void Simulation::advance(std::int64_t n_steps) {
             }
             y[i] = yy;
         }
-        if (piston) piston_work_ += hdt * piston_power();
         if (params_.wall.kind == WallKind::Reflecting) {
             const double xw = params_.wall.x;
             for (std::size_t i = 0; i < n; ++i)
@@ -414,15 +510,16 @@ void Simulation::advance(std::int64_t n_steps) {
                     vx[i] = -vx[i];
                 }
         }
-        contacts_.travel += std::sqrt(vmax2) * dt;
+        // A reflection moves an element by up to 2 |v| dt on top of its drift.
+        contacts_.travel += (params_.wall.kind == WallKind::Reflecting ? 3.0 : 1.0) * std::sqrt(vmax2) * dt;
         // 3: per-element physics
         if (model_) {
             const StepContext ctx{time_, dt_, step_, box_, bonds_, contacts_};
             model_->advance(ctx, p_);
         }
-        // 4 + 5: contacts and forces at t + dt
+        // 4 + 5: contacts and forces at t + dt (forces already zeroed above)
         if (contacts_stale()) rebuild_contacts();
-        compute_forces();
+        compute_forces(false);
         if (damped) {
             double total = 0.0;
             for (std::size_t i = 0; i < n; ++i) {
@@ -432,15 +529,20 @@ void Simulation::advance(std::int64_t n_steps) {
             }
             dissipated_total_ += total;
         }
-        // 6: half kick with f(t + dt)
-        for (std::size_t i = 0; i < n; ++i) {
-            vx[i] = vx[i] + hdt * fx[i] * im[i];
-            vy[i] = vy[i] + hdt * fy[i] * im[i];
+        // The piston's work over the step: trapezoid of its power at t and t + dt.
+        if (piston) {
+            piston_work_ += hdt * piston_power_prev_;
+            piston_power_prev_ = piston_power();
+            piston_work_ += hdt * piston_power_prev_;
         }
-        if (piston) piston_work_ += hdt * piston_power();
         if (params_.bond_break_strain > 0.0) break_bonds();
         ++step_;
         time_ += dt_;
+    }
+    // 6: the closing half kick with f(t + dt) of the last step.
+    for (std::size_t i = 0; i < n; ++i) {
+        vx[i] = vx[i] + hdt * (fx[i] * im[i]);
+        vy[i] = vy[i] + hdt * (fy[i] * im[i]);
     }
 }
 

@@ -7,8 +7,8 @@
 //   1. half kick   v += (dt/2) f / m                       (piston elements: v = prescribed)
 //   2. drift       x += dt v, wrap y; reflecting wall
 //   3. ElementModel::advance (if set): lambda, T, radius ...
-//   4. contacts    rebuild the candidate list from the cell list when two elements may have closed by more
-//                  than the skin since the last build (pairs.hpp)
+//   4. contacts    rebuild the candidate list from the cell list when a non-candidate pair may have come
+//                  into touch since the last build (per-element margins, pairs.hpp)
 //   5. forces      bonds (tension + compression) + contacts (compression only) + mirror wall, central damping
 //                  f = -c_n v_n with v_n from the half-step velocities; dissipated power per element
 //   6. half kick   v += (dt/2) f / m; optional bond breaking; t += dt
@@ -46,6 +46,7 @@ struct SimulationParams {
     WallParams wall;                 // left wall (default none: free)
     PistonParams piston;             // default off
     double skin_fraction = 0.25;     // neighbour skin as a fraction of the nominal diameter
+    double margin_fraction = 0.75;   // contact search range beyond touching, fraction of d (>= skin; pairs.hpp)
     double bond_break_strain = 0.0;  // 0: bonds never break; > 0: a bond breaks when l/l0 - 1 exceeds it
 };
 
@@ -79,7 +80,10 @@ public:
     std::int64_t broken_bonds() const { return broken_bonds_; }
 
     // Non-owning; nullptr removes it.
-    void set_element_model(ElementModel* m) { model_ = m; }
+    void set_element_model(ElementModel* m) {
+        model_ = m;
+        derive_caches();
+    }
 
     // Rebuilds contacts and recomputes forces from the current positions/velocities (after external edits).
     void refresh();
@@ -108,18 +112,22 @@ public:
         v("contacts/i", contacts_.i); v("contacts/j", contacts_.j);
         v("contacts/wall", contacts_.wall); v("contacts/radius_ref", contacts_.radius_ref);
         v("contacts/travel", contacts_.travel); v("contacts/builds", contacts_.builds);
+        v("contacts/x_ref", contacts_.x_ref); v("contacts/y_ref", contacts_.y_ref); v("contacts/reach", contacts_.reach);
+        v("contacts/min_reach", contacts_.min_reach); v("contacts/shift_x", contacts_.shift_x);
+        v("contacts/shift_y", contacts_.shift_y); v("contacts/slack", contacts_.slack);
         v("box/y_lo", box_.y_lo); v("box/y_hi", box_.y_hi);
         v("time", time_); v("step", step_); v("dt", dt_);
         v("dissipated_total", dissipated_total_); v("piston_work", piston_work_);
+        v("piston_power", piston_power_prev_);
         v("broken_bonds", broken_bonds_);
     }
     // Re-derives caches (inverse masses, bonded-partner lookup) after visit_state() has read a checkpoint.
     void state_restored();
 
 private:
-    void compute_forces();
+    void compute_forces(bool zero = true);
     void rebuild_contacts();
-    bool contacts_stale() const;
+    bool contacts_stale();
     void break_bonds();
     void derive_caches();
     void sort_bonds();
@@ -135,6 +143,7 @@ private:
     double dt_ = 0, c_L_ = 0, time_ = 0;
     std::int64_t step_ = 0;
     double dissipated_total_ = 0, piston_work_ = 0;
+    double piston_power_prev_ = 0;  // piston power at the current forces (state)
     std::int64_t broken_bonds_ = 0;
     double k0_ = 0;  // rest bond stiffness h * |phi'(1)| [N/m]
     ElementModel* model_ = nullptr;
@@ -142,6 +151,7 @@ private:
     std::vector<double> inv_mass_;
     std::vector<std::uint32_t> partner_start_, partner_;  // CSR of bonded partners
     std::vector<std::uint32_t> bond_start_, contact_start_;  // CSR offsets of bonds / contacts by i
+    double uniform_radius_ = 0.0;  // > 0: all elements share this radius and no model can change it
     bool mixed_ = false;  // evaluate the product phase (a model is set or some lambda != 0)
 };
 

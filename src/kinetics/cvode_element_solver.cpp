@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cvode/cvode.h>
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
@@ -98,8 +97,7 @@ CvodeElementSolver::CvodeElementSolver(SUNContext ctx, const KineticsSettings& s
         check(CVodeRootInit(mem_, kRootFunctions, roots), "CVodeRootInit");
         check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
         check(CVodeSetMaxNumSteps(mem_, s.max_internal_steps), "CVodeSetMaxNumSteps");
-        if (const char* mo = std::getenv("KMAXORD")) check(CVodeSetMaxOrd(mem_, std::atoi(mo)), "CVodeSetMaxOrd");
-        if (std::getenv("KFUSED")) N_VEnableFusedOps_Serial(y_, SUNTRUE);
+        check(CVodeSetMaxOrd(mem_, s.max_order), "CVodeSetMaxOrd");
     } catch (...) {
         destroy();
         throw;
@@ -137,14 +135,20 @@ void CvodeElementSolver::restart(double t0_s, double lambda, double dT_irr_K, Ki
     ++stats.reinits;
 }
 
-int CvodeElementSolver::advance(double t_end_s, double& t_reached_s) {
+int CvodeElementSolver::advance(double t_end_s, double t_stop_s, double& t_reached_s) {
     error_[0] = '\0';
-    int flag = CVodeSetStopTime(mem_, t_end_s);
+    int flag = CVodeSetStopTime(mem_, t_stop_s);
     if (flag < 0) return flag;
     real t = 0.0;
     flag = CVode(mem_, t_end_s, y_, &t, CV_NORMAL);
     t_reached_s = t;
     return flag;
+}
+
+double CvodeElementSolver::internal_time() const {
+    real t = 0.0;
+    CVodeGetCurrentTime(mem_, &t);
+    return t;
 }
 
 double CvodeElementSolver::lambda() const { return NV_Ith_S(y_, 0); }

@@ -19,7 +19,7 @@ struct ElementOde {
     const ElementModel* model = nullptr;
     Branch branch = Branch::Frozen;
     double tau_s = 1.0;
-    double q_W_kg = 0.0;
+    double q_W_kg = 0.0;  // the heating of the step being integrated (the previous step's until set)
     double t0_s = 0.0, p0_Pa = 0.0, pdot_Pa_s = 0.0;
     long rhs_evals = 0, jacobian_evals = 0, root_evals = 0;
 
@@ -48,9 +48,13 @@ public:
     // Start a fresh integration history at (t0, lambda, dT_irr): CVodeReInit (counted in stats, which also
     // receive the counters of the history that ends here).
     void restart(double t0_s, double lambda, double dT_irr_K, KineticsStats& stats);
-    // Integrate towards t_end (also the stop time). Returns the CVODE flag (CV_TSTOP_RETURN, CV_SUCCESS,
-    // CV_ROOT_RETURN or a negative failure); t_reached and the state are updated.
-    int advance(double t_end_s, double& t_reached_s);
+    // Integrate to t_end (CV_NORMAL), never stepping past t_stop. With t_stop = t_end CVODE lands on the step
+    // end; with t_stop beyond it CVODE may step past t_end and interpolate (its dense output), so a later call
+    // that ends before CVODE's internal time costs no step at all. Returns the CVODE flag (CV_TSTOP_RETURN,
+    // CV_SUCCESS, CV_ROOT_RETURN or a negative failure); t_reached and the state are updated.
+    int advance(double t_end_s, double t_stop_s, double& t_reached_s);
+    // CVODE's internal time t_n (>= the last t_reached when it stepped past it).
+    double internal_time() const;
     double lambda() const;
     double dT_irr() const;
     // Directions (+1 rising, -1 falling, 0 none) of the root functions that fired at the last CV_ROOT_RETURN.

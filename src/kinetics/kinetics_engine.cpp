@@ -179,6 +179,14 @@ void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, d
     }
     CvodeElementSolver& sol = *solvers_[static_cast<std::size_t>(s)];
     ElementOde& ode = sol.ode();
+    // Step past the step end? On one branch the right-hand side depends on q only (not on p), so while q stays
+    // the same CVODE may take steps longer than the mechanical step and interpolate at its end; a later step
+    // that ends inside CVODE's last internal step then costs only the interpolation and the root check on
+    // [t0, t1] (which uses p of this step only). When q changes, the history beyond t0 was computed with the
+    // old q: restart at t0 if CVODE had stepped past it, and land on t1 exactly (stop time) so a q that keeps
+    // changing costs no restarts.
+    const bool same_heating = !restart && ode.q_W_kg == q;
+    if (!same_heating && !restart && sol.internal_time() > t0) restart = true;
     ode.model = &model_;
     ode.branch = branch_[i];
     ode.tau_s = tau_s_[i];
@@ -186,11 +194,14 @@ void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, d
     ode.t0_s = t0;
     ode.p0_Pa = p0;
     ode.pdot_Pa_s = (p1 - p0) / (t1 - t0);
+    const bool past_end = settings_.step_past_end && (same_heating || restart) && !settings_.reinit_every_step;
+    // Far enough never to bind (a thousand relaxation times), finite so CVODE's tstop logic stays valid.
+    const double t_stop = past_end ? t1 + 1000.0 * tau_s_[i] : t1;
     if (restart || settings_.reinit_every_step) sol.restart(t0, lambda_[i], dT_irr_[i], st);
     ++st.integrated;
     double t = t0;
     for (int roots = 0;; ++roots) {
-        const int flag = sol.advance(t1, t);
+        const int flag = sol.advance(t1, t_stop, t);
         if (flag == CV_ROOT_RETURN) {
             if (roots >= kMaxRootsPerStep)
                 throw SolverError(fmt::format("kinetics: element {} switched branch more than {} times in one step at "
@@ -217,7 +228,7 @@ void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, d
             continue;
         }
         if (flag < 0) fail(i, t, ode.pressure(t), sol, flag);
-        break;  // CV_TSTOP_RETURN / CV_SUCCESS: t == t1
+        break;  // CV_TSTOP_RETURN / CV_SUCCESS: t == t1 (reached or interpolated)
     }
     lambda_[i] = sol.lambda();
     dT_irr_[i] = sol.dT_irr();

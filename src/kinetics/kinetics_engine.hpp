@@ -16,7 +16,9 @@
 //     long as the element keeps being integrated, keeping CVODE's order and step-size history across
 //     mechanical steps (CVodeSetStopTime at each step end); it is re-initialised only on activation, branch
 //     switch (a root of dG - dG_f, dG - dG_b or the lambda bound), or a pressure jump between steps, and goes
-//     back to the pool when the element comes to rest. Memory: 53 B per element + ~12 KB per live solver.
+//     back to the pool when the element comes to rest. While q is unchanged CVODE may step past the end of a
+//     mechanical step and interpolate there (the right-hand side does not depend on p; roots are checked only
+//     up to the step end). Memory: 53 B per element + ~14 KB per live solver.
 //   * All solvers are created in the constructor (pool capacity); the step loop creates none and allocates
 //     nothing. Exhausting the pool is an error naming the capacity, not a silent fallback.
 // Failure: a CVODE failure on one element throws SolverError with the element's index, time and state

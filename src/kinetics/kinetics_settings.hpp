@@ -17,9 +17,15 @@ struct KineticsSettings {
     // Internal steps allowed for one element over one mechanical step (CVodeSetMaxNumSteps). Exceeding it is a
     // CVODE failure reported with the element's state, never a silent clamp.
     long max_internal_steps = 5000;
+    // Highest BDF order (CVODE's default, 5). Measured in `bench kinetics`: order 3 was within timing noise of 5
+    // on the active path and 3x less accurate, order 2 needed 3x more internal steps; docs/model.md §4.
+    int max_order = 5;
     // Study switch for benchmarks only: re-initialise every integrated element's solver at every mechanical
     // step (what engineering-notes.md measured as ~7x slower and less accurate). Off in the engine's design.
     bool reinit_every_step = false;
+    // Let CVODE step past the end of a mechanical step and interpolate there while an element's heating q is
+    // unchanged (kinetics_engine.cpp). Off: a stop time at every step end (>= 1 internal step per step).
+    bool step_past_end = true;
 };
 
 // Counters for one call of KineticsEngine::advance (or their totals over a run).

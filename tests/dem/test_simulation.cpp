@@ -41,8 +41,8 @@ struct MemoryCheckpoint {
 
 TEST_CASE("forces do not depend on the neighbour skin", "[dem][stepper]") {
     dem::SimulationParams a, b;
-    a.skin_fraction = 0.05;
-    b.skin_fraction = 0.4;
+    a.skin_fraction = a.margin_fraction = 0.05;
+    b.skin_fraction = b.margin_fraction = 0.4;
     a.damping_fraction = b.damping_fraction = 0.1;
     dem::Simulation sa(small_flyer(), test::iron_eos(), a), sb(small_flyer(), test::iron_eos(), b);
     sa.advance(400);
@@ -241,4 +241,88 @@ TEST_CASE("the least-squares deformation gradient gives J exactly for affine map
     }
     dem::compute_volume_ratio(p, c.box, bonds, J);
     for (std::size_t i = 0; i < p.size(); ++i) CHECK(J[i] == Approx(0.8 * 0.95).epsilon(1e-12));
+}
+
+namespace {
+// A stand-in for the coming coupling: counts its calls and shrinks every element's radius as Eq. 12 would for
+// lambda = 1 (r = r0 (V0e/V0a)^(1/2)), setting lambda = 1.
+struct ShrinkModel : dem::ElementModel {
+    int calls = 0;
+    double last_t = -1;
+    double factor = 1.0;
+    void advance(const dem::StepContext& ctx, dem::Particles& p) override {
+        ++calls;
+        last_t = ctx.t;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            p.radius[i] = factor * p.radius0[i];
+            p.lambda[i] = 1.0;
+        }
+    }
+};
+} // namespace
+
+TEST_CASE("an ElementModel runs once per step and its radius change acts through the rest length", "[dem][model]") {
+    auto c = test::strip(40, 3, 30.0);
+    dem::SimulationParams sp;
+    dem::Simulation sim(std::move(c), test::iron_eos(), sp);
+    ShrinkModel model;
+    model.factor = std::sqrt((1.0 / 8280.0) / (1.0 / 7870.0));  // Eq. 12 at lambda = 1
+    sim.set_element_model(&model);
+    sim.advance(3);
+    CHECK(model.calls == 3);
+    CHECK(model.last_t == Approx(2 * sim.dt()));
+    // The lattice is now 2.5 % too long for its rest length: bonds pull, the strip contracts in x, and an
+    // interior element feels tension (negative stress) in its epsilon bonds.
+    const auto d = sim.element_diagnostics();
+    const std::size_t mid = test::central_element(sim.particles());
+    CHECK(d.sxx[mid] < 0.0);
+    // Tension of a lattice stretched by 1/factor along x and y, epsilon law: compare with the lattice sum.
+    const auto law = dem::make_bond_law(dem::BondLawParams{}, test::iron_eos());
+    const auto ref = dem::homogeneous_lattice_stress(law, 30.0, 1.0 / model.factor, 0, 0, 1.0 / model.factor, 1.0);
+    // (The sum's rest length is 1 and its stretch 1/factor, which is the same state in units of the new rest
+    // length.) Three steps of motion change the interior strain by ~1e-6 of the 2.5 % stretch: 1e-3 bounds it.
+    CHECK(d.sxx[mid] == Approx(ref.sxx).epsilon(1e-3));
+}
+
+TEST_CASE("a plate hitting the mirror wall reaches the state of a symmetric impact at twice the speed", "[dem][wall]") {
+    // Against a symmetry plane a plate at 500 m/s is stopped; in a flyer impact at 1000 m/s the compressed
+    // material moves at 500 m/s: the same state of the same lattice, so the same sigma_xx (Galilean invariance).
+    dem::WallImpactParams wp;
+    wp.density = 7870.0;
+    wp.length = 1500e-6;
+    wp.impact_speed = 500.0;
+    dem::SimulationParams sp;
+    sp.wall.kind = dem::WallKind::Mirror;
+    sp.damping_fraction = 0.1;
+    dem::Simulation wall(dem::build_wall_impact(wp), test::iron_eos(), sp);
+    dem::FlyerPlateParams fp;
+    fp.density = 7870.0;
+    fp.flyer_length = fp.target_length = 1500e-6;
+    fp.impact_speed = 1000.0;
+    dem::SimulationParams sf;
+    sf.damping_fraction = 0.1;
+    dem::Simulation flyer(dem::build_flyer_plate(fp), test::iron_eos(), sf);
+    wall.advance(800);
+    flyer.advance(800);
+    auto mean_sxx = [](const dem::Simulation& s, double x0, double& vx) {
+        const auto d = s.element_diagnostics();
+        double sum = 0, v = 0;
+        int n = 0;
+        for (std::size_t i = 0; i < s.particles().size(); ++i)
+            if (s.particles().x[i] > x0 + 100e-6 && s.particles().x[i] < x0 + 300e-6) {
+                sum += d.sxx[i];
+                v += s.particles().vx[i];
+                ++n;
+            }
+        vx = v / n;
+        return sum / n;
+    };
+    double vw = 0, vf = 0;
+    const double sw = mean_sxx(wall, 0.0, vw), sfl = mean_sxx(flyer, 1500e-6, vf);
+    CHECK(sw > 15e9);  // ~20.7 GPa: a real shock state
+    CHECK(std::abs(vw) < 1.0);
+    CHECK(vf == Approx(500.0).epsilon(0.01));
+    // Same plateau, averaged over ~90 elements 100-300 um behind the interface; 1 % covers the ringing
+    // (measured agreement 4 digits).
+    CHECK(sw == Approx(sfl).epsilon(0.01));
 }

@@ -102,3 +102,24 @@ TEST_CASE("command-line overrides (--set) are validated like the file and named 
 TEST_CASE("the transition cannot be switched on yet", "[deck][errors]") {
     expect_error(deck_text(), "not coupled to the mechanics yet", {"material.transition=true"});
 }
+
+TEST_CASE("boundary and set-up combinations are checked", "[deck][errors]") {
+    const io::Deck wall = io::load_deck(kCases / "wall_alpha.toml");
+    (void)wall;
+    const std::string w = (kCases / "wall_alpha.toml").string();
+    auto expect_file_error = [&](const std::vector<std::string>& sets, const std::string& fragment) {
+        try {
+            io::load_deck(w, sets);
+            FAIL("no InputError");
+        } catch (const InputError& e) {
+            CHECK_THAT(e.what(), Catch::Contains(fragment));
+        }
+    };
+    expect_file_error({"boundary.left=free"}, "setup rigid_wall needs left = \"wall\"");
+    expect_file_error({"boundary.wall=sticky"}, "unknown value 'sticky' (one of: reflecting, mirror)");
+    expect_file_error({"boundary.piston_speed=1m/s"}, "'piston_speed' applies to left = \"piston\" only");
+    const io::Deck piston = load(deck_text(), {"boundary.left=piston", "boundary.piston_speed=250m/s"});
+    CHECK(piston.boundary.left == io::LeftBoundary::Piston);
+    CHECK(piston.boundary.piston_speed_m_s == Approx(250.0).epsilon(1e-12));
+    expect_error(deck_text(), "missing key 'boundary.piston_speed'", {"boundary.left=piston"});
+}

@@ -225,3 +225,47 @@ TEST_CASE("no spurious switch back right after a threshold crossing at tight tol
     CHECK(forward_exits == 0);
     CHECK(r.samples.back().lambda > 0.9);
 }
+
+TEST_CASE("heating that changes every step is integrated exactly (no history past the step end is reused)",
+          "[kinetics][engine]") {
+    // Frozen lambda: dT_irr after the steps is sum(q_k dt) / c_v exactly, whatever CVODE did past a step end
+    // while q was unchanged (design: step past the end only while q stays the same).
+    const double d[1] = {d9};
+    for (bool past : {true, false}) {
+        kinetics::KineticsSettings s;
+        s.step_past_end = past;
+        kinetics::KineticsEngine e(model(), d, s, 1);
+        e.set_state(0, 0.5, 0.0);
+        const std::vector<double> p{11 * GPa};
+        double sum = 0.0;
+        const double qs[] = {1e10, 1e10, 1e10, 3e10, 0.0, 0.0, 2e10, 2e10, 5e9, 1e10};
+        for (double qk : qs) {
+            const std::vector<double> q{qk};
+            e.advance(1 * ns, {p, p, q});
+            sum += qk * 1 * ns;
+        }
+        const double cv = 0.5 * (441.4 + 446.0);
+        INFO("step_past_end = " << past);
+        // BDF is exact for a piecewise-constant right-hand side integrated step by step; 1e-10 relative is
+        // round-off over ten steps and CVODE's interpolation of a linear solution.
+        CHECK(e.dT_irr()[0] == Approx(sum / cv).epsilon(1e-10));
+        CHECK(e.lambda()[0] == 0.5);
+    }
+}
+
+TEST_CASE("stepping past the step end agrees with a stop time at every step end", "[kinetics][engine]") {
+    const double d[1] = {d9};
+    kinetics::KineticsSettings past, stop;
+    stop.step_past_end = false;
+    kinetics::KineticsEngine a(model(KineticsOrder::Second), d, past, 1), b(model(KineticsOrder::Second), d, stop, 1);
+    const auto la = hold(a, 20 * GPa, 0.3 * ns, 150);
+    const auto lb = hold(b, 20 * GPa, 0.3 * ns, 150);
+    for (std::size_t k = 0; k < la.size(); ++k) {
+        const double t = 0.3 * ns * static_cast<double>(k + 1);
+        const double exact = 1.0 / (1.0 + 999.0 * std::exp(-t / (9 * ns)));
+        // Both within the n_steps (rtol + atol) bound of kinetics.closed_form (~1e-4 for ~100 steps).
+        CHECK(la[k] == Approx(exact).margin(1e-4));
+        CHECK(lb[k] == Approx(exact).margin(1e-4));
+    }
+    CHECK(a.totals().internal_steps < b.totals().internal_steps);
+}

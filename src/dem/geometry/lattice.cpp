@@ -65,6 +65,9 @@ std::size_t add_lattice_rectangle(Configuration& c, const LatticeRectangle& r) {
               static_cast<std::int64_t>(p.size()), r.temperature_K);
     };
     const bool spans_period = c.box.periodic_y && near(r.height, c.box.Ly()) && near(r.y0, c.box.y_lo);
+    // Reserve: the rectangle holds about area / cell area sites (+ a margin row and column).
+    const double estimate = (r.length / d + 2.0) * (r.height / (0.5 * sqrt3 * d) + 2.0);
+    p.reserve(before + static_cast<std::size_t>(estimate));
     if (near(a, 30.0)) {
         const double dxc = 0.5 * sqrt3 * d;
         const std::size_t ncol = fit(r.length, dxc), nrow = fit(r.height, d);
@@ -113,6 +116,7 @@ void form_bonds(Configuration& c, double tolerance) {
     struct B { std::uint32_t i, j; double dx, dy; };
     std::vector<B> list;
     const auto& p = c.particles;
+    list.reserve(3 * p.size() + 16);  // a triangular lattice has 3 bonds per site
     double rmax = 0.0;
     for (double r : p.radius) rmax = std::max(rmax, r);
     if (c.box.periodic_y && c.box.Ly() < 4.0 * rmax * (1.0 + tolerance))
@@ -126,6 +130,11 @@ void form_bonds(Configuration& c, double tolerance) {
     });
     std::sort(list.begin(), list.end(), [](const B& a, const B& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
     c.bonds.clear();
+    c.bonds.i.reserve(list.size());
+    c.bonds.j.reserve(list.size());
+    c.bonds.damping.reserve(list.size());
+    c.bonds.ref_dx.reserve(list.size());
+    c.bonds.ref_dy.reserve(list.size());
     for (const B& b : list) {
         c.bonds.i.push_back(b.i);
         c.bonds.j.push_back(b.j);

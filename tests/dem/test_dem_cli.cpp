@@ -1,0 +1,57 @@
+// The mechanics commands from the outside: export-lammps-table writes a parsable LAMMPS table whose force
+// column matches the bond law, bench mechanics prints its row, bad options exit 2 with one line.
+#include "../cli/run_cli.hpp"
+#include "dem/bond_law.hpp"
+#include "dem_test_material.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace shockdem;
+
+TEST_CASE("export-lammps-table writes N/R lines and SI force = h d phi(r/d)", "[dem][cli]") {
+    const std::string file = "test_dem_cli_alpha.table";
+    const auto r = test::run_shockdem("export-lammps-table --phase alpha --units si --points 101 --out " + file);
+    REQUIRE(r.exit_code == 0);
+    std::ifstream in(file);
+    std::string line, keyword;
+    bool header = false;
+    std::vector<std::vector<double>> rows;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        if (line == "SHOCKDEM_alpha") { keyword = line; continue; }
+        if (line.rfind("N 101 R ", 0) == 0) { header = true; continue; }
+        std::istringstream ss(line);
+        std::vector<double> v(4);
+        ss >> v[0] >> v[1] >> v[2] >> v[3];
+        rows.push_back(v);
+    }
+    CHECK(keyword == "SHOCKDEM_alpha");
+    CHECK(header);
+    REQUIRE(rows.size() == 101);
+    const auto law = dem::make_bond_law(dem::BondLawParams{}, {test::alpha_eos(), std::nullopt});
+    const double d = 9e-6, h = 9e-6;
+    for (const auto& v : {rows[0], rows[50], rows[100]}) {
+        const double s = v[1] / d;
+        // 12 significant digits printed
+        CHECK(v[3] == Approx(h * d * dem::bond_value(law, s, 0.0).phi).epsilon(1e-10).margin(1e-12));
+        CHECK(v[2] == Approx(h * d * d * dem::bond_energy(law, s, 0.0)).epsilon(1e-10).margin(1e-20));
+    }
+    std::remove(file.c_str());
+    const auto bad = test::run_shockdem("export-lammps-table --phase alpha --units lj --out x.table");
+    CHECK(bad.exit_code == 2);
+    CHECK(bad.err.find("--units") != std::string::npos);
+}
+
+TEST_CASE("bench mechanics prints one row with a throughput", "[dem][cli]") {
+    const auto r = test::run_shockdem("bench mechanics --n 1000 --steps 20 --format csv");
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out.find("particle_steps_per_s") != std::string::npos);
+    const auto bad = test::run_shockdem("bench mechanics --n 10");
+    CHECK(bad.exit_code == 2);
+}
