@@ -101,7 +101,7 @@ add_executable(shockdem
   cli/bench_command.cpp
   cli/cmd_bench_thermo.cpp
   cli/cmd_element.cpp
-  cli/cmd_bench.cpp
+  cli/cmd_bench_kinetics.cpp
   cli/cmd_bench_mechanics.cpp
   cli/cmd_export_lammps.cpp
 )

@@ -1,5 +1,7 @@
 #pragma once
 // Runs the built shockdem binary and captures stdout, stderr and the exit code (tests of the CLI contract).
+#include <catch2/catch.hpp>
+
 #include <array>
 #include <cstdlib>
 #include <cstdio>
@@ -44,6 +46,16 @@ inline int count_lines(const std::string& s) {
     int n = 0;
     for (char c : s) n += c == '\n';
     return n;
+}
+
+// The bad-input contract: exit code 2, exactly one line on stderr containing `fragment`, nothing on stdout.
+inline void expect_input_error(const std::string& args, const std::string& fragment) {
+    INFO("shockdem " << args);
+    const auto r = run_shockdem(args);
+    CHECK(r.exit_code == 2);
+    CHECK(count_lines(r.err) == 1);
+    CHECK_THAT(r.err, Catch::Contains(fragment));
+    CHECK(r.out.empty());
 }
 
 } // namespace shockdem::test

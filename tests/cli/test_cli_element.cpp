@@ -5,17 +5,10 @@
 #include <fstream>
 
 using shockdem::test::count_lines;
+using shockdem::test::expect_input_error;
 using shockdem::test::run_shockdem;
 
 namespace {
-void expect_input_error(const std::string& args, const std::string& fragment) {
-    INFO("shockdem " << args);
-    const auto r = run_shockdem(args);
-    CHECK(r.exit_code == 2);
-    CHECK(count_lines(r.err) == 1);
-    CHECK_THAT(r.err, Catch::Contains(fragment));
-    CHECK(r.out.empty());
-}
 std::string write_file(const std::string& name, const std::string& text) {
     const std::string path = "/tmp/shockdem_test_element_" + name;
     std::ofstream(path) << text;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 using shockdem::test::count_lines;
+using shockdem::test::expect_input_error;
 using shockdem::test::run_shockdem;
 using shockdem::test::slurp;
 
@@ -45,13 +46,6 @@ std::string flyer_with(const std::string& from, const std::string& to) {
     return t;
 }
 
-void expect_input_error(const std::string& args, const std::string& fragment) {
-    INFO("shockdem " << args);
-    const auto r = run_shockdem(args);
-    CHECK(r.exit_code == 2);
-    CHECK(count_lines(r.err) == 1);
-    CHECK_THAT(r.err, Catch::Contains(fragment));
-}
 
 } // namespace
 
