@@ -2,6 +2,7 @@
 // angles 0 (along a bond) and 30 deg (perpendicular to close-packed rows), against the analytic long-wave speed
 // of the triangular lattice c_L = sqrt(9 k0 d^2 / (8 m)) (bond_law.hpp), which for Option A' is sqrt(K/rho0).
 #include "verification/dem/dem_cases_common.hpp"
+#include "analysis/fronts.hpp"
 #include "verification/registry.hpp"
 
 #include <fmt/format.h>
@@ -70,16 +71,7 @@ double measured_speed(double angle, std::size_t length_pitches, const dem::BondL
         // Bins of one site spacing along x (half a diameter at 0 deg, where rows alternate by d/2).
         xs.push_back(front_position(sim.particles(), angle == 0.0 ? 0.5 * d : pitch, x_first, 0.5 * up));
     }
-    double tm = 0, xm = 0;
-    for (std::size_t k = 0; k < ts.size(); ++k) { tm += ts[k]; xm += xs[k]; }
-    tm /= static_cast<double>(ts.size());
-    xm /= static_cast<double>(ts.size());
-    double sxy = 0, sxx = 0;
-    for (std::size_t k = 0; k < ts.size(); ++k) {
-        sxy += (ts[k] - tm) * (xs[k] - xm);
-        sxx += (ts[k] - tm) * (ts[k] - tm);
-    }
-    return sxy / sxx;
+    return analysis::fit_line(ts, xs).speed;  // least-squares front speed, the same fit shock analysis uses
 }
 
 void run(verify::CaseContext& ctx) {
