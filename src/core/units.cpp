@@ -124,7 +124,9 @@ double parse_quantity(std::string_view text, Dimension d, std::string_view where
     const auto [ptr, ec] = std::from_chars(begin, end, value);
     if (ec != std::errc() || !std::isfinite(value))
         throw InputError(fmt::format("{}: '{}' does not start with a finite number", where, text));
-    const std::string_view unit(ptr, static_cast<std::size_t>(end - ptr));
+    std::string_view unit(ptr, static_cast<std::size_t>(end - ptr));
+    while (!unit.empty() && std::isspace(static_cast<unsigned char>(unit.front()))) unit.remove_prefix(1);
+    while (!unit.empty() && std::isspace(static_cast<unsigned char>(unit.back()))) unit.remove_suffix(1);
     const std::string n = normalise(unit);
     if (d == Dimension::Dimensionless) {
         if (!n.empty())

@@ -29,7 +29,7 @@ TEST_CASE("a unit of the wrong dimension is an error naming both dimensions", "[
         const std::string msg = e.what();
         CHECK_THAT(msg, Catch::Contains("iron.toml:12:1"));
         CHECK_THAT(msg, Catch::Contains("specific energy"));
-        CHECK_THAT(msg, Catch::Contains("pressure"));
+        CHECK_THAT(msg, Catch::Contains("unit 'J/g' is a specific energy, but a pressure is expected"));
     }
 }
 
