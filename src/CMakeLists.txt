@@ -55,6 +55,7 @@ target_link_libraries(shockdem_analysis PUBLIC shockdem_thermo PRIVATE shockdem_
 # Per-element transformation kinetics and temperature (SUNDIALS CVODE); no geometry, no files.
 add_library(shockdem_kinetics STATIC
   kinetics/element_model.cpp
+  kinetics/compact_nvector.cpp
   kinetics/cvode_element_solver.cpp
   kinetics/kinetics_engine.cpp
   kinetics/element_history.cpp

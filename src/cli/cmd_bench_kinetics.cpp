@@ -1,10 +1,12 @@
 // shockdem bench kinetics: cost and accuracy of the per-element kinetics engine (issue 3; docs/model.md §4).
 //   skip     ns per element-step for elements at rest (no kinetics, no heat): the common case in a DEM run
 //   active   ns per element-step for elements transforming at 20 GPa (forward branch), each order, with the
-//            engine's design (live solvers kept across steps) and, for comparison, re-initialised every step
+//            engine's design (live solvers kept across steps, compact vectors, prefetch) and, for comparison, the
+//            previous design (SUNDIALS serial vectors, no prefetch), a stop time at every step end, and
+//            re-initialised every step
 //   memory   bytes per element (engine arrays) and per live CVODE solver (heap measured with mallinfo2)
 //   accuracy max |lambda - lambda_ref| over all elements and steps of a ramp-and-hold history, for the design
-//            at default tolerances, a dedicated solver per element at the same tolerances, and re-init every
+//            at default tolerances, the previous design, a dedicated solver per element, and re-init every
 //            step, against a fresh per-element reference solver at rtol 1e-12.
 // The `bench` parent is shared with other families (bench_command()).
 #include "cli/commands.hpp"
@@ -40,6 +42,7 @@ struct BenchKineticsArgs {
     long accuracy_elements = 100;
     int repeats = 3;
     bool quick = false;
+    bool design_only = false;  // only the skip and active-path rows of the design and previous design (size scans)
 };
 
 // CPU time of this thread, not wall time: on a shared 2-core machine other processes' time slices would
@@ -92,10 +95,11 @@ struct ActiveResult {
 };
 
 // (b) Elements transforming at 20 GPa from their start value, diameters 8-10 um.
-enum class Variant { Design, StopEveryStep, ReinitEveryStep };
+enum class Variant { Design, PreviousDesign, StopEveryStep, ReinitEveryStep };
 const char* variant_name(Variant v) {
     switch (v) {
     case Variant::Design: return "active path (design)";
+    case Variant::PreviousDesign: return "active path, previous design (serial vectors, no prefetch)";
     case Variant::StopEveryStep: return "active path, stop time at every step end";
     case Variant::ReinitEveryStep: return "active path, re-init every step";
     }
@@ -108,7 +112,8 @@ ActiveResult bench_active(const kinetics::ElementModel& model, long n, long step
     for (auto& x : d) x = diam(rng);
     kinetics::KineticsSettings s;
     s.reinit_every_step = v == Variant::ReinitEveryStep;
-    s.step_past_end = v == Variant::Design;
+    s.step_past_end = v == Variant::Design || v == Variant::PreviousDesign;
+    s.compact_solvers = v != Variant::PreviousDesign;
     kinetics::KineticsEngine engine(model, d, s, static_cast<std::size_t>(n));
     Inputs in;
     in.p0.assign(d.size(), 20.0 * GPa);
@@ -124,13 +129,15 @@ ActiveResult bench_active(const kinetics::ElementModel& model, long n, long step
 }
 
 // (c) Heap per live solver.
-double bytes_per_solver(const kinetics::ElementModel& model) {
+double bytes_per_solver(const kinetics::ElementModel& model, bool compact) {
     constexpr std::size_t n = 2000;
     const std::vector<double> d(n, 9.0e-6);
+    kinetics::KineticsSettings s;
+    s.compact_solvers = compact;
     const auto before = mallinfo2().uordblks;
     double per = 0.0;
     {
-        kinetics::KineticsEngine engine(model, d, {}, n);
+        kinetics::KineticsEngine engine(model, d, s, n);
         const auto after = mallinfo2().uordblks;
         per = (static_cast<double>(after) - static_cast<double>(before) -
                static_cast<double>(n * engine.bytes_per_element())) / static_cast<double>(n);
@@ -140,7 +147,7 @@ double bytes_per_solver(const kinetics::ElementModel& model) {
 
 // (d) Accuracy: ramp 0 -> p_peak (12..22 GPa) in 10 ns, hold to 40 ns; heating 1e9 W/kg on half the elements.
 struct Accuracy {
-    double design = 0.0, dedicated = 0.0, reinit = 0.0;
+    double design = 0.0, previous = 0.0, dedicated = 0.0, reinit = 0.0;
 };
 Accuracy bench_accuracy(const kinetics::ElementModel& model, long n, double dt) {
     std::mt19937_64 rng(3);
@@ -183,28 +190,33 @@ Accuracy bench_accuracy(const kinetics::ElementModel& model, long n, double dt) 
             a.reinit = std::max(a.reinit, std::abs(rei.samples[k].lambda - truth[i][k]));
         }
     }
-    // The design: all elements in one engine with a shared pool, the DEM's way of stepping.
-    kinetics::KineticsEngine engine(model, d, {}, d.size());
-    Inputs in;
-    in.p0.resize(d.size());
-    in.p1.resize(d.size());
-    in.q = q;
+    // The design (and the previous design): all elements in one engine with a shared pool, the DEM's way of stepping.
     // Same step ends as integrate_element_history: segment [0, t_ramp] and [t_ramp, t_end] split evenly.
     std::vector<double> ends;
     for (auto [ta, tb] : {std::pair{0.0, t_ramp}, std::pair{t_ramp, t_end}}) {
         const auto m = static_cast<long>(std::ceil((tb - ta) / dt - 1e-9));
         for (long j = 1; j <= m; ++j) ends.push_back(j == m ? tb : ta + (tb - ta) * static_cast<double>(j) / static_cast<double>(m));
     }
-    double t_prev = 0.0;
-    for (std::size_t k = 0; k < ends.size(); ++k) {
-        for (std::size_t i = 0; i < d.size(); ++i) {
-            in.p0[i] = p_at(i, t_prev);
-            in.p1[i] = p_at(i, ends[k]);
+    for (const bool compact : {true, false}) {
+        kinetics::KineticsSettings s;
+        s.compact_solvers = compact;
+        kinetics::KineticsEngine engine(model, d, s, d.size());
+        Inputs in;
+        in.p0.resize(d.size());
+        in.p1.resize(d.size());
+        in.q = q;
+        double& err = compact ? a.design : a.previous;
+        double t_prev = 0.0;
+        for (std::size_t k = 0; k < ends.size(); ++k) {
+            for (std::size_t i = 0; i < d.size(); ++i) {
+                in.p0[i] = p_at(i, t_prev);
+                in.p1[i] = p_at(i, ends[k]);
+            }
+            engine.advance(ends[k] - engine.time(), in.view());
+            for (std::size_t i = 0; i < d.size(); ++i)
+                if (k + 1 < truth[i].size()) err = std::max(err, std::abs(engine.lambda()[i] - truth[i][k + 1]));
+            t_prev = ends[k];
         }
-        engine.advance(ends[k] - engine.time(), in.view());
-        for (std::size_t i = 0; i < d.size(); ++i)
-            if (k + 1 < truth[i].size()) a.design = std::max(a.design, std::abs(engine.lambda()[i] - truth[i][k + 1]));
-        t_prev = ends[k];
     }
     return a;
 }
@@ -229,7 +241,8 @@ void run(const BenchKineticsArgs& a) {
         for (int k = 0; k < a.repeats; ++k) skip = std::min(skip, bench_skip(model, rest, a.steps, dt));
         t.add_row({"skip path", o, format_number(skip, 3), "ns/element-step",
                    fmt::format("{} resting elements x {} steps; thread CPU time, best of {}", rest, a.steps, a.repeats)});
-        for (Variant v : {Variant::Design, Variant::StopEveryStep, Variant::ReinitEveryStep}) {
+        for (Variant v : {Variant::Design, Variant::PreviousDesign, Variant::StopEveryStep, Variant::ReinitEveryStep}) {
+            if (a.design_only && v != Variant::Design && v != Variant::PreviousDesign) continue;
             ActiveResult r = bench_active(model, active, a.steps, dt, v);
             for (int k = 1; k < a.repeats; ++k) {
                 const auto again = bench_active(model, active, a.steps, dt, v);
@@ -243,9 +256,12 @@ void run(const BenchKineticsArgs& a) {
                                    active, a.steps, a.dt_ns, r.stats.internal_steps / per, r.stats.rhs_evals / per,
                                    r.stats.jacobian_evals / per, r.stats.error_test_failures / per, r.lambda_mean)});
         }
+        if (a.design_only) continue;
         const auto accu = bench_accuracy(model, acc, dt);
         t.add_row({"max |lambda - ref|, design (pool)", o, format_number(accu.design, 3), "",
                    fmt::format("{} elements, ramp to 12-22 GPa in 10 ns, hold to 40 ns; ref: fresh solver, rtol 1e-12", acc)});
+        t.add_row({"max |lambda - ref|, previous design", o, format_number(accu.previous, 3), "",
+                   "same pool with serial vectors, no prefetch"});
         t.add_row({"max |lambda - ref|, dedicated solver", o, format_number(accu.dedicated, 3), "", "one engine per element, default tolerances"});
         t.add_row({"max |lambda - ref|, re-init every step", o, format_number(accu.reinit, 3), "", "default tolerances"});
         t.add_row({"error ratio design / dedicated", o,
@@ -256,8 +272,10 @@ void run(const BenchKineticsArgs& a) {
         const std::vector<double> d(1, 9e-6);
         kinetics::KineticsEngine e(model, d, {}, 1);
         t.add_row({"memory per element", "-", std::to_string(e.bytes_per_element()), "B", "engine arrays (all elements)"});
-        t.add_row({"memory per live solver", "-", format_number(bytes_per_solver(model), 5), "B",
-                   "heap of one CVODE solver (only elements off the skip path hold one)"});
+        t.add_row({"memory per live solver", "-", format_number(bytes_per_solver(model, true), 5), "B",
+                   "heap of one CVODE solver, compact vectors (only elements off the skip path hold one)"});
+        t.add_row({"memory per live solver, previous design", "-", format_number(bytes_per_solver(model, false), 5), "B",
+                   "heap of one CVODE solver with SUNDIALS serial vectors"});
     }
     t.print(std::cout, a.format.format());
 }
@@ -275,6 +293,7 @@ void add_bench_kinetics_command(CLI::App& app, CliState& /*state*/) {
     c->add_option("--accuracy-elements", args->accuracy_elements, "elements in the accuracy study (default 100)");
     c->add_option("--repeats", args->repeats, "timings are the best of this many runs (default 3)");
     c->add_flag("--quick", args->quick, "small sizes (smoke test)");
+    c->add_flag("--design-only", args->design_only, "only the skip path and the active path of the design and the previous design (size scans)");
     args->material.add_to(*c);
     args->format.add_to(*c);
     c->callback([args] { run(*args); });

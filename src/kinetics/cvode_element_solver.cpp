@@ -2,8 +2,11 @@
 
 #include "core/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
+#include <cstdlib>
 #include <cvode/cvode.h>
 #include <fmt/format.h>
 #include <nvector/nvector_serial.h>
@@ -77,10 +80,16 @@ SundialsContext::SundialsContext() {
 }
 SundialsContext::~SundialsContext() { SUNContext_Free(&ctx_); }
 
-CvodeElementSolver::CvodeElementSolver(SUNContext ctx, const KineticsSettings& s) {
+CvodeElementSolver::CvodeElementSolver(SUNContext ctx, const KineticsSettings& s)
+    : arena_(ctx, s.compact_solvers ? kArenaSlots : 0) {
     try {
-        y_ = check_ptr(N_VNew_Serial(2, ctx), "an N_Vector");
-        abstol_ = check_ptr(N_VNew_Serial(2, ctx), "an N_Vector");
+        if (s.compact_solvers) {
+            y_ = arena_.make();
+            abstol_ = arena_.make();
+        } else {
+            y_ = check_ptr(N_VNew_Serial(2, ctx), "an N_Vector");
+            abstol_ = check_ptr(N_VNew_Serial(2, ctx), "an N_Vector");
+        }
         NV_Ith_S(y_, 0) = 0.0;
         NV_Ith_S(y_, 1) = 0.0;
         NV_Ith_S(abstol_, 0) = s.atol_lambda;
@@ -98,6 +107,7 @@ CvodeElementSolver::CvodeElementSolver(SUNContext ctx, const KineticsSettings& s
         check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
         check(CVodeSetMaxNumSteps(mem_, s.max_internal_steps), "CVodeSetMaxNumSteps");
         check(CVodeSetMaxOrd(mem_, s.max_order), "CVodeSetMaxOrd");
+        if (s.compact_solvers) record_span();
     } catch (...) {
         destroy();
         throw;
@@ -149,6 +159,21 @@ double CvodeElementSolver::internal_time() const {
     real t = 0.0;
     CVodeGetCurrentTime(mem_, &t);
     return t;
+}
+
+// The solver's heap blocks were allocated one after the other (this object, the arena, CVODE's memory, the
+// Newton and linear solvers, the matrix, the root arrays): find the range they span, up to the heap frontier a
+// probe allocation marks right after construction. A range much larger than the ~6 KB a solver holds means the
+// blocks were not adjacent (reused holes); then nothing is prefetched (correct, only slower).
+void CvodeElementSolver::record_span() {
+    constexpr std::uintptr_t kMaxSpan = 12 * 1024;
+    const auto addr = [](const void* p) { return reinterpret_cast<std::uintptr_t>(p); };
+    void* probe = std::malloc(1);
+    const std::uintptr_t hi = addr(probe);
+    std::free(probe);
+    const std::uintptr_t lo = std::min({addr(this), addr(arena_.data()), addr(mem_), addr(LS_), addr(A_)});
+    if (hi > lo && hi - lo <= kMaxSpan && addr(mem_) < hi && addr(this) < hi)
+        span_ = {lo, static_cast<std::size_t>(hi - lo)};
 }
 
 double CvodeElementSolver::lambda() const { return NV_Ith_S(y_, 0); }

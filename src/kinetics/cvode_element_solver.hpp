@@ -3,10 +3,12 @@
 // y = (lambda, dT_irr) of one element. The engine keeps a fixed pool of these, created at construction; in
 // the step loop a solver is only re-pointed at an element's inputs (ElementOde) and re-initialised
 // (CVodeReInit) on activation, branch switch or pressure jump. No allocation after construction.
+#include "kinetics/compact_nvector.hpp"
 #include "kinetics/element_model.hpp"
 #include "kinetics/kinetics_settings.hpp"
 
 #include <array>
+#include <cstdint>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
@@ -61,14 +63,31 @@ public:
     std::array<int, kRootFunctions> roots_found() const;
     // Adds the internal-step and failure counters accumulated since the last harvest or restart.
     void harvest(KineticsStats& stats);
+    // This solver's hot memory as one byte range (the object itself, its vectors, CVODE's memory block, the
+    // linear and Newton solvers), for the engine to prefetch ahead of use: with thousands of live solvers each
+    // one's ~6 KB has left the cache since its last step (docs/model.md §4). Empty (bytes = 0) when the blocks
+    // were not adjacent or with compact_solvers off.
+    struct HotSpan {
+        std::uintptr_t lo = 0;  // an address, not a pointer: the range covers several heap blocks
+        std::size_t bytes = 0;
+    };
+    HotSpan hot_span() const { return span_; }
+    // The vector arena (empty with KineticsSettings::compact_solvers off).
+    const CompactVectorArena& vectors() const { return arena_; }
+    // Arena slots: y, abstol and CVODE's clones of y (Nordsieck array zn[0..max order], ewt, acor, tempv,
+    // ftemp, vtemp1-3, Vabstol; the linear and Newton solvers' work vectors): 19 with SUNDIALS 6.4, a test
+    // checks they all fit.
+    static constexpr std::size_t kArenaSlots = 20;
     // The last error message CVODE reported (empty if none).
     const char* last_error() const { return error_.data(); }
 
 private:
     void destroy();
+    void record_span();
     static void error_handler(int code, const char* module, const char* function, char* msg, void* self);
 
     ElementOde ode_;
+    CompactVectorArena arena_;  // declared before the SUNDIALS objects: it must outlive their vectors
     void* mem_ = nullptr;
     N_Vector y_ = nullptr;
     N_Vector abstol_ = nullptr;
@@ -76,6 +95,8 @@ private:
     SUNLinearSolver LS_ = nullptr;
     long seen_steps_ = 0, seen_etf_ = 0, seen_ncf_ = 0;
     long seen_rhs_ = 0, seen_jac_ = 0, seen_g_ = 0;
+    // Heap span of this solver's blocks (glibc hands them out in order at construction, so they are adjacent).
+    HotSpan span_;
     std::array<char, 512> error_{};
 };
 

@@ -26,6 +26,7 @@ constexpr double kBandMarginRel = 1.0e-9;
 constexpr double kBandMarginAbs_Pa = 1.0;
 // More switches than this inside one mechanical step means the branch logic is chattering: an error.
 constexpr int kMaxRootsPerStep = 64;
+constexpr std::size_t kCacheLine = 64;
 
 struct ThresholdFunction {
     const ElementModel* model;
@@ -62,9 +63,11 @@ KineticsEngine::KineticsEngine(ElementModel model, std::span<const double> diame
     solver_of_.assign(n, kNoSolver);
     const std::size_t cap = pool_capacity ? pool_capacity : std::min<std::size_t>(n, 1024);
     solvers_.reserve(cap);
+    hot_.reserve(cap);
     free_.reserve(cap);
     for (std::size_t s = 0; s < cap; ++s) {
         solvers_.push_back(std::make_unique<CvodeElementSolver>(ctx_.get(), settings_));
+        hot_.push_back(solvers_.back()->hot_span());
         free_.push_back(static_cast<std::int32_t>(cap - 1 - s));
     }
     numerics::disable_gsl_abort();  // GSL failures come back as return codes, checked below
@@ -109,12 +112,20 @@ KineticsStats KineticsEngine::advance(double dt_s, const StepInputs& in, BranchE
     const double* Q = in.heating_W_kg.data();
     const Band* B = band_.data();
     long skipped = 0;
+    const bool prefetch = settings_.compact_solvers;
     for (std::size_t i = 0; i < n; ++i) {
         // Skip path: no heat and a valid rest band containing p at both ends of the step.
         const double p0 = P0[i], p1 = P1[i];
         if (Q[i] == 0.0 && p0 >= B[i].lo_Pa && p0 <= B[i].hi_Pa && p1 >= B[i].lo_Pa && p1 <= B[i].hi_Pa) {
             ++skipped;
             continue;
+        }
+        // Warm the cache with the live solver (if any) of the element two ahead while this one integrates:
+        // one element's integration (~0.7 us) is about the time that solver's ~100 cache lines take to arrive.
+        if (prefetch && i + 2 < n && solver_of_[i + 2] != kNoSolver) {
+            const auto& h = hot_[static_cast<std::size_t>(solver_of_[i + 2])];
+            for (std::size_t o = 0; o < h.bytes; o += kCacheLine)
+                __builtin_prefetch(reinterpret_cast<const void*>(h.lo + o));
         }
         step_element(i, t0, t1, p0, p1, Q[i], st, events);
     }

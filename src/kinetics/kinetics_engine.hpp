@@ -18,7 +18,10 @@
 //     switch (a root of dG - dG_f, dG - dG_b or the lambda bound), or a pressure jump between steps, and goes
 //     back to the pool when the element comes to rest. While q is unchanged CVODE may step past the end of a
 //     mechanical step and interpolate there (the right-hand side does not depend on p; roots are checked only
-//     up to the step end). Memory: 53 B per element + ~14 KB per live solver.
+//     up to the step end). Memory: 53 B per element + ~5.5 KB per live solver: each solver's N_Vectors sit in
+//     one contiguous arena with a shared ops table (compact_nvector.hpp), and while one element integrates the
+//     engine prefetches the solver of the element two ahead, so thousands of live solvers do not turn every
+//     CVODE call into cache misses (docs/model.md §4).
 //   * All solvers are created in the constructor (pool capacity); the step loop creates none and allocates
 //     nothing. Exhausting the pool is an error naming the capacity, not a silent fallback.
 // Failure: a CVODE failure on one element throws SolverError with the element's index, time and state
@@ -120,6 +123,8 @@ private:
     SundialsContext ctx_;
     std::vector<std::unique_ptr<CvodeElementSolver>> solvers_;
     std::vector<std::int32_t> free_;
+    // Each solver's hot byte range, by solver index, in one array: reading it does not touch the solver.
+    std::vector<CvodeElementSolver::HotSpan> hot_;
     gsl_root_fsolver* brent_ = nullptr;
 
     KineticsStats totals_;

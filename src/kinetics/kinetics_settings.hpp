@@ -26,6 +26,11 @@ struct KineticsSettings {
     // Let CVODE step past the end of a mechanical step and interpolate there while an element's heating q is
     // unchanged (kinetics_engine.cpp). Off: a stop time at every step end (>= 1 internal step per step).
     bool step_past_end = true;
+    // Memory layout of the live solvers (docs/model.md §4). On: each solver's N_Vectors in one contiguous
+    // arena with a shared length-2 ops table (compact_nvector.hpp), and the engine prefetches the solver of
+    // the element two ahead while it integrates the current one. Off: SUNDIALS' serial vectors and no
+    // prefetch, the previous design, kept as a study switch so `bench kinetics` can show both.
+    bool compact_solvers = true;
 };
 
 // Counters for one call of KineticsEngine::advance (or their totals over a run).

@@ -6,6 +6,7 @@
 #include "kinetics/kinetics_engine.hpp"
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -268,4 +269,40 @@ TEST_CASE("stepping past the step end agrees with a stop time at every step end"
         CHECK(lb[k] == Approx(exact).margin(1e-4));
     }
     CHECK(a.totals().internal_steps < b.totals().internal_steps);
+}
+
+TEST_CASE("compact solver: every CVODE work vector lives in the solver's arena", "[kinetics][engine][memory]") {
+    // The memory claim of docs/model.md §4: no vector of a live solver falls back to its own heap block.
+    kinetics::SundialsContext ctx;
+    for (const int order : {5, 1}) {
+        kinetics::KineticsSettings s;
+        s.max_order = order;
+        kinetics::CvodeElementSolver sol(ctx.get(), s);
+        CHECK(sol.vectors().heap_fallbacks() == 0);
+        CHECK(sol.vectors().slots_used() <= kinetics::CvodeElementSolver::kArenaSlots);
+        CHECK(sol.vectors().slots_used() >= 12);  // y, abstol and CVODE's own work vectors are really in it
+    }
+    kinetics::KineticsSettings serial;
+    serial.compact_solvers = false;
+    kinetics::CvodeElementSolver old(ctx.get(), serial);
+    CHECK(old.vectors().slots_used() == 0);
+}
+
+TEST_CASE("compact and serial vectors integrate the same element alike", "[kinetics][engine][memory]") {
+    // Same CVODE, same tolerances; only the rounding of the length-2 vector operations differs (a x + b y
+    // written out vs the serial vector's special cases). CVODE then takes the same internal steps, and lambda
+    // differs by accumulated round-off: ~200 steps x a few ulp of lambda ~ 1e-13; 1e-12 allows 10x that and is
+    // six orders below the integration error (~1e-6), so a changed step sequence would show.
+    const double d[1] = {d9};
+    kinetics::KineticsSettings serial;
+    serial.compact_solvers = false;
+    for (const auto order : {KineticsOrder::First, KineticsOrder::Second}) {
+        kinetics::KineticsEngine a(model(order), d, {}, 1), b(model(order), d, serial, 1);
+        const auto la = hold(a, 20 * GPa, 0.3 * ns, 200), lb = hold(b, 20 * GPa, 0.3 * ns, 200);
+        double worst = 0.0;
+        for (std::size_t k = 0; k < la.size(); ++k) worst = std::max(worst, std::abs(la[k] - lb[k]));
+        CHECK(worst <= 1e-12);
+        CHECK(a.totals().internal_steps == b.totals().internal_steps);
+        CHECK(a.totals().root_events == b.totals().root_events);
+    }
 }
