@@ -18,9 +18,6 @@
 #include <iostream>
 #include <optional>
 
-#ifndef SHOCKDEM_SOURCE_DIR
-#define SHOCKDEM_SOURCE_DIR "."
-#endif
 
 namespace shockdem::cli {
 namespace {
@@ -42,13 +39,6 @@ struct ElementArgs {
     std::string plot;
 };
 
-std::string python_interpreter() {
-    if (const char* env = std::getenv("SHOCKDEM_PYTHON")) return env;
-    // The Debian interpreter has python3-matplotlib; a user's PATH may put another python3 first.
-    if (std::filesystem::exists("/usr/bin/python3")) return "/usr/bin/python3";
-    return "python3";
-}
-
 void draw_plot(const kinetics::ElementHistoryResult& r, const std::string& png, int order) {
     const std::filesystem::path csv = std::filesystem::path(png).replace_extension(".csv");
     {
@@ -59,8 +49,8 @@ void draw_plot(const kinetics::ElementHistoryResult& r, const std::string& png, 
             out << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", s.t_s * 1e9, s.p_Pa / GPa, s.T_K,
                                s.dG_J_kg / J_per_g, s.lambda, kinetics::branch_name(s.branch));
     }
-    const std::string script = std::string(SHOCKDEM_SOURCE_DIR) + "/scripts/plot_hysteresis.py";
-    const std::string cmd = fmt::format("'{}' '{}' '{}' '{}' --order {}", python_interpreter(), script, csv.string(), png, order);
+    const std::string cmd =
+        python_script_command("plot_hysteresis.py", {csv.string(), png, "--order", std::to_string(order)});
     if (std::system(cmd.c_str()) != 0)
         throw std::runtime_error(fmt::format("--plot: '{}' failed (needs python3-matplotlib); the data are in {}", cmd,
                                              csv.string()));

@@ -1,18 +1,15 @@
 // shockdem verify: run the verification suite (verification/), print one row per check, exit 1 on any FAIL.
 #include "cli/commands.hpp"
+#include "cli/common_options.hpp"
 #include "core/error.hpp"
 #include "io/table.hpp"
 #include "io/verification_report.hpp"
 #include "verification/registry.hpp"
 
 #include <cstdlib>
-#include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
 
-#ifndef SHOCKDEM_SOURCE_DIR
-#define SHOCKDEM_SOURCE_DIR "."
-#endif
 
 namespace shockdem::cli {
 namespace {
@@ -50,18 +47,7 @@ void run_verify(const VerifyArgs& a, CliState& state) {
     const auto run = verify::run_cases(cases, a.quick, a.only);
     if (run.cases.empty()) throw InputError(fmt::format("--only: no verification case id contains '{}'", a.only));
     if (a.format == "csv") {
-        io::Table t([] {
-            auto c = io::verification_columns(true);
-            c.push_back("note");
-            return c;
-        }());
-        for (const auto& c : run.cases)
-            for (const auto& r : c.rows) {
-                auto cells = io::verification_cells(r, true);
-                cells.push_back(r.note);
-                t.add_row(std::move(cells));
-            }
-        t.print(std::cout, io::TableFormat::Csv);
+        io::verification_csv_table(run).print(std::cout, io::TableFormat::Csv);
     } else {
         print_human(run);
     }
@@ -71,15 +57,11 @@ void run_verify(const VerifyArgs& a, CliState& state) {
     if (!a.report_dir.empty()) {
         const auto figures = io::write_verification_report(a.report_dir, run);
         if (!figures.empty()) {
-            const std::string script = std::string(SHOCKDEM_SOURCE_DIR) + "/scripts/plot_report.py";
-            // Debian's interpreter has python3-matplotlib; a user's PATH may put another python3 first.
-            const char* env = std::getenv("SHOCKDEM_PYTHON");
-            const std::string python = env ? env : (std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3");
-            const std::string cmd = fmt::format("'{}' '{}' '{}'", python, script, a.report_dir);
+            const std::string cmd = python_script_command("plot_report.py", {a.report_dir});
             if (std::system(cmd.c_str()) != 0)
-                throw std::runtime_error(fmt::format("--report: {} scripts/plot_report.py failed; the CSV, JSON and markdown "
-                                                     "report is in {} but the figures were not drawn (needs python3-matplotlib)",
-                                                     python, a.report_dir));
+                throw std::runtime_error(fmt::format("--report: {} failed; the CSV, JSON and markdown report is in {} but the "
+                                                     "figures were not drawn (needs python3-matplotlib)",
+                                                     cmd, a.report_dir));
         }
         summary << fmt::format("report written to {}/report.md\n", a.report_dir);
     }

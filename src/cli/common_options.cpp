@@ -1,6 +1,12 @@
 #include "cli/common_options.hpp"
 
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
+
+#ifndef SHOCKDEM_SOURCE_DIR
+#define SHOCKDEM_SOURCE_DIR "."
+#endif
 
 namespace shockdem::cli {
 
@@ -22,5 +28,14 @@ void FormatOption::add_to(CLI::App& cmd) {
 }
 
 std::ostream& FormatOption::notes_stream() const { return name == "csv" ? std::cerr : std::cout; }
+
+std::string python_script_command(const std::string& script, const std::vector<std::string>& args) {
+    std::string python = "python3";
+    if (const char* env = std::getenv("SHOCKDEM_PYTHON")) python = env;
+    else if (std::filesystem::exists("/usr/bin/python3")) python = "/usr/bin/python3";
+    std::string cmd = "'" + python + "' '" + std::string(SHOCKDEM_SOURCE_DIR) + "/scripts/" + script + "'";
+    for (const auto& a : args) cmd += " '" + a + "'";
+    return cmd;
+}
 
 } // namespace shockdem::cli

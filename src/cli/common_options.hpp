@@ -7,6 +7,7 @@
 
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace shockdem::cli {
 
@@ -26,5 +27,10 @@ struct FormatOption {
     // Where notes go: stdout for the human table, stderr for CSV so stdout stays machine-readable.
     std::ostream& notes_stream() const;
 };
+
+// Shell command that runs scripts/<script> (a matplotlib plotting script) with `args`, each quoted. The
+// interpreter is $SHOCKDEM_PYTHON, else Debian's /usr/bin/python3 (which has python3-matplotlib; a user's PATH
+// may put another python3 first), else python3.
+std::string python_script_command(const std::string& script, const std::vector<std::string>& args);
 
 } // namespace shockdem::cli

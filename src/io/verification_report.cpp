@@ -35,26 +35,28 @@ std::vector<std::string> verification_cells(const verify::CheckRow& r, bool mach
             r.unit, verify::verdict_name(r.verdict)};
 }
 
+Table verification_csv_table(const verify::RunSummary& run) {
+    auto columns = verification_columns(true);
+    columns.push_back("note");
+    Table t(std::move(columns));
+    for (const auto& c : run.cases)
+        for (const auto& r : c.rows) {
+            auto cells = verification_cells(r, true);
+            cells.push_back(r.note);
+            t.add_row(std::move(cells));
+        }
+    return t;
+}
+
 std::vector<std::filesystem::path> write_verification_report(const std::filesystem::path& dir, const verify::RunSummary& run) {
     std::error_code ec;
     std::filesystem::create_directories(dir / "figures", ec);
     std::filesystem::create_directories(dir / "tables", ec);
     if (ec) throw InputError(fmt::format("{}: cannot create report directory: {}", dir.string(), ec.message()));
 
-    {   // results.csv
-        Table t([] {
-            auto c = verification_columns(true);
-            c.push_back("note");
-            return c;
-        }());
-        for (const auto& c : run.cases)
-            for (const auto& r : c.rows) {
-                auto cells = verification_cells(r, true);
-                cells.push_back(r.note);
-                t.add_row(std::move(cells));
-            }
+    {
         auto out = open_out(dir / "results.csv");
-        t.print(out, TableFormat::Csv);
+        verification_csv_table(run).print(out, TableFormat::Csv);
     }
     {   // results.json
         nlohmann::json j;

@@ -4,6 +4,7 @@
 //   tables/<id>.csv            - data tables the cases produced (e.g. the phase boundary)
 //   figures/<id>.json          - figure data; scripts/plot_report.py renders figures/<id>.png from them
 //   report.md                  - the table, the notes, and the figures embedded
+#include "io/table.hpp"
 #include "verify/runner.hpp"
 
 #include <filesystem>
@@ -16,6 +17,9 @@ namespace shockdem::io {
 std::vector<std::string> verification_columns(bool machine = false);
 // Machine form: shortest round-trip digits; human form: 7 significant digits.
 std::vector<std::string> verification_cells(const verify::CheckRow& r, bool machine = false);
+
+// Every row of a run as a machine table (verification_columns(true) + note): results.csv and `verify --format csv`.
+Table verification_csv_table(const verify::RunSummary& run);
 
 // Writes everything but the PNGs; returns the figure JSON files written.
 std::vector<std::filesystem::path> write_verification_report(const std::filesystem::path& dir, const verify::RunSummary& run);
