@@ -82,6 +82,13 @@ if(SHOCKDEM_NATIVE_ARCH)
   target_compile_options(shockdem_dem PRIVATE -march=native)
 endif()
 
+# The coupled transition: the DEM's per-element hook joining mechanics, thermodynamics and kinetics (no files).
+add_library(shockdem_coupling STATIC
+  coupling/transition_coupling.cpp
+)
+target_include_directories(shockdem_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shockdem_coupling PUBLIC shockdem_dem shockdem_kinetics PRIVATE shockdem_warnings)
+
 # The run pipeline: deck -> simulation -> snapshots, profiles, time series, checkpoints (shockdem run, hugoniot).
 add_library(shockdem_run STATIC
   run/build_simulation.cpp
@@ -89,7 +96,7 @@ add_library(shockdem_run STATIC
   run/progress.cpp
 )
 target_include_directories(shockdem_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shockdem_run PUBLIC shockdem_dem shockdem_io shockdem_output shockdem_analysis PRIVATE shockdem_warnings)
+target_link_libraries(shockdem_run PUBLIC shockdem_dem shockdem_coupling shockdem_io shockdem_output shockdem_analysis PRIVATE shockdem_warnings)
 
 # The command-line program.
 add_executable(shockdem

@@ -2,35 +2,42 @@
 
 #include "thermo/mixture.hpp"
 
-#include <Eigen/Dense>
-
 #include <cmath>
 #include <limits>
 
 namespace shockdem::dem {
 
-void compute_volume_ratio(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J) {
+void VolumeRatioCalculator::compute(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J) {
     const std::size_t n = p.size();
-    // Per element: A = sum dx dX^T, B = sum dX dX^T over its bonds (a bond seen from either end gives the same
-    // products), F = A B^-1, J = det A / det B.
-    std::vector<Eigen::Matrix2d> A(n, Eigen::Matrix2d::Zero()), B(n, Eigen::Matrix2d::Zero());
+    for (auto* v : {&a11_, &a12_, &a21_, &a22_, &b11_, &b12_, &b22_}) v->assign(n, 0.0);  // no reallocation once sized
+    // A bond seen from either end gives the same products dx dX^T and dX dX^T, so each bond adds to both.
     for (std::size_t b = 0; b < bonds.size(); ++b) {
         const std::uint32_t i = bonds.i[b], j = bonds.j[b];
-        const Eigen::Vector2d dx(p.x[j] - p.x[i], box.min_image_dy(p.y[j] - p.y[i]));
-        const Eigen::Vector2d dX(bonds.ref_dx[b], bonds.ref_dy[b]);
-        const Eigen::Matrix2d a = dx * dX.transpose(), bb = dX * dX.transpose();
-        A[i] += a;
-        A[j] += a;
-        B[i] += bb;
-        B[j] += bb;
+        const double dx = p.x[j] - p.x[i], dy = box.min_image_dy(p.y[j] - p.y[i]);
+        const double dX = bonds.ref_dx[b], dY = bonds.ref_dy[b];
+        const double q11 = dx * dX, q12 = dx * dY, q21 = dy * dX, q22 = dy * dY;
+        const double r11 = dX * dX, r12 = dX * dY, r22 = dY * dY;
+        for (const std::uint32_t k : {i, j}) {
+            a11_[k] += q11;
+            a12_[k] += q12;
+            a21_[k] += q21;
+            a22_[k] += q22;
+            b11_[k] += r11;
+            b12_[k] += r12;
+            b22_[k] += r22;
+        }
     }
-    J.assign(n, 1.0);
+    J.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-        const double detB = B[i].determinant(), tr = B[i].trace();
-        if (!(detB > 1e-8 * tr * tr)) continue;  // bonds do not span 2D: no deformation gradient
-        const Eigen::Matrix2d F = A[i] * B[i].inverse();
-        J[i] = F.determinant();
+        const double detB = b11_[i] * b22_[i] - b12_[i] * b12_[i], tr = b11_[i] + b22_[i];
+        // Bonds that do not span 2D give no deformation gradient: J = 1.
+        J[i] = detB > 1e-8 * tr * tr ? (a11_[i] * a22_[i] - a12_[i] * a21_[i]) / detB : 1.0;
     }
+}
+
+void compute_volume_ratio(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J) {
+    VolumeRatioCalculator c;
+    c.compute(p, box, bonds, J);
 }
 
 double element_pressure(const BondLawMaterial& m, double J, double lambda) {

@@ -7,7 +7,7 @@
 //    The mirror wall counts as a pair whose image takes the other half. Meaningful inside a body (a surface
 //    element misses neighbours).
 //  - Volume ratio J_i = det F_i, F_i the least-squares deformation gradient over i's bonded neighbours:
-//    F = (sum_b dx_b dX_b^T)(sum_b dX_b dX_b^T)^-1 (Eigen 2x2), dX the reference and dx the current bond
+//    F = (sum_b dx_b dX_b^T)(sum_b dX_b dX_b^T)^-1 (2x2, closed form), dX the reference and dx the current bond
 //    vector (minimum image). Frame invariant; exact for a homogeneous deformation. An element with bonds
 //    spanning less than 2D (fewer than 2 non-parallel bonds) gets J = 1.
 //  - Pressure p_i from the mixture EOS at the element's specific volume V_i = J_i V0_parent and lambda_i
@@ -33,14 +33,26 @@ struct Totals {
     double potential = 0.0;    // bonds + contacts + mirror wall [J]
     double dissipated = 0.0;   // accumulated damping work [J]
     double piston_work = 0.0;  // work done on the system by the piston [J]
+    double model_work = 0.0;   // pair-energy change caused by the element model's radius/lambda changes [J]
     double px = 0.0, py = 0.0; // momentum [kg m/s]
     double mass = 0.0;         // [kg]
-    // Conserved: kinetic + potential + dissipated - piston_work.
-    double energy() const { return kinetic + potential + dissipated - piston_work; }
+    // Conserved: kinetic + potential + dissipated - piston_work - model_work (the element model changes the
+    // pair energies at fixed positions when it changes radii or lambda; that is work done on the lattice).
+    double energy() const { return kinetic + potential + dissipated - piston_work - model_work; }
 };
 
-// J per element (see above). Usable by an ElementModel from its StepContext.
+// J per element (see above). Allocates its sums on every call; per-step callers use VolumeRatioCalculator.
 void compute_volume_ratio(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
+
+// The same J, allocation-free after the first call: the per-element sums A = sum dx dX^T and B = sum dX dX^T live
+// in the calculator and J = det A / det B (= det(A B^-1)). For the per-step coupling (an ElementModel).
+class VolumeRatioCalculator {
+public:
+    void compute(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
+
+private:
+    std::vector<double> a11_, a12_, a21_, a22_, b11_, b12_, b22_;
+};
 
 // Pressure from the EOS at J and lambda (parent EOS only when `m.product` is absent).
 double element_pressure(const BondLawMaterial& m, double J, double lambda);

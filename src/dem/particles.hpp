@@ -36,6 +36,8 @@ struct Particles {
     std::vector<double> pressure;           // [Pa], written by diagnostics or by the coupling
     std::vector<double> dissipated_power;   // [W] damping power of the last force evaluation, half of each pair's
     std::vector<double> dissipated_energy;  // [J] accumulated damping work, half of each pair's
+    std::vector<double> heat_power;         // [W] heat conducted into the element at the last force evaluation
+                                            // (pair conduction sub-model, heat_conduction.hpp; 0 when off)
 
     std::size_t size() const { return x.size(); }
     std::size_t n_owned() const { return x.size(); }

@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "dem/cell_list.hpp"
+#include "dem/heat_conduction.hpp"
 #include "dem/pair_kernel.hpp"
 
 #include <fmt/format.h>
@@ -29,10 +30,11 @@ struct VirialSums {
 // scattered. Template flags choose, at compile time, contacts (compression only) vs bonds, damping on/off,
 // lambda mixing on/off and the diagnostics pass (virial + energy, forces not written). Bonds read their stored
 // damping coefficient; contacts compute it from the same formula.
-template <bool CompressionOnly, bool Damped, bool Mixed, bool Diag, class Law>
+// Heat: the conduction sub-model (heat_conduction.hpp) with conductance G, from the temperatures into heat_power.
+template <bool CompressionOnly, bool Damped, bool Mixed, bool Diag, class Law, bool Heat = false>
 void pair_loop(const Law& law, const std::uint32_t* start, const std::uint32_t* Jn, const double* damping,
                double contact_damping_factor, double h, const Box& box, Particles& p, VirialSums* diag,
-               double uniform_radius = 0.0) {
+               double uniform_radius = 0.0, double G = 0.0) {
     // uniform_radius > 0: every element has this radius, so l0 and 1/l0^2 are constants (no load, no division).
     const bool uniform = uniform_radius > 0.0;
     const double l0_u = 2.0 * uniform_radius, inv_l0sq_u = uniform ? 1.0 / (l0_u * l0_u) : 0.0;
@@ -47,6 +49,8 @@ void pair_loop(const Law& law, const std::uint32_t* start, const std::uint32_t* 
     double* fx = p.fx.data();
     double* fy = p.fy.data();
     double* pw = p.dissipated_power.data();
+    const double* T = p.temperature.data();
+    double* hq = p.heat_power.data();
     const bool per = box.periodic_y;
     const double L = box.Ly(), halfL = 0.5 * L;
     for (std::size_t i = 0; i < n; ++i) {
@@ -54,7 +58,8 @@ void pair_loop(const Law& law, const std::uint32_t* start, const std::uint32_t* 
         if (b0 == b1) continue;
         const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = rad[i];
         const double lami = Mixed ? lam[i] : 0.0;
-        double fxi = 0.0, fyi = 0.0, pwi = 0.0;
+        const double Ti = Heat ? T[i] : 0.0;
+        double fxi = 0.0, fyi = 0.0, pwi = 0.0, hqi = 0.0;
         for (std::uint32_t b = b0; b < b1; ++b) {
             const std::uint32_t j = Jn[b];
             const double dx = x[j] - xi;
@@ -99,12 +104,18 @@ void pair_loop(const Law& law, const std::uint32_t* start, const std::uint32_t* 
                     pwi += 0.5 * r.power;
                     pw[j] += 0.5 * r.power;
                 }
+                if constexpr (Heat) {
+                    const double q = G * (T[j] - Ti);  // FourierConduction::heat_flow into i
+                    hqi += q;
+                    hq[j] -= q;
+                }
             }
         }
         if constexpr (!Diag) {
             fx[i] += fxi;
             fy[i] += fyi;
             if constexpr (Damped) pw[i] += pwi;
+            if constexpr (Heat) hq[i] += hqi;
         }
     }
 }
@@ -149,6 +160,10 @@ Simulation::Simulation(Configuration config, const BondLawMaterial& material, co
         throw InputError(fmt::format("simulation: neighbour skin fraction {} must lie in (0, 1]", params.skin_fraction));
     if (!(params.bond_break_strain >= 0.0))
         throw InputError(fmt::format("simulation: bond break strain {} must be >= 0 (0 = off)", params.bond_break_strain));
+    if (!(params.thermal_conductivity_W_mK >= 0.0) || !std::isfinite(params.thermal_conductivity_W_mK))
+        throw InputError(fmt::format("simulation: thermal conductivity {} W/(m K) must be >= 0 (0 = off)",
+                                     params.thermal_conductivity_W_mK));
+    conductance_ = FourierConduction::for_lattice(params.thermal_conductivity_W_mK, thickness_).conductance_W_K;
     if (params.piston.enabled && (!std::isfinite(params.piston.vx) || !std::isfinite(params.piston.vy)))
         throw InputError("simulation: piston velocity must be finite");
     if (!material.product) {
@@ -228,6 +243,11 @@ void Simulation::derive_caches() {
     csr(contacts_.i, n, contact_start_);
     mixed_ = material_.product.has_value() &&
              (model_ != nullptr || std::any_of(p_.lambda.begin(), p_.lambda.end(), [](double l) { return l != 0.0; }));
+    // Model work is counted from the values the pair energies hold now (after construction, a restore or an
+    // external edit followed by refresh()).
+    lambda_seen_ = p_.lambda;
+    radius_seen_ = p_.radius;
+    changed_.assign(n, 0);
 }
 
 void Simulation::sort_bonds() {
@@ -268,7 +288,7 @@ void Simulation::sort_bonds() {
 void Simulation::state_restored() {
     const std::size_t n = p_.size();
     for (auto* v : {&p_.y, &p_.vx, &p_.vy, &p_.fx, &p_.fy, &p_.mass, &p_.cell_area, &p_.radius, &p_.radius0, &p_.lambda,
-                    &p_.temperature, &p_.pressure, &p_.dissipated_power, &p_.dissipated_energy})
+                    &p_.temperature, &p_.pressure, &p_.dissipated_power, &p_.dissipated_energy, &p_.heat_power})
         if (v->size() != n) throw InputError("checkpoint: particle arrays of different lengths");
     if (p_.body.size() != n || p_.grain.size() != n || p_.id.size() != n)
         throw InputError("checkpoint: particle arrays of different lengths");
@@ -400,27 +420,35 @@ void Simulation::compute_forces(bool zero) {
         std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
     }
     const bool damped = params_.damping_fraction > 0.0;
+    const bool heat = conductance_ > 0.0;
     if (damped) std::fill(p_.dissipated_power.begin(), p_.dissipated_power.end(), 0.0);
+    if (heat) std::fill(p_.heat_power.begin(), p_.heat_power.end(), 0.0);
     // Contacts and the wall: c = fraction * 2 sqrt(k0 m_ij) = factor * sqrt(m_ij).
     const double cfac = params_.damping_fraction * 2.0 * std::sqrt(k0_);
-    const double h = thickness_;
+    const double h = thickness_, G = conductance_;
     std::visit(
         [&](const auto& law) {
-            auto run = [&](auto damped_tag, auto mixed_tag) {
-                constexpr bool D = decltype(damped_tag)::value, M = decltype(mixed_tag)::value;
-                pair_loop<false, D, M, false>(law, bond_start_.data(), bonds_.j.data(), bonds_.damping.data(), cfac, h, box_,
-                                              p_, nullptr, uniform_radius_);
-                pair_loop<true, D, M, false>(law, contact_start_.data(), contacts_.j.data(), nullptr, cfac, h, box_, p_,
-                                             nullptr);
+            using LawT = std::decay_t<decltype(law)>;
+            auto run = [&](auto damped_tag, auto mixed_tag, auto heat_tag) {
+                constexpr bool D = decltype(damped_tag)::value, M = decltype(mixed_tag)::value,
+                               H = decltype(heat_tag)::value;
+                pair_loop<false, D, M, false, LawT, H>(law, bond_start_.data(), bonds_.j.data(), bonds_.damping.data(),
+                                                       cfac, h, box_, p_, nullptr, uniform_radius_, G);
+                pair_loop<true, D, M, false, LawT, H>(law, contact_start_.data(), contacts_.j.data(), nullptr, cfac, h,
+                                                      box_, p_, nullptr, 0.0, G);
                 if (params_.wall.kind == WallKind::Mirror)
                     wall_loop<D, false>(law, contacts_.wall, params_.wall.x, h, cfac, p_, nullptr);
             };
+            auto with_heat = [&](auto damped_tag, auto mixed_tag) {
+                if (heat) run(damped_tag, mixed_tag, std::true_type{});
+                else run(damped_tag, mixed_tag, std::false_type{});
+            };
             if (damped) {
-                if (mixed_) run(std::true_type{}, std::true_type{});
-                else run(std::true_type{}, std::false_type{});
+                if (mixed_) with_heat(std::true_type{}, std::true_type{});
+                else with_heat(std::true_type{}, std::false_type{});
             } else {
-                if (mixed_) run(std::false_type{}, std::true_type{});
-                else run(std::false_type{}, std::false_type{});
+                if (mixed_) with_heat(std::false_type{}, std::true_type{});
+                else with_heat(std::false_type{}, std::false_type{});
             }
         },
         law_);
@@ -449,6 +477,58 @@ void Simulation::break_bonds() {
     bonds_.j.resize(keep);
     derive_caches();
     contacts_.travel = std::numeric_limits<double>::infinity();  // rebuild before the next force evaluation
+}
+
+void Simulation::account_model_work() {
+    const std::size_t n = p_.size();
+    bool any = false;
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool c = p_.lambda[i] != lambda_seen_[i] || p_.radius[i] != radius_seen_[i];
+        changed_[i] = c;
+        any = any || c;
+    }
+    if (!any) return;
+    // U(new radii, lambda) - U(old) at the current positions, over every pair with a changed element. The same
+    // kernel as the force loop in its energy form, so the sum is exact to round-off for the law in use.
+    const double h = thickness_;
+    const double* x = p_.x.data();
+    const double* y = p_.y.data();
+    double dU = 0.0;
+    std::visit(
+        [&](const auto& law) {
+            auto pair_change = [&](auto compression_only, std::uint32_t i, std::uint32_t j) {
+                constexpr bool C = decltype(compression_only)::value;
+                const double dx = x[j] - x[i], dy = box_.min_image_dy(y[j] - y[i]);
+                const auto now = pair_interaction<C, false, true>(law, h, dx, dy, 0.0, 0.0, p_.radius[i] + p_.radius[j],
+                                                                  0.5 * (p_.lambda[i] + p_.lambda[j]), 0.0);
+                const auto was = pair_interaction<C, false, true>(law, h, dx, dy, 0.0, 0.0, radius_seen_[i] + radius_seen_[j],
+                                                                  0.5 * (lambda_seen_[i] + lambda_seen_[j]), 0.0);
+                return now.energy - was.energy;
+            };
+            for (std::size_t b = 0; b < bonds_.size(); ++b)
+                if (changed_[bonds_.i[b]] || changed_[bonds_.j[b]]) dU += pair_change(std::false_type{}, bonds_.i[b], bonds_.j[b]);
+            for (std::size_t c = 0; c < contacts_.size(); ++c)
+                if (changed_[contacts_.i[c]] || changed_[contacts_.j[c]])
+                    dU += pair_change(std::true_type{}, contacts_.i[c], contacts_.j[c]);
+            if (params_.wall.kind == WallKind::Mirror) {
+                for (const std::uint32_t i : contacts_.wall) {
+                    if (!changed_[i]) continue;
+                    const double dx = -2.0 * (x[i] - params_.wall.x);
+                    const auto now = pair_interaction<true, false, true>(law, h, dx, 0.0, 0.0, 0.0, 2.0 * p_.radius[i],
+                                                                         p_.lambda[i], 0.0);
+                    const auto was = pair_interaction<true, false, true>(law, h, dx, 0.0, 0.0, 0.0, 2.0 * radius_seen_[i],
+                                                                         lambda_seen_[i], 0.0);
+                    if (dx < 0.0) dU += 0.5 * (now.energy - was.energy);  // the image holds the other half
+                }
+            }
+        },
+        law_);
+    model_work_ += dU;
+    for (std::size_t i = 0; i < n; ++i)
+        if (changed_[i]) {
+            lambda_seen_[i] = p_.lambda[i];
+            radius_seen_[i] = p_.radius[i];
+        }
 }
 
 void Simulation::step() { advance(1); }
@@ -516,6 +596,7 @@ void Simulation::advance(std::int64_t n_steps) {
         if (model_) {
             const StepContext ctx{time_, dt_, step_, box_, bonds_, contacts_};
             model_->advance(ctx, p_);
+            account_model_work();
         }
         // 4 + 5: contacts and forces at t + dt (forces already zeroed above)
         if (contacts_stale()) rebuild_contacts();
@@ -571,6 +652,7 @@ Totals Simulation::totals() const {
     t.potential = vs.energy;
     t.dissipated = dissipated_total_;
     t.piston_work = piston_work_;
+    t.model_work = model_work_;
     return t;
 }
 

@@ -6,11 +6,13 @@
 // One step (t -> t + dt):
 //   1. half kick   v += (dt/2) f / m                       (piston elements: v = prescribed)
 //   2. drift       x += dt v, wrap y; reflecting wall
-//   3. ElementModel::advance (if set): lambda, T, radius ...
+//   3. ElementModel::advance (if set): lambda, T, radius ...; the change of the pair energy it causes at fixed
+//      positions (new radius / lambda against the old) is accumulated as model work (Totals::model_work)
 //   4. contacts    rebuild the candidate list from the cell list when a non-candidate pair may have come
 //                  into touch since the last build (per-element margins, pairs.hpp)
 //   5. forces      bonds (tension + compression) + contacts (compression only) + mirror wall, central damping
-//                  f = -c_n v_n with v_n from the half-step velocities; dissipated power per element
+//                  f = -c_n v_n with v_n from the half-step velocities; dissipated power per element; heat
+//                  conduction per touching pair from the temperatures (heat_conduction.hpp), if enabled
 //   6. half kick   v += (dt/2) f / m; optional bond breaking; t += dt
 //
 // Time step: dt = courant * d / c_L (c_L the lattice's small-strain longitudinal speed, bond_law.hpp).
@@ -48,6 +50,9 @@ struct SimulationParams {
     double skin_fraction = 0.25;     // neighbour skin as a fraction of the nominal diameter
     double margin_fraction = 0.75;   // contact search range beyond touching, fraction of d (>= skin; pairs.hpp)
     double bond_break_strain = 0.0;  // 0: bonds never break; > 0: a bond breaks when l/l0 - 1 exceeds it
+    // > 0: heat conduction between touching elements through Particles::temperature (heat_conduction.hpp),
+    // written to Particles::heat_power at every force evaluation [W/(m K)].
+    double thermal_conductivity_W_mK = 0.0;
 };
 
 class Simulation {
@@ -107,6 +112,7 @@ public:
         v("particles/pressure", p_.pressure);
         v("particles/dissipated_power", p_.dissipated_power);
         v("particles/dissipated_energy", p_.dissipated_energy);
+        v("particles/heat_power", p_.heat_power);
         v("bonds/i", bonds_.i); v("bonds/j", bonds_.j); v("bonds/damping", bonds_.damping);
         v("bonds/ref_dx", bonds_.ref_dx); v("bonds/ref_dy", bonds_.ref_dy);
         v("contacts/i", contacts_.i); v("contacts/j", contacts_.j);
@@ -120,6 +126,7 @@ public:
         v("dissipated_total", dissipated_total_); v("piston_work", piston_work_);
         v("piston_power", piston_power_prev_);
         v("broken_bonds", broken_bonds_);
+        v("model_work", model_work_);
     }
     // Re-derives caches (inverse masses, bonded-partner lookup) after visit_state() has read a checkpoint.
     void state_restored();
@@ -131,6 +138,7 @@ private:
     void break_bonds();
     void derive_caches();
     void sort_bonds();
+    void account_model_work();  // after ElementModel::advance: pair energy change at fixed positions
 
     Particles p_;
     Box box_;
@@ -145,6 +153,7 @@ private:
     double dissipated_total_ = 0, piston_work_ = 0;
     double piston_power_prev_ = 0;  // piston power at the current forces (state)
     std::int64_t broken_bonds_ = 0;
+    double model_work_ = 0;  // accumulated pair-energy change caused by the element model [J] (state)
     double k0_ = 0;  // rest bond stiffness h * |phi'(1)| [N/m]
     ElementModel* model_ = nullptr;
     // caches
@@ -153,6 +162,11 @@ private:
     std::vector<std::uint32_t> bond_start_, contact_start_;  // CSR offsets of bonds / contacts by i
     double uniform_radius_ = 0.0;  // > 0: all elements share this radius and no model can change it
     bool mixed_ = false;  // evaluate the product phase (a model is set or some lambda != 0)
+    double conductance_ = 0.0;  // FourierConduction G [W/K]; 0: off
+    // The lambda and radius the pair energies were last evaluated with (model work bookkeeping) and a flag per
+    // element whose values the model changed in this step.
+    std::vector<double> lambda_seen_, radius_seen_;
+    std::vector<std::uint8_t> changed_;
 };
 
 } // namespace shockdem::dem

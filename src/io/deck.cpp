@@ -65,10 +65,48 @@ void read_material(const TomlTable& root, const std::filesystem::path& base_dir,
                                      m.phase, m.file.string(), m.data.material.parent.data().name,
                                      m.data.material.product.data().name));
     m.transition = t.optional_boolean("transition").value_or(false);
-    if (m.transition)
-        throw InputError(fmt::format("{}: the phase transition is not coupled to the mechanics yet; set transition = "
-                                     "false (the bodies stay {})",
-                                     t.where("transition"), m.phase));
+    if (m.transition && m.phase != m.data.material.parent.data().name)
+        throw InputError(fmt::format("{}: with transition = true the bodies start in the parent phase '{}' (lambda = 0); "
+                                     "got phase = '{}'",
+                                     t.where("phase"), m.data.material.parent.data().name, m.phase));
+}
+
+void read_transition(const TomlTable& root, const MaterialDeck& m, TransitionDeck& tr) {
+    const auto t = root.table("transition");
+    if (!t) return;
+    if (!m.transition)
+        throw InputError(fmt::format("{}: the [transition] table applies to material.transition = true only",
+                                     t->where(t->keys().empty() ? std::string() : t->keys().front())));
+    if (auto k = t->optional_integer("kinetics_order")) {
+        if (*k != 1 && *k != 2)
+            throw InputError(fmt::format("{}: must be 1 (first order) or 2 (second order), got {}",
+                                         t->where("kinetics_order"), *k));
+        tr.order = *k == 1 ? thermo::KineticsOrder::First : thermo::KineticsOrder::Second;
+    }
+    if (t->has("tau")) {
+        const auto s = t->optional_string("tau");
+        if (s && *s == "d_over_vm") {
+            tr.tau_s.reset();
+        } else {
+            const double tau = t->quantity("tau", Dimension::Time);
+            if (!(tau > 0.0) || !std::isfinite(tau) || tau > 1.0)
+                throw InputError(fmt::format("{}: relaxation time must be positive and at most 1 s (or \"d_over_vm\" "
+                                             "for tau = d / v_m), got {} s",
+                                             t->where("tau"), tau));
+            tr.tau_s = tau;
+        }
+    }
+    if (auto r = t->optional_quantity("rtol", Dimension::Dimensionless)) {
+        if (!std::isfinite(*r) || *r < 1e-12 || *r > 1e-2)
+            throw InputError(fmt::format("{}: CVODE relative tolerance must be in [1e-12, 1e-2], got {}", t->where("rtol"), *r));
+        tr.rtol = *r;
+    }
+    if (auto k = t->optional_quantity("thermal_conductivity", Dimension::ThermalConductivity)) {
+        if (!std::isfinite(*k) || *k < 0.0 || *k >= 1e5)
+            throw InputError(fmt::format("{}: thermal conductivity must be in [0, 1e5) W/(m*K) (0 = no conduction), got {}",
+                                         t->where("thermal_conductivity"), *k));
+        tr.thermal_conductivity_W_mK = *k;
+    }
 }
 
 void read_geometry(const TomlTable& root, GeometryDeck& g) {
@@ -204,6 +242,7 @@ Deck load_deck_string(std::string_view text, const std::string& display_name, co
     const TomlTable root = doc.root();
     d.title = root.optional_string("title").value_or("");
     read_material(root, base_dir, d.material);
+    read_transition(root, d.material, d.transition);
     read_geometry(root, d.geometry);
     read_bond_law(root, d.bond_law);
     read_boundary(root, d.geometry, d.boundary);

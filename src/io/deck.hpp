@@ -34,9 +34,17 @@ enum class WallKind { Reflecting, Mirror };  // mirror: stiff one-sided bond wit
 struct MaterialDeck {
     std::filesystem::path file;  // resolved relative to the deck's directory
     std::string phase = "alpha"; // the phase the bodies start in (a phase name of the material file)
-    bool transition = false;     // phase transition coupling; not available yet (issue 4 is mechanics only)
+    bool transition = false;     // the alpha -> epsilon transition coupled to the mechanics ([transition] table)
     MaterialFile data;           // the loaded material file
     const thermo::Phase& initial_phase() const { return *data.material.phase_named(phase); }
+};
+
+// [transition]: only with material.transition = true. Defaults from the material file.
+struct TransitionDeck {
+    std::optional<thermo::KineticsOrder> order;           // kinetics_order; default: the material file's
+    std::optional<double> tau_s;                          // tau = "<time>"; empty: "d_over_vm" (tau = d / v_m)
+    double rtol = 1.0e-6;                                 // CVODE relative tolerance (absolute ones tied to it)
+    std::optional<double> thermal_conductivity_W_mK;      // override of the material file's kappa
 };
 
 struct GeometryDeck {
@@ -80,6 +88,7 @@ struct Deck {
     std::vector<std::string> overrides;  // the --set arguments, in order
     std::string title;
     MaterialDeck material;
+    TransitionDeck transition;
     GeometryDeck geometry;
     BondLawDeck bond_law;
     BoundaryDeck boundary;

@@ -4,6 +4,7 @@
 #include "io/toml_reader.hpp"
 #include "thermo/phase_boundary.hpp"
 
+#include <cmath>
 #include <fmt/format.h>
 
 #ifndef SHOCKDEM_SOURCE_DIR
@@ -132,6 +133,12 @@ MaterialFile load(TomlDocument doc) {
     const long long order = tr.integer("kinetics_order");
     require(order == 1 || order == 2, tr, "kinetics_order", "must be 1 (first order) or 2 (second order)");
     m.kinetics_order = order == 1 ? thermo::KineticsOrder::First : thermo::KineticsOrder::Second;
+    if (const auto kappa = tr.optional_quantity("thermal_conductivity", Dimension::ThermalConductivity)) {
+        require(std::isfinite(*kappa) && *kappa >= 0.0 && *kappa < 1e5, tr, "thermal_conductivity",
+                "must be in [0, 1e5) W/(m*K)");
+        m.thermal_conductivity_W_mK = *kappa;
+        note_source(out, tr, "thermal_conductivity");
+    }
 
     doc.reject_unknown_keys();
     return out;

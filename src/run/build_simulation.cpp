@@ -10,6 +10,9 @@ dem::SimulationParams simulation_params(const io::Deck& d) {
     p.damping_fraction = d.bond_law.damping_ratio;
     p.courant = d.run.courant;
     p.bond_break_strain = d.bond_law.break_strain.value_or(0.0);
+    if (d.material.transition)
+        p.thermal_conductivity_W_mK =
+            d.transition.thermal_conductivity_W_mK.value_or(d.material.data.material.thermal_conductivity_W_mK);
     if (d.boundary.left == io::LeftBoundary::Wall) {
         p.wall.kind = d.boundary.wall == io::WallKind::Reflecting ? dem::WallKind::Reflecting : dem::WallKind::Mirror;
         p.wall.x = 0.0;
@@ -21,6 +24,20 @@ dem::SimulationParams simulation_params(const io::Deck& d) {
         p.piston.vx = d.boundary.piston_speed_m_s;
     }
     return p;
+}
+
+coupling::TransitionParams transition_params(const io::Deck& d) {
+    const auto& m = d.material.data.material;
+    coupling::TransitionParams t;
+    t.order = d.transition.order.value_or(m.kinetics_order);
+    t.T_initial_K = m.T0_K;
+    // The absolute tolerances follow rtol in the engine's documented ratios (kinetics_settings.hpp).
+    t.kinetics.rtol = d.transition.rtol;
+    t.kinetics.atol_lambda = 1.0e-3 * d.transition.rtol;
+    t.kinetics.atol_dT_K = d.transition.rtol;
+    t.tau_s = d.transition.tau_s;
+    t.restart_every_steps = d.run.checkpoint_every_steps;
+    return t;
 }
 
 BuiltSimulation build_simulation(const io::Deck& d) {
@@ -58,7 +75,15 @@ BuiltSimulation build_simulation(const io::Deck& d) {
     }
     dem::BondLawMaterial m;
     m.parent = phase.eos();  // transition off: the bodies stay in their initial phase
+    if (d.material.transition) m.product = d.material.data.material.product.eos();
     b.sim = std::make_unique<dem::Simulation>(std::move(config), m, simulation_params(d));
+    if (d.material.transition) {
+        b.coupling = std::make_unique<coupling::TransitionCoupling>(d.material.data.material, transition_params(d),
+                                                                    b.sim->particles());
+        b.coupling->initialise(b.sim->particles());
+        b.sim->set_element_model(b.coupling.get());
+        b.sim->refresh();
+    }
     return b;
 }
 

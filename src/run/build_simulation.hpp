@@ -1,6 +1,7 @@
 #pragma once
 // Turns a validated deck into a DEM simulation through the mechanics API (dem::build_flyer_plate /
 // build_wall_impact, dem::Simulation). The only place that maps deck vocabulary onto mechanics parameters.
+#include "coupling/transition_coupling.hpp"
 #include "dem/simulation.hpp"
 #include "io/deck.hpp"
 
@@ -11,6 +12,7 @@ namespace shockdem::run {
 
 struct BuiltSimulation {
     std::unique_ptr<dem::Simulation> sim;
+    std::unique_ptr<coupling::TransitionCoupling> coupling;  // the transition (material.transition = true), else null
     double rho0_kg_m3 = 0.0;      // initial phase density
     std::int32_t analysed_body = 0;  // the body the shock runs into toward +x (target, or the wall-impact body)
     double impact_speed_m_s = 0.0;
@@ -20,5 +22,7 @@ BuiltSimulation build_simulation(const io::Deck& deck);
 
 // The mechanics parameters a deck asks for (exposed for tests and the verification cases).
 dem::SimulationParams simulation_params(const io::Deck& deck);
+// The transition parameters a deck asks for (defaults from its material file).
+coupling::TransitionParams transition_params(const io::Deck& deck);
 
 } // namespace shockdem::run

@@ -4,6 +4,7 @@
 // (dem::Simulation::visit_state: positions, velocities, forces, bonds, contact candidates with their
 // reference positions, step, time, dt, accumulated energies) and the run's own counters. There is no RNG
 // in the mechanics yet; a stochastic model would add its generator state here.
+#include "coupling/transition_coupling.hpp"
 #include "dem/simulation.hpp"
 
 #include <cstdint>
@@ -11,7 +12,7 @@
 
 namespace shockdem::run {
 
-inline constexpr std::int64_t kCheckpointFormat = 1;
+inline constexpr std::int64_t kCheckpointFormat = 2;  // 2: heat_power, model_work, the transition coupling
 
 struct RunCounters {
     std::int64_t format = kCheckpointFormat;
@@ -19,12 +20,14 @@ struct RunCounters {
     std::string deck_text;               // the deck the run started from (for the record)
 };
 
+// `coupling` (may be null): the transition's state (kinetics engine, coupling bookkeeping).
 template <class Archive>
-void serialize(Archive& ar, dem::Simulation& sim, RunCounters& c) {
+void serialize(Archive& ar, dem::Simulation& sim, RunCounters& c, coupling::TransitionCoupling* coupling = nullptr) {
     ar("run/format", c.format);
     ar("run/snapshots_written", c.snapshots_written);
     ar("deck_text", c.deck_text);
     sim.visit_state([&](const char* name, auto& value) { ar(name, value); });
+    if (coupling) coupling->visit_state([&](const char* name, auto& value) { ar(name, value); });
 }
 
 } // namespace shockdem::run

@@ -25,9 +25,9 @@ void ProgressReporter::update(std::int64_t step, double time_s) {
     printed_ = true;
     const double rate = particle_steps_per_s(step);
     const double left = rate > 0 ? static_cast<double>(total_ - step) * static_cast<double>(particles_) / rate : 0.0;
-    out_ << fmt::format("run: {:5.1f}%  t = {:.4g} us  step {}/{}  {:.3g} M particle-steps/s  ETA {:.0f} s\n",
+    out_ << fmt::format("run: {:5.1f}%  t = {:.4g} us  step {}/{}  {:.3g} M particle-steps/s  ETA {:.0f} s{}\n",
                         100.0 * static_cast<double>(step) / static_cast<double>(total_), time_s * 1e6, step, total_,
-                        rate * 1e-6, left);
+                        rate * 1e-6, left, extra_ ? "  " + extra_() : std::string());
     out_.flush();
 }
 

@@ -18,14 +18,22 @@
 namespace shockdem::run {
 namespace {
 
-const std::vector<std::string> kSeriesColumns = {"step",      "time_s",         "kinetic_J",     "potential_J",
-                                                 "dissipated_J", "piston_work_J", "total_energy_J", "px_kg_m_s",
-                                                 "py_kg_m_s", "broken_bonds"};
+// The energy ledger (docs/model.md §7): total_energy_J = kinetic + potential + dissipated - piston_work - model_work
+// is what the model conserves. model_work_J is the pair-energy change the transition causes by changing radii and
+// lambda at fixed positions; transformation_enthalpy_J (sum m (H_eps - H_alpha) dlambda), heat_conducted_J and
+// heating_J are bookkeeping of the element model, not terms of that sum (the study adds no latent heat to T).
+const std::vector<std::string> kSeriesColumns = {
+    "step",           "time_s",      "kinetic_J",         "potential_J",      "dissipated_J",
+    "piston_work_J",  "model_work_J", "total_energy_J",   "px_kg_m_s",        "py_kg_m_s",
+    "broken_bonds",   "transformed_fraction", "transformation_enthalpy_J", "heat_conducted_J", "heating_J"};
 
-std::vector<double> series_row(const dem::Simulation& sim) {
+std::vector<double> series_row(const dem::Simulation& sim, const coupling::TransitionCoupling* c) {
     const dem::Totals t = sim.totals();
+    const coupling::TransitionLedger L = c ? c->ledger() : coupling::TransitionLedger{};
     return {static_cast<double>(sim.step_index()), sim.time(), t.kinetic, t.potential, t.dissipated, t.piston_work,
-            t.energy(), t.px, t.py, static_cast<double>(sim.broken_bonds())};
+            t.model_work, t.energy(), t.px, t.py, static_cast<double>(sim.broken_bonds()),
+            c ? c->transformed_fraction(sim.particles()) : 0.0, L.transformation_enthalpy_J, L.heat_conducted_J,
+            L.heating_J};
 }
 
 // Everything a snapshot writes, computed once from the simulation.
@@ -88,9 +96,10 @@ void write_snapshot(io::SnapshotSeries& series, const dem::Simulation& sim, cons
     series.write(s);
 }
 
-void write_checkpoint(const std::filesystem::path& file, dem::Simulation& sim, RunCounters& c) {
+void write_checkpoint(const std::filesystem::path& file, dem::Simulation& sim, RunCounters& c,
+                      coupling::TransitionCoupling* coupling) {
     io::CheckpointWriter w(file);
-    serialize(w, sim, c);
+    serialize(w, sim, c, coupling);
     w.commit();
 }
 
@@ -129,7 +138,7 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     const std::size_t n_particles = sim.particles().size();
     if (opt.restart_from) {
         io::CheckpointReader r(*opt.restart_from);
-        serialize(r, sim, counters);
+        serialize(r, sim, counters, built.coupling.get());
         if (counters.format != kCheckpointFormat)
             throw InputError(fmt::format("{}: checkpoint format {} (this shockdem reads format {})", r.file_name(),
                                          counters.format, kCheckpointFormat));
@@ -137,6 +146,7 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
             throw InputError(fmt::format("{}: checkpoint has {} elements but the deck builds {}: not this deck's run",
                                          r.file_name(), sim.particles().size(), n_particles));
         sim.state_restored();
+        if (built.coupling) built.coupling->state_restored(sim.particles());
     }
     const double dt = sim.dt();
     const std::int64_t n_total = total_steps(deck, dt);
@@ -193,12 +203,16 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         ++taken;
     };
     if (!opt.restart_from) {
-        if (ts) ts->append(series_row(sim));
+        if (ts) ts->append(series_row(sim, built.coupling.get()));
         take_snapshot();
     }
 
     ProgressReporter progress(sim.step_index(), n_total, n_particles, static_cast<double>(deck.run.progress_every_s),
                               opt.quiet, opt.progress ? *opt.progress : std::cerr);
+    if (built.coupling) {
+        const coupling::TransitionCoupling* c = built.coupling.get();
+        progress.set_extra([c, &sim] { return fmt::format("eps {:.1f} %", 100.0 * c->transformed_fraction(sim.particles())); });
+    }
     const std::int64_t first_step = sim.step_index();
     const std::int64_t ts_every = deck.run.timeseries_every_steps, ck_every = deck.run.checkpoint_every_steps;
     bool checkpoint_current = false;
@@ -213,15 +227,15 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         sim.advance(next - s);
         const std::int64_t now = sim.step_index();
         checkpoint_current = false;
-        if (ts && (now % ts_every == 0 || now == n_total)) ts->append(series_row(sim));
+        if (ts && (now % ts_every == 0 || now == n_total)) ts->append(series_row(sim, built.coupling.get()));
         if (next_snapshot < snaps.size() && now == snaps[next_snapshot]) take_snapshot();
         if (files && ck_every > 0 && now % ck_every == 0) {
-            write_checkpoint(ckpt, sim, counters);
+            write_checkpoint(ckpt, sim, counters, built.coupling.get());
             checkpoint_current = true;
         }
         progress.update(now, sim.time());
     }
-    if (files && !checkpoint_current) write_checkpoint(ckpt, sim, counters);
+    if (files && !checkpoint_current) write_checkpoint(ckpt, sim, counters, built.coupling.get());
     progress.finish(sim.step_index(), sim.time());
     res.final = sim.totals();
     res.steps = sim.step_index() - first_step;

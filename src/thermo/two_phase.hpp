@@ -25,6 +25,8 @@ struct TwoPhaseMaterial {
     TransitionThresholds thresholds;
     double transformation_speed_m_s = 1000.0;  // v_m: tau = element diameter / v_m
     KineticsOrder kinetics_order = KineticsOrder::First;
+    // Heat conduction between elements (Eqs. 5-6); 0 when the material file gives none (no conduction).
+    double thermal_conductivity_W_mK = 0.0;
 
     // dG = G_parent - G_product; > 0 where the product is stable.
     double gibbs_difference(double p_Pa, double T_K) const { return parent.gibbs(p_Pa, T_K) - product.gibbs(p_Pa, T_K); }

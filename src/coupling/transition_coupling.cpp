@@ -1,0 +1,142 @@
+#include "coupling/transition_coupling.hpp"
+
+#include "core/error.hpp"
+#include "dem/bond_law.hpp"
+#include "thermo/mixture.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace shockdem::coupling {
+namespace {
+
+using clock = std::chrono::steady_clock;
+double seconds_since(clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); }
+
+} // namespace
+
+TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material, const TransitionParams& params,
+                                       const dem::Particles& particles)
+    : material_(material), params_(params), parent_(material.parent.eos()), product_(material.product.eos()),
+      ids_(particles.id) {
+    const std::size_t n = particles.size();
+    if (params.tau_s && !(*params.tau_s > 0.0 && std::isfinite(*params.tau_s)))
+        throw InputError(fmt::format("transition: relaxation time {} s must be positive", *params.tau_s));
+    if (params.restart_every_steps < 0) throw InputError("transition: restart_every_steps must be >= 0");
+    // tau = d / v_m (the study's rule, d the element's initial diameter) or a fixed tau for every element: the
+    // engine takes diameters, so a fixed tau enters as the diameter tau * v_m.
+    std::vector<double> d(n);
+    for (std::size_t i = 0; i < n; ++i)
+        d[i] = params.tau_s ? *params.tau_s * material.transformation_speed_m_s : 2.0 * particles.radius0[i];
+    kinetics::ElementModel model(material, params.order, params.T_initial_K);
+    // The pool grows on demand; start with room for a front of a few hundred elements.
+    engine_ = std::make_unique<kinetics::KineticsEngine>(std::move(model), d, params.kinetics,
+                                                         n, 0.0);  // TEMP: until the pool grows on demand
+    engine_->set_element_ids(ids_);
+    J_.assign(n, 1.0);
+    p_start_.assign(n, 0.0);
+    p_end_.assign(n, 0.0);
+    q_.assign(n, 0.0);
+}
+
+void TransitionCoupling::initialise(dem::Particles& p) const {
+    const dem::BondLawMaterial bm{parent_, product_};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const double lam = engine_->lambda()[i];
+        p.lambda[i] = lam;
+        p.radius[i] = p.radius0[i] * dem::rest_radius_ratio(bm, lam);
+        p.pressure[i] = 0.0;
+        p.temperature[i] = engine_->model().temperature(0.0, lam, 0.0);
+    }
+}
+
+void TransitionCoupling::state_restored(const dem::Particles& p) {
+    engine_->state_restored();
+    if (p_start_.size() != p.size())
+        throw InputError(fmt::format("checkpoint: coupling/p_start has {} entries for {} elements", p_start_.size(),
+                                     p.size()));
+    for (const double v : p_start_)
+        if (!std::isfinite(v)) throw InputError("checkpoint: coupling/p_start holds a non-finite pressure");
+}
+
+double TransitionCoupling::transformed_fraction(const dem::Particles& p) const {
+    double m = 0.0, ml = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        m += p.mass[i];
+        ml += p.mass[i] * p.lambda[i];
+    }
+    return m > 0.0 ? ml / m : 0.0;
+}
+
+void TransitionCoupling::fail(std::size_t i, const dem::Particles& p, double t, double p_Pa, const char* what) const {
+    throw SolverError(fmt::format("transition: {} for element id {} at t = {:.6g} ns (J = {:.9g}, p = {:.6g} GPa, "
+                                  "T = {:.6g} K, lambda = {:.9g}, branch {})",
+                                  what, p.id[i], t * 1e9, J_[i], p_Pa * 1e-9, p.temperature[i], p.lambda[i],
+                                  kinetics::branch_name(engine_->branch()[i])));
+}
+
+void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p) {
+    const std::size_t n = p.size();
+    const double t1 = ctx.t + ctx.dt;
+    if (params_.restart_every_steps > 0 && ctx.step > 0 && ctx.step % params_.restart_every_steps == 0)
+        engine_->restart_point();
+
+    // 1-3: J, the pressure at the step end with lambda of the step start, the heating power per mass.
+    auto t0 = clock::now();
+    jcalc_.compute(p, ctx.box, ctx.bonds, J_);
+    const double V0 = parent_.V0_m3_kg;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double J = J_[i];
+        if (!(J > 0.0) || !std::isfinite(J)) fail(i, p, t1, p.pressure[i], "the element is inverted (J <= 0)");
+        const auto r = thermo::mixture_pressure_from(parent_, product_, J * V0, p.lambda[i], p.pressure[i]);
+        if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
+        p_end_[i] = r.p_Pa;
+        q_[i] = (p.dissipated_power[i] + p.heat_power[i]) / p.mass[i];
+    }
+    timings_.pressure_s += seconds_since(t0);
+
+    // 4: kinetics over [t, t + dt].
+    t0 = clock::now();
+    engine_->advance(ctx.dt, kinetics::StepInputs{p_start_, p_end_, q_});
+    timings_.kinetics_s += seconds_since(t0);
+
+    // 5: radius, pressure and temperature at the new lambda; the ledger.
+    t0 = clock::now();
+    const dem::BondLawMaterial bm{parent_, product_};
+    const auto lam = engine_->lambda();
+    const auto dT = engine_->dT_irr();
+    const kinetics::ElementModel& model = engine_->model();
+    double enthalpy = 0.0, conducted = 0.0, conducted_net = 0.0, heating = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        double pi = p_end_[i];
+        const double li = lam[i];
+        if (li != p.lambda[i]) {
+            const double T = p.temperature[i];
+            enthalpy += p.mass[i] * (li - p.lambda[i]) *
+                        (material_.product.enthalpy(pi, T) - material_.parent.enthalpy(pi, T));
+            p.lambda[i] = li;
+            p.radius[i] = p.radius0[i] * dem::rest_radius_ratio(bm, li);
+            const auto r = thermo::mixture_pressure_from(parent_, product_, J_[i] * V0, li, pi);
+            if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
+            pi = r.p_Pa;
+        }
+        p.pressure[i] = pi;
+        const double T = model.temperature(pi, li, dT[i]);
+        if (!std::isfinite(T) || !(T > 0.0)) fail(i, p, t1, pi, "the temperature is not positive and finite");
+        p.temperature[i] = T;
+        const double hq = p.heat_power[i] * ctx.dt;
+        conducted += hq > 0.0 ? hq : 0.0;
+        conducted_net += hq;
+        heating += q_[i] * p.mass[i] * ctx.dt;
+    }
+    ledger_.transformation_enthalpy_J += enthalpy;
+    ledger_.heat_conducted_J += conducted;
+    ledger_.heat_conducted_net_J += conducted_net;
+    ledger_.heating_J += heating;
+    // The next step starts from exactly the pressure the engine was given at this step's end.
+    p_start_.swap(p_end_);
+    timings_.update_s += seconds_since(t0);
+}
+
+} // namespace shockdem::coupling

@@ -1,0 +1,108 @@
+#pragma once
+// The coupled alpha -> epsilon transition in the DEM (study Eqs. 2-12; spec §1-3): the per-element hook of the
+// stepper (dem::ElementModel) that joins the mechanics, the two-phase thermodynamics and the CVODE kinetics
+// engine. src/dem knows nothing of this; this knows nothing of files or the CLI.
+//
+// Operator split of one mechanical step t -> t + dt (docs/model.md §7). The stepper calls advance() after the
+// drift (positions at t + dt) and before the force evaluation, so everything below acts on this step's forces:
+//   1. J_i from the element's bonded neighbours (least-squares deformation gradient, allocation-free),
+//      V_i = J_i V0_parent.
+//   2. p_i(t + dt) from the mixture EOS at (V_i, lambda_i(t)): closed form for a pure phase, Newton warm-started
+//      from the element's previous pressure for a mixed one (thermo/mixture.hpp).
+//   3. Heating power per mass q_i = (viscous damping power + conducted heat) / m_i of the last force evaluation
+//      (Eq. 7: half of each pair's damping power to each element; Eqs. 5-6: the pair conduction sub-model of the
+//      force loop, dem/heat_conduction.hpp), held over the step.
+//   4. The kinetics engine advances (lambda, dT_irr) over [t, t + dt] with p linear between p_i(t) (the value
+//      given at the previous step) and p_i(t + dt), and T = T_r(p, lambda) + dT_irr driving dG (CVODE with
+//      sub-stepping and root finding; frozen-but-heated elements by a closed form; resting ones skipped).
+//   5. Radius from lambda (mass constant; dem::rest_radius_ratio), the element's pressure at its new lambda and
+//      its temperature T = T_r(p, lambda) + dT_irr. The pair laws follow the pairs' lambda in the force loop.
+// The pressure the kinetics sees at the end of a step is computed with lambda of the step's start (first-order
+// split; converges with dt): giving the engine the same value as the next step's start keeps CVODE's history.
+//
+// Restart points: every `restart_every_steps` steps (the checkpoint cadence) every element's CVODE history is
+// dropped, in a continuous run as in a restarted one, so a run restored from a checkpoint taken at such a step
+// continues bit-identically (the cost in accuracy is measured in docs/model.md §4).
+#include "dem/diagnostics.hpp"
+#include "dem/element_model.hpp"
+#include "kinetics/kinetics_engine.hpp"
+#include "thermo/two_phase.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace shockdem::coupling {
+
+struct TransitionParams {
+    thermo::KineticsOrder order = thermo::KineticsOrder::First;
+    double T_initial_K = 300.0;
+    kinetics::KineticsSettings kinetics;
+    std::optional<double> tau_s;            // fixed relaxation time; empty: tau = d / v_m per element (the study's rule)
+    std::int64_t restart_every_steps = 0;   // CVODE restart points (the checkpoint cadence); 0: none
+};
+
+// Energy and heat bookkeeping of the coupling (accumulated over the run; part of the checkpoint).
+struct TransitionLedger {
+    double transformation_enthalpy_J = 0.0;  // sum m (H_product - H_parent)(p, T) dlambda: enthalpy of transformation
+    double heat_conducted_J = 0.0;           // heat received by elements through conduction (gross)
+    double heat_conducted_net_J = 0.0;       // net heat conducted into all elements (0 to round-off: a check)
+    double heating_J = 0.0;                  // sum m q dt: damping + conduction heat given to the kinetics
+};
+
+// Wall-clock seconds spent in each part of advance() (for `bench coupled`).
+struct TransitionTimings {
+    double pressure_s = 0.0;  // J and the mixture pressure
+    double kinetics_s = 0.0;  // the kinetics engine
+    double update_s = 0.0;    // radius, pressure at the new lambda, temperature
+};
+
+class TransitionCoupling : public dem::ElementModel {
+public:
+    // `particles`: the configuration the coupling will drive (its radius0 and mass fix tau and the ids).
+    TransitionCoupling(const thermo::TwoPhaseMaterial& material, const TransitionParams& params,
+                       const dem::Particles& particles);
+
+    // Puts every element into the initial state (lambda = the kinetics' start value, radius from it, T = T0,
+    // p = 0); the caller refreshes the simulation afterwards.
+    void initialise(dem::Particles& particles) const;
+
+    void advance(const dem::StepContext& ctx, dem::Particles& particles) override;
+
+    // Mass-weighted mean product fraction.
+    double transformed_fraction(const dem::Particles& particles) const;
+    const TransitionLedger& ledger() const { return ledger_; }
+    const TransitionTimings& timings() const { return timings_; }
+    const kinetics::KineticsEngine& engine() const { return *engine_; }
+    const TransitionParams& params() const { return params_; }
+
+    // Checkpointing (same visitor as dem::Simulation::visit_state). After reading call state_restored().
+    template <class Visitor>
+    void visit_state(Visitor&& v) {
+        engine_->visit_state(v);
+        v("coupling/p_start", p_start_);
+        v("coupling/transformation_enthalpy", ledger_.transformation_enthalpy_J);
+        v("coupling/heat_conducted", ledger_.heat_conducted_J);
+        v("coupling/heat_conducted_net", ledger_.heat_conducted_net_J);
+        v("coupling/heating", ledger_.heating_J);
+    }
+    void state_restored(const dem::Particles& particles);
+
+private:
+    [[noreturn]] void fail(std::size_t i, const dem::Particles& particles, double t, double p_Pa,
+                           const char* what) const;
+
+    thermo::TwoPhaseMaterial material_;
+    TransitionParams params_;
+    thermo::MurnaghanEos parent_, product_;
+    std::unique_ptr<kinetics::KineticsEngine> engine_;
+    std::vector<std::int64_t> ids_;
+    // per step, reused (no allocation in advance())
+    dem::VolumeRatioCalculator jcalc_;
+    std::vector<double> J_, p_start_, p_end_, q_;
+    TransitionLedger ledger_;
+    TransitionTimings timings_;
+};
+
+} // namespace shockdem::coupling
