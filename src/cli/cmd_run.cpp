@@ -32,9 +32,14 @@ void run_command(const RunArgs& a) {
                              "{} snapshots\n",
                              deck.file, r.particles, r.dt_s * 1e9, r.wave_speed_m_s * 1e-3, r.steps, r.final_time_s * 1e6,
                              r.snapshots);
-    std::cout << fmt::format("  energy (kinetic + potential + dissipated - piston work): {:.6g} J -> {:.6g} J "
+    std::cout << fmt::format("  energy (kinetic + potential + dissipated - piston work - model work): {:.6g} J -> {:.6g} J "
                              "(relative change {:.2e}); momentum x {:.6g} -> {:.6g} kg m/s\n",
                              e0, e1, e0 != 0 ? (e1 - e0) / std::abs(e0) : 0.0, r.initial.px, r.final.px);
+    if (deck.material.transition)
+        std::cout << fmt::format("  transition: epsilon mass fraction {:.4f}; model work {:.6g} J, transformation "
+                                 "enthalpy {:.6g} J, heat conducted {:.6g} J (net {:.2e} J)\n",
+                                 r.transformed_fraction, r.final.model_work, r.ledger.transformation_enthalpy_J,
+                                 r.ledger.heat_conducted_J, r.ledger.heat_conducted_net_J);
     // The shock in the analysed body (the target, or the block in a wall impact), as `shockdem hugoniot` measures it.
     analysis::ShockOptions so;
     so.rho0_kg_m3 = r.rho0_kg_m3;

@@ -488,11 +488,19 @@ void Simulation::account_model_work() {
         any = any || c;
     }
     if (!any) return;
-    // U(new radii, lambda) - U(old) at the current positions, over every pair with a changed element. The same
-    // kernel as the force loop in its energy form, so the sum is exact to round-off for the law in use.
+    // Work of the element model in the discrete scheme, per step (x at t + dt, velocities at t + dt/2):
+    //   W = U(x, new radii / lambda) - U(x, old)  +  (dt/2) sum_i v_i . (F_i(new) - F_i(old)).
+    // The first term is the pair energy the change creates at fixed positions (sum dU/dr dr + dU/dlambda dlambda);
+    // the second is what the closing half kick of this step gives the kinetic energy because it uses the new force
+    // instead of the old one. Velocity Verlet conserves K + U to O(dt^2) only for a fixed potential; with this
+    // term the ledger K + U + D - W closes to the Verlet error (the term is O(dt) and vanishes as dt -> 0).
+    // Evaluated with the force loop's kernel (energy form), over the pairs with a changed element only.
     const double h = thickness_;
     const double* x = p_.x.data();
     const double* y = p_.y.data();
+    const double* vx = p_.vx.data();
+    const double* vy = p_.vy.data();
+    const double hdt = 0.5 * dt_;
     double dU = 0.0;
     std::visit(
         [&](const auto& law) {
@@ -503,7 +511,9 @@ void Simulation::account_model_work() {
                                                                   0.5 * (p_.lambda[i] + p_.lambda[j]), 0.0);
                 const auto was = pair_interaction<C, false, true>(law, h, dx, dy, 0.0, 0.0, radius_seen_[i] + radius_seen_[j],
                                                                   0.5 * (lambda_seen_[i] + lambda_seen_[j]), 0.0);
-                return now.energy - was.energy;
+                // force on j = f_over_r (dx, dy), on i the opposite: the kick term is (dt/2) df (d . (v_j - v_i))
+                const double dvd = dx * (vx[j] - vx[i]) + dy * (vy[j] - vy[i]);
+                return now.energy - was.energy + hdt * (now.f_over_r - was.f_over_r) * dvd;
             };
             for (std::size_t b = 0; b < bonds_.size(); ++b)
                 if (changed_[bonds_.i[b]] || changed_[bonds_.j[b]]) dU += pair_change(std::false_type{}, bonds_.i[b], bonds_.j[b]);
@@ -514,11 +524,13 @@ void Simulation::account_model_work() {
                 for (const std::uint32_t i : contacts_.wall) {
                     if (!changed_[i]) continue;
                     const double dx = -2.0 * (x[i] - params_.wall.x);
+                    if (!(dx < 0.0)) continue;
                     const auto now = pair_interaction<true, false, true>(law, h, dx, 0.0, 0.0, 0.0, 2.0 * p_.radius[i],
                                                                          p_.lambda[i], 0.0);
                     const auto was = pair_interaction<true, false, true>(law, h, dx, 0.0, 0.0, 0.0, 2.0 * radius_seen_[i],
                                                                          lambda_seen_[i], 0.0);
-                    if (dx < 0.0) dU += 0.5 * (now.energy - was.energy);  // the image holds the other half
+                    // the image holds half the energy; element i takes the whole force (fx_i = -f_over_r dx)
+                    dU += 0.5 * (now.energy - was.energy) - hdt * (now.f_over_r - was.f_over_r) * dx * vx[i];
                 }
             }
         },

@@ -244,6 +244,11 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     res.wall_s = progress.elapsed_s();
     res.particle_steps_per_s = progress.particle_steps_per_s(sim.step_index());
     res.snapshots = taken;
+    if (built.coupling) {
+        res.transformed_fraction = built.coupling->transformed_fraction(sim.particles());
+        res.ledger = built.coupling->ledger();
+        res.coupling_timings = built.coupling->timings();
+    }
     return res;
 }
 

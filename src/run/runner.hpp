@@ -8,6 +8,7 @@
 //   <out>/deck.toml                              the deck as run (with the --set overrides noted)
 // A run continued with restart_from is bit-identical to an uninterrupted one.
 #include "analysis/profile.hpp"
+#include "coupling/transition_coupling.hpp"
 #include "dem/diagnostics.hpp"
 #include "io/deck.hpp"
 
@@ -40,6 +41,9 @@ struct RunResult {
     double wall_s = 0.0;
     double particle_steps_per_s = 0.0;
     std::size_t snapshots = 0;
+    double transformed_fraction = 0.0;  // mass-weighted mean lambda at the end (0 with the transition off)
+    coupling::TransitionLedger ledger;  // the transition's bookkeeping at the end (zero with it off)
+    coupling::TransitionTimings coupling_timings;
 };
 
 RunResult run_deck(const io::Deck& deck, const RunOptions& opt);

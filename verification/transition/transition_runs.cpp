@@ -1,0 +1,52 @@
+#include "verification/transition/transition_runs.hpp"
+
+#include "io/deck.hpp"
+#include "run/runner.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <map>
+#include <memory>
+
+#ifndef SHOCKDEM_SOURCE_DIR
+#define SHOCKDEM_SOURCE_DIR "."
+#endif
+
+namespace shockdem::verification::transition {
+
+std::string flyer_plate_deck() { return (std::filesystem::path(SHOCKDEM_SOURCE_DIR) / "cases" / "flyer_plate.toml").string(); }
+
+std::vector<std::string> quick_overrides() {
+    return {"geometry.flyer_length=1500um", "geometry.target_length=2500um", "run.end_time=0.45us",
+            "run.snapshot_interval=25ns"};
+}
+
+const TransitionImpact& impact(double speed, bool quick) {
+    static std::map<std::pair<double, bool>, std::unique_ptr<TransitionImpact>> cache;
+    auto& slot = cache[{speed, quick}];
+    if (slot) return *slot;
+    std::vector<std::string> sets = quick ? quick_overrides() : std::vector<std::string>{};
+    sets.push_back(fmt::format("geometry.impact_speed={} m/s", speed));
+    const io::Deck deck = io::load_deck(flyer_plate_deck(), sets);
+    run::RunOptions opt;
+    opt.quiet = true;
+    const run::RunResult r = run::run_deck(deck, opt);
+    auto imp = std::make_unique<TransitionImpact>();
+    imp->speed_m_s = speed;
+    imp->rho0 = r.rho0_kg_m3;
+    analysis::ShockOptions so;
+    so.rho0_kg_m3 = r.rho0_kg_m3;
+    so.t_min_s = 0.1 * deck.run.end_time_s;
+    imp->m = analysis::measure_shock(r.analysed_profiles, so);
+    imp->particles = r.particles;
+    imp->end_time_s = deck.run.end_time_s;
+    imp->initial = r.initial;
+    imp->final = r.final;
+    imp->impact_kinetic_J = r.initial.kinetic;  // only the flyer moves at t = 0
+    imp->transformed_fraction = r.transformed_fraction;
+    imp->deck = deck.file;
+    slot = std::move(imp);
+    return *slot;
+}
+
+} // namespace shockdem::verification::transition
