@@ -15,6 +15,7 @@ option(SHOCKDEM_BUILD_TESTS "Build the Catch2 unit tests" ON)
 find_package(SUNDIALS 6 REQUIRED CONFIG)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(GSL REQUIRED)
+find_package(Threads REQUIRED)  # shockdem hugoniot --jobs
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus 3 REQUIRED CONFIG)
 find_package(CLI11 2 REQUIRED CONFIG)

@@ -109,7 +109,7 @@ add_executable(shockdem
 target_link_libraries(shockdem PRIVATE shockdem_io shockdem_verification CLI11::CLI11 shockdem_warnings)
 target_link_libraries(shockdem PRIVATE shockdem_kinetics)
 target_link_libraries(shockdem PRIVATE shockdem_dem)
-target_link_libraries(shockdem PRIVATE shockdem_run)
+target_link_libraries(shockdem PRIVATE shockdem_run Threads::Threads)
 target_compile_definitions(shockdem PRIVATE SHOCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The program users run sits at the top of the build tree: build/shockdem.
 set_target_properties(shockdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -28,9 +28,9 @@ add_dependencies(test_cli shockdem)
 # Run pipeline (issue 4): decks, HDF5/XDMF output and checkpoints, shock analysis.
 shockdem_add_tests(test_deck SOURCES io/test_deck.cpp LIBS shockdem_io)
 shockdem_add_tests(test_output SOURCES io/test_output.cpp LIBS shockdem_output shockdem_thermo)
-shockdem_add_tests(test_analysis SOURCES analysis/test_fronts.cpp LIBS shockdem_analysis)
+shockdem_add_tests(test_analysis SOURCES analysis/test_fronts.cpp analysis/test_profile_fields.cpp LIBS shockdem_analysis)
 shockdem_add_tests(test_run SOURCES run/test_progress.cpp LIBS shockdem_run)
-shockdem_add_tests(test_cli_run SOURCES cli/test_cli_run.cpp LIBS shockdem_output)
+shockdem_add_tests(test_cli_run SOURCES cli/test_cli_run.cpp cli/test_cli_hugoniot.cpp LIBS shockdem_output)
 add_dependencies(test_cli_run shockdem)
 # ParaView 5.11 opens the XDMF of a run (pvpython, headless); skipped with a message where pvpython is absent.
 add_test(NAME paraview:xdmf COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_xdmf_ctest.sh $<TARGET_FILE:shockdem>

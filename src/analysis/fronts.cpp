@@ -8,8 +8,12 @@ namespace shockdem::analysis {
 namespace {
 
 struct Bin {
-    double x, up, s, rho, p;
+    double x, up, s, rho, p, lambda, T;
 };
+
+// A profile built without lambda / T (older files, synthetic tests) has those vectors empty: NaN, not 0,
+// so a missing field is never mistaken for "alpha at 0 K".
+double bin_value(const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : std::nan(""); }
 
 } // namespace
 
@@ -19,7 +23,8 @@ WaveProfile find_fronts(const Profile& p, const FrontOptions& opt) {
     // Occupied bins, dropping the first and last (partly filled at the body's surfaces).
     std::vector<Bin> b;
     for (std::size_t i = 0; i < p.size(); ++i)
-        if (p.count[i] > 0) b.push_back({p.x_m[i], p.up_m_s[i], p.sigma_xx_Pa[i], p.density_kg_m3[i], p.pressure_Pa[i]});
+        if (p.count[i] > 0) b.push_back({p.x_m[i], p.up_m_s[i], p.sigma_xx_Pa[i], p.density_kg_m3[i], p.pressure_Pa[i],
+                         bin_value(p.lambda, i), bin_value(p.temperature_K, i)});
     if (b.size() < 3) return w;
     b.erase(b.begin());
     b.pop_back();
@@ -63,11 +68,15 @@ WaveProfile find_fronts(const Profile& p, const FrontOptions& opt) {
                 pl.sigma_xx_Pa += b[k].s;
                 pl.density_kg_m3 += b[k].rho;
                 pl.pressure_Pa += b[k].p;
+                pl.lambda += b[k].lambda;
+                pl.temperature_K += b[k].T;
             }
             pl.up_m_s /= pl.bins;
             pl.sigma_xx_Pa /= pl.bins;
             pl.density_kg_m3 /= pl.bins;
             pl.pressure_Pa /= pl.bins;
+            pl.lambda /= pl.bins;
+            pl.temperature_K /= pl.bins;
             runs.push_back(pl);
         }
         i = j - 1;
@@ -82,6 +91,8 @@ WaveProfile find_fronts(const Profile& p, const FrontOptions& opt) {
             q.sigma_xx_Pa = mix(q.sigma_xx_Pa, r.sigma_xx_Pa);
             q.density_kg_m3 = mix(q.density_kg_m3, r.density_kg_m3);
             q.pressure_Pa = mix(q.pressure_Pa, r.pressure_Pa);
+            q.lambda = mix(q.lambda, r.lambda);
+            q.temperature_K = mix(q.temperature_K, r.temperature_K);
             q.bins += r.bins;
             q.x_left = r.x_left;
             continue;

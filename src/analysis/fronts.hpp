@@ -29,6 +29,8 @@ struct Plateau {
     double sigma_xx_Pa = 0.0;
     double density_kg_m3 = 0.0;
     double pressure_Pa = 0.0;
+    double lambda = 0.0;         // mean of the bins' mass-weighted epsilon fraction
+    double temperature_K = 0.0;  // mean of the bins' mass-weighted temperature
     int bins = 0;
 };
 

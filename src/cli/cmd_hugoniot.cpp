@@ -1,17 +1,34 @@
 // shockdem hugoniot <deck> --speeds ...: one impact per speed, each analysed for its wave fronts (speeds by a
-// linear fit over time) and plateau states; one row per speed.
+// linear fit over time) and plateau states; one row per speed (in speed order whatever --jobs is). --out
+// writes hugoniot.csv and hugoniot.h5 (the table plus every snapshot's analysed profile per speed); --plot
+// draws them (scripts/plot_hugoniot.py, scripts/plot_profiles.py). --jobs runs speeds in parallel threads,
+// each an in-memory run (no files, so no HDF5 calls off the main thread).
 #include "analysis/hugoniot.hpp"
 #include "cli/commands.hpp"
+#include "cli/common_options.hpp"
 #include "core/error.hpp"
 #include "io/deck.hpp"
+#include "io/hdf5_file.hpp"
 #include "io/table.hpp"
+#include "numerics/brent_root.hpp"
 #include "run/runner.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
+#include <chrono>
 #include <cmath>
+#include <exception>
+#include <filesystem>
 #include <fmt/format.h>
+#include <fstream>
 #include <iostream>
+#include <mutex>
+#include <thread>
+
+#ifndef SHOCKDEM_SOURCE_DIR
+#define SHOCKDEM_SOURCE_DIR "."
+#endif
 
 namespace shockdem::cli {
 namespace {
@@ -22,6 +39,9 @@ struct HugoniotArgs {
     std::string format = "human";
     std::vector<std::string> sets;
     bool quiet = false;
+    std::string out;   // --out: hugoniot.csv + hugoniot.h5
+    std::string jobs;  // --jobs: parsed by parse_jobs (empty: one per hardware thread)
+    bool plot = false;
 };
 
 double parse_speed(const std::string& s) {
@@ -64,54 +84,227 @@ std::vector<double> parse_speed_list(const std::string& text) {
     return out;
 }
 
-void hugoniot_command(const HugoniotArgs& a) {
-    const auto speeds = parse_speed_list(a.speeds);
-    const io::TableFormat format = io::parse_table_format(a.format);
-    struct Row {
-        double speed;
-        analysis::ShockMeasurement m;
-    };
-    std::vector<Row> rows;
-    std::size_t max_waves = 0;
-    for (double v : speeds) {
-        auto sets = a.sets;
-        sets.push_back(fmt::format("geometry.impact_speed={} m/s", v));
-        const io::Deck deck = io::load_deck(a.deck, sets);
-        run::RunOptions opt;  // in memory: no files
-        opt.quiet = a.quiet;
-        const run::RunResult r = run::run_deck(deck, opt);
-        analysis::ShockOptions so;
-        so.rho0_kg_m3 = r.rho0_kg_m3;
-        so.t_min_s = 0.1 * deck.run.end_time_s;
-        rows.push_back({v, analysis::measure_shock(r.analysed_profiles, so)});
-        max_waves = std::max(max_waves, rows.back().m.waves.size());
-        if (!rows.back().m.note.empty()) std::cerr << fmt::format("hugoniot: {} m/s: {}\n", v, rows.back().m.note);
-    }
-    std::vector<std::string> cols = {"impact_m_s", "waves", "up_km_s", "sigma_xx_GPa", "v_over_v0", "us_km_s"};
+// --jobs: a positive integer (CLI11 would accept "2.5" or "-1" as an int conversion failure with a generic
+// message; parsing here names the option and the rule).
+unsigned parse_jobs(const std::string& text) {
+    if (text.empty()) return std::max(1u, std::thread::hardware_concurrency());
+    long long v = 0;
+    const auto* end = text.data() + text.size();
+    const auto r = std::from_chars(text.data(), end, v);
+    if (r.ec != std::errc() || r.ptr != end || v < 1 || v > 1024)
+        throw InputError(fmt::format("--jobs: '{}' is not a number of threads (a whole number from 1 to 1024)", text));
+    return static_cast<unsigned>(v);
+}
+
+struct SpeedResult {
+    double speed = 0.0;
+    double rho0_kg_m3 = 0.0;
+    analysis::ShockMeasurement m;
+    std::vector<analysis::Profile> profiles;  // kept only for --out
+    double wall_s = 0.0;
+};
+
+// The columns of the table and of hugoniot.h5 with their units; the final state first, then per wave.
+struct Column {
+    std::string name, units;
+};
+
+std::vector<Column> table_columns(std::size_t max_waves) {
+    std::vector<Column> c = {{"impact_m_s", "m/s"},  {"waves", "1"},     {"up_km_s", "km/s"}, {"sigma_xx_GPa", "GPa"},
+                             {"v_over_v0", "1"},     {"us_km_s", "km/s"}, {"lambda", "1"},     {"T_K", "K"}};
     for (std::size_t k = 1; k <= max_waves; ++k)
-        for (const char* c : {"us_km_s", "up_km_s", "sigma_xx_GPa", "v_over_v0"}) cols.push_back(fmt::format("w{}_{}", k, c));
-    io::Table t(cols);
-    for (const auto& r : rows) {
+        for (const Column& q : std::vector<Column>{{"us_km_s", "km/s"},
+                                                   {"up_km_s", "km/s"},
+                                                   {"sigma_xx_GPa", "GPa"},
+                                                   {"v_over_v0", "1"},
+                                                   {"lambda", "1"},
+                                                   {"T_K", "K"}})
+            c.push_back({fmt::format("w{}_{}", k, q.name), q.units});
+    return c;
+}
+
+// One row as numbers (NaN where a speed has fewer waves than the table) in table_columns order.
+std::vector<double> row_values(const SpeedResult& r, std::size_t max_waves) {
+    const double nan = std::nan("");
+    std::vector<double> v = {r.speed, static_cast<double>(r.m.waves.size())};
+    auto state = [&](const analysis::WaveState* s, bool us_first) {
+        if (us_first) v.push_back(s ? s->us_m_s * 1e-3 : nan);
+        v.push_back(s ? s->up_m_s * 1e-3 : nan);
+        v.push_back(s ? s->sigma_xx_Pa * 1e-9 : nan);
+        v.push_back(s ? s->v_over_v0 : nan);
+        if (!us_first) v.push_back(s ? s->us_m_s * 1e-3 : nan);
+        v.push_back(s ? s->lambda : nan);
+        v.push_back(s ? s->temperature_K : nan);
+    };
+    state(r.m.waves.empty() ? nullptr : &r.m.final_state, false);
+    for (std::size_t k = 0; k < max_waves; ++k) state(k < r.m.waves.size() ? &r.m.waves[k] : nullptr, true);
+    return v;
+}
+
+io::Table make_table(const std::vector<SpeedResult>& results, std::size_t max_waves) {
+    std::vector<std::string> names;
+    for (const auto& c : table_columns(max_waves)) names.push_back(c.name);
+    io::Table t(names);
+    for (const auto& r : results) {
+        const auto v = row_values(r, max_waves);
         std::vector<std::string> cells = {io::format_number(r.speed), std::to_string(r.m.waves.size())};
-        auto add_state = [&](const analysis::WaveState& s, bool us_first) {
-            if (us_first) cells.push_back(io::format_number(s.us_m_s * 1e-3));
-            cells.push_back(io::format_number(s.up_m_s * 1e-3));
-            cells.push_back(io::format_number(s.sigma_xx_Pa * 1e-9));
-            cells.push_back(io::format_number(s.v_over_v0));
-            if (!us_first) cells.push_back(io::format_number(s.us_m_s * 1e-3));
-        };
-        if (r.m.waves.empty())
-            for (int k = 0; k < 4; ++k) cells.push_back("nan");
-        else
-            add_state(r.m.final_state, false);
-        for (std::size_t k = 0; k < max_waves; ++k) {
-            if (k < r.m.waves.size()) add_state(r.m.waves[k], true);
-            else
-                for (int q = 0; q < 4; ++q) cells.push_back("");
+        for (std::size_t i = 2; i < v.size(); ++i) {
+            // A wave this speed does not have is an empty cell; an unmeasured final state is "nan".
+            const bool missing_wave = i >= 8 && (i - 8) / 6 >= r.m.waves.size();
+            cells.push_back(missing_wave ? "" : io::format_number(v[i]));
         }
         t.add_row(std::move(cells));
     }
+    return t;
+}
+
+std::string speed_key(double v) { return io::format_number(v); }
+
+// hugoniot.h5: one dataset per table column (attribute units), provenance attributes on /, and per speed the
+// analysed profiles of every snapshot under /profiles/<speed>/<NNNNNN>/ (HDF5 is not thread-safe: only the
+// main thread calls this, after the runs).
+void write_h5(const std::filesystem::path& file, const std::vector<SpeedResult>& results, std::size_t max_waves,
+              const std::string& deck, const std::string& command_line) {
+    auto f = io::h5::File::create(file);
+    f.set_attribute("/", "deck", deck);
+    f.set_attribute("/", "command_line", command_line);
+    f.set_attribute("/", "units", std::string("per dataset: attribute 'units'; profiles are SI (m, s, m/s, Pa, kg/m3, K)"));
+    f.set_attribute("/", "rows", static_cast<std::int64_t>(results.size()));
+    const auto cols = table_columns(max_waves);
+    std::vector<std::vector<double>> values(cols.size());
+    for (const auto& r : results) {
+        const auto v = row_values(r, max_waves);
+        for (std::size_t i = 0; i < cols.size(); ++i) values[i].push_back(v[i]);
+    }
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+        f.write<double>("/" + cols[i].name, values[i]);
+        f.set_attribute("/" + cols[i].name, "units", cols[i].units);
+    }
+    for (const auto& r : results) {
+        const std::string g = "/profiles/" + speed_key(r.speed);
+        f.ensure_group(g);
+        f.set_attribute(g, "impact_speed_m_s", r.speed);
+        f.set_attribute(g, "rho0_kg_m3", r.rho0_kg_m3);
+        std::vector<double> times;
+        for (std::size_t k = 0; k < r.profiles.size(); ++k) {
+            const auto& p = r.profiles[k];
+            times.push_back(p.time_s);
+            const std::string s = g + fmt::format("/{:06d}", k);
+            f.write<double>(s + "/x_m", p.x_m);
+            f.write<double>(s + "/count", p.count);
+            f.write<double>(s + "/up_m_s", p.up_m_s);
+            f.write<double>(s + "/sigma_xx_Pa", p.sigma_xx_Pa);
+            f.write<double>(s + "/density_kg_m3", p.density_kg_m3);
+            f.write<double>(s + "/pressure_Pa", p.pressure_Pa);
+            f.write<double>(s + "/lambda", p.lambda);
+            f.write<double>(s + "/temperature_K", p.temperature_K);
+            f.set_attribute(s, "time_s", p.time_s);
+        }
+        f.write<double>(g + "/time_s", times);
+        f.set_attribute(g + "/time_s", "units", std::string("s"));
+    }
+    f.close();
+}
+
+void draw_plots(const std::filesystem::path& out) {
+    if (!python_has_matplotlib())
+        throw std::runtime_error(fmt::format("--plot: '{}' cannot import matplotlib (install python3-matplotlib or set "
+                                             "SHOCKDEM_PYTHON); the tables are in {}",
+                                             python_interpreter(), out.string()));
+    const std::string data = std::string(SHOCKDEM_SOURCE_DIR) + "/data/iron_hugoniot_experiments.csv";
+    for (const std::string& cmd :
+         {python_script_command("plot_hugoniot.py", {(out / "hugoniot.csv").string(), out.string(), "--experiments", data}),
+          python_script_command("plot_profiles.py", {(out / "hugoniot.h5").string(), out.string()})})
+        if (std::system(cmd.c_str()) != 0)
+            throw std::runtime_error(fmt::format("--plot: '{}' failed; the tables are in {}", cmd, out.string()));
+}
+
+void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
+    const auto speeds = parse_speed_list(a.speeds);
+    const io::TableFormat format = io::parse_table_format(a.format);
+    const unsigned jobs = std::min<unsigned>(parse_jobs(a.jobs), static_cast<unsigned>(speeds.size()));
+    if (a.plot && a.out.empty()) throw InputError("--plot needs --out <dir> (the figures are drawn from its files)");
+    // Decks are read here, before any run: a bad --set fails at once, and the workers share no parser state.
+    std::vector<io::Deck> decks;
+    for (double v : speeds) {
+        auto sets = a.sets;
+        sets.push_back(fmt::format("geometry.impact_speed={} m/s", v));
+        decks.push_back(io::load_deck(a.deck, sets));
+    }
+    // GSL's error handler is one process-wide pointer. Code that saves and restores it around a call
+    // (dem::CubicTable) is only safe from several threads if every saved value is already "off": switch it
+    // off once, here, before any worker starts, and never back on.
+    numerics::disable_gsl_abort();
+
+    const bool keep_profiles = !a.out.empty();
+    std::vector<SpeedResult> results(speeds.size());
+    std::vector<std::exception_ptr> errors(speeds.size());
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> stop{false};
+    std::atomic<std::size_t> finished{0};
+    std::mutex log;
+    auto run_one = [&](std::size_t i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        run::RunOptions opt;  // in memory: no files (no HDF5 from worker threads)
+        // With several runs at once their progress lines would interleave: one line per finished speed instead.
+        opt.quiet = a.quiet || jobs > 1;
+        const run::RunResult r = run::run_deck(decks[i], opt);
+        SpeedResult& out = results[i];
+        out.speed = speeds[i];
+        out.rho0_kg_m3 = r.rho0_kg_m3;
+        analysis::ShockOptions so;
+        so.rho0_kg_m3 = r.rho0_kg_m3;
+        so.t_min_s = 0.1 * decks[i].run.end_time_s;
+        out.m = analysis::measure_shock(r.analysed_profiles, so);
+        if (keep_profiles) out.profiles = r.analysed_profiles;
+        out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const std::size_t done = ++finished;
+        std::lock_guard<std::mutex> lock(log);
+        if (jobs > 1 && !a.quiet)
+            std::cerr << fmt::format("hugoniot: {} m/s done ({}/{}, {:.1f} s): {} wave(s)\n", speeds[i], done,
+                                     speeds.size(), out.wall_s, out.m.waves.size());
+        if (!out.m.note.empty()) std::cerr << fmt::format("hugoniot: {} m/s: {}\n", speeds[i], out.m.note);
+    };
+    // Speeds are taken in order; after a failure no new one starts. Every speed below a failing one has been
+    // started, so the error reported (the lowest failing speed) does not depend on --jobs.
+    auto worker = [&] {
+        for (;;) {
+            if (stop) return;
+            const std::size_t i = next++;
+            if (i >= speeds.size()) return;
+            try {
+                run_one(i);
+            } catch (...) {
+                errors[i] = std::current_exception();
+                stop = true;
+            }
+        }
+    };
+    if (jobs <= 1) {
+        worker();
+    } else {
+        std::vector<std::thread> pool;
+        for (unsigned k = 0; k < jobs; ++k) pool.emplace_back(worker);
+        for (auto& t : pool) t.join();
+    }
+    for (const auto& e : errors)
+        if (e) std::rethrow_exception(e);
+
+    std::size_t max_waves = 0;
+    for (const auto& r : results) max_waves = std::max(max_waves, r.m.waves.size());
+    const io::Table t = make_table(results, max_waves);
+    if (!a.out.empty()) {
+        const std::filesystem::path out = a.out;
+        std::filesystem::create_directories(out);
+        {
+            std::ofstream csv(out / "hugoniot.csv");
+            t.print(csv, io::TableFormat::Csv);
+            if (!csv) throw std::runtime_error(fmt::format("{}: cannot write", (out / "hugoniot.csv").string()));
+        }
+        write_h5(out / "hugoniot.h5", results, max_waves, a.deck, command_line);
+    }
     t.print(std::cout, format);
+    if (a.plot) draw_plots(a.out);
 }
 
 } // namespace
@@ -127,8 +320,12 @@ void add_hugoniot_command(CLI::App& app, CliState& state) {
     c->add_option("--set", a->sets, "override a deck key for every run (repeatable, one key=value each)")
         ->allow_extra_args(false);
     c->add_flag("--quiet", a->quiet, "no progress lines on stderr");
+    c->add_option("--out", a->out, "directory for hugoniot.csv and hugoniot.h5 (table + every snapshot's profiles)");
+    c->add_option("--jobs", a->jobs, "speeds run in parallel threads (default: one per hardware thread)");
+    c->add_flag("--plot", a->plot, "with --out: draw the Hugoniot (Fig. 4-like) and wave-profile PNGs there "
+                                   "(needs python3-matplotlib)");
     c->callback([a, &state] {
-        hugoniot_command(*a);
+        hugoniot_command(*a, state.command_line);
         state.exit_code = 0;
     });
 }

@@ -10,6 +10,7 @@ namespace shockdem::cli {
 
 struct CliState {
     int exit_code = 0;
+    std::string command_line;  // argv joined (provenance attribute of output files)
 };
 
 void add_thermo_commands(CLI::App& app, CliState& state);

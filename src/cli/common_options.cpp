@@ -29,11 +29,19 @@ void FormatOption::add_to(CLI::App& cmd) {
 
 std::ostream& FormatOption::notes_stream() const { return name == "csv" ? std::cerr : std::cout; }
 
+std::string python_interpreter() {
+    if (const char* env = std::getenv("SHOCKDEM_PYTHON")) return env;
+    if (std::filesystem::exists("/usr/bin/python3")) return "/usr/bin/python3";
+    return "python3";
+}
+
+bool python_has_matplotlib() {
+    const std::string cmd = "'" + python_interpreter() + "' -c 'import matplotlib' >/dev/null 2>&1";
+    return std::system(cmd.c_str()) == 0;
+}
+
 std::string python_script_command(const std::string& script, const std::vector<std::string>& args) {
-    std::string python = "python3";
-    if (const char* env = std::getenv("SHOCKDEM_PYTHON")) python = env;
-    else if (std::filesystem::exists("/usr/bin/python3")) python = "/usr/bin/python3";
-    std::string cmd = "'" + python + "' '" + std::string(SHOCKDEM_SOURCE_DIR) + "/scripts/" + script + "'";
+    std::string cmd = "'" + python_interpreter() + "' '" + std::string(SHOCKDEM_SOURCE_DIR) + "/scripts/" + script + "'";
     for (const auto& a : args) cmd += " '" + a + "'";
     return cmd;
 }

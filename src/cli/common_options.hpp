@@ -32,5 +32,9 @@ struct FormatOption {
 // interpreter is $SHOCKDEM_PYTHON, else Debian's /usr/bin/python3 (which has python3-matplotlib; a user's PATH
 // may put another python3 first), else python3.
 std::string python_script_command(const std::string& script, const std::vector<std::string>& args);
+// That interpreter, and whether it can import matplotlib (checked quietly, so a missing module is one line of
+// ours rather than a Python traceback).
+std::string python_interpreter();
+bool python_has_matplotlib();
 
 } // namespace shockdem::cli

@@ -43,6 +43,11 @@ int main(int argc, char** argv) {
     CLI::App app{"shockdem: discrete-element simulation of shock-induced solid-solid phase transitions"};
     app.require_subcommand(1);
     shockdem::cli::CliState state;
+    for (int i = 0; i < argc; ++i) {
+        const std::string w = argv[i];
+        const bool quote = w.empty() || w.find_first_of(" \t'\"$\\") != std::string::npos;
+        state.command_line += (i ? " " : "") + (quote ? "'" + w + "'" : w);
+    }
     shockdem::cli::add_thermo_commands(app, state);
     shockdem::cli::add_verify_command(app, state);
     shockdem::cli::add_run_command(app, state);

@@ -43,7 +43,8 @@ SnapshotFields snapshot_fields(const dem::Simulation& sim, std::int32_t analysed
     const std::size_t n = p.size();
     f.density.resize(n);
     for (std::size_t i = 0; i < n; ++i) f.density[i] = p.mass[i] / (p.cell_area[i] * f.diag.J[i] * sim.thickness());
-    const analysis::ElementColumns cols{p.x, p.vx, p.mass, f.diag.sxx, f.density, f.diag.pressure};
+    const analysis::ElementColumns cols{p.x,       p.vx,           p.mass,   f.diag.sxx,
+                                        f.density, f.diag.pressure, p.lambda, p.temperature};
     f.all = analysis::bin_along_x(cols, bin_m, sim.time());
     std::unique_ptr<bool[]> mask(new bool[n]);
     for (std::size_t i = 0; i < n; ++i) mask[i] = p.body[i] == analysed_body;
@@ -58,6 +59,8 @@ void add_profile(std::vector<io::NamedArray>& out, const std::string& prefix, co
     out.push_back({prefix + "sigma_xx_Pa", p.sigma_xx_Pa});
     out.push_back({prefix + "density_kg_m3", p.density_kg_m3});
     out.push_back({prefix + "pressure_Pa", p.pressure_Pa});
+    out.push_back({prefix + "lambda", p.lambda});
+    out.push_back({prefix + "temperature_K", p.temperature_K});
 }
 
 void write_snapshot(io::SnapshotSeries& series, const dem::Simulation& sim, const SnapshotFields& f) {

@@ -31,7 +31,7 @@ Profile synthetic(double t, const std::vector<double>& levels, const std::vector
             rho.push_back(rho0 / (1.0 - u / 5000.0));
             p.push_back(0.9 * rho0 * 5000.0 * u);
         }
-    return bin_along_x({x, vx, m, s, rho, p}, kBin, t);
+    return bin_along_x({x, vx, m, s, rho, p, {}, {}}, kBin, t);
 }
 
 } // namespace
@@ -39,7 +39,7 @@ Profile synthetic(double t, const std::vector<double>& levels, const std::vector
 TEST_CASE("binning: fixed bins aligned to x = 0, mass-weighted velocity, empty bins NaN", "[analysis][profile]") {
     const std::vector<double> x = {1e-6, 2e-6, 30e-6, 90e-6}, vx = {1, 3, 5, 7}, m = {1, 3, 1, 1};
     const std::vector<double> s = {2, 4, 6, 8}, rho = {1, 1, 1, 1}, p = {0, 0, 0, 0};
-    const Profile pr = bin_along_x({x, vx, m, s, rho, p}, kBin, 0.0);
+    const Profile pr = bin_along_x({x, vx, m, s, rho, p, {}, {}}, kBin, 0.0);
     REQUIRE(pr.size() == 4);
     CHECK(pr.x_m[0] == Approx(13.5e-6));
     CHECK(pr.up_m_s[0] == Approx((1 * 1 + 3 * 3) / 4.0));  // mass weighted

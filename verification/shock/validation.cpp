@@ -1,6 +1,8 @@
 // shock.validation: the simulated alpha Hugoniot against (1) the alpha branch of the study's EOS (Murnaghan,
 // Table 1) - the Hugoniot the study's Fig. 4 compares with experiment - and (2) the experimental Hugoniot
-// points of ../shared/data/iron_hugoniot_experiments.csv where comparable.
+// points of data/iron_hugoniot_experiments.csv (shipped with the project, data/README.md) where comparable.
+// A missing or unreadable data file is one FAIL row naming it: a comparison that silently disappears would
+// look like a passing suite.
 //
 // (1) PASS/FAIL at 1 %: with the default bond law (Option A', spec §5) the lattice's uniaxial sigma_xx(V/V0)
 // is the Murnaghan p(V/V0), so the simulated (us, up) must lie on the EOS's Rayleigh-line Hugoniot.
@@ -8,6 +10,7 @@
 // 13 GPa alpha -> epsilon transition. Those are two-wave states whose listed Us is the Rayleigh-line speed of a
 // mixed/epsilon final state; an alpha-only model cannot reproduce them by construction. The rows show by how
 // much the alpha branch misses them, to compare once the transition is coupled.
+#include "core/error.hpp"
 #include "core/units.hpp"
 #include "verification/registry.hpp"
 #include "verification/shock/shock_runs.hpp"
@@ -33,12 +36,17 @@ struct Experiment {
     std::string source;
 };
 
+// Throws InputError naming the file (and line) when it cannot be opened, a row does not parse, or it holds no
+// data rows.
 std::vector<Experiment> load_experiments(const std::filesystem::path& file) {
     std::vector<Experiment> out;
     std::ifstream in(file);
+    if (!in) throw InputError(fmt::format("{}: cannot open the experimental Hugoniot data", file.string()));
     std::string line;
     bool header = false;
+    int line_no = 0;
     while (std::getline(in, line)) {
+        ++line_no;
         if (line.empty() || line[0] == '#') continue;
         if (!header) {
             header = true;  // porosity_m,up_km_s,us_km_s,p_GPa,compression_rho_over_rho0,v_over_v0,source
@@ -49,10 +57,15 @@ std::vector<Experiment> load_experiments(const std::filesystem::path& file) {
         std::string cell;
         for (int k = 0; k < 6 && std::getline(ss, cell, ','); ++k) c.push_back(cell);
         std::getline(ss, cell);
-        if (c.size() < 6) continue;
+        if (c.size() < 6) throw InputError(fmt::format("{}:{}: expected 7 columns", file.string(), line_no));
         if (!cell.empty() && cell.front() == '"') cell = cell.substr(1, cell.size() - 2);
-        out.push_back({std::stod(c[1]), std::stod(c[2]), std::stod(c[3]), std::stod(c[5]), cell});
+        try {
+            out.push_back({std::stod(c[1]), std::stod(c[2]), std::stod(c[3]), std::stod(c[5]), cell});
+        } catch (const std::exception&) {
+            throw InputError(fmt::format("{}:{}: a number column does not parse", file.string(), line_no));
+        }
     }
+    if (out.empty()) throw InputError(fmt::format("{}: no data rows", file.string()));
     return out;
 }
 
@@ -83,18 +96,20 @@ void validation(verify::CaseContext& ctx) {
     }
     ctx.table(table);
 
-    const auto file = std::filesystem::path(SHOCKDEM_SOURCE_DIR) / ".." / "shared" / "data" / "iron_hugoniot_experiments.csv";
-    const auto exp = load_experiments(file);
+    const auto file = std::filesystem::path(SHOCKDEM_SOURCE_DIR) / "data" / "iron_hugoniot_experiments.csv";
+    std::vector<Experiment> exp;
+    try {
+        exp = load_experiments(file);
+    } catch (const std::exception& e) {
+        ctx.fail_with_error(e.what());  // one FAIL row naming the file; the alpha-EOS rows above still stand
+    }
     verify::Series eos{"alpha EOS Hugoniot (study Table 1)", {}, {}, "line"};
     for (double up = 0.02; up <= 1.5; up += 0.02) {
         eos.x.push_back(up);
         eos.y.push_back(analysis::shock_state_on_curve(eos_curve, rho0, up * 1e3).us_m_s * 1e-3);
     }
     verify::Series exp_pts{"experiments (LASL 1980, Brown et al. 2000)", {}, {}, "markers"};
-    if (exp.empty()) {
-        ctx.report("experiments/available", "experimental Hugoniot points read", 0, 0, "-",
-                   "could not read " + file.string() + ": no comparison with experiment");
-    } else {
+    if (!exp.empty()) {
         const auto below = std::count_if(exp.begin(), exp.end(), [](const Experiment& e) { return e.p_GPa < 13.0; });
         ctx.report("experiments/below_transition", "experimental points below the 13 GPa transition",
                    static_cast<double>(below), static_cast<double>(exp.size()), "points",

@@ -1,0 +1,121 @@
+// `shockdem hugoniot --out / --jobs / --plot` through the binary: the CSV and HDF5 files (columns, units,
+// per-speed profiles), identical output for any --jobs, and the one-line errors for bad options.
+#include "io/hdf5_file.hpp"
+#include "run_cli.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+using shockdem::test::count_lines;
+using shockdem::test::expect_input_error;
+using shockdem::test::run_shockdem;
+using shockdem::test::slurp;
+
+namespace {
+
+const std::string kFlyer = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/flyer_alpha.toml";
+// Test size: 500 um flyer into a 1000 um target for 0.12 us (the shock crosses ~0.6 mm of the target), a
+// snapshot every 10 ns: enough snapshots for a fit, a fraction of a second per speed.
+const std::string kSmall = " --set geometry.flyer_length=500um --set geometry.target_length=1000um "
+                           "--set run.end_time=0.12us --set run.snapshot_interval=10ns --quiet";
+
+std::filesystem::path scratch(const std::string& name) {
+    const auto d =
+        std::filesystem::temp_directory_path() / ("shockdem_test_cli_hugoniot_" + std::to_string(::getpid())) / name;
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+    return d;
+}
+
+std::vector<std::string> split(const std::string& line) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) c.push_back(cell);
+    if (!line.empty() && line.back() == ',') c.push_back("");
+    return c;
+}
+
+} // namespace
+
+TEST_CASE("hugoniot --out writes hugoniot.csv and hugoniot.h5 with units and per-speed profiles", "[cli][hugoniot]") {
+    const auto dir = scratch("out");
+    const auto r = run_shockdem("hugoniot " + kFlyer + kSmall + " --speeds 300,600 --jobs 2 --out " + dir.string());
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    const std::string csv = slurp((dir / "hugoniot.csv").string());
+    std::istringstream lines(csv);
+    std::string header, row;
+    REQUIRE(std::getline(lines, header));
+    const auto cols = split(header);
+    for (const char* c : {"impact_m_s", "waves", "up_km_s", "sigma_xx_GPa", "v_over_v0", "us_km_s", "lambda", "T_K",
+                          "w1_us_km_s", "w1_up_km_s", "w1_sigma_xx_GPa", "w1_v_over_v0", "w1_lambda", "w1_T_K"})
+        CHECK(std::find(cols.begin(), cols.end(), c) != cols.end());
+    CHECK(count_lines(csv) == 3);
+
+    auto f = shockdem::io::h5::File::open_read(dir / "hugoniot.h5");
+    CHECK_THAT(f.attribute_string("/", "deck"), Catch::Contains("flyer_alpha.toml"));
+    CHECK_THAT(f.attribute_string("/", "command_line"), Catch::Contains("--speeds 300,600"));
+    CHECK(f.attribute_string("/up_km_s", "units") == "km/s");
+    CHECK(f.attribute_string("/sigma_xx_GPa", "units") == "GPa");
+    CHECK(f.attribute_string("/T_K", "units") == "K");
+    CHECK(f.attribute_string("/w1_lambda", "units") == "1");
+    const auto impact = f.read<double>("/impact_m_s");
+    REQUIRE(impact.size() == 2);
+    CHECK(impact[0] == 300.0);
+    CHECK(impact[1] == 600.0);
+    // The HDF5 columns are the CSV's numbers: the CSV prints 6 significant digits.
+    std::getline(lines, row);
+    const auto cells = split(row);
+    const auto up = f.read<double>("/up_km_s");
+    const auto ci = std::find(cols.begin(), cols.end(), "up_km_s") - cols.begin();
+    CHECK(up[0] == Approx(std::stod(cells[static_cast<std::size_t>(ci)])).epsilon(1e-5));
+    // Transition off (the deck's material.transition = false): no epsilon anywhere, so lambda is 0 exactly.
+    for (double l : f.read<double>("/lambda")) CHECK(l == 0.0);
+    for (double t : f.read<double>("/T_K")) CHECK((std::isfinite(t) && t > 0.0));
+
+    // Per speed: every snapshot's analysed profile with the lambda and temperature columns.
+    const auto times = f.read<double>("/profiles/300/time_s");
+    CHECK(times.size() == 13);  // 0, 10, ..., 120 ns
+    CHECK(f.attribute_double("/profiles/600/000003", "time_s") == Approx(30e-9).epsilon(1e-9));
+    const auto x = f.read<double>("/profiles/600/000003/x_m");
+    for (const char* c : {"count", "up_m_s", "sigma_xx_Pa", "density_kg_m3", "pressure_Pa", "lambda", "temperature_K"})
+        CHECK(f.read<double>(std::string("/profiles/600/000003/") + c).size() == x.size());
+}
+
+TEST_CASE("hugoniot --jobs 1 and --jobs 2 give byte-identical CSV", "[cli][hugoniot]") {
+    const auto dir = scratch("jobs");
+    const std::string speeds = " --speeds 200,400,600 --format csv";
+    const auto one = run_shockdem("hugoniot " + kFlyer + kSmall + speeds + " --jobs 1 --out " + (dir / "j1").string());
+    const auto two = run_shockdem("hugoniot " + kFlyer + kSmall + speeds + " --jobs 2 --out " + (dir / "j2").string());
+    REQUIRE(one.exit_code == 0);
+    REQUIRE(two.exit_code == 0);
+    CHECK(count_lines(one.out) == 4);
+    CHECK(one.out == two.out);
+    CHECK(slurp((dir / "j1" / "hugoniot.csv").string()) == slurp((dir / "j2" / "hugoniot.csv").string()));
+    CHECK(slurp((dir / "j1" / "hugoniot.csv").string()) == one.out);  // the file is --format csv
+}
+
+TEST_CASE("hugoniot: bad --jobs and --plot without --out exit 2 with one line", "[cli][hugoniot][errors]") {
+    for (const char* j : {"0", "-1", "abc", "2.5", "=-1"}) {
+        const std::string opt = j[0] == '=' ? std::string("--jobs") + j : std::string("--jobs ") + j;
+        expect_input_error("hugoniot " + kFlyer + " --speeds 300 " + opt, "--jobs");
+    }
+    expect_input_error("hugoniot " + kFlyer + " --speeds 300 --plot", "--plot needs --out");
+}
+
+TEST_CASE("hugoniot --plot without matplotlib: one line and exit 1, the tables still written", "[cli][hugoniot]") {
+    const auto dir = scratch("noplot");
+    // An interpreter that cannot import anything stands in for a Python without matplotlib.
+    ::setenv("SHOCKDEM_PYTHON", "/bin/false", 1);
+    const auto r = run_shockdem("hugoniot " + kFlyer + kSmall + " --speeds 300 --out " + dir.string() + " --plot");
+    ::unsetenv("SHOCKDEM_PYTHON");
+    CHECK(r.exit_code == 1);
+    CHECK(count_lines(r.err) == 1);
+    CHECK_THAT(r.err, Catch::Contains("matplotlib"));
+    CHECK(std::filesystem::exists(dir / "hugoniot.csv"));
+    CHECK(std::filesystem::exists(dir / "hugoniot.h5"));
+}
