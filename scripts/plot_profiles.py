@@ -73,6 +73,7 @@ def draw(label, snaps, out, n):
                 ax.plot(d["x_m"] * 1e3, d[key] * scale, color=colour, linewidth=1.1, label=f"{t * 1e9:.0f} ns")
             ax.set_ylabel(ylabel)
             ax.grid(True, alpha=0.3)
+    axes[2].set_ylim(-0.05, 1.05)  # a mass fraction: the full range, so "no epsilon yet" reads as such
     axes[0].legend(fontsize=7, ncol=3)
     axes[-1].set_xlabel("x (mm)")
     title = "wave profiles (analysed body)" if label == "run" else f"wave profiles, impact {label} m/s"

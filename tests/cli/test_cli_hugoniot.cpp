@@ -80,7 +80,8 @@ TEST_CASE("hugoniot --out writes hugoniot.csv and hugoniot.h5 with units and per
     // Per speed: every snapshot's analysed profile with the lambda and temperature columns.
     const auto times = f.read<double>("/profiles/300/time_s");
     CHECK(times.size() == 13);  // 0, 10, ..., 120 ns
-    CHECK(f.attribute_double("/profiles/600/000003", "time_s") == Approx(30e-9).epsilon(1e-9));
+    // Snapshots are taken at the step nearest 30 ns: within half a step, dt = 0.1 d / c_L = 0.19 ns.
+    CHECK(f.attribute_double("/profiles/600/000003", "time_s") == Approx(30e-9).margin(0.1e-9));
     const auto x = f.read<double>("/profiles/600/000003/x_m");
     for (const char* c : {"count", "up_m_s", "sigma_xx_Pa", "density_kg_m3", "pressure_Pa", "lambda", "temperature_K"})
         CHECK(f.read<double>(std::string("/profiles/600/000003/") + c).size() == x.size());
