@@ -15,6 +15,7 @@ std::vector<verify::Case> all_cases() {
     add_dem_static_cases(out);
     add_shock_rankine_hugoniot_cases(out);
     add_shock_validation_cases(out);
+    add_transition_cases(out);
     return out;
 }
 

@@ -1,0 +1,179 @@
+// transition.*: the coupled alpha -> epsilon transition in the DEM (cases/flyer_plate.toml), against predictions
+// computed without the DEM (static_curves.hpp: the study's EOS, the Option A' bond-law design, the Rankine-Hugoniot
+// jump conditions and the model's temperature rule) and against conservation laws.
+#include "verification/registry.hpp"
+#include "verification/study_material.hpp"
+#include "verification/transition/static_curves.hpp"
+#include "verification/transition/transition_runs.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace shockdem::verification {
+namespace {
+
+using verify::Tolerance;
+using transition::impact;
+
+// Speeds of the regimes: below the ~13 GPa threshold (7.7 GPa), between threshold and overdrive, above overdrive
+// (the static prediction puts overdrive near 2.1 km/s, so 2.6 km/s is well above it).
+constexpr double kOneWave = 400.0, kTwoWaves = 1000.0, kOverdriven = 2600.0;
+
+std::string run_note(const transition::TransitionImpact& imp) {
+    return fmt::format("{} at {} m/s: {} elements to {:.3g} us, {} snapshots fitted", imp.deck, imp.speed_m_s, imp.particles,
+                       imp.end_time_s * 1e6, imp.m.snapshots_used);
+}
+
+void shock_threshold(verify::CaseContext& ctx) {
+    const auto& mat = study_iron().material;
+    const transition::FlyerCurves curves(mat);
+    const auto th = transition::shock_threshold(mat, curves);
+    const auto& imp = impact(kTwoWaves, ctx.quick());
+    if (imp.m.waves.size() != 2) {
+        ctx.fail_with_error(fmt::format("{} m/s: expected two waves, found {} ({})", kTwoWaves, imp.m.waves.size(), imp.m.note));
+        return;
+    }
+    const auto& p1 = imp.m.waves[0];
+    // 1 %: the requirement. The measurement error of a plateau average over > 10 bins is ~0.05 %; the
+    // prediction's inputs (the alpha Rayleigh line on the Option A' curve, the RH heat 2.9 J/g -> +6.7 K) are exact
+    // for a steady shock. What it tests: the coupled DEM starts the transformation where its own thermodynamics
+    // says dG reaches dG_f on the shock path.
+    ctx.check("p1_sigma_vs_prediction", "P1 amplitude (sigma_xx behind the first wave) vs the threshold without the DEM",
+              p1.sigma_xx_Pa * 1e-9, th.sigma_Pa * 1e-9, Tolerance::relative_to_reference(0.01), "GPa",
+              fmt::format("prediction: alpha Hugoniot (Murnaghan, Option A' uniaxial) + Rankine-Hugoniot heat {:.3f} J/g "
+                          "(T = {:.2f} K) until dG = dG_f (GSL Brent); {}",
+                          th.heat_J_kg * 1e-3, th.T_K, run_note(imp)));
+    ctx.check("p1_temperature_vs_prediction", "temperature behind P1 vs T_r(p) + RH heat / c_v at the threshold",
+              p1.temperature_K, th.T_K, Tolerance::absolute(2.0), "K",
+              "2 K: the RH heat is 6.7 K; the plateau T is a mean over elements that rang differently in the front");
+    ctx.report("p1_vs_study", "P1 amplitude vs the study's shock threshold (§3.1)", p1.sigma_xx_Pa * 1e-9,
+               study::p_shock_threshold_GPa, "GPa",
+               "study: 12.95 GPa on its simulated Hugoniot; its equations give the prediction above");
+    ctx.report("p1_vs_experiment", "P1 amplitude vs the measured transition stress on the Hugoniot", p1.sigma_xx_Pa * 1e-9,
+               13.0, "GPa", "Barker & Hollenbach 1974; Boettger & Wallace 1997: 13 GPa");
+    ctx.check("p1_lambda", "epsilon fraction behind P1 (untransformed)", p1.lambda, 0.0, Tolerance::absolute(1e-3), "-",
+              "first order starts from lambda = 0; nothing behind P1 is above the threshold");
+}
+
+void wave_count(verify::CaseContext& ctx) {
+    for (const double v : {kOneWave, kTwoWaves, kOverdriven}) {
+        const auto& imp = impact(v, ctx.quick());
+        const double expected = v == kTwoWaves ? 2.0 : 1.0;
+        const char* why = v == kOneWave ? "below the threshold (~7.7 GPa): one alpha shock"
+                          : v == kTwoWaves ? "between threshold and overdrive: P1 (alpha shock) + P2 (transformation wave)"
+                                           : "above overdrive: one shock into the transformed state";
+        ctx.check(fmt::format("v{:.0f}/waves", v), fmt::format("waves in the target at {} m/s", v),
+                  static_cast<double>(imp.m.waves.size()), expected, Tolerance::absolute(0.0), "-",
+                  fmt::format("{}; {}", why, run_note(imp)));
+    }
+    const auto& od = impact(kOverdriven, ctx.quick());
+    if (!od.m.waves.empty())
+        ctx.check("v2600/lambda", "epsilon fraction behind the overdriven shock", od.m.final_state.lambda, 1.0,
+                  Tolerance::absolute(1e-3), "-", "fully transformed (first order, completion at lambda = 1 - rtol)");
+}
+
+void jump_conditions(verify::CaseContext& ctx) {
+    // Each wave between the plateau ahead (k-1) and behind (k), lab frame, rho = rho0 / a:
+    //   mass      (D - u_{k-1}) / a_{k-1} = (D - u_k) / a_k
+    //   momentum  sigma_k - sigma_{k-1} = (rho0 / a_{k-1}) (D - u_{k-1}) (u_k - u_{k-1})
+    // 1 %: the requirement; front-fit and plateau errors are ~0.05-0.1 % (shock.rankine_hugoniot).
+    for (const double v : {kTwoWaves, kOverdriven, kOneWave}) {
+        const auto& imp = impact(v, ctx.quick());
+        double u0 = 0.0, a0 = 1.0, s0 = 0.0;
+        for (std::size_t k = 0; k < imp.m.waves.size(); ++k) {
+            const auto& w = imp.m.waves[k];
+            const double D = w.fit.speed;  // lab frame (the target is at rest)
+            const std::string id = fmt::format("v{:.0f}/P{}", v, k + 1);
+            ctx.check(id + "_mass", fmt::format("P{} at {} m/s: mass flux behind / ahead", k + 1, v),
+                      (D - w.up_m_s) / w.v_over_v0, (D - u0) / a0, Tolerance::relative_to_reference(0.01), "m/s",
+                      "Rankine-Hugoniot mass balance across the wave; " + run_note(imp));
+            ctx.check(id + "_momentum", fmt::format("P{} at {} m/s: sigma_xx jump vs rho u_rel du", k + 1, v),
+                      (w.sigma_xx_Pa - s0) * 1e-9, imp.rho0 / a0 * (D - u0) * (w.up_m_s - u0) * 1e-9,
+                      Tolerance::relative_to_reference(0.01), "GPa", "Rankine-Hugoniot momentum balance across the wave");
+            u0 = w.up_m_s;
+            a0 = w.v_over_v0;
+            s0 = w.sigma_xx_Pa;
+        }
+    }
+}
+
+void two_jump(verify::CaseContext& ctx) {
+    const auto& mat = study_iron().material;
+    const transition::FlyerCurves curves(mat);
+    const auto th = transition::shock_threshold(mat, curves);
+    const auto& imp = impact(kTwoWaves, ctx.quick());
+    if (imp.m.waves.size() != 2) {
+        ctx.fail_with_error(fmt::format("{} m/s: expected two waves, found {}", kTwoWaves, imp.m.waves.size()));
+        return;
+    }
+    // Equal plates: the final particle velocity is v/2 by symmetry. State 1 at the predicted threshold.
+    const auto s = transition::two_jump(curves, th.sigma_Pa, 0.5 * kTwoWaves);
+    const auto& f = imp.m.final_state;
+    const std::string note = fmt::format(
+        "prediction without the DEM: alpha jump to the threshold {:.4g} GPa, then the Lagrangian RH jump onto the "
+        "transformed lattice's static curve in the flyer geometry (sigma_eps(a) = p_eps(a_e) a / a_e, static_curves.hpp); "
+        "{}",
+        th.sigma_Pa * 1e-9, run_note(imp));
+    // 2 %: the requirement. The prediction assumes lambda = 1 behind P2 (first order completes) and a
+    // steady two-wave structure; the measurement errors are ~0.1 %.
+    ctx.check("final_sigma", "sigma_xx behind P2 vs the two-jump prediction", f.sigma_xx_Pa * 1e-9, s.sigma2 * 1e-9,
+              Tolerance::relative_to_reference(0.02), "GPa", note);
+    ctx.check("final_v_over_v0", "V/V0 behind P2 vs the two-jump prediction", f.v_over_v0, s.a2,
+              Tolerance::relative_to_reference(0.02), "-", note);
+    ctx.check("p2_speed", "P2 lab-frame speed vs the two-jump prediction", imp.m.waves[1].fit.speed * 1e-3,
+              s.us2_lab * 1e-3, Tolerance::relative_to_reference(0.02), "km/s", note);
+    ctx.check("final_lambda", "epsilon fraction behind P2", f.lambda, 1.0, Tolerance::absolute(1e-3), "-",
+              "first-order kinetics at p above the reverse threshold completes the transformation");
+}
+
+void overdrive(verify::CaseContext& ctx) {
+    const auto& mat = study_iron().material;
+    const transition::FlyerCurves curves(mat);
+    const auto th = transition::shock_threshold(mat, curves);
+    const auto od = transition::overdrive(curves, th.sigma_Pa);
+    ctx.report("static_sigma", "overdrive stress: Rayleigh line through P1 meets the transformed static curve",
+               od.sigma_Pa * 1e-9, 36.0, "GPa",
+               fmt::format("study §3.1: the two waves merge above ~36 GPa; experiments 31-37 GPa (Barker & Hollenbach "
+                           "1974, Bancroft et al. 1956). The model's own construction (no DEM) is the measured value: "
+                           "V/V0 = {:.4f}, u_p = {:.0f} m/s, i.e. a symmetric impact at {:.0f} m/s",
+                           od.a, od.up_m_s, od.impact_m_s));
+    // The DEM bracket: two waves just below the predicted speed, one just above (±10 %).
+    const double lo = 0.9 * od.impact_m_s, hi = 1.1 * od.impact_m_s;
+    const auto& below = impact(std::round(lo / 10.0) * 10.0, ctx.quick());
+    const auto& above = impact(std::round(hi / 10.0) * 10.0, ctx.quick());
+    ctx.check("dem_below", fmt::format("waves at {:.0f} m/s (10 % below the predicted overdrive)", below.speed_m_s),
+              static_cast<double>(below.m.waves.size()), 2.0, Tolerance::absolute(0.0), "-", run_note(below));
+    ctx.check("dem_above", fmt::format("waves at {:.0f} m/s (10 % above the predicted overdrive)", above.speed_m_s),
+              static_cast<double>(above.m.waves.size()), 1.0, Tolerance::absolute(0.0), "-", run_note(above));
+    if (!above.m.waves.empty())
+        ctx.report("dem_sigma_above", "sigma_xx of the single overdriven wave just above overdrive",
+                   above.m.final_state.sigma_xx_Pa * 1e-9, 36.0, "GPa", "study: ~36 GPa at overdrive");
+}
+
+void energy_ledger(verify::CaseContext& ctx) {
+    const auto& imp = impact(kTwoWaves, ctx.quick());
+    const double e0 = imp.initial.energy(), e1 = imp.final.energy();
+    // 1e-4 of the impact kinetic energy: the requirement. Velocity Verlet at Courant 0.1 conserves the
+    // energy of the transition-off flyer to ~1e-5; the damping work is a first-order estimate (~0.6 % of the
+    // dissipated energy, here ~1 % of the impact energy).
+    ctx.check("closure", "|E_end - E_0| / impact kinetic energy, E = K + U + D - W_model (damping and transition on)",
+              std::abs(e1 - e0) / imp.impact_kinetic_J, 0.0, Tolerance::absolute(1e-4), "-",
+              fmt::format("K0 = {:.6g} J; at the end K = {:.6g}, U = {:.6g}, D = {:.6g}, W_model = {:.6g} J; {}",
+                          imp.impact_kinetic_J, imp.final.kinetic, imp.final.potential, imp.final.dissipated,
+                          imp.final.model_work, run_note(imp)));
+    ctx.check("momentum", "x momentum change / initial momentum", std::abs(imp.final.px - imp.initial.px) / imp.initial.px, 0.0,
+              Tolerance::absolute(1e-12), "-", "pair forces are equal and opposite: round-off only");
+}
+
+} // namespace
+
+void add_transition_cases(std::vector<verify::Case>& out) {
+    out.push_back({"transition.shock_threshold", "P1 amplitude of the coupled DEM vs the model's shock threshold", shock_threshold});
+    out.push_back({"transition.wave_count", "one wave below threshold, two between, one above overdrive", wave_count});
+    out.push_back({"transition.jump_conditions", "mass and momentum conservation across every wave", jump_conditions});
+    out.push_back({"transition.two_jump", "final state behind P2 vs the two-jump Rankine-Hugoniot prediction", two_jump});
+    out.push_back({"transition.overdrive", "overdrive: static Rayleigh-line construction and the DEM bracket", overdrive});
+    out.push_back({"transition.energy_ledger", "energy ledger closure with damping and the transition on", energy_ledger});
+}
+
+} // namespace shockdem::verification
