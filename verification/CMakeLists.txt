@@ -8,6 +8,7 @@ add_library(shockdem_verification STATIC
   dem/energy_momentum.cpp
   dem/wave_speed.cpp
   dem/static_response.cpp
+  dem/mixture_pressure.cpp
   shock/shock_runs.cpp
   shock/rankine_hugoniot.cpp
   shock/validation.cpp

@@ -13,6 +13,7 @@ std::vector<verify::Case> all_cases() {
     add_dem_energy_momentum_cases(out);
     add_dem_wave_speed_cases(out);
     add_dem_static_cases(out);
+    add_dem_mixture_pressure_cases(out);
     add_shock_rankine_hugoniot_cases(out);
     add_shock_validation_cases(out);
     return out;

@@ -18,6 +18,7 @@ void add_kinetics_temperature_cases(std::vector<verify::Case>& out);
 void add_dem_energy_momentum_cases(std::vector<verify::Case>& out);
 void add_dem_wave_speed_cases(std::vector<verify::Case>& out);
 void add_dem_static_cases(std::vector<verify::Case>& out);
+void add_dem_mixture_pressure_cases(std::vector<verify::Case>& out);
 void add_shock_rankine_hugoniot_cases(std::vector<verify::Case>& out);
 void add_shock_validation_cases(std::vector<verify::Case>& out);
 

@@ -1,6 +1,7 @@
 #include "dem/bond_law.hpp"
 
 #include "core/error.hpp"
+#include "thermo/mixture.hpp"
 
 #include <fmt/format.h>
 #include <gsl/gsl_errno.h>
@@ -8,7 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
+#include <optional>
+#include <utility>
 
 namespace shockdem::dem {
 namespace {
@@ -152,10 +156,6 @@ double ForceTable::extrapolate(double q) const {
 
 // ---------------------------------------------------------------- Option A
 
-HydrostaticMurnaghanBond::HydrostaticMurnaghanBond(const BondLawMaterial& m) {
-    parent_ = {m.parent.B0_Pa / sqrt3, 2.0 * m.parent.beta};
-    product_ = m.product ? Coeff{m.product->B0_Pa / sqrt3, 2.0 * m.product->beta} : parent_;
-}
 
 BondValue HydrostaticMurnaghanBond::eval_phase(const Coeff& c, double s) {
     const double q = std::pow(s, -c.two_beta);
@@ -169,15 +169,24 @@ double HydrostaticMurnaghanBond::energy_phase(const Coeff& c, double s) {
 }
 
 double HydrostaticMurnaghanBond::energy(double s, double lam) const {
-    const double e = energy_phase(parent_, s);
-    return lam == 0.0 ? e : e + lam * (energy_phase(product_, s) - e);
+    if (lam == 0.0 || !has_product_) return energy_phase(parent_, s);
+    if (!(lam < 1.0)) return energy_phase(product_, s);
+    const LambdaBracket b = bracket_lambda(lam, n_lam_);
+    const double lo = energy_node(b.k, s);
+    return b.w == 0.0 ? lo : lo + b.w * (energy_node(b.k + 1, s) - lo);
 }
+
 
 double HydrostaticMurnaghanBond::rest_stiffness() const { return parent_.B0_over_sqrt3 * parent_.two_beta; }
 
 // ---------------------------------------------------------------- Option A'
 
 std::vector<double> UniaxialTabulatedBond::calibrate(const thermo::MurnaghanEos& eos, double angle_deg, double s_min,
+                                                     double s_max, std::size_t intervals) {
+    return calibrate([&eos](double a) { return eos.pressure_at_ratio(a); }, angle_deg, s_min, s_max, intervals);
+}
+
+std::vector<double> UniaxialTabulatedBond::calibrate(const PressureOfRatio& p_of_ratio, double angle_deg, double s_min,
                                                      double s_max, std::size_t intervals) {
     const double dsn = (s_max - s_min) / static_cast<double>(intervals);
     std::vector<double> phi(intervals + 1, 0.0);
@@ -189,7 +198,7 @@ std::vector<double> UniaxialTabulatedBond::calibrate(const thermo::MurnaghanEos&
         for (std::size_t k = 0; k <= intervals; ++k) {
             const double s = s_at(k);
             const double a = std::sqrt((s * s - 0.25) / 0.75);
-            phi[k] = std::abs(s - 1.0) < 1e-15 ? 0.0 : eos.pressure_at_ratio(a) * s / (sqrt3 * a);
+            phi[k] = std::abs(s - 1.0) < 1e-15 ? 0.0 : p_of_ratio(a) * s / (sqrt3 * a);
         }
         return phi;
     }
@@ -207,7 +216,7 @@ std::vector<double> UniaxialTabulatedBond::calibrate(const thermo::MurnaghanEos&
     auto solve_node = [&](std::size_t k, int dir) {  // dir = +1: compression side (nodes above k computed)
         const double s = s_at(k);
         const double s60 = std::sqrt(0.25 * s * s + 0.75);
-        const double target = 0.5 * sqrt3 * eos.pressure_at_ratio(s);
+        const double target = 0.5 * sqrt3 * p_of_ratio(s);
         // Interpolation: a cubic through the four grid nodes around s60, the window shifted to stay inside the
         // computed range between node k and s = 1 (fewer nodes while that range is short). The window contains
         // node k only near s = 1, where the fixed-point iteration resolves the implicit dependence.
@@ -249,26 +258,20 @@ struct Grid {
     double s_min, s_max;
     std::size_t intervals;
 };
-Grid make_grid(const BondLawParams& p) {
-    const double span = p.s_max - p.s_min;
-    std::size_t below = static_cast<std::size_t>(std::llround(static_cast<double>(p.table_intervals) * (1.0 - p.s_min) / span));
+Grid make_grid(double s_min, double s_max, std::size_t intervals) {
+    const double span = s_max - s_min;
+    std::size_t below = static_cast<std::size_t>(std::llround(static_cast<double>(intervals) * (1.0 - s_min) / span));
     below = std::max<std::size_t>(below, 4);
-    const double ds = (1.0 - p.s_min) / static_cast<double>(below);
-    const std::size_t above = std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil((p.s_max - 1.0) / ds - 1e-9)));
-    return {p.s_min, 1.0 + static_cast<double>(above) * ds, below + above};
+    const double ds = (1.0 - s_min) / static_cast<double>(below);
+    const std::size_t above = std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil((s_max - 1.0) / ds - 1e-9)));
+    return {s_min, 1.0 + static_cast<double>(above) * ds, below + above};
 }
 
-} // namespace
-
-UniaxialTabulatedBond::UniaxialTabulatedBond(const BondLawMaterial& m, const BondLawParams& p)
-    : angle_deg_(reduce_angle(p.calibration_angle_deg)) {
-    const Grid g = make_grid(p);
-    parent_ = CubicTable(g.s_min, g.s_max, calibrate(m.parent, angle_deg_, g.s_min, g.s_max, g.intervals));
-    product_ = m.product ? CubicTable(g.s_min, g.s_max, calibrate(*m.product, angle_deg_, g.s_min, g.s_max, g.intervals))
-                         : parent_;
-    // The force loop's table psi(q) = phi(s)/s on a uniform grid in q = s^2, sampled from the s-spline (itself
-    // accurate to ~1e-10 of the calibration), with twice the intervals because q spans a wider range.
-    // q = 1 is put on a node so that psi(1) = 0 exactly (a contact switches on without a jump).
+// The force loop's table psi(q) = phi(s)/s on a uniform grid in q = s^2 spanning the s grid, with twice the
+// intervals because q spans a wider range. q = 1 is put on a node so that psi(1) = 0 exactly (a contact
+// switches on without a jump).
+template <class Phi>
+ForceTable make_force_table(const Grid& g, Phi&& phi_of_s) {
     const double q_lo = g.s_min * g.s_min, q_hi = g.s_max * g.s_max;
     const std::size_t nq = 2 * g.intervals;
     const std::size_t below = std::max<std::size_t>(
@@ -276,13 +279,106 @@ UniaxialTabulatedBond::UniaxialTabulatedBond(const BondLawMaterial& m, const Bon
     const double dq = (1.0 - q_lo) / static_cast<double>(below);
     const std::size_t above = std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil((q_hi - 1.0) / dq - 1e-9)));
     const double q_top = 1.0 + static_cast<double>(above) * dq;
-    parent_force_ = ForceTable(q_lo, q_top, below + above, [&](double s) { return parent_.eval(s).phi; });
-    product_force_ = ForceTable(q_lo, q_top, below + above, [&](double s) { return product_.eval(s).phi; });
+    return ForceTable(q_lo, q_top, below + above, std::forward<Phi>(phi_of_s));
+}
+
+// p_lam(a) of one stack node as a stateful callable: each Newton solve starts from the previous call's
+// pressure (the tables are filled in grid order, so neighbouring calls are ~1e-3 apart in a and the warm start
+// needs one or two Newton steps instead of a cold start's two or three; see thermo/mixture.hpp).
+class NodePressure {
+public:
+    NodePressure(const BondLawMaterial& m, double lam) : m_(m), lam_(lam), V0mix_(mixture_rest_volume(m, lam)) {}
+    double operator()(double a) {
+        const auto r = p_last_ ? thermo::mixture_pressure_from(m_.parent, *m_.product, a * V0mix_, lam_, *p_last_)
+                               : thermo::mixture_pressure(m_.parent, *m_.product, a * V0mix_, lam_);
+        if (!r.converged)
+            throw SolverError(fmt::format("bond law: mixture pressure did not converge at lambda {}, V/V0mix {}", lam_, a));
+        p_last_ = r.p_Pa;
+        return r.p_Pa;
+    }
+
+private:
+    const BondLawMaterial& m_;
+    double lam_, V0mix_;
+    std::optional<double> p_last_;
+};
+
+std::size_t stack_bytes(const std::vector<MixtureNode>& stack) {
+    std::size_t n = 0;
+    for (const auto& node : stack) n += node.phi.bytes() + node.force.bytes();
+    return n;
+}
+
+} // namespace
+
+double mixture_pressure_of_ratio(const BondLawMaterial& m, double lambda, double a) {
+    if (!m.product || lambda == 0.0) return m.parent.pressure_at_ratio(a);
+    return NodePressure(m, lambda)(a);
+}
+
+UniaxialTabulatedBond::UniaxialTabulatedBond(const BondLawMaterial& m, const BondLawParams& p)
+    : angle_deg_(reduce_angle(p.calibration_angle_deg)), has_product_(m.product.has_value()),
+      n_lam_(std::max<std::size_t>(1, p.lambda_intervals)) {
+    const Grid g = make_grid(p.s_min, p.s_max, p.table_intervals);
+    parent_ = CubicTable(g.s_min, g.s_max, calibrate(m.parent, angle_deg_, g.s_min, g.s_max, g.intervals));
+    product_ = m.product ? CubicTable(g.s_min, g.s_max, calibrate(*m.product, angle_deg_, g.s_min, g.s_max, g.intervals))
+                         : parent_;
+    // The q tables are sampled from the s-splines (themselves accurate to ~1e-10 of the calibration).
+    parent_force_ = make_force_table(g, [&](double s) { return parent_.eval(s).phi; });
+    product_force_ = make_force_table(g, [&](double s) { return product_.eval(s).phi; });
+    if (!has_product_) return;
+    // Interior nodes of the lambda stack, each calibrated on the lam lattice's own rest state. Memory: a node
+    // on 1024 intervals holds ~1.1e3 s-nodes x 5 doubles (CubicTable) + ~2.1e3 q-intervals x 4 doubles
+    // (ForceTable), ~110 kB; 31 nodes ~3.4 MB (mixture_stack_bytes() gives the exact figure), next to the
+    // pure phases' ~0.5 MB. Only pairs with 0 < lam < 1 touch it.
+    const Grid gm = make_grid(p.s_min, p.s_max, p.mixture_table_intervals);
+    stack_.reserve(n_lam_ - 1);
+    for (std::size_t k = 1; k < n_lam_; ++k) {
+        const double lam = static_cast<double>(k) / static_cast<double>(n_lam_);
+        NodePressure pk(m, lam);
+        MixtureNode node;
+        node.phi = CubicTable(gm.s_min, gm.s_max, calibrate(std::ref(pk), angle_deg_, gm.s_min, gm.s_max, gm.intervals));
+        node.force = make_force_table(gm, [&](double s) { return node.phi.eval(s).phi; });
+        stack_.push_back(std::move(node));
+    }
+}
+
+std::size_t UniaxialTabulatedBond::mixture_stack_bytes() const { return stack_bytes(stack_); }
+std::size_t HydrostaticMurnaghanBond::mixture_stack_bytes() const { return stack_bytes(stack_); }
+
+HydrostaticMurnaghanBond::HydrostaticMurnaghanBond(const BondLawMaterial& m, const BondLawParams& p)
+    : has_product_(m.product.has_value()), n_lam_(std::max<std::size_t>(1, p.lambda_intervals)) {
+    parent_ = {m.parent.B0_Pa / sqrt3, 2.0 * m.parent.beta};
+    product_ = m.product ? Coeff{m.product->B0_Pa / sqrt3, 2.0 * m.product->beta} : parent_;
+    if (!has_product_) return;
+    // Interior nodes: phi_lam(s) = (s/sqrt3) p_lam(s^2), so the lam lattice compressed isotropically from its own
+    // rest state to V/V0mix = s^2 has p_mix (the closed form of the pure phases with p_lam in place of
+    // Murnaghan). Tabulated on [s_min, s_max] and continued linearly outside (the pure phases stay closed form);
+    // the force table takes p_lam at its own q nodes directly (psi = p_lam(q)/sqrt3). Memory as for Option A'.
+    const Grid gm = make_grid(p.s_min, p.s_max, p.mixture_table_intervals);
+    const double dsn = (gm.s_max - gm.s_min) / static_cast<double>(gm.intervals);
+    stack_.reserve(n_lam_ - 1);
+    for (std::size_t k = 1; k < n_lam_; ++k) {
+        const double lam = static_cast<double>(k) / static_cast<double>(n_lam_);
+        NodePressure pk(m, lam);
+        std::vector<double> phi(gm.intervals + 1);
+        for (std::size_t i = 0; i <= gm.intervals; ++i) {
+            const double s = gm.s_min + static_cast<double>(i) * dsn;
+            phi[i] = std::abs(s - 1.0) < 1e-12 ? 0.0 : s / sqrt3 * pk(s * s);
+        }
+        MixtureNode node;
+        node.phi = CubicTable(gm.s_min, gm.s_max, phi);
+        node.force = make_force_table(gm, [&](double s) { return s / sqrt3 * pk(s * s); });
+        stack_.push_back(std::move(node));
+    }
 }
 
 double UniaxialTabulatedBond::energy(double s, double lam) const {
-    const double e = parent_.energy(s);
-    return lam == 0.0 ? e : e + lam * (product_.energy(s) - e);
+    if (lam == 0.0 || !has_product_) return parent_.energy(s);
+    if (!(lam < 1.0)) return product_.energy(s);
+    const LambdaBracket b = bracket_lambda(lam, n_lam_);
+    const double lo = table_node(b.k).energy(s);
+    return b.w == 0.0 ? lo : lo + b.w * (table_node(b.k + 1).energy(s) - lo);
 }
 
 double UniaxialTabulatedBond::rest_stiffness() const { return -parent_.eval(1.0).dphi_ds; }
@@ -292,7 +388,17 @@ double UniaxialTabulatedBond::rest_stiffness() const { return -parent_.eval(1.0)
 BondLaw make_bond_law(const BondLawParams& p, const BondLawMaterial& m) {
     if (!(m.parent.B0_Pa > 0) || !(m.parent.beta > 0) || !(m.parent.V0_m3_kg > 0))
         throw InputError("bond law: the parent phase needs positive V0, B0 and beta");
-    if (p.kind == BondLawKind::HydrostaticMurnaghan) return HydrostaticMurnaghanBond(m);
+    if (m.product && (!(m.product->B0_Pa > 0) || !(m.product->beta > 0) || !(m.product->V0_m3_kg > 0)))
+        throw InputError("bond law: the product phase needs positive V0, B0 and beta");
+    if (p.lambda_intervals < 1 || p.lambda_intervals > 1024)
+        throw InputError(fmt::format("bond law: lambda_intervals {} must lie in [1, 1024]", p.lambda_intervals));
+    if (p.mixture_table_intervals < 64 || p.mixture_table_intervals > 10000000)
+        throw InputError(fmt::format("bond law: mixture_table_intervals {} must lie in [64, 1e7]", p.mixture_table_intervals));
+    if (p.kind == BondLawKind::HydrostaticMurnaghan) {
+        if (!(p.s_min > 0.0 && p.s_min < 0.95) || !(p.s_max > 1.05 && p.s_max < 3.0))
+            throw InputError(fmt::format("bond law: table range s = [{}, {}] must lie in (0, 0.95) x (1.05, 3)", p.s_min, p.s_max));
+        return HydrostaticMurnaghanBond(m, p);
+    }
     const double a = reduce_angle(p.calibration_angle_deg);
     if (!(std::abs(a) < 1e-9 || std::abs(a - 30.0) < 1e-9))
         throw InputError(fmt::format("bond law: calibration_angle {} deg: must be 0 (a bond along x) or 30 (rows along "

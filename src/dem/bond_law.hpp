@@ -8,9 +8,21 @@
 // h is the element thickness (plane strain, cylinders of height h). Because phi depends only on s, a radius
 // change (Eq. 12) acts through l0 alone and the same law serves every element size.
 //
-// Mixing rule (spec §1 req. 2): a pair with product fractions lambda_i, lambda_j uses
-//     phi(s) = (1 - lam) phi_parent(s) + lam phi_product(s),   lam = (lambda_i + lambda_j) / 2,
-// each phase's phi calibrated on its own lattice (its own V0). With lambda = 0 only the parent is evaluated.
+// Mixing rule (spec §1 req. 2): a pair with product fractions lambda_i, lambda_j uses lam = (lambda_i + lambda_j)/2
+// and the law of a lattice made entirely of mixture lam, calibrated so that mechanics and thermodynamics agree:
+// the lam lattice, strained from its OWN rest state (spacing 2 r(lam), rest_radius_ratio below) to the area
+// ratio a = V / V0mix(lam), has the mixture pressure of thermo/mixture.hpp,
+//     p_lam(a) = p_mix(a V0mix(lam), lam),   (1 - lam) V_parent(p) + lam V_product(p) = V   (lam a MASS fraction),
+// in the law's calibration state (Option A': uniaxial strain in the calibration orientation; Option A:
+// isotropic compression). The earlier rule phi = (1 - lam) phi_parent + lam phi_product (each phase on its own
+// lattice) is a Voigt-like average of stiffnesses while p_mix is a Reuss-like (common-pressure) one: they
+// differ by ~1 % at lam = 0.5, V/V0 = 0.8, so the element pressure from J (thermodynamics) and the bond
+// stress (mechanics) disagreed.
+// Implementation: a "lambda stack" of tables at nodes lam_k = k / N (N = lambda_intervals), each calibrated
+// from p_lam_k; node 0 and node N are the pure phases' full-resolution tables (unchanged: lam == 0 evaluates
+// the parent only, the hot path), the interior nodes are coarser (mixture_table_intervals). Between nodes,
+// force and energy are both interpolated linearly in lam, so for fixed lam the energy is still the integral of
+// the force, and psi(1, lam) = 0 exactly (q = 1 is a node of every table, and both neighbours vanish there).
 //
 // Laws (HOOMD-style evaluators: small value classes, no virtual calls; the neighbour loop is templated on them):
 //  - HydrostaticMurnaghanBond (Option A): phi(s) = (s / sqrt3) B0 [s^(-2 beta) - 1]. A perfect triangular
@@ -29,6 +41,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <variant>
@@ -48,6 +61,14 @@ struct BondLawParams {
     double s_min = 0.55;                  // table range in s = l/l0 (spec: down to l ~ 0.55 d0)
     double s_max = 1.5;
     std::size_t table_intervals = 4096;
+    // The lambda stack (materials with a product phase only). Measured with the study's iron (tests/dem,
+    // test_bond_law.cpp "off-node interpolation error"): linear interpolation in lam between nodes 1/N apart
+    // errs by ~ (1/8) N^-2 |d2p/dlam2| relative to p_mix: max @E32@ of p over V/V0alpha = 0.7-1 at N = 32
+    // (@E16@ at N = 16, @E64@ at N = 64): N = 32 is @FAC@ inside the 1e-4 target with 31 interior tables.
+    // A node table on 1024 intervals reproduces its own calibration to @ETAB@ relative (the spline's h^4
+    // error), far below the lam interpolation error, so a finer node table would buy nothing.
+    std::size_t lambda_intervals = 32;
+    std::size_t mixture_table_intervals = 1024;
 };
 
 // The EOS data a bond law is built from (thermo::Phase::eos() of each phase; the mechanics knows nothing else).
@@ -55,6 +76,36 @@ struct BondLawMaterial {
     thermo::MurnaghanEos parent;
     std::optional<thermo::MurnaghanEos> product;  // absent: lambda must stay 0
 };
+
+// Zero-pressure specific volume of the mixture with product MASS fraction lambda [m^3/kg]:
+// V0mix = (1 - lambda) V0parent + lambda V0product (thermo/mixture.hpp at p = 0). Without a product: V0parent.
+inline double mixture_rest_volume(const BondLawMaterial& m, double lambda) {
+    return m.product ? (1.0 - lambda) * m.parent.V0_m3_kg + lambda * m.product->V0_m3_kg : m.parent.V0_m3_kg;
+}
+
+// Rest radius of an element with product mass fraction lambda over its parent-phase radius r0, the radius rule
+// the coupling applies (spec §1, Eq. 12's role). In 2D an element's rest area is proportional to r^2 and, at
+// fixed mass, to its zero-pressure specific volume, so
+//     r / r0 = sqrt(V0mix(lambda) / V0parent) = sqrt(1 - lambda + lambda V0product / V0parent).
+// With it a lattice of mixture lambda at rest (all bonds at l0 = r_i + r_j) has the mixture EOS's zero pressure.
+// Why not the study's Eq. 12, r = r0 (1 - lambda + lambda V0parent / V0product)^(-1/2): Eq. 12 is exact when
+// lambda is a VOLUME fraction (area A/A0 = rho_parent / ((1 - phi) rho_parent + phi rho_product)), but the
+// model's lambda is a MASS fraction (thermo/mixture.hpp, kinetics); the two agree at lambda = 0 and 1 and differ
+// by at most ~0.035 % in radius (at lambda = 0.5 for iron), which is enough to leave an Eq.-12 rest lattice at
+// +0.098 GPa of mixture pressure (verification dem.mixture_pressure reports it).
+inline double rest_radius_ratio(const BondLawMaterial& m, double lambda) {
+    return std::sqrt(mixture_rest_volume(m, lambda) / m.parent.V0_m3_kg);
+}
+// The study's Eq. 12 form, for the comparison row only (see rest_radius_ratio).
+inline double study_eq12_radius_ratio(const BondLawMaterial& m, double lambda) {
+    if (!m.product) return 1.0;
+    return 1.0 / std::sqrt(1.0 - lambda + lambda * m.parent.V0_m3_kg / m.product->V0_m3_kg);
+}
+
+// The calibration pressure of the lam lattice as a function of its own area ratio a = V / V0mix(lam):
+// p_lam(a) = p_mix(a V0mix(lam), lam) (thermo::mixture_pressure, Newton). At lam = 0 the parent Murnaghan
+// law, at lam = 1 the product's. Throws SolverError if the mixture solve fails.
+double mixture_pressure_of_ratio(const BondLawMaterial& m, double lambda, double a);
 
 // Result of one evaluation at stretch s.
 struct BondValue {
@@ -86,6 +137,7 @@ public:
     double s_min() const { return s_min_; }
     double s_max() const { return s_max_; }
     double second_derivative_at_node(std::size_t k) const { return m_[k]; }
+    std::size_t bytes() const { return sizeof(double) * (y_.size() + m_.size() + cumulative_.size() + ym_.size()); }
 
 private:
     BondValue extrapolate(double s) const;
@@ -115,6 +167,7 @@ public:
         const double* c = &c_[4 * k];
         return c[0] + b * (c[1] + b * (c[2] + b * c[3]));
     }
+    std::size_t bytes() const { return sizeof(double) * c_.size(); }
 
 private:
     void build(double q_min, double q_max, const std::vector<double>& psi);
@@ -135,68 +188,137 @@ ForceTable::ForceTable(double q_min, double q_max, std::size_t intervals, Phi&& 
     build(q_min, q_max, psi);
 }
 
+// One interior node of the lambda stack: the law of the lattice of mixture lam_k, in both forms (s-spline for
+// eval/energy, q-table for the force loop).
+struct MixtureNode {
+    CubicTable phi;
+    ForceTable force;
+};
+
+// Where lam (0 < lam < 1) falls in the stack: lower node k in [0, N-1] and the weight w in [0, 1) of node k+1.
+struct LambdaBracket {
+    std::size_t k = 0;
+    double w = 0.0;
+};
+inline LambdaBracket bracket_lambda(double lam, std::size_t n) {
+    const double t = lam * static_cast<double>(n);
+    std::size_t k = t > 0.0 ? static_cast<std::size_t>(t) : 0;
+    if (k >= n) k = n - 1;
+    return {k, t - static_cast<double>(k)};
+}
+
 class HydrostaticMurnaghanBond {
 public:
-    explicit HydrostaticMurnaghanBond(const BondLawMaterial& m);
+    explicit HydrostaticMurnaghanBond(const BondLawMaterial& m, const BondLawParams& p = {});
     BondValue eval(double s, double lam) const {
-        BondValue v = eval_phase(parent_, s);
-        if (lam != 0.0) {
-            const BondValue w = eval_phase(product_, s);
-            v.phi += lam * (w.phi - v.phi);
-            v.dphi_ds += lam * (w.dphi_ds - v.dphi_ds);
+        if (lam == 0.0 || !has_product_) return eval_phase(parent_, s);
+        if (!(lam < 1.0)) return eval_phase(product_, s);
+        const LambdaBracket b = bracket_lambda(lam, n_lam_);
+        BondValue v = eval_node(b.k, s);
+        if (b.w != 0.0) {
+            const BondValue w = eval_node(b.k + 1, s);
+            v.phi += b.w * (w.phi - v.phi);
+            v.dphi_ds += b.w * (w.dphi_ds - v.dphi_ds);
         }
         return v;
     }
-    // psi(q) = phi(s)/s at q = s^2 (the force loop's form): (B0/sqrt3)[q^-beta - 1], closed form.
+    // psi(q) = phi(s)/s at q = s^2 (the force loop's form): pure phases (B0/sqrt3)[q^-beta - 1], closed form;
+    // a mixture p_lam(q)/sqrt3 from the stack.
     double psi(double q, double lam) const {
-        double v = parent_.B0_over_sqrt3 * (std::pow(q, -0.5 * parent_.two_beta) - 1.0);
-        if (lam != 0.0) v += lam * (product_.B0_over_sqrt3 * (std::pow(q, -0.5 * product_.two_beta) - 1.0) - v);
-        return v;
+        if (lam == 0.0 || !has_product_) return psi_phase(parent_, q);
+        return mixed_psi(q, lam);
     }
     double energy(double s, double lam) const;
     // |dphi/ds| at s = 1 of the parent [Pa]: the rest bond stiffness is k0 = h * rest_stiffness().
     double rest_stiffness() const;
     BondLawKind kind() const { return BondLawKind::HydrostaticMurnaghan; }
+    std::size_t lambda_intervals() const { return n_lam_; }
+    std::size_t mixture_stack_bytes() const;
 
 private:
     struct Coeff { double B0_over_sqrt3, two_beta; };
     static BondValue eval_phase(const Coeff& c, double s);
     static double energy_phase(const Coeff& c, double s);
+    static double psi_phase(const Coeff& c, double q) { return c.B0_over_sqrt3 * (std::pow(q, -0.5 * c.two_beta) - 1.0); }
+    BondValue eval_node(std::size_t k, double s) const {
+        return k == 0 ? eval_phase(parent_, s) : k == n_lam_ ? eval_phase(product_, s) : stack_[k - 1].phi.eval(s);
+    }
+    double psi_node(std::size_t k, double q) const {
+        return k == 0 ? psi_phase(parent_, q) : k == n_lam_ ? psi_phase(product_, q) : stack_[k - 1].force.psi(q);
+    }
+    double energy_node(std::size_t k, double s) const {
+        return k == 0 ? energy_phase(parent_, s) : k == n_lam_ ? energy_phase(product_, s) : stack_[k - 1].phi.energy(s);
+    }
+    double mixed_psi(double q, double lam) const {
+        if (!(lam < 1.0)) return psi_phase(product_, q);
+        const LambdaBracket b = bracket_lambda(lam, n_lam_);
+        const double lo = psi_node(b.k, q);
+        return b.w == 0.0 ? lo : lo + b.w * (psi_node(b.k + 1, q) - lo);
+    }
     Coeff parent_{}, product_{};
+    bool has_product_ = false;
+    std::size_t n_lam_ = 1;
+    std::vector<MixtureNode> stack_;  // nodes 1 .. N-1
 };
 
 class UniaxialTabulatedBond {
 public:
     UniaxialTabulatedBond(const BondLawMaterial& m, const BondLawParams& p);
     BondValue eval(double s, double lam) const {
-        BondValue v = parent_.eval(s);
-        if (lam != 0.0) {
-            const BondValue w = product_.eval(s);
-            v.phi += lam * (w.phi - v.phi);
-            v.dphi_ds += lam * (w.dphi_ds - v.dphi_ds);
+        if (lam == 0.0 || !has_product_) return parent_.eval(s);
+        if (!(lam < 1.0)) return product_.eval(s);
+        const LambdaBracket b = bracket_lambda(lam, n_lam_);
+        BondValue v = table_node(b.k).eval(s);
+        if (b.w != 0.0) {
+            const BondValue w = table_node(b.k + 1).eval(s);
+            v.phi += b.w * (w.phi - v.phi);
+            v.dphi_ds += b.w * (w.dphi_ds - v.dphi_ds);
         }
         return v;
     }
+    // The force loop's entry: lam == 0 reads only the parent's full table (the hot path, as before the stack).
     double psi(double q, double lam) const {
-        double v = parent_force_.psi(q);
-        if (lam != 0.0) v += lam * (product_force_.psi(q) - v);
-        return v;
+        if (lam == 0.0 || !has_product_) return parent_force_.psi(q);
+        return mixed_psi(q, lam);
     }
     double energy(double s, double lam) const;
     double rest_stiffness() const;
     double calibration_angle_deg() const { return angle_deg_; }
     BondLawKind kind() const { return BondLawKind::UniaxialTabulated; }
     const CubicTable& parent_table() const { return parent_; }
+    std::size_t lambda_intervals() const { return n_lam_; }
+    std::size_t mixture_stack_bytes() const;
 
-    // The calibration target, exposed for tests: phi on the calibration path of one phase, in closed form
-    // (30 deg) or by the recursion (0 deg), before spline fitting.
+    // The calibration target, exposed for tests: phi on the calibration path of a lattice whose pressure at area
+    // ratio a = V/V0 (from its own rest state) is p_of_ratio(a), in closed form (30 deg) or by the recursion
+    // (0 deg), before spline fitting. p_of_ratio is called in grid order from s = 1 outward on the recursion's
+    // side and in increasing s for 30 deg, so a stateful callable may warm-start a root finder.
+    using PressureOfRatio = std::function<double(double)>;
+    static std::vector<double> calibrate(const PressureOfRatio& p_of_ratio, double angle_deg, double s_min, double s_max,
+                                         std::size_t intervals);
+    // One Murnaghan phase: p_of_ratio = eos.pressure_at_ratio.
     static std::vector<double> calibrate(const thermo::MurnaghanEos& eos, double angle_deg, double s_min, double s_max,
                                          std::size_t intervals);
 
 private:
+    const CubicTable& table_node(std::size_t k) const {
+        return k == 0 ? parent_ : k == n_lam_ ? product_ : stack_[k - 1].phi;
+    }
+    const ForceTable& force_node(std::size_t k) const {
+        return k == 0 ? parent_force_ : k == n_lam_ ? product_force_ : stack_[k - 1].force;
+    }
+    double mixed_psi(double q, double lam) const {
+        if (!(lam < 1.0)) return product_force_.psi(q);
+        const LambdaBracket b = bracket_lambda(lam, n_lam_);
+        const double lo = force_node(b.k).psi(q);
+        return b.w == 0.0 ? lo : lo + b.w * (force_node(b.k + 1).psi(q) - lo);
+    }
     CubicTable parent_, product_;
     ForceTable parent_force_, product_force_;
     double angle_deg_ = 30.0;
+    bool has_product_ = false;
+    std::size_t n_lam_ = 1;
+    std::vector<MixtureNode> stack_;  // nodes 1 .. N-1
 };
 
 using BondLaw = std::variant<HydrostaticMurnaghanBond, UniaxialTabulatedBond>;

@@ -3,11 +3,15 @@
 #include "dem/bond_law.hpp"
 #include "dem/lattice_response.hpp"
 #include "dem/simulation.hpp"
+#include "thermo/mixture.hpp"
 #include "dem_test_material.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <variant>
 
 using namespace shockdem;
 using dem::BondLawKind;
@@ -42,11 +46,57 @@ void check_bond_law_contract(const dem::BondLaw& law, const thermo::MurnaghanEos
     const double a = 1.0 - 1e-4;
     const double s0 = dem::uniaxial_lattice_stress(law, 0.0, a).sxx, s30 = dem::uniaxial_lattice_stress(law, 30.0, a).sxx;
     CHECK(s0 == Approx(s30).epsilon(1e-3));
-    // Mixing rule: phi(lambda) = (1 - lambda) phi(0) + lambda phi(1) exactly.
+    // Mixing rule (bond_law.hpp): between the lambda nodes k/N (N = 32 by default) phi is linear in lambda.
+    // lambda = 0.3 lies between nodes 9/32 and 10/32 with weight 0.6 of the upper one (round-off only).
     for (double s : {0.7, 0.95, 1.1}) {
-        const double p0 = dem::bond_value(law, s, 0.0).phi, p1 = dem::bond_value(law, s, 1.0).phi;
-        CHECK(dem::bond_value(law, s, 0.3).phi == Approx(0.7 * p0 + 0.3 * p1).epsilon(1e-14));
+        const double p9 = dem::bond_value(law, s, 9.0 / 32).phi, p10 = dem::bond_value(law, s, 10.0 / 32).phi;
+        CHECK(dem::bond_value(law, s, 0.3).phi == Approx(0.4 * p9 + 0.6 * p10).epsilon(1e-12));
     }
+}
+
+double psi_of(const dem::BondLaw& law, double q, double lam) {
+    return std::visit([&](const auto& l) { return l.psi(q, lam); }, law);
+}
+
+// Reference mixture pressure at V by bisection on the typed Table 1 data (independent of
+// thermo::mixture_pressure's Newton): 200 halvings of [-0.9 B0, 300 GPa] reach round-off.
+double bisect_mixture_pressure(double V, double lam) {
+    const auto a = test::alpha_eos(), e = test::epsilon_eos();
+    double lo = -0.9 * e.B0_Pa, hi = 300e9;
+    for (int i = 0; i < 200; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        ((1 - lam) * a.volume(mid) + lam * e.volume(mid) > V ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+struct LawCase { const char* name; BondLawKind kind; double angle; };
+const LawCase all_laws[] = {{"Option A", BondLawKind::HydrostaticMurnaghan, 30.0},
+                            {"Option A' 30 deg", BondLawKind::UniaxialTabulated, 30.0},
+                            {"Option A' 0 deg", BondLawKind::UniaxialTabulated, 0.0}};
+
+// sigma_xx (Option A', uniaxial from the lambda rest state) or mean stress (Option A, isotropic) of the lambda
+// lattice at V = v V0alpha: the law's calibration state.
+double calibration_stress(const dem::BondLaw& law, const LawCase& c, double v, double lam) {
+    const auto m = test::iron_eos();
+    if (c.kind == BondLawKind::UniaxialTabulated) return dem::uniaxial_lattice_stress_from_rest(law, m, c.angle, v, lam).sxx;
+    const double f = std::sqrt(v);
+    const auto st = dem::homogeneous_lattice_stress(law, 30.0, f, 0.0, 0.0, f, lam, dem::rest_radius_ratio(m, lam));
+    return 0.5 * (st.sxx + st.syy);
+}
+
+// Max over lambda at the midpoints between nodes (the worst case of linear interpolation) and V/V0alpha in
+// [0.7, 1] of |stress - p_mix| / max(|p_mix|, 1 GPa) (1 GPa: near the rest state p_mix ~ 0).
+double max_interpolation_error(const dem::BondLaw& law, const LawCase& c, std::size_t N) {
+    double worst = 0.0;
+    for (std::size_t k = 0; k < N; ++k) {
+        const double lam = (static_cast<double>(k) + 0.5) / static_cast<double>(N);
+        for (double v = 0.7; v <= 1.0 + 1e-9; v += 0.025) {
+            const double p = bisect_mixture_pressure(v * test::alpha_eos().V0_m3_kg, lam);
+            worst = std::max(worst, std::abs(calibration_stress(law, c, v, lam) - p) / std::max(std::abs(p), 1e9));
+        }
+    }
+    return worst;
 }
 
 } // namespace
@@ -127,6 +177,150 @@ TEST_CASE("bond law parameters are validated", "[dem][bond_law]") {
     CHECK_NOTHROW(dem::make_bond_law(p, m));
     p.s_min = 0.5;
     CHECK_THROWS_AS(dem::make_bond_law(p, m), InputError);
+    for (BondLawKind k : {BondLawKind::UniaxialTabulated, BondLawKind::HydrostaticMurnaghan}) {
+        auto q = test::law_params(k);
+        q.lambda_intervals = 0;
+        CHECK_THROWS_AS(dem::make_bond_law(q, m), InputError);
+        q.lambda_intervals = 32;
+        q.mixture_table_intervals = 10;
+        CHECK_THROWS_AS(dem::make_bond_law(q, m), InputError);
+    }
     CHECK_THROWS_AS(dem::parse_bond_law_kind("morse", "deck.toml:3:1: key 'bond_law.kind'"), InputError);
     CHECK(dem::parse_bond_law_kind("murnaghan_hydrostatic", "x") == BondLawKind::HydrostaticMurnaghan);
+}
+
+TEST_CASE("the rest radius rule is the mass-fraction mixture volume; Eq. 12 differs by ~0.035 %", "[dem][bond_law][mixture]") {
+    const auto m = test::iron_eos();
+    const double Va = 1 / 7870.0, Ve = 1 / 8280.0;
+    for (double lam : {0.0, 0.25, 0.5, 1.0})
+        CHECK(dem::rest_radius_ratio(m, lam) == Approx(std::sqrt((1 - lam) + lam * Ve / Va)).epsilon(1e-15));
+    // Both rules agree for the pure phases (lambda = 0, 1) ...
+    CHECK(dem::study_eq12_radius_ratio(m, 0.0) == 1.0);
+    CHECK(dem::study_eq12_radius_ratio(m, 1.0) == Approx(dem::rest_radius_ratio(m, 1.0)).epsilon(1e-15));
+    // ... and at lambda = 0.5 differ by (Va - Ve)^2 / (8 Va Ve) ~ 3.3e-4 relative to leading (second) order in
+    // the 5 % volume change; 1e-5 bounds the higher orders.
+    const double d = dem::rest_radius_ratio(m, 0.5) / dem::study_eq12_radius_ratio(m, 0.5) - 1.0;
+    CHECK(d == Approx((Va - Ve) * (Va - Ve) / (8 * Va * Ve)).margin(1e-5));
+    // The rest lattice of each lambda is at zero mixture pressure with the rule (to Newton's ~0.04 Pa), and an
+    // Eq. 12 one is not (+0.098 GPa at lambda = 0.5, from the in-test bisection; 2 % bounds the quoted digits).
+    for (double lam : {0.1, 0.5, 0.9}) {
+        const double c = dem::rest_radius_ratio(m, lam);
+        CHECK(std::abs(thermo::mixture_pressure(m.parent, *m.product, c * c * Va, lam).p_Pa) < 10.0);
+    }
+    const double c12 = dem::study_eq12_radius_ratio(m, 0.5);
+    CHECK(bisect_mixture_pressure(c12 * c12 * Va, 0.5) == Approx(0.098e9).epsilon(0.02));
+}
+
+TEST_CASE("the lambda stack: contacts switch on without a jump and the law is continuous in lambda", "[dem][bond_law][mixture]") {
+    const auto m = test::iron_eos();
+    for (const auto& c : all_laws) {
+        INFO(c.name);
+        const auto law = dem::make_bond_law(test::law_params(c.kind, c.angle), m);
+        // psi(1, lam) = 0 exactly for every lambda (on and off the nodes): q = 1 is a node of every table.
+        for (int i = 0; i <= 1000; ++i) {
+            const double lam = i / 1000.0;
+            REQUIRE(psi_of(law, 1.0, lam) == 0.0);
+            REQUIRE(dem::bond_energy(law, 1.0, lam) == 0.0);
+        }
+        for (int k = 0; k <= 32; ++k) REQUIRE(psi_of(law, 1.0, k / 32.0) == 0.0);
+        // No jump at the nodes and at the pure ends: a step of 1e-10 in lambda changes psi and energy by
+        // ~1e-10 x d/dlam (d/dlam ~ 0.2 of the value at most): 1e-8 relative (+ 1 Pa near zeros) bounds it.
+        // Near lambda = 0 and 1 the neighbours are the pure phases' full tables, so lam -> 0+ and 1- reach them.
+        const double eps = 1e-10;
+        for (int k = 0; k <= 32; ++k) {
+            const double lk = k / 32.0;
+            for (double q : {0.36, 0.6, 0.9, 1.2, 1.8}) {
+                const double p = psi_of(law, q, lk);
+                if (k > 0) CHECK(psi_of(law, q, lk - eps) == Approx(p).epsilon(1e-8).margin(1.0));
+                if (k < 32) CHECK(psi_of(law, q, lk + eps) == Approx(p).epsilon(1e-8).margin(1.0));
+                const double s = std::sqrt(q), e = dem::bond_energy(law, s, lk);
+                if (k > 0) CHECK(dem::bond_energy(law, s, lk - eps) == Approx(e).epsilon(1e-8).margin(1.0));
+                if (k < 32) CHECK(dem::bond_energy(law, s, lk + eps) == Approx(e).epsilon(1e-8).margin(1.0));
+            }
+        }
+        // For fixed off-node lambda the energy is the integral of the force and psi = phi/s (the force loop's
+        // q-table vs the s-spline): central differences with h = 1e-5 err by ~h^2 phi_sss ~ 1e-10 relative; the
+        // q-table is sampled from the s-spline and agrees to ~1e-10 (1e-6 and 1e-8 bound both with margin).
+        for (double lam : {0.1, 0.3, 0.6, 0.97}) {
+            for (double s : {0.6, 0.8, 0.95, 1.05, 1.2}) {
+                const double hs = 1e-5;
+                const double dE = (dem::bond_energy(law, s + hs, lam) - dem::bond_energy(law, s - hs, lam)) / (2 * hs);
+                const double phi = dem::bond_value(law, s, lam).phi;
+                CHECK(-dE == Approx(phi).epsilon(1e-6));
+                CHECK(psi_of(law, s * s, lam) == Approx(phi / s).epsilon(1e-8));
+            }
+        }
+    }
+}
+
+TEST_CASE("each lambda lattice follows the mixture EOS in its calibration state and rests at zero stress", "[dem][bond_law][mixture]") {
+    const auto m = test::iron_eos();
+    for (const auto& c : all_laws) {
+        INFO(c.name);
+        const auto law = dem::make_bond_law(test::law_params(c.kind, c.angle), m);
+        // Off-node interpolation error vs p_mix (bisection): measured max @EMAX@ (N = 32, see BondLawParams);
+        // the target is 1e-4.
+        CHECK(max_interpolation_error(law, c, 32) < 1e-4);
+        // On the nodes only the node table's spline error is left (< 1e-8 of max(|p|, 1 GPa)).
+        for (double lam : {0.25, 0.5, 0.75}) {
+            for (double v : {0.75, 0.85, 1.0}) {
+                const double p = bisect_mixture_pressure(v * m.parent.V0_m3_kg, lam);
+                CHECK(calibration_stress(law, c, v, lam) == Approx(p).margin(1e-8 * std::max(std::abs(p), 1e9)));
+            }
+        }
+        // The rest state of every lambda lattice (all bonds at l0 up to round-off in q: |psi| ~ K x 1e-16).
+        for (double lam : {0.0, 0.1, 0.3, 0.5, 0.6, 0.9, 1.0}) {
+            const double r = dem::rest_radius_ratio(m, lam);
+            const auto st = dem::homogeneous_lattice_stress(law, c.angle, r, 0.0, 0.0, r, lam, r);
+            CHECK(std::abs(st.sxx) < 1e-3);
+            CHECK(std::abs(st.syy) < 1e-3);
+            CHECK(st.J == Approx(dem::mixture_rest_volume(m, lam) / m.parent.V0_m3_kg).epsilon(1e-14));
+        }
+    }
+    // A flyer of fixed periodic width that transforms in place is stretched laterally: with the lateral spacing
+    // of the parent its lateral bonds are longer than their new rest length, so sigma_yy < sigma_xx, and at
+    // the lambda rest volume sigma_xx is tension.
+    const auto law = dem::make_bond_law(test::law_params(BondLawKind::UniaxialTabulated, 30.0), m);
+    const double r = dem::rest_radius_ratio(m, 0.5);
+    const auto st = dem::uniaxial_lattice_stress_fixed_parent_width(law, m, 30.0, r * r, 0.5);
+    CHECK(st.J == Approx(r * r).epsilon(1e-14));
+    CHECK(st.sxx < 0.0);
+    CHECK(st.syy < st.sxx);
+}
+
+TEST_CASE("measure: lambda-stack interpolation error, node-table error and construction time", "[.measure]") {
+    const auto m = test::iron_eos();
+    for (const auto& c : all_laws) {
+        for (std::size_t N : {16u, 32u, 64u}) {
+            auto p = test::law_params(c.kind, c.angle);
+            p.lambda_intervals = N;
+            const auto law = dem::make_bond_law(p, m);
+            WARN(c.name << " N = " << N << ": max off-node error " << max_interpolation_error(law, c, N));
+        }
+        for (std::size_t n : {256u, 512u, 1024u}) {
+            auto p = test::law_params(c.kind, c.angle);
+            p.mixture_table_intervals = n;
+            const auto law = dem::make_bond_law(p, m);
+            double worst = 0.0;
+            for (double lam : {0.25, 0.5, 0.75})
+                for (double v = 0.7003; v <= 1.0; v += 0.0101) {
+                    const double pm = bisect_mixture_pressure(v * m.parent.V0_m3_kg, lam);
+                    worst = std::max(worst, std::abs(calibration_stress(law, c, v, lam) - pm) / std::max(std::abs(pm), 1e9));
+                }
+            WARN(c.name << " node table on " << n << " intervals: max error at nodes " << worst);
+        }
+        const int reps = 5;
+        std::size_t bytes = 0;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int i = 0; i < reps; ++i) {
+            const auto law = dem::make_bond_law(test::law_params(c.kind, c.angle), m);
+            bytes = std::visit([](const auto& l) { return l.mixture_stack_bytes(); }, law);
+        }
+        const double ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
+        const auto t1 = std::chrono::steady_clock::now();
+        for (int i = 0; i < reps; ++i) (void)dem::make_bond_law(test::law_params(c.kind, c.angle), {m.parent, std::nullopt});
+        const double ms0 = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count() / reps;
+        WARN(c.name << ": construction " << ms << " ms with the stack (" << bytes << " bytes), " << ms0
+                    << " ms parent only");
+    }
 }
