@@ -269,17 +269,20 @@ Grid make_grid(double s_min, double s_max, std::size_t intervals) {
 
 // The force loop's table psi(q) = phi(s)/s on a uniform grid in q = s^2 spanning the s grid, with twice the
 // intervals because q spans a wider range. q = 1 is put on a node so that psi(1) = 0 exactly (a contact
-// switches on without a jump).
+// switches on without a jump). The spacing is rounded to a power of two, 2^-e, within a factor sqrt2 of the
+// nominal one: then q_min = 1 - below 2^-e, the table's dq = (q_max - q_min) / n and 1/dq are exact and
+// (1 - q_min) / dq = below exactly, so the lookup at q = 1 lands on the node with weight 0. (The earlier
+// general spacing let it land at the end of the interval below, b = 1 - 1e-16, and return round-off instead
+// of 0: 6.9e-6 Pa for the alpha table at 30 deg.)
 template <class Phi>
 ForceTable make_force_table(const Grid& g, Phi&& phi_of_s) {
     const double q_lo = g.s_min * g.s_min, q_hi = g.s_max * g.s_max;
     const std::size_t nq = 2 * g.intervals;
-    const std::size_t below = std::max<std::size_t>(
-        4, static_cast<std::size_t>(std::llround(static_cast<double>(nq) * (1.0 - q_lo) / (q_hi - q_lo))));
-    const double dq = (1.0 - q_lo) / static_cast<double>(below);
+    const double dq = std::exp2(-std::round(std::log2(static_cast<double>(nq) / (q_hi - q_lo))));
+    const std::size_t below = std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil((1.0 - q_lo) / dq - 1e-9)));
     const std::size_t above = std::max<std::size_t>(4, static_cast<std::size_t>(std::ceil((q_hi - 1.0) / dq - 1e-9)));
-    const double q_top = 1.0 + static_cast<double>(above) * dq;
-    return ForceTable(q_lo, q_top, below + above, std::forward<Phi>(phi_of_s));
+    return ForceTable(1.0 - static_cast<double>(below) * dq, 1.0 + static_cast<double>(above) * dq, below + above,
+                      std::forward<Phi>(phi_of_s));
 }
 
 // p_lam(a) of one stack node as a stateful callable: each Newton solve starts from the previous call's

@@ -61,12 +61,14 @@ struct BondLawParams {
     double s_min = 0.55;                  // table range in s = l/l0 (spec: down to l ~ 0.55 d0)
     double s_max = 1.5;
     std::size_t table_intervals = 4096;
-    // The lambda stack (materials with a product phase only). Measured with the study's iron (tests/dem,
-    // test_bond_law.cpp "off-node interpolation error"): linear interpolation in lam between nodes 1/N apart
-    // errs by ~ (1/8) N^-2 |d2p/dlam2| relative to p_mix: max @E32@ of p over V/V0alpha = 0.7-1 at N = 32
-    // (@E16@ at N = 16, @E64@ at N = 64): N = 32 is @FAC@ inside the 1e-4 target with 31 interior tables.
-    // A node table on 1024 intervals reproduces its own calibration to @ETAB@ relative (the spline's h^4
-    // error), far below the lam interpolation error, so a finer node table would buy nothing.
+    // The lambda stack (materials with a product phase only). Measured with the study's iron (test_dem
+    // "[.measure]" in tests/dem/test_bond_law.cpp), as max |stress - p_mix| / max(|p_mix|, 1 GPa) over
+    // V/V0alpha = 0.7-1 at the worst lambdas (midway between nodes): linear interpolation in lambda errs by
+    // ~ (1/8) N^-2 |d2p/dlam2|: 2.4e-5 at N = 16, 5.9e-6 at N = 32, 1.5e-6 at N = 64 (Options A and A' 30 deg).
+    // N = 32 is 17x inside the 1e-4 target with 31 interior tables. Node tables alone (at lambda = k/N): on
+    // 1024 intervals 3e-10 (A' 30 deg) / 8e-11 (A), but 1.0e-5 for A' 0 deg, whose recursion's cubic
+    // interpolation of phi(s60) dominates (1.2e-4 on 512 intervals, 4.9e-4 on 256): the 0 deg calibration is
+    // what sets 1024 (its total off-node error is then 3.1e-5).
     std::size_t lambda_intervals = 32;
     std::size_t mixture_table_intervals = 1024;
 };

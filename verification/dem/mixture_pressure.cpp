@@ -56,7 +56,8 @@ void run_mixture_pressure(verify::CaseContext& ctx) {
               epsilon_t1.B0() / GPa, Tolerance::relative_to_reference(1e-12), "GPa", "Table 1: K_T / beta = 139.6 / 4.4");
     const double V0a = alpha_t1.V0();
     // 0.5 % is the requirement, the same bar as the pure phases' calibration (spec §1 req. 1); by
-    // construction the agreement is the law's lambda interpolation error (a few 1e-6, bond_law.hpp). Where the
+    // construction the agreement is the law's lambda interpolation error (<= 6e-6 at 30 deg, <= 3e-5 at 0 deg,
+    // bond_law.hpp BondLawParams). Where the
     // reference is ~0 (the rest state) a relative bar is meaningless: 1e-4 GPa absolute (~1e-5 of the 10 GPa
     // scale of these rows).
     const auto rel = Tolerance::relative_to_reference(5e-3);
