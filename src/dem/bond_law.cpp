@@ -332,8 +332,9 @@ UniaxialTabulatedBond::UniaxialTabulatedBond(const BondLawMaterial& m, const Bon
     if (!has_product_) return;
     // Interior nodes of the lambda stack, each calibrated on the lam lattice's own rest state. Memory: a node
     // on 1024 intervals holds ~1.1e3 s-nodes x 5 doubles (CubicTable) + ~2.1e3 q-intervals x 4 doubles
-    // (ForceTable), ~110 kB; 31 nodes ~3.4 MB (mixture_stack_bytes() gives the exact figure), next to the
-    // pure phases' ~0.5 MB. Only pairs with 0 < lam < 1 touch it.
+    // (ForceTable), ~105 kB; 31 nodes 3.25 MB (mixture_stack_bytes(), measured), next to the pure phases'
+    // ~0.5 MB. Only pairs with 0 < lam < 1 touch it. Build time (test_dem "[.measure]", 2 loaded cores):
+    // ~35 ms for the two pure phases, ~70 ms more for the stack (warm-started Newton per grid point).
     const Grid gm = make_grid(p.s_min, p.s_max, p.mixture_table_intervals);
     stack_.reserve(n_lam_ - 1);
     for (std::size_t k = 1; k < n_lam_; ++k) {

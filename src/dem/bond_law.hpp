@@ -93,7 +93,7 @@ inline double mixture_rest_volume(const BondLawMaterial& m, double lambda) {
 // Why not the study's Eq. 12, r = r0 (1 - lambda + lambda V0parent / V0product)^(-1/2): Eq. 12 is exact when
 // lambda is a VOLUME fraction (area A/A0 = rho_parent / ((1 - phi) rho_parent + phi rho_product)), but the
 // model's lambda is a MASS fraction (thermo/mixture.hpp, kinetics); the two agree at lambda = 0 and 1 and differ
-// by at most ~0.035 % in radius (at lambda = 0.5 for iron), which is enough to leave an Eq.-12 rest lattice at
+// by at most 0.032 % in radius (at lambda = 0.5 for iron), which is enough to leave an Eq.-12 rest lattice at
 // +0.098 GPa of mixture pressure (verification dem.mixture_pressure reports it).
 inline double rest_radius_ratio(const BondLawMaterial& m, double lambda) {
     return std::sqrt(mixture_rest_volume(m, lambda) / m.parent.V0_m3_kg);

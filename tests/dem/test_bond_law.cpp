@@ -189,7 +189,7 @@ TEST_CASE("bond law parameters are validated", "[dem][bond_law]") {
     CHECK(dem::parse_bond_law_kind("murnaghan_hydrostatic", "x") == BondLawKind::HydrostaticMurnaghan);
 }
 
-TEST_CASE("the rest radius rule is the mass-fraction mixture volume; Eq. 12 differs by ~0.035 %", "[dem][bond_law][mixture]") {
+TEST_CASE("the rest radius rule is the mass-fraction mixture volume; Eq. 12 differs by 0.032 %", "[dem][bond_law][mixture]") {
     const auto m = test::iron_eos();
     const double Va = 1 / 7870.0, Ve = 1 / 8280.0;
     for (double lam : {0.0, 0.25, 0.5, 1.0})
@@ -197,7 +197,7 @@ TEST_CASE("the rest radius rule is the mass-fraction mixture volume; Eq. 12 diff
     // Both rules agree for the pure phases (lambda = 0, 1) ...
     CHECK(dem::study_eq12_radius_ratio(m, 0.0) == 1.0);
     CHECK(dem::study_eq12_radius_ratio(m, 1.0) == Approx(dem::rest_radius_ratio(m, 1.0)).epsilon(1e-15));
-    // ... and at lambda = 0.5 differ by (Va - Ve)^2 / (8 Va Ve) ~ 3.3e-4 relative to leading (second) order in
+    // ... and at lambda = 0.5 differ by (Va - Ve)^2 / (8 Va Ve) ~ 3.2e-4 relative to leading (second) order in
     // the 5 % volume change; 1e-5 bounds the higher orders.
     const double d = dem::rest_radius_ratio(m, 0.5) / dem::study_eq12_radius_ratio(m, 0.5) - 1.0;
     CHECK(d == Approx((Va - Ve) * (Va - Ve) / (8 * Va * Ve)).margin(1e-5));
