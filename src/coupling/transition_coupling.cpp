@@ -32,7 +32,7 @@ TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material,
     kinetics::ElementModel model(material, params.order, params.T_initial_K);
     // The pool grows on demand; start with room for a front of a few hundred elements.
     engine_ = std::make_unique<kinetics::KineticsEngine>(std::move(model), d, params.kinetics,
-                                                         n, 0.0);  // TEMP: until the pool grows on demand
+                                                         std::min<std::size_t>(n, 256), 0.0);
     engine_->set_element_ids(ids_);
     J_.assign(n, 1.0);
     p_start_.assign(n, 0.0);

@@ -1,6 +1,7 @@
 #include "dem/bond_law.hpp"
 
 #include "core/error.hpp"
+#include "numerics/brent_root.hpp"
 #include "thermo/mixture.hpp"
 
 #include <fmt/format.h>
@@ -53,14 +54,13 @@ CubicTable::CubicTable(double s_min, double s_max, const std::vector<double>& ph
     std::vector<double> s(n_nodes);
     for (std::size_t k = 0; k < n_nodes; ++k) s[k] = s_min + static_cast<double>(k) * ds_;
     s.back() = s_max;
-    gsl_error_handler_t* old = gsl_set_error_handler_off();
+    numerics::disable_gsl_abort();  // process-wide, once: never toggled per call (threads build laws concurrently)
     std::unique_ptr<gsl_spline, decltype(&gsl_spline_free)> sp(gsl_spline_alloc(gsl_interp_cspline, n_nodes),
                                                                &gsl_spline_free);
     std::unique_ptr<gsl_interp_accel, decltype(&gsl_interp_accel_free)> acc(gsl_interp_accel_alloc(),
                                                                            &gsl_interp_accel_free);
     const int rc = gsl_spline_init(sp.get(), s.data(), phi.data(), n_nodes);
     if (rc != GSL_SUCCESS) {
-        gsl_set_error_handler(old);
         throw SolverError(fmt::format("bond table: GSL spline init failed: {}", gsl_strerror(rc)));
     }
     y_ = phi;
@@ -71,7 +71,6 @@ CubicTable::CubicTable(double s_min, double s_max, const std::vector<double>& ph
         if (k > 0 && k + 1 < n_nodes) gsl_spline_eval_deriv2_e(sp.get(), s[k], acc.get(), &d2);
         m_[k] = d2;
     }
-    gsl_set_error_handler(old);
     cumulative_.resize(n_nodes);
     cumulative_[0] = 0.0;
     for (std::size_t k = 0; k + 1 < n_nodes; ++k)

@@ -339,10 +339,4 @@ double bond_rest_stiffness(const BondLaw& law);
 // lattice is elastically isotropic at small strain).
 double lattice_wave_speed(const BondLaw& law, double rho0_kg_m3);
 
-// TEMP STUB (replaced by the bond-law branch)
-inline double rest_radius_ratio(const BondLawMaterial& m, double lambda) {
-    if (!m.product || lambda == 0.0) return 1.0;
-    return std::sqrt(1.0 - lambda + lambda * m.product->V0_m3_kg / m.parent.V0_m3_kg);
-}
-
 } // namespace shockdem::dem

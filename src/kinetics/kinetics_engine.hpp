@@ -92,11 +92,6 @@ public:
     const KineticsStats& totals() const { return totals_; }
     std::size_t pool_capacity() const { return solvers_.size(); }
     std::size_t live_solvers() const { return solvers_.size() - free_.size(); }
-    // TEMP STUBS (replaced by the kinetics branch)
-    void set_element_ids(std::span<const std::int64_t>) {}
-    void restart_point() { for (std::size_t i = 0; i < size(); ++i) release_solver(i); }
-    void state_restored() { restart_point(); }
-    template <class V> void visit_state(V&&) {}
     // Heap bytes of per-element arrays (not counting solvers), for the memory report.
     std::size_t bytes_per_element() const;
 
