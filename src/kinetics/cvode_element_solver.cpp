@@ -55,10 +55,9 @@ int roots(real t, N_Vector y, real* g, void* data) {
     const double h_b = ode.branch == Branch::Reverse ? kSwitchHysteresis_J_kg : 0.0;
     g[0] = dG - (ode.model->dG_forward() - h_f);
     g[1] = dG - (ode.model->dG_reverse() + h_b);
-    const auto& b = ode.model->bounds();
     switch (ode.branch) {
-    case Branch::Forward: g[2] = lambda - b.max; break;
-    case Branch::Reverse: g[2] = b.min - lambda; break;
+    case Branch::Forward: g[2] = lambda - ode.fire_max; break;
+    case Branch::Reverse: g[2] = ode.fire_min - lambda; break;
     case Branch::Frozen: g[2] = -1.0; break;
     }
     return 0;

@@ -1,8 +1,8 @@
 #pragma once
 // One live SUNDIALS CVODE solver (BDF, Newton, dense 2x2, analytic Jacobian, root finding) for the state
-// y = (lambda, dT_irr) of one element. The engine keeps a fixed pool of these, created at construction; in
+// y = (lambda, dT_irr) of one element. The engine keeps a pool of these (grown on demand); in
 // the step loop a solver is only re-pointed at an element's inputs (ElementOde) and re-initialised
-// (CVodeReInit) on activation, branch switch or pressure jump. No allocation after construction.
+// (CVodeReInit) on activation, branch switch, pressure jump or restart point.
 #include "kinetics/compact_nvector.hpp"
 #include "kinetics/element_model.hpp"
 #include "kinetics/kinetics_settings.hpp"
@@ -23,13 +23,17 @@ struct ElementOde {
     double tau_s = 1.0;
     double q_W_kg = 0.0;  // the heating of the step being integrated (the previous step's until set)
     double t0_s = 0.0, p0_Pa = 0.0, pdot_Pa_s = 0.0;
+    // Where the bound root function fires: the bound itself for second order, within KineticsSettings::completion
+    // of it for first order (whose law reaches the bound only asymptotically).
+    double fire_max = 1.0, fire_min = 0.0;
     long rhs_evals = 0, jacobian_evals = 0, root_evals = 0;
 
     double pressure(double t_s) const { return p0_Pa + pdot_Pa_s * (t_s - t0_s); }
 };
 
-// Root functions: g0 = dG - dG_f, g1 = dG - dG_b (thresholds; see kSwitchHysteresis_J_kg), g2 = distance of lambda past the bound the
-// branch drives towards (lambda_max forward, lambda_min reverse; a constant on the frozen branch).
+// Root functions: g0 = dG - dG_f, g1 = dG - dG_b (thresholds; see kSwitchHysteresis_J_kg), g2 = distance of lambda
+// past the point where the branch's bound counts as reached (ElementOde::fire_max forward, fire_min reverse; a
+// constant on the frozen branch).
 inline constexpr int kRootFunctions = 3;
 // A branch entered at a threshold is left only once dG is this far past it (1e-8 J/g: four orders above the
 // round-off of dG, ~1e-9 J/kg, and nine below the thresholds themselves). Without it, round-off right after a

@@ -12,6 +12,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 #include <limits>
+#include <malloc.h>
 
 namespace shockdem::kinetics {
 namespace {
@@ -41,10 +42,15 @@ double threshold_residual(double p, void* data) {
 
 KineticsEngine::KineticsEngine(ElementModel model, std::span<const double> diameters_m, KineticsSettings settings,
                                std::size_t pool_capacity, double t_start_s)
-    : model_(std::move(model)), settings_(settings), time_(t_start_s) {
+    : model_(std::move(model)), settings_(settings), completion_(0.0), time_(t_start_s) {
     const std::size_t n = diameters_m.size();
     if (!(settings_.rtol > 0.0) || !(settings_.atol_lambda > 0.0) || !(settings_.atol_dT_K > 0.0))
         throw InputError("kinetics: tolerances must be positive");
+    const double completion = settings_.completion.value_or(settings_.rtol);
+    if (!(completion >= 0.0 && completion < 0.5))
+        throw InputError(fmt::format("kinetics: completion must lie in [0, 0.5) (got {})", completion));
+    // Second order reaches its bounds 0.001 / 0.999 in finite time: no cut-off there.
+    if (model_.order() == thermo::KineticsOrder::First) completion_ = completion;
     if (settings_.max_internal_steps < 1) throw InputError("kinetics: max_internal_steps must be at least 1");
     const auto bracket = thermo::pressure_search_bracket(model_.material());
     p_search_lo_ = std::max(bracket.lo_Pa, kRestBandFloor_Pa);
@@ -65,11 +71,19 @@ KineticsEngine::KineticsEngine(ElementModel model, std::span<const double> diame
     solvers_.reserve(cap);
     hot_.reserve(cap);
     free_.reserve(cap);
+    // Heap of one solver, measured over the initial pool (glibc's main-arena in-use bytes).
+    const auto heap_before = mallinfo2().uordblks;
     for (std::size_t s = 0; s < cap; ++s) {
         solvers_.push_back(std::make_unique<CvodeElementSolver>(ctx_.get(), settings_));
         hot_.push_back(solvers_.back()->hot_span());
-        free_.push_back(static_cast<std::int32_t>(cap - 1 - s));
     }
+    const auto heap_after = mallinfo2().uordblks;
+    // Free list in reverse so solver 0 is handed out first.
+    for (std::size_t s = 0; s < cap; ++s) free_.push_back(static_cast<std::int32_t>(cap - 1 - s));
+    if (cap > 0 && heap_after > heap_before) bytes_per_solver_ = (heap_after - heap_before) / cap;
+    if (bytes_per_solver_ == 0)  // no measurement (empty pool, other malloc): the solver's own known blocks
+        bytes_per_solver_ = sizeof(CvodeElementSolver) +
+                            CvodeElementSolver::kArenaSlots * (settings_.compact_solvers ? 80 : 400);
     numerics::disable_gsl_abort();  // GSL failures come back as return codes, checked below
     brent_ = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!brent_) throw SolverError("kinetics: GSL could not allocate a Brent solver");
@@ -80,7 +94,71 @@ KineticsEngine::~KineticsEngine() {
 }
 
 std::size_t KineticsEngine::bytes_per_element() const {
-    return 4 * sizeof(double) + sizeof(Branch) + sizeof(Band) + sizeof(std::int32_t);
+    return 4 * sizeof(double) + sizeof(Branch) + sizeof(Band) + sizeof(std::int32_t) +
+           (ids_.empty() ? 0 : sizeof(std::int64_t));
+}
+
+void KineticsEngine::set_element_ids(std::span<const std::int64_t> ids) {
+    if (!ids.empty() && ids.size() != size())
+        throw InputError(fmt::format("kinetics: {} element ids given for {} elements", ids.size(), size()));
+    ids_.assign(ids.begin(), ids.end());
+}
+
+std::string KineticsEngine::element_label(std::size_t i) const {
+    return ids_.empty() ? fmt::format("element {}", i) : fmt::format("element id {}", ids_[i]);
+}
+
+double KineticsEngine::snap_to_bound(Branch b, double lambda) const {
+    // Second order (completion_ 0) is left alone: its rate already vanishes at and beyond its bounds.
+    if (completion_ == 0.0) return lambda;
+    const auto& bd = model_.bounds();
+    if (b == Branch::Forward && lambda >= bd.max - completion_) return bd.max;
+    if (b == Branch::Reverse && lambda <= bd.min + completion_) return bd.min;
+    return lambda;
+}
+
+void KineticsEngine::release_all_solvers() {
+    for (std::size_t i = 0; i < size(); ++i) release_solver(i);
+}
+
+void KineticsEngine::restart_point() { release_all_solvers(); }
+
+void KineticsEngine::state_restored() {
+    const std::size_t n = tau_s_.size();  // the element count fixed at construction (lambda_ was just read)
+    const auto check_size = [n](const char* key, std::size_t got) {
+        if (got != n)
+            throw InputError(fmt::format("kinetics checkpoint: \"{}\" has {} entries for {} elements", key, got, n));
+    };
+    check_size("kinetics/lambda", lambda_.size());
+    check_size("kinetics/dT_irr", dT_irr_.size());
+    check_size("kinetics/branch", io_branch_.size());
+    check_size("kinetics/band_lo", io_band_lo_.size());
+    check_size("kinetics/band_hi", io_band_hi_.size());
+    check_size("kinetics/p_last_end", p_last_end_.size());
+    const auto bad = [](const char* key, std::size_t i, double v, const char* why) {
+        return InputError(fmt::format("kinetics checkpoint: \"{}\" entry {} is {} ({})", key, i, v, why));
+    };
+    if (!std::isfinite(time_)) throw InputError(fmt::format("kinetics checkpoint: \"kinetics/time\" is {}", time_));
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto& bd = model_.bounds();
+        if (!(lambda_[i] >= bd.min && lambda_[i] <= bd.max))
+            throw bad("kinetics/lambda", i, lambda_[i], "outside the bounds of the kinetics order");
+        if (!std::isfinite(dT_irr_[i])) throw bad("kinetics/dT_irr", i, dT_irr_[i], "not finite");
+        if (io_branch_[i] < 0 || io_branch_[i] > 2)
+            throw bad("kinetics/branch", i, io_branch_[i], "not 0 frozen, 1 forward or 2 reverse");
+        const double lo = io_band_lo_[i], hi = io_band_hi_[i];
+        const bool none = lo == kInf && hi == -kInf;  // the "no band" marker
+        if (!none && !(std::isfinite(lo) && std::isfinite(hi) && lo <= hi))
+            throw bad(std::isfinite(lo) ? "kinetics/band_hi" : "kinetics/band_lo", i, std::isfinite(lo) ? hi : lo,
+                      "neither a finite band lo <= hi nor the no-band marker lo = +inf, hi = -inf");
+        // NaN is the "not stepped yet" marker; infinities are not valid pressures.
+        if (std::isinf(p_last_end_[i])) throw bad("kinetics/p_last_end", i, p_last_end_[i], "infinite");
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        branch_[i] = static_cast<Branch>(io_branch_[i]);
+        band_[i] = Band{io_band_lo_[i], io_band_hi_[i]};
+    }
+    release_all_solvers();
 }
 
 void KineticsEngine::set_state(std::size_t i, double lambda, double dT_irr_K) {
@@ -138,18 +216,17 @@ KineticsStats KineticsEngine::advance(double dt_s, const StepInputs& in, BranchE
 void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0, double p1, double q,
                                   KineticsStats& st, BranchEventSink* events) {
     if (!std::isfinite(p0) || !std::isfinite(p1) || !std::isfinite(q))
-        throw SolverError(fmt::format("kinetics: element {} got a non-finite input at t = {:.6g} ns (p_start = {} Pa, "
-                                      "p_end = {} Pa, q = {} W/kg)",
-                                      i, t0 * 1e9, p0, p1, q));
+        fail_state(i, t0, p0, lambda_[i], dT_irr_[i], branch_[i],
+                   fmt::format("got a non-finite input (p_start = {} Pa, p_end = {} Pa, q = {} W/kg)", p0, p1, q));
     Branch br = branch_[i];
     bool restart = false;
     if (p0 != p_last_end_[i]) {
         // First step, or p jumped since the end of the last step: the branch is whatever dG says now.
         const double dG = model_.driving_force(p0, lambda_[i], dT_irr_[i]);
         if (!std::isfinite(dG))
-            throw SolverError(fmt::format("kinetics: element {} at t = {:.6g} ns: dG is not finite at p = {:.6g} GPa "
-                                          "(outside the EOS domain p > {:.6g} GPa?)",
-                                          i, t0 * 1e9, p0 / 1e9, model_.material().min_pressure() / 1e9));
+            fail_state(i, t0, p0, lambda_[i], dT_irr_[i], br,
+                       fmt::format("dG is not finite at p = {:.6g} GPa (outside the EOS domain p > {:.6g} GPa?)", p0 / 1e9,
+                                   model_.material().min_pressure() / 1e9));
         const Branch nb = model_.classify(dG);
         // A switch because p jumped between steps is an event; the first classification (no previous step) is not.
         if (nb != br && events && !std::isnan(p_last_end_[i]))
@@ -157,34 +234,68 @@ void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0
         br = nb;
         restart = true;
     }
+    // A first-order element that enters a step within completion of the bound its branch drives to (e.g. set
+    // there by set_state) is complete: its bound root function could never change sign, so it is set there now.
+    lambda_[i] = snap_to_bound(br, lambda_[i]);
     branch_[i] = br;
     p_last_end_[i] = p1;
-    if (q == 0.0 && model_.kinetics_at_rest(br, lambda_[i])) {
-        Band& b = band_[i];
-        if (!(b.lo_Pa <= b.hi_Pa)) {
-            b = rest_band(br, lambda_[i], dT_irr_[i], p0);
-            ++st.band_solves;
-            release_solver(i);
-        }
-        if (p0 >= b.lo_Pa && p0 <= b.hi_Pa && p1 >= b.lo_Pa && p1 <= b.hi_Pa) {
-            ++st.skipped;
-            return;
+    const double lam = lambda_[i];
+    if (model_.kinetics_at_rest(br, lam)) {
+        if (q == 0.0) {
+            Band& b = band_[i];
+            if (!(b.lo_Pa <= b.hi_Pa)) {
+                b = rest_band(br, lam, dT_irr_[i], p0);
+                ++st.band_solves;
+                release_solver(i);
+            }
+            if (p0 >= b.lo_Pa && p0 <= b.hi_Pa && p1 >= b.lo_Pa && p1 <= b.hi_Pa) {
+                ++st.skipped;
+                return;
+            }
+        } else {
+            // Closed-form path: at rest at the start (the branch carried in, which is dG's classification at p0
+            // whenever that was last classified there) and at the end, where dT_irr has grown linearly:
+            // lambda is constant in between, so d dT_irr/dt = q / c_v(lambda) is constant too. Only the end
+            // points are classified: dG(T) is not monotone at high p (S_eps - S_alpha changes sign near
+            // 25-30 GPa), so a threshold crossed and re-crossed inside one step is not seen (docs/model.md §4).
+            const double dT1 = dT_irr_[i] + q * (t1 - t0) / model_.cv(lam);
+            const double dG1 = model_.driving_force(p1, lam, dT1);
+            const Branch b1 = model_.classify(dG1);
+            if (std::isfinite(dG1) && model_.kinetics_at_rest(b1, lam)) {
+                if (b1 != br && events) events->on_event({i, t1, p1, lam, dT1, br, b1, false});
+                dT_irr_[i] = dT1;
+                branch_[i] = b1;
+                band_[i] = Band{kInf, -kInf};  // the band depends on dT_irr
+                release_solver(i);
+                ++st.closed_form;
+                return;
+            }
         }
     }
     band_[i] = Band{kInf, -kInf};
     integrate(i, t0, t1, p0, p1, q, restart, st, events);
 }
 
+std::int32_t KineticsEngine::grow_pool(KineticsStats& st) {
+    // One more solver: the pool's size is an initial size, never a limit. free_ keeps room for every solver, so
+    // release_solver() never reallocates; it grows geometrically, like solvers_ and hot_.
+    solvers_.push_back(std::make_unique<CvodeElementSolver>(ctx_.get(), settings_));
+    hot_.push_back(solvers_.back()->hot_span());
+    if (free_.capacity() < solvers_.size()) free_.reserve(2 * solvers_.size());
+    ++st.pool_growths;
+    return static_cast<std::int32_t>(solvers_.size() - 1);
+}
+
 void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, double p1, double q, bool restart,
                                KineticsStats& st, BranchEventSink* events) {
     std::int32_t s = solver_of_[i];
     if (s == kNoSolver) {
-        if (free_.empty())
-            throw SolverError(fmt::format("kinetics: all {} live CVODE solvers are in use at t = {:.6g} ns (element {} "
-                                          "needs one); construct the engine with a larger pool capacity",
-                                          solvers_.size(), t0 * 1e9, i));
-        s = free_.back();
-        free_.pop_back();
+        if (free_.empty()) {
+            s = grow_pool(st);
+        } else {
+            s = free_.back();
+            free_.pop_back();
+        }
         solver_of_[i] = s;
         restart = true;
     }
@@ -205,6 +316,8 @@ void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, d
     ode.t0_s = t0;
     ode.p0_Pa = p0;
     ode.pdot_Pa_s = (p1 - p0) / (t1 - t0);
+    ode.fire_max = model_.bounds().max - completion_;
+    ode.fire_min = model_.bounds().min + completion_;
     const bool past_end = settings_.step_past_end && (same_heating || restart) && !settings_.reinit_every_step;
     // Far enough never to bind (a thousand relaxation times), finite so CVODE's tstop logic stays valid.
     const double t_stop = past_end ? t1 + 1000.0 * tau_s_[i] : t1;
@@ -215,9 +328,9 @@ void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, d
         const int flag = sol.advance(t1, t_stop, t);
         if (flag == CV_ROOT_RETURN) {
             if (roots >= kMaxRootsPerStep)
-                throw SolverError(fmt::format("kinetics: element {} switched branch more than {} times in one step at "
-                                              "t = {:.9g} ns (chattering at a threshold)",
-                                              i, kMaxRootsPerStep, t * 1e9));
+                fail_state(i, t, ode.pressure(t), sol.lambda(), sol.dT_irr(), ode.branch,
+                           fmt::format("switched branch more than {} times in one step (chattering at a threshold)",
+                                       kMaxRootsPerStep));
             ++st.root_events;
             const auto dirs = sol.roots_found();
             const Branch from = ode.branch;
@@ -229,9 +342,13 @@ void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, d
             if (dirs[0] != 0) to = dirs[0] > 0 ? Branch::Forward : Branch::Frozen;
             if (dirs[1] != 0) to = dirs[1] < 0 ? Branch::Reverse : Branch::Frozen;
             const bool bound = dirs[2] != 0;
-            // lambda reached the bound its branch drives to: it stops there (Eq. 11 bounds). The root is located
-            // to CVODE's root tolerance, so this moves lambda by no more than the integration error.
+            // lambda reached the bound its branch drives to (second order), or came within completion of it
+            // (first order): it stops exactly there (Eq. 11 bounds). The root is located to CVODE's root
+            // tolerance and completion is ~rtol, so this moves lambda by no more than the integration error.
             if (bound) lam = from == Branch::Forward ? model_.bounds().max : model_.bounds().min;
+            // Entering a branch within completion of its bound (e.g. forward again just below 1): complete now,
+            // since that bound function starts past its root and could never fire.
+            lam = snap_to_bound(to, lam);
             if (events) events->on_event({i, t, ode.pressure(t), lam, dT, from, to, bound});
             ode.branch = to;
             sol.restart(t, lam, dT, st);
@@ -302,11 +419,21 @@ void KineticsEngine::fail(std::size_t i, double t, double p, const CvodeElementS
     const double lam = s.lambda(), dT = s.dT_irr();
     const double T = model_.temperature(p, lam, dT);
     const double dG = model_.gibbs_difference(p, T);
-    throw SolverError(fmt::format("kinetics: CVODE failed on element {} at t = {:.9g} ns ({}: {}); state lambda = {:.9g}, "
+    throw SolverError(fmt::format("kinetics: CVODE failed on {} at t = {:.9g} ns ({}: {}); state lambda = {:.9g}, "
                                   "dT_irr = {:.6g} K, p = {:.6g} GPa, T = {:.6g} K, dG = {:.6g} J/g, branch {}, "
                                   "tau = {:.6g} ns, q = {:.6g} W/kg",
-                                  i, t * 1e9, flag_name, s.last_error()[0] ? s.last_error() : "no message", lam, dT,
+                                  element_label(i), t * 1e9, flag_name, s.last_error()[0] ? s.last_error() : "no message", lam, dT,
                                   p / 1e9, T, dG / 1e3, branch_name(s.ode().branch), s.ode().tau_s * 1e9, s.ode().q_W_kg));
+}
+
+void KineticsEngine::fail_state(std::size_t i, double t, double p, double lambda, double dT, Branch b,
+                                const std::string& what) const {
+    // T and dG may themselves be non-finite here (that can be the failure); they are printed as they are.
+    const double T = model_.temperature(p, lambda, dT);
+    throw SolverError(fmt::format("kinetics: {} at t = {:.9g} ns {}; state lambda = {:.9g}, dT_irr = {:.6g} K, "
+                                  "p = {:.6g} GPa, T = {:.6g} K, branch {}, tau = {:.6g} ns",
+                                  element_label(i), t * 1e9, what, lambda, dT, p / 1e9, T, branch_name(b),
+                                  tau_s_[i] * 1e9));
 }
 
 } // namespace shockdem::kinetics

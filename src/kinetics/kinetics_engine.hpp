@@ -22,10 +22,18 @@
 //     one contiguous arena with a shared ops table (compact_nvector.hpp), and while one element integrates the
 //     engine prefetches the solver of the element two ahead, so thousands of live solvers do not turn every
 //     CVODE call into cache misses (docs/model.md §4).
-//   * All solvers are created in the constructor (pool capacity); the step loop creates none and allocates
-//     nothing. Exhausting the pool is an error naming the capacity, not a silent fallback.
-// Failure: a CVODE failure on one element throws SolverError with the element's index, time and state
-// (lambda, dT_irr, p, T, dG, branch) and the CVODE message; the engine state is then undefined for that step.
+//   * Closed-form path. A heated element (q != 0) whose kinetics are at rest at both ends of the step — the
+//     branch it carries into the step and classify(dG(p_end, lambda, dT_irr + q dt / c_v)) both leave lambda
+//     unmoved — keeps lambda and gets dT_irr += q dt / c_v(lambda), with no solver. Only the end points are
+//     classified: dG is not monotone in T at high p (S_eps - S_alpha changes sign near 25-30 GPa), so a
+//     crossing of a threshold and back inside one step is not resolved there (docs/model.md §4).
+//   * The pool starts with pool_capacity solvers and grows by one whenever an element needs a solver and none
+//     is free (creation ~3 us, counted in KineticsStats::pool_growths); it never shrinks.
+//   * Restart points (restart_point(), state_restored()): every element's solver history is dropped, so a run
+//     continued from a checkpoint written there is bit-identical to the run that only passed the point.
+// Failure: a CVODE failure on one element throws SolverError naming the element (its stable id once
+// set_element_ids was called, else its slot), time and state (lambda, dT_irr, p, T, dG, branch) and the CVODE
+// message; the engine state is then undefined for that step.
 #include "kinetics/cvode_element_solver.hpp"
 #include "kinetics/element_model.hpp"
 #include "kinetics/kinetics_settings.hpp"
@@ -34,6 +42,7 @@
 #include <gsl/gsl_roots.h>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace shockdem::kinetics {
@@ -65,8 +74,8 @@ inline constexpr double kRestBandFloor_Pa = -5.0e9;
 
 class KineticsEngine {
 public:
-    // diameters_m: each element's diameter d (tau = d / v_m). pool_capacity: live solvers, i.e. the most
-    // elements that may be off the skip path in one step (0: one per element).
+    // diameters_m: each element's diameter d (tau = d / v_m). pool_capacity: CVODE solvers created up front
+    // (0: min(size, 1024)); the pool grows beyond it on demand, so it is an initial size, not a limit.
     KineticsEngine(ElementModel model, std::span<const double> diameters_m, KineticsSettings settings = {},
                    std::size_t pool_capacity = 0, double t_start_s = 0.0);
     ~KineticsEngine();
@@ -86,14 +95,55 @@ public:
     // Overwrite one element's state (restart, tests); its solver history is dropped.
     void set_state(std::size_t i, double lambda, double dT_irr_K);
 
+    // Stable element ids (e.g. the DEM's particle ids) for failure messages: "element id N" instead of the slot.
+    // Copied; an empty span clears them. Otherwise it must have size() entries (InputError).
+    void set_element_ids(std::span<const std::int64_t> ids);
+
+    // Checkpoint / restart. visit_state calls v(key, field) for every piece of state a continuation needs, with
+    // field a std::vector<double>&, std::vector<std::int32_t>& or double& (GROMACS-style: one visitor both writes
+    // and reads). After a reading visit call state_restored(). CVODE's internal history cannot be saved, so a
+    // checkpoint must be taken at a restart point: call restart_point() where the checkpoint is written; the run
+    // that continues then is bit-identical to one restored from that checkpoint.
+    template <class V>
+    void visit_state(V&& v) {
+        // Branch and band travel through flat buffers in the archive's types; state_restored() checks them
+        // and copies them back.
+        io_branch_.resize(branch_.size());
+        for (std::size_t i = 0; i < branch_.size(); ++i) io_branch_[i] = static_cast<std::int32_t>(branch_[i]);
+        io_band_lo_.resize(band_.size());
+        io_band_hi_.resize(band_.size());
+        for (std::size_t i = 0; i < band_.size(); ++i) {
+            io_band_lo_[i] = band_[i].lo_Pa;
+            io_band_hi_[i] = band_[i].hi_Pa;
+        }
+        v("kinetics/lambda", lambda_);
+        v("kinetics/dT_irr", dT_irr_);
+        v("kinetics/branch", io_branch_);
+        v("kinetics/band_lo", io_band_lo_);
+        v("kinetics/band_hi", io_band_hi_);
+        v("kinetics/p_last_end", p_last_end_);
+        v("kinetics/time", time_);
+    }
+    // Drop every element's solver history (all solvers back to the pool): the next step of each element that
+    // is integrated starts with CVodeReInit, exactly as after a restore.
+    void restart_point();
+    // After visit_state has read a checkpoint: checks sizes and values (InputError naming the key), restores
+    // branch and bands, and releases all solvers.
+    void state_restored();
+
     // Advance all elements by dt. Returns this call's statistics (also added to totals()).
     KineticsStats advance(double dt_s, const StepInputs& in, BranchEventSink* events = nullptr);
 
     const KineticsStats& totals() const { return totals_; }
+    // Solvers in the pool now (the constructor's pool_capacity plus those grown on demand).
     std::size_t pool_capacity() const { return solvers_.size(); }
     std::size_t live_solvers() const { return solvers_.size() - free_.size(); }
     // Heap bytes of per-element arrays (not counting solvers), for the memory report.
     std::size_t bytes_per_element() const;
+    // Heap bytes one live CVODE solver adds, i.e. the extra memory of an element off the skip and closed-form
+    // paths (measured with mallinfo2 while the constructor builds the initial pool; a lower bound computed from
+    // the solver's own sizes when that measurement is unavailable).
+    std::size_t bytes_per_transforming_element() const { return bytes_per_solver_; }
 
 private:
     struct Band {
@@ -108,10 +158,18 @@ private:
     Band rest_band(Branch b, double lambda, double dT, double p_inside);
     double solve_threshold(double lambda, double dT, double dG_target, double lo, double hi, bool& found);
     void release_solver(std::size_t i);
+    void release_all_solvers();
+    std::int32_t grow_pool(KineticsStats& st);
+    // lambda set exactly to the bound branch b drives to when within completion of it (first order), else lambda.
+    double snap_to_bound(Branch b, double lambda) const;
+    std::string element_label(std::size_t i) const;
     [[noreturn]] void fail(std::size_t i, double t, double p, const CvodeElementSolver& s, int flag) const;
+    [[noreturn]] void fail_state(std::size_t i, double t, double p, double lambda, double dT, Branch b,
+                                 const std::string& what) const;
 
     ElementModel model_;
     KineticsSettings settings_;
+    double completion_;  // settings_.completion resolved (first order), 0 for second order
     double time_;
     double p_search_lo_, p_search_hi_;
 
@@ -126,6 +184,11 @@ private:
     // Each solver's hot byte range, by solver index, in one array: reading it does not touch the solver.
     std::vector<CvodeElementSolver::HotSpan> hot_;
     gsl_root_fsolver* brent_ = nullptr;
+    std::size_t bytes_per_solver_ = 0;
+    std::vector<std::int64_t> ids_;  // stable element ids for messages (empty: slots)
+    // visit_state's buffers for branch and bands in the archive's types.
+    std::vector<std::int32_t> io_branch_;
+    std::vector<double> io_band_lo_, io_band_hi_;
 
     KineticsStats totals_;
 };

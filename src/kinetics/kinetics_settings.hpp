@@ -1,6 +1,7 @@
 #pragma once
 // Integrator settings and run statistics of the kinetics engine. Defaults are justified in docs/model.md §4.
 #include <cstddef>
+#include <optional>
 
 namespace shockdem::kinetics {
 
@@ -31,6 +32,13 @@ struct KineticsSettings {
     // the element two ahead while it integrates the current one. Off: SUNDIALS' serial vectors and no
     // prefetch, the previous design, kept as a study switch so `bench kinetics` can show both.
     bool compact_solvers = true;
+    // First-order completion: lambda approaches its bound (1 forward, 0 reverse) only asymptotically, so without
+    // a cut-off every transformed element would stay on the CVODE path forever. The bound root function fires
+    // once lambda is within `completion` of the bound and lambda is then set exactly to it (docs/model.md §3).
+    // Unset: rtol, because the integrator resolves lambda only to ~rtol anyway, so the snap moves lambda by no
+    // more than the integration error already allowed. Must lie in [0, 0.5); 0 reproduces the asymptotic law
+    // (and the element never leaves CVODE). Second order keeps its finite-time bounds 0.001 / 0.999.
+    std::optional<double> completion;
 };
 
 // Counters for one call of KineticsEngine::advance (or their totals over a run).
@@ -47,6 +55,8 @@ struct KineticsStats {
     long error_test_failures = 0;  // CVODE local error test failures (recovered by step reduction)
     long nonlinear_failures = 0;   // CVODE Newton convergence failures (recovered by step reduction)
     long band_solves = 0;          // frozen-band pressure solves (once per element that comes to rest)
+    long closed_form = 0;          // heated element-steps at rest at both ends: lambda constant, dT_irr linear
+    long pool_growths = 0;         // CVODE solvers created because the pool had no free one
 
     KineticsStats& operator+=(const KineticsStats& o) {
         element_steps += o.element_steps;
@@ -61,6 +71,8 @@ struct KineticsStats {
         error_test_failures += o.error_test_failures;
         nonlinear_failures += o.nonlinear_failures;
         band_solves += o.band_solves;
+        closed_form += o.closed_form;
+        pool_growths += o.pool_growths;
         return *this;
     }
 };

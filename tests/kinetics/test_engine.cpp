@@ -1,13 +1,21 @@
 // The kinetics engine: frozen/forward/reverse behaviour through CVODE, lambda bounds, the skip path, bulk vs
-// single-element agreement, and the error paths (CVODE failure, bad inputs, pool exhaustion).
+// single-element agreement, the error paths (CVODE failure, bad inputs), and the paths a DEM driving every element
+// every step relies on: the closed-form path of heated elements at rest, the first-order completion snap, pool
+// growth, element ids in failure messages, and restart points (checkpoint / restore through visit_state,
+// bit-identical continuation).
 #include "../thermo/iron_data.hpp"
 #include "core/error.hpp"
 #include "kinetics/element_history.hpp"
 #include "kinetics/kinetics_engine.hpp"
+#include "numerics/brent_root.hpp"
 
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <type_traits>
 #include <vector>
 
 using namespace shockdem;
@@ -18,6 +26,7 @@ namespace {
 const double GPa = 1e9;
 const double ns = 1e-9;
 const double d9 = 9e-6;  // tau = 9 ns
+const double tau9 = 9 * ns;
 
 kinetics::ElementModel model(KineticsOrder o = KineticsOrder::First) { return {test::table1_iron(), o, 300.0}; }
 
@@ -30,6 +39,37 @@ kinetics::ElementModel model(KineticsOrder o = KineticsOrder::First) { return {t
     }
     return out;
 }
+
+class EventLog final : public kinetics::BranchEventSink {
+public:
+    std::vector<kinetics::BranchEvent> events;
+    void on_event(const kinetics::BranchEvent& e) override { events.push_back(e); }
+};
+
+// A checkpoint archive in memory: the three field types visit_state names.
+struct Archive {
+    std::map<std::string, std::vector<double>> vd;
+    std::map<std::string, std::vector<std::int32_t>> vi;
+    std::map<std::string, double> d;
+};
+struct Saver {
+    Archive& a;
+    template <class F>
+    void operator()(const char* key, F& field) {
+        if constexpr (std::is_same_v<F, std::vector<double>>) a.vd[key] = field;
+        else if constexpr (std::is_same_v<F, std::vector<std::int32_t>>) a.vi[key] = field;
+        else a.d[key] = field;
+    }
+};
+struct Loader {
+    const Archive& a;
+    template <class F>
+    void operator()(const char* key, F& field) {
+        if constexpr (std::is_same_v<F, std::vector<double>>) field = a.vd.at(key);
+        else if constexpr (std::is_same_v<F, std::vector<std::int32_t>>) field = a.vi.at(key);
+        else field = a.d.at(key);
+    }
+};
 } // namespace
 
 TEST_CASE("frozen between the thresholds: lambda exactly unchanged, skip path taken", "[kinetics][engine][branch]") {
@@ -172,14 +212,13 @@ TEST_CASE("CVODE failure is a SolverError with the element's state", "[kinetics]
     }
 }
 
-TEST_CASE("bad inputs and an exhausted pool are errors, not clamps", "[kinetics][engine][errors]") {
+TEST_CASE("bad inputs are errors, not clamps", "[kinetics][engine][errors]") {
     const double d[2] = {d9, d9};
     kinetics::KineticsEngine e(model(), d, {}, 1);
     const std::vector<double> q{0.0, 0.0};
     const std::vector<double> bad{std::nan(""), 11 * GPa};
     CHECK_THROWS_AS(e.advance(1 * ns, {bad, bad, q}), SolverError);
     const std::vector<double> both_active{20 * GPa, 20 * GPa};
-    CHECK_THROWS_WITH(e.advance(1 * ns, {both_active, both_active, q}), Catch::Contains("all 1 live CVODE solvers are in use"));
     const std::vector<double> out_of_domain{-40 * GPa, 11 * GPa};
     kinetics::KineticsEngine f(model(), d, {}, 2);
     CHECK_THROWS_WITH(f.advance(1 * ns, {out_of_domain, out_of_domain, q}), Catch::Contains("dG is not finite"));
@@ -304,5 +343,353 @@ TEST_CASE("compact and serial vectors integrate the same element alike", "[kinet
         CHECK(worst <= 1e-12);
         CHECK(a.totals().internal_steps == b.totals().internal_steps);
         CHECK(a.totals().root_events == b.totals().root_events);
+    }
+}
+
+TEST_CASE("closed-form path: a heated frozen element gets dT = q t / c_v and never takes a solver",
+          "[kinetics][engine][closed_form]") {
+    const double d[1] = {d9};
+    kinetics::KineticsEngine e(model(), d, {}, 1);
+    e.set_state(0, 0.3, 0.0);
+    const double q = 1.0e10;  // ~0.68 K over the 30 ns below: stays frozen at 11 GPa
+    const std::vector<double> p{11 * GPa}, qq{q};
+    const int steps = 100;
+    for (int k = 0; k < steps; ++k) e.advance(0.3 * ns, {p, p, qq});
+    const double cv = e.model().cv(0.3);
+    // 100 increments q dt / c_v, each rounded once (0.5 ulp) and summed: <= 100 ulp relative; 1e-13 ~ 450 ulp.
+    CHECK(e.dT_irr()[0] == Approx(q * steps * 0.3 * ns / cv).epsilon(1e-13));
+    CHECK(e.lambda()[0] == 0.3);
+    CHECK(e.branch()[0] == Branch::Frozen);
+    CHECK(e.totals().closed_form == steps);
+    CHECK(e.totals().integrated == 0);
+    CHECK(e.totals().reinits == 0);
+    CHECK(e.live_solvers() == 0);
+}
+
+TEST_CASE("closed-form path: a transformed element (lambda = 1, forward) under heat stays off CVODE",
+          "[kinetics][engine][closed_form]") {
+    const double d[1] = {d9};
+    kinetics::KineticsEngine e(model(), d, {}, 1);
+    e.set_state(0, 1.0, 0.0);
+    const std::vector<double> p{20 * GPa}, q{1.0e9};
+    for (int k = 0; k < 20; ++k) e.advance(0.3 * ns, {p, p, q});
+    CHECK(e.lambda()[0] == 1.0);
+    CHECK(e.branch()[0] == Branch::Forward);
+    CHECK(e.totals().closed_form == 20);
+    CHECK(e.totals().integrated == 0);
+}
+
+TEST_CASE("closed-form path: heating across the forward threshold switches via CVODE at the crossing time",
+          "[kinetics][engine][closed_form]") {
+    const auto m = model();
+    const double p = 12.5 * GPa;  // frozen at 300 K (dG ~ 10 J/g); ~70 K of heating reaches dG_f = 13.40 J/g
+    const double q = 4.414e10;    // alpha heats by 100 K per 1000 ns
+    // Reference: lambda = 0 until the crossing, so dT_irr = q t / c_v(0) exactly; the crossing time is the
+    // root of dG(p, T_r(p, 0) + q t / c_v(0)) - dG_f (GSL Brent to 1e-15 relative).
+    const auto t_ref = numerics::brent_root(
+        [&](double t) { return m.driving_force(p, 0.0, q * t / m.cv(0.0)) - m.dG_forward(); }, 0.0, 5000 * ns,
+        {0.0, 1e-15, 200});
+    REQUIRE(t_ref.has_value());
+    const double d[1] = {d9};
+    kinetics::KineticsEngine e(m, d, {}, 1);
+    EventLog log;
+    const std::vector<double> pp{p}, qq{q};
+    while (e.time() < *t_ref + 20 * ns) e.advance(0.3 * ns, {pp, pp, qq}, &log);
+    REQUIRE(!log.events.empty());
+    const auto& ev = log.events.front();
+    CHECK(ev.from == Branch::Frozen);
+    CHECK(ev.to == Branch::Forward);
+    CHECK(!ev.bound);
+    // On the frozen branch dT_irr is linear in t, which BDF integrates exactly up to round-off, and CVODE
+    // locates the root to 100 uround (|t| + |h|) ~ 1e-14 relative; dG's round-off (~1e-9 J/kg) over its rate
+    // (~5 J/kg per ns) is ~1e-10 ns. 1e-10 relative (~0.07 ps at ~700 ns) covers all of these with margin and
+    // is five orders below the 0.3 ns step, so a switch at the step end instead would fail.
+    CHECK(ev.t_s == Approx(*t_ref).epsilon(1e-10));
+    // All steps before the crossing step took the closed form, none after it (lambda moves on forward).
+    const auto before = static_cast<long>(std::floor(*t_ref / (0.3 * ns)));
+    CHECK(e.totals().closed_form == before);
+    CHECK(e.branch()[0] == Branch::Forward);
+    CHECK(e.lambda()[0] > 0.5);
+}
+
+TEST_CASE("first-order completion: lambda snaps to exactly 1 at t = tau ln(1/completion), then is skipped",
+          "[kinetics][engine][completion]") {
+    const double d[1] = {d9};
+    const std::vector<double> p{20 * GPa}, q{0.0};
+    SECTION("completion explicit (1e-4) at tight tolerance: the snap time to 1e-6 tau") {
+        kinetics::KineticsSettings s;
+        s.rtol = 1e-10;
+        s.atol_lambda = 1e-13;
+        s.completion = 1e-4;
+        kinetics::KineticsEngine e(model(), d, s, 1);
+        EventLog log;
+        while (e.time() < 12 * tau9) e.advance(0.3 * ns, {p, p, q}, &log);
+        REQUIRE(log.events.size() == 1);
+        CHECK(log.events[0].bound);
+        // 1 - lambda = exp(-t/tau) = completion at t = tau ln(1/completion). A lambda error dl shifts the root
+        // by tau dl / completion; at rtol 1e-10 the global error is below ~1e-10 x the ~100 internal steps =
+        // 1e-8 (kinetics.closed_form's bound), i.e. 1e-4 tau. 1e-4 tau is the tolerance (9e-13 s).
+        CHECK(log.events[0].t_s == Approx(tau9 * std::log(1e4)).margin(1e-4 * tau9));
+        CHECK(e.lambda()[0] == 1.0);
+    }
+    SECTION("default: completion = rtol") {
+        kinetics::KineticsEngine e(model(), d, {}, 1);
+        EventLog log;
+        const double rtol = e.settings().rtol;
+        while (e.time() < 1.2 * tau9 * std::log(1 / rtol)) e.advance(0.3 * ns, {p, p, q}, &log);
+        REQUIRE(log.events.size() == 1);
+        CHECK(log.events[0].bound);
+        CHECK(log.events[0].lambda == 1.0);
+        // At completion = rtol the root sits where 1 - lambda is as small as the integrator's error: a lambda
+        // error dl shifts it by tau dl / rtol. CVODE's error on this element stays below rtol (measured: bench
+        // kinetics, 2.9e-6 over the whole history, and here it is contracted by exp(-t/tau) on 1 - lambda),
+        // so the time lies within tau ln(1 +- 1) of tau ln(1/rtol): [tau ln(1/(2 rtol)), tau ln(1/rtol) + tau ln 2
+        // ... bounded above by the rtol-accurate side]. We assert |shift| <= tau ln 2 (0.69 tau).
+        CHECK(log.events[0].t_s == Approx(tau9 * std::log(1 / rtol)).margin(tau9 * std::log(2.0)));
+        CHECK(e.lambda()[0] == 1.0);
+        CHECK(e.branch()[0] == Branch::Forward);
+        // Then it rests: skipped, no live solver, never integrated again.
+        const auto integrated = e.totals().integrated, skipped = e.totals().skipped;
+        for (int k = 0; k < 10; ++k) e.advance(0.3 * ns, {p, p, q});
+        CHECK(e.totals().integrated == integrated);  // the next step solves its rest band, releases the solver
+        CHECK(e.totals().skipped == skipped + 10);   // and skips, as do all later ones
+        CHECK(e.live_solvers() == 0);
+        CHECK(e.lambda()[0] == 1.0);
+        // Reverse: unloaded to 0 GPa it runs back and snaps to exactly 0.
+        const std::vector<double> p0{0.0};
+        for (int k = 0; k < 600; ++k) e.advance(0.3 * ns, {p0, p0, q});
+        CHECK(e.lambda()[0] == 0.0);
+        CHECK(e.branch()[0] == Branch::Reverse);
+        CHECK(e.live_solvers() == 0);
+    }
+}
+
+TEST_CASE("pool grows on demand: capacity 1, 100 active elements, same results as a large pool bit for bit",
+          "[kinetics][engine][pool]") {
+    const std::size_t n = 100;
+    std::vector<double> d(n), p0(n), p1(n), q(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        d[i] = (8.0 + 0.02 * static_cast<double>(i)) * 1e-6;
+        p0[i] = (16.0 + 0.05 * static_cast<double>(i)) * GPa;
+        p1[i] = p0[i];
+        q[i] = i % 3 == 0 ? 1e9 : 0.0;
+    }
+    kinetics::KineticsEngine small(model(), d, {}, 1), large(model(), d, {}, n);
+    for (int k = 0; k < 40; ++k) {
+        const auto a = small.advance(0.3 * ns, {p0, p1, q});
+        const auto b = large.advance(0.3 * ns, {p0, p1, q});
+        CHECK(a.integrated == static_cast<long>(n));
+        CHECK(b.integrated == static_cast<long>(n));
+    }
+    CHECK(small.pool_capacity() == n);
+    CHECK(small.totals().pool_growths == static_cast<long>(n) - 1);
+    CHECK(large.totals().pool_growths == 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        CHECK(small.lambda()[i] == large.lambda()[i]);
+        CHECK(small.dT_irr()[i] == large.dT_irr()[i]);
+    }
+    // Memory report: an element is bytes_per_element(); a transforming one adds a live solver (~5.5 KB measured).
+    CHECK(small.bytes_per_element() == 53);
+    CHECK(small.bytes_per_transforming_element() > 1000);
+    CHECK(small.bytes_per_transforming_element() < 20000);
+}
+
+TEST_CASE("failure messages name the element's stable id, p, T, lambda, branch and time", "[kinetics][engine][errors]") {
+    const double d[2] = {d9, d9};
+    const std::int64_t ids[2] = {7001, 7002};
+    SECTION("CVODE failure") {
+        kinetics::KineticsSettings s;
+        s.max_internal_steps = 2;
+        kinetics::KineticsEngine e(model(), d, s, 2);
+        e.set_element_ids(ids);
+        const std::vector<double> p{11 * GPa, 20 * GPa}, q{0.0, 0.0};
+        try {
+            e.advance(900 * ns, {p, p, q});
+            FAIL("no SolverError");
+        } catch (const SolverError& err) {
+            const std::string msg = err.what();
+            CHECK_THAT(msg, Catch::Contains("element id 7002"));
+            CHECK_THAT(msg, Catch::Contains("T = "));
+            CHECK_THAT(msg, Catch::Contains("t = "));
+        }
+    }
+    SECTION("non-finite input and dG not finite") {
+        kinetics::KineticsEngine e(model(), d, {}, 2);
+        e.set_element_ids(ids);
+        const std::vector<double> q{0.0, 0.0}, bad{11 * GPa, std::nan("")}, deep{-40 * GPa, 11 * GPa};
+        for (const auto* p : {&bad, &deep}) {
+            try {
+                e.advance(1 * ns, {*p, *p, q});
+                FAIL("no SolverError");
+            } catch (const SolverError& err) {
+                const std::string msg = err.what();
+                CHECK_THAT(msg, Catch::Contains(p == &bad ? "element id 7002" : "element id 7001"));
+                CHECK_THAT(msg, Catch::Contains(p == &bad ? "non-finite input" : "dG is not finite"));
+                for (const char* part : {"lambda = ", "dT_irr = ", "p = ", "T = ", "branch ", "t = "})
+                    CHECK_THAT(msg, Catch::Contains(part));
+            }
+        }
+    }
+    kinetics::KineticsEngine e(model(), d, {}, 1);
+    const std::int64_t one[1] = {5};
+    CHECK_THROWS_AS(e.set_element_ids(one), InputError);
+}
+
+namespace {
+// Ensemble for the restart tests: forward, frozen, heated, reverse elements, and a pressure history that
+// crosses both thresholds (per element: base + amplitude sin(2 pi t / period), phases and periods spread).
+struct Ensemble {
+    std::vector<double> d, base, amp, period, q, lambda0;
+    explicit Ensemble(std::size_t n) : d(n), base(n), amp(n), period(n), q(n), lambda0(n) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const double x = static_cast<double>(i) / static_cast<double>(n);
+            d[i] = (8.0 + 2.0 * x) * 1e-6;
+            switch (i % 4) {
+            case 0: base[i] = 20 * GPa; amp[i] = 2 * GPa; break;    // forward all the time
+            case 1: base[i] = 11 * GPa; amp[i] = 0.5 * GPa; break;  // frozen
+            case 2: base[i] = 11 * GPa; amp[i] = 8 * GPa; break;    // crosses forward, reverse, frozen
+            default: base[i] = 4 * GPa; amp[i] = 1 * GPa; break;    // reverse
+            }
+            period[i] = (60.0 + 40.0 * x) * ns;
+            q[i] = i % 2 ? 2e9 * (1.0 + x) : 0.0;  // heated half (incl. every frozen one of odd index)
+            lambda0[i] = i % 4 == 3 ? 0.8 : (i % 8 == 1 ? 0.4 : 0.0);
+        }
+    }
+    std::size_t size() const { return d.size(); }
+    double p(std::size_t i, double t) const { return base[i] + amp[i] * std::sin(6.283185307179586 * t / period[i] + i); }
+    void init(kinetics::KineticsEngine& e) const {
+        const auto& b = e.model().bounds();
+        for (std::size_t i = 0; i < size(); ++i) e.set_state(i, std::clamp(lambda0[i], b.min, b.max), 0.0);
+    }
+    // One mechanical step of dt from the engine's time.
+    void step(kinetics::KineticsEngine& e, double dt) const {
+        std::vector<double> p0(size()), p1(size());
+        for (std::size_t i = 0; i < size(); ++i) {
+            p0[i] = p(i, e.time());
+            p1[i] = p(i, e.time() + dt);
+        }
+        e.advance(dt, {p0, p1, q});
+    }
+};
+} // namespace
+
+TEST_CASE("restart point: N steps, restart_point, M steps == N steps, checkpoint, restore, M steps, bit for bit",
+          "[kinetics][engine][restart]") {
+    for (const auto order : {KineticsOrder::First, KineticsOrder::Second}) {
+        const Ensemble ens(64);
+        const double dt = 0.3 * ns;
+        const int N = 173, M = 211;  // restart point mid-cycle: many elements active, some just switched
+        kinetics::KineticsEngine a(model(order), ens.d, {}, 8), b(model(order), ens.d, {}, 8);
+        ens.init(a);
+        ens.init(b);
+        for (int k = 0; k < N; ++k) {
+            ens.step(a, dt);
+            ens.step(b, dt);
+        }
+        REQUIRE(a.live_solvers() > 0);  // the restart point really drops history
+        a.restart_point();
+        CHECK(a.live_solvers() == 0);
+        Archive ar;
+        b.visit_state(Saver{ar});
+        // C: a fresh engine (other pool size) with the default state, overwritten from the checkpoint.
+        kinetics::KineticsEngine c(model(order), ens.d, {}, 3);
+        c.visit_state(Loader{ar});
+        c.state_restored();
+        CHECK(c.time() == a.time());
+        for (int k = 0; k < M; ++k) {
+            ens.step(a, dt);
+            ens.step(c, dt);
+        }
+        INFO("order " << static_cast<int>(order));
+        long forward = 0, reverse = 0, frozen = 0;
+        for (std::size_t i = 0; i < ens.size(); ++i) {
+            CHECK(a.lambda()[i] == c.lambda()[i]);
+            CHECK(a.dT_irr()[i] == c.dT_irr()[i]);
+            CHECK(a.branch()[i] == c.branch()[i]);
+            forward += a.branch()[i] == Branch::Forward;
+            reverse += a.branch()[i] == Branch::Reverse;
+            frozen += a.branch()[i] == Branch::Frozen;
+        }
+        // The ensemble really covers the branches and paths (not a test of trivially resting elements).
+        CHECK(forward > 0);
+        CHECK(reverse > 0);
+        CHECK(frozen > 0);
+        CHECK(a.totals().closed_form > 0);
+        CHECK(a.totals().root_events > 0);
+        CHECK(a.totals().skipped > 0);
+    }
+}
+
+TEST_CASE("state_restored rejects a malformed checkpoint, naming the key", "[kinetics][engine][restart]") {
+    const double d[3] = {d9, d9, d9};
+    kinetics::KineticsEngine src(model(), d, {}, 1);
+    Archive good;
+    src.visit_state(Saver{good});
+    const auto rejects = [&](Archive ar, const char* key) {
+        kinetics::KineticsEngine e(model(), d, {}, 1);
+        e.visit_state(Loader{ar});
+        CHECK_THROWS_WITH(e.state_restored(), Catch::Contains(key));
+    };
+    {
+        Archive ar = good;
+        ar.vd["kinetics/lambda"][1] = std::nan("");
+        rejects(ar, "kinetics/lambda");
+    }
+    {
+        Archive ar = good;
+        ar.vd["kinetics/dT_irr"].pop_back();
+        rejects(ar, "kinetics/dT_irr");
+    }
+    {
+        Archive ar = good;
+        ar.vi["kinetics/branch"][0] = 3;
+        rejects(ar, "kinetics/branch");
+    }
+    {
+        Archive ar = good;
+        ar.vd["kinetics/band_lo"][2] = 5e9;  // a band edge without its partner
+        rejects(ar, "kinetics/band_hi");
+    }
+    {
+        Archive ar = good;
+        ar.d["kinetics/time"] = std::nan("");
+        rejects(ar, "kinetics/time");
+    }
+}
+
+// Accuracy cost of restart points (not a pass/fail gate; run with `test_kinetics "[.restart_accuracy]" -s`):
+// max |lambda - lambda_ref| over all elements and steps, with a restart point every K steps, against a
+// tight-tolerance reference (rtol 1e-12, no restart points) on the same ensemble and steps.
+TEST_CASE("restart-point accuracy cost", "[.restart_accuracy]") {
+    const Ensemble ens(100);
+    const double dt = 0.3 * ns;
+    const int steps = 4000;  // 1200 ns: ~15 pressure cycles per element
+    for (const auto order : {KineticsOrder::First, KineticsOrder::Second}) {
+        kinetics::KineticsSettings tight;
+        tight.rtol = 1e-12;
+        tight.atol_lambda = 1e-15;
+        tight.atol_dT_K = 1e-12;
+        tight.max_internal_steps = 100000;
+        kinetics::KineticsEngine ref(model(order), ens.d, tight, ens.size());
+        ens.init(ref);
+        std::vector<std::vector<double>> truth;
+        for (int k = 0; k < steps; ++k) {
+            ens.step(ref, dt);
+            truth.emplace_back(ref.lambda().begin(), ref.lambda().end());
+        }
+        for (const int K : {0, 2000, 100, 10, 1}) {
+            kinetics::KineticsEngine e(model(order), ens.d, {}, ens.size());
+            ens.init(e);
+            double err = 0.0;
+            for (int k = 0; k < steps; ++k) {
+                if (K > 0 && k > 0 && k % K == 0) e.restart_point();
+                ens.step(e, dt);
+                for (std::size_t i = 0; i < ens.size(); ++i) err = std::max(err, std::abs(e.lambda()[i] - truth[k][i]));
+            }
+            WARN("order " << static_cast<int>(order) << " restart every " << K << " steps: max |lambda - ref| = " << err
+                          << ", integrated " << e.totals().integrated << ", internal steps "
+                          << e.totals().internal_steps << ", reinits " << e.totals().reinits);
+            CHECK(err < 1e-3);
+        }
     }
 }
