@@ -440,11 +440,11 @@ TEST_CASE("first-order completion: lambda snaps to exactly 1 at t = tau ln(1/com
         REQUIRE(log.events.size() == 1);
         CHECK(log.events[0].bound);
         CHECK(log.events[0].lambda == 1.0);
-        // At completion = rtol the root sits where 1 - lambda is as small as the integrator's error: a lambda
-        // error dl shifts it by tau dl / rtol. CVODE's error on this element stays below rtol (measured: bench
-        // kinetics, 2.9e-6 over the whole history, and here it is contracted by exp(-t/tau) on 1 - lambda),
-        // so the time lies within tau ln(1 +- 1) of tau ln(1/rtol): [tau ln(1/(2 rtol)), tau ln(1/rtol) + tau ln 2
-        // ... bounded above by the rtol-accurate side]. We assert |shift| <= tau ln 2 (0.69 tau).
+        // At completion = rtol the root sits where 1 - lambda is as small as the integrator's error: the root
+        // fires when CVODE's 1 - lambda = rtol, i.e. at t = tau ln(1/rtol) + tau ln((1 - lambda_cvode) /
+        // (1 - lambda_exact)). While CVODE's lambda error stays below rtol (its local tolerance; bench kinetics
+        // measures 2.9e-6 as the worst over a whole ramp history, smaller on this contracting law late on), the
+        // ratio lies in (1/2, 2) at the root, so the shift is below tau ln 2 = 0.69 tau. (Measured: +0.13 tau.)
         CHECK(log.events[0].t_s == Approx(tau9 * std::log(1 / rtol)).margin(tau9 * std::log(2.0)));
         CHECK(e.lambda()[0] == 1.0);
         CHECK(e.branch()[0] == Branch::Forward);
