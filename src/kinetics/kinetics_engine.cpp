@@ -71,19 +71,11 @@ KineticsEngine::KineticsEngine(ElementModel model, std::span<const double> diame
     solvers_.reserve(cap);
     hot_.reserve(cap);
     free_.reserve(cap);
-    // Heap of one solver, measured over the initial pool (glibc's main-arena in-use bytes).
-    const auto heap_before = mallinfo2().uordblks;
     for (std::size_t s = 0; s < cap; ++s) {
         solvers_.push_back(std::make_unique<CvodeElementSolver>(ctx_.get(), settings_));
         hot_.push_back(solvers_.back()->hot_span());
+        free_.push_back(static_cast<std::int32_t>(cap - 1 - s));  // reverse: solver 0 is handed out first
     }
-    const auto heap_after = mallinfo2().uordblks;
-    // Free list in reverse so solver 0 is handed out first.
-    for (std::size_t s = 0; s < cap; ++s) free_.push_back(static_cast<std::int32_t>(cap - 1 - s));
-    if (cap > 0 && heap_after > heap_before) bytes_per_solver_ = (heap_after - heap_before) / cap;
-    if (bytes_per_solver_ == 0)  // no measurement (empty pool, other malloc): the solver's own known blocks
-        bytes_per_solver_ = sizeof(CvodeElementSolver) +
-                            CvodeElementSolver::kArenaSlots * (settings_.compact_solvers ? 80 : 400);
     numerics::disable_gsl_abort();  // GSL failures come back as return codes, checked below
     brent_ = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!brent_) throw SolverError("kinetics: GSL could not allocate a Brent solver");
@@ -96,6 +88,20 @@ KineticsEngine::~KineticsEngine() {
 std::size_t KineticsEngine::bytes_per_element() const {
     return 4 * sizeof(double) + sizeof(Branch) + sizeof(Band) + sizeof(std::int32_t) +
            (ids_.empty() ? 0 : sizeof(std::int64_t));
+}
+
+std::size_t KineticsEngine::bytes_per_transforming_element() const {
+    if (bytes_per_solver_ != 0) return bytes_per_solver_;
+    std::vector<std::unique_ptr<CvodeElementSolver>> probe;
+    probe.reserve(kSolverProbe);
+    const auto before = mallinfo2().uordblks;
+    for (std::size_t k = 0; k < kSolverProbe; ++k) probe.push_back(std::make_unique<CvodeElementSolver>(ctx_.get(), settings_));
+    const auto after = mallinfo2().uordblks;
+    if (after > before) bytes_per_solver_ = (after - before) / kSolverProbe;
+    // No usable count (another allocator): a lower bound, the solver object and its arena of 80-byte vector
+    // slots (compact_nvector.cpp), without CVODE's own blocks.
+    if (bytes_per_solver_ == 0) bytes_per_solver_ = sizeof(CvodeElementSolver) + CvodeElementSolver::kArenaSlots * 80;
+    return bytes_per_solver_;
 }
 
 void KineticsEngine::set_element_ids(std::span<const std::int64_t> ids) {

@@ -141,9 +141,12 @@ public:
     // Heap bytes of per-element arrays (not counting solvers), for the memory report.
     std::size_t bytes_per_element() const;
     // Heap bytes one live CVODE solver adds, i.e. the extra memory of an element off the skip and closed-form
-    // paths (measured with mallinfo2 while the constructor builds the initial pool; a lower bound computed from
-    // the solver's own sizes when that measurement is unavailable).
-    std::size_t bytes_per_transforming_element() const { return bytes_per_solver_; }
+    // paths. Measured on first call (then cached): glibc's in-use heap (mallinfo2) across creating
+    // kSolverProbe solvers of this engine's settings, which are then freed; the engine's state is untouched.
+    // Many solvers, because glibc's per-thread cache serves up to 7 freed blocks per size without changing
+    // the in-use count (bias <= ~3 % at 256). Falls back to the solver's known blocks if the count is unusable.
+    std::size_t bytes_per_transforming_element() const;
+    static constexpr std::size_t kSolverProbe = 256;
 
 private:
     struct Band {
@@ -184,7 +187,7 @@ private:
     // Each solver's hot byte range, by solver index, in one array: reading it does not touch the solver.
     std::vector<CvodeElementSolver::HotSpan> hot_;
     gsl_root_fsolver* brent_ = nullptr;
-    std::size_t bytes_per_solver_ = 0;
+    mutable std::size_t bytes_per_solver_ = 0;  // bytes_per_transforming_element()'s cache
     std::vector<std::int64_t> ids_;  // stable element ids for messages (empty: slots)
     // visit_state's buffers for branch and bands in the archive's types.
     std::vector<std::int32_t> io_branch_;

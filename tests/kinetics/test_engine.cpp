@@ -488,10 +488,12 @@ TEST_CASE("pool grows on demand: capacity 1, 100 active elements, same results a
         CHECK(small.lambda()[i] == large.lambda()[i]);
         CHECK(small.dT_irr()[i] == large.dT_irr()[i]);
     }
-    // Memory report: an element is bytes_per_element(); a transforming one adds a live solver (~5.5 KB measured).
-    CHECK(small.bytes_per_element() == 53);
-    CHECK(small.bytes_per_transforming_element() > 1000);
-    CHECK(small.bytes_per_transforming_element() < 20000);
+    // Memory report: an element is bytes_per_element() (4 doubles, branch, band, solver index); a transforming
+    // one adds a live solver: 5.5 KB measured by bench kinetics over 2000 solvers (docs/model.md §4). The range
+    // allows for another glibc or SUNDIALS build moving it by a factor ~2, not for a unit error (x8, /1000).
+    CHECK(small.bytes_per_element() == 4 * sizeof(double) + 1 + 16 + 4);
+    CHECK(small.bytes_per_transforming_element() > 2500);
+    CHECK(small.bytes_per_transforming_element() < 12000);
 }
 
 TEST_CASE("failure messages name the element's stable id, p, T, lambda, branch and time", "[kinetics][engine][errors]") {
