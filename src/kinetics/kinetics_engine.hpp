@@ -60,6 +60,8 @@ struct BranchEvent {
     double t_s = 0.0, p_Pa = 0.0, lambda = 0.0, dT_irr_K = 0.0;
     Branch from = Branch::Frozen, to = Branch::Frozen;
     bool bound = false;  // lambda reached the bound of its branch (the branch itself is unchanged)
+    // t_s is the located crossing on the CVODE path; a switch between two resting branches on the closed-form
+    // path (e.g. frozen -> forward at lambda = 1) is only seen at the step end, and reported there.
 };
 class BranchEventSink {
 public:
@@ -128,7 +130,8 @@ public:
     // is integrated starts with CVodeReInit, exactly as after a restore.
     void restart_point();
     // After visit_state has read a checkpoint: checks sizes and values (InputError naming the key), restores
-    // branch and bands, and releases all solvers.
+    // branch and bands, and releases all solvers. After an InputError the engine must not be stepped (its
+    // arrays may have the checkpoint's wrong sizes); build a new one. Run totals (totals()) are not state.
     void state_restored();
 
     // Advance all elements by dt. Returns this call's statistics (also added to totals()).
