@@ -94,14 +94,16 @@ add_library(shockdem_run STATIC
   run/build_simulation.cpp
   run/runner.cpp
   run/progress.cpp
+  run/convergence.cpp
 )
 target_include_directories(shockdem_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shockdem_run PUBLIC shockdem_dem shockdem_coupling shockdem_io shockdem_output shockdem_analysis PRIVATE shockdem_warnings)
+target_link_libraries(shockdem_run PUBLIC shockdem_dem shockdem_coupling shockdem_io shockdem_output shockdem_analysis Threads::Threads PRIVATE shockdem_warnings)
 
 # The command-line program.
 add_executable(shockdem
   cli/cmd_run.cpp
   cli/cmd_hugoniot.cpp
+  cli/cmd_converge.cpp
   cli/main.cpp
   cli/common_options.cpp
   cli/cmd_thermo.cpp

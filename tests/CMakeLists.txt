@@ -45,3 +45,7 @@ add_dependencies(test_dem shockdem)
 shockdem_add_tests(test_kinetics SOURCES kinetics/test_element_model.cpp kinetics/test_engine.cpp LIBS shockdem_kinetics)
 shockdem_add_tests(test_cli_element SOURCES cli/test_cli_element.cpp LIBS fmt::fmt)
 add_dependencies(test_cli_element shockdem)
+# Resolution study (shockdem converge): observed orders, resolution -> deck mapping, the command.
+shockdem_add_tests(test_convergence SOURCES run/test_convergence.cpp LIBS shockdem_run)
+shockdem_add_tests(test_cli_converge SOURCES cli/test_cli_converge.cpp LIBS fmt::fmt)
+add_dependencies(test_cli_converge shockdem)

@@ -16,6 +16,7 @@ void add_thermo_commands(CLI::App& app, CliState& state);
 void add_verify_command(CLI::App& app, CliState& state);
 void add_run_command(CLI::App& app, CliState& state);       // shockdem run (src/cli/cmd_run.cpp)
 void add_hugoniot_command(CLI::App& app, CliState& state);  // shockdem hugoniot (src/cli/cmd_hugoniot.cpp)
+void add_converge_command(CLI::App& app, CliState& state);  // shockdem converge (src/cli/cmd_converge.cpp)
 
 // The shared `shockdem bench` parent (src/cli/bench_command.cpp): returns it, creating it on first use. Each
 // benchmark family adds its own sub-subcommand to it (bench thermo, bench kinetics, bench mechanics).

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
     shockdem::cli::add_verify_command(app, state);
     shockdem::cli::add_run_command(app, state);
     shockdem::cli::add_hugoniot_command(app, state);
+    shockdem::cli::add_converge_command(app, state);
     shockdem::cli::add_bench_thermo_command(app, state);
     shockdem::cli::add_element_command(app, state);
     shockdem::cli::add_bench_kinetics_command(app, state);

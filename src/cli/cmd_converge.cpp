@@ -1,0 +1,275 @@
+// shockdem converge <deck> --speed v: the case rerun at several Courant numbers and element diameters
+// (run::convergence_study), every Hugoniot quantity per run, the changes between successive resolutions and the
+// observed order. Format and columns: docs/convergence.md.
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "io/table.hpp"
+#include "run/convergence.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+#include <iostream>
+#include <memory>
+
+namespace shockdem::cli {
+namespace {
+
+struct ConvergeArgs {
+    std::string deck;
+    std::string speed;
+    std::string courants = "0.2,0.1,0.05";
+    std::string diameters = "18,9,4.5";
+    std::string tau = "both";
+    std::string format = "human";
+    std::vector<std::string> sets;
+    unsigned jobs = 0;
+    bool quick = false, quiet = false, tau_given = false;
+};
+
+// The --quick sizes (the verification suite's CI plates): 1.5 + 2.5 mm, 0.45 us.
+const std::vector<std::string> kQuickSets = {"geometry.flyer_length=1500um", "geometry.target_length=2500um",
+                                             "run.end_time=0.45us", "run.snapshot_interval=25ns"};
+
+double parse_number(const std::string& opt, const std::string& s, const char* unit) {
+    double v = 0;
+    const auto* end = s.data() + s.size();
+    const auto r = std::from_chars(s.data(), end, v);
+    if (s.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
+        throw InputError(fmt::format("{}: '{}' is not a number{}", opt, s, unit));
+    return v;
+}
+
+std::vector<double> parse_list(const std::string& opt, const std::string& text, const char* unit) {
+    if (text.empty()) throw InputError(fmt::format("{}: the list is empty", opt));
+    std::vector<double> out;
+    std::size_t p = 0;
+    for (;;) {
+        const auto c = text.find(',', p);
+        out.push_back(parse_number(opt, text.substr(p, c == std::string::npos ? std::string::npos : c - p), unit));
+        if (c == std::string::npos) break;
+        p = c + 1;
+    }
+    return out;
+}
+
+std::string num(double v, int digits = 6) { return std::isfinite(v) ? io::format_number(v, digits) : ""; }
+
+std::string h_label(run::SweepKind k, double h) {
+    return k == run::SweepKind::Courant ? fmt::format("C={}", num(h)) : fmt::format("d={}um", num(h / units::um));
+}
+std::string h_value(run::SweepKind k, double h) { return k == run::SweepKind::Courant ? num(h, 10) : num(h / units::um, 10); }
+
+std::string sweep_title(const run::ConvergenceStudy& st, const run::Sweep& s) {
+    if (s.kind == run::SweepKind::Courant)
+        return fmt::format("Courant sweep at d = {} um{}", num(st.base_diameter_m / units::um),
+                           st.base_tau_rule == run::TauRule::None ? std::string()
+                                                                  : fmt::format(", tau = {} ns", num(st.base_tau_s / units::ns)));
+    switch (s.tau_rule) {
+    case run::TauRule::Scaled: return fmt::format("Diameter sweep at Courant {}, tau = d / v_m (scaled)", num(st.base_courant));
+    case run::TauRule::Fixed:
+        return fmt::format("Diameter sweep at Courant {}, tau = {} ns (fixed)", num(st.base_courant), num(st.base_tau_s / units::ns));
+    case run::TauRule::None: break;
+    }
+    return fmt::format("Diameter sweep at Courant {}", num(st.base_courant));
+}
+
+// What the sweep shows, in plain words, from its numbers.
+std::string sweep_note(const run::ConvergenceStudy& st, const run::Sweep& s) {
+    std::string n;
+    const auto& rows = st.rows;
+    if (s.kind == run::SweepKind::Courant)
+        n = "Only the time step changes (dt = C d / c_L); the model and the lattice are the same in every run.";
+    else if (s.tau_rule == run::TauRule::Scaled) {
+        std::string taus;
+        for (std::size_t r : s.rows) taus += (taus.empty() ? "" : ", ") + num(rows[r].tau_s / units::ns);
+        n = fmt::format("tau = d / v_m is {} ns here: the relaxation time, i.e. the model itself, changes with d, so these "
+                        "changes are not numerical convergence; only the fixed-tau sweep is.", taus);
+    } else {
+        n = fmt::format("Element diameter, thickness, width ({} rows) and profile bin scale with d; {}the model is the same "
+                        "in every run, so the changes are the discretisation error.",
+                        num(st.rows_across, 3),
+                        s.tau_rule == run::TauRule::Fixed ? fmt::format("tau stays {} ns, so ", num(st.base_tau_s / units::ns)) : "");
+    }
+    std::vector<std::size_t> waves;
+    for (std::size_t r : s.rows) waves.push_back(rows[r].m.waves.size());
+    if (std::adjacent_find(waves.begin(), waves.end(), std::not_equal_to<>()) != waves.end()) {
+        std::string w;
+        for (auto k : waves) w += (w.empty() ? "" : ", ") + std::to_string(k);
+        n += fmt::format(" The runs see different numbers of waves ({}): the per-wave columns do not compare one to one.", w);
+    }
+    if (s.diffs.empty()) return n;
+    // The finest pair: the largest relative change and the final Us.
+    const std::size_t k = s.diffs.size() - 1, us = 3;
+    double worst = -1;
+    std::size_t worst_q = 0;
+    for (std::size_t q = 0; q < st.quantities.size(); ++q) {
+        const double rel = std::abs(s.diffs[k][q] / s.values[k + 1][q]);
+        if (std::isfinite(rel) && rel > worst) worst = rel, worst_q = q;
+    }
+    const std::string pair = fmt::format("{} -> {}", h_label(s.kind, s.h[k]), h_label(s.kind, s.h[k + 1]));
+    if (worst >= 0)
+        n += fmt::format(" From {} the largest change is {:.3g} % ({}); us_km_s changes by {:.3g} %.", pair, 100 * worst,
+                         st.quantities[worst_q].name, 100 * std::abs(s.diffs[k][us] / s.values[k + 1][us]));
+    if (worst >= 0 && worst < 1e-4)
+        n += " That is below 0.01 %, at the level of the front fits' noise: converged, and p measures noise.";
+    if (s.orders.empty()) return n;
+    const std::size_t t = s.orders.size() - 1;
+    double pmin = INFINITY, pmax = -INFINITY;
+    int defined = 0, oscillating = 0;
+    for (std::size_t q = 0; q < st.quantities.size(); ++q) {
+        const double p = s.orders[t][q];
+        if (std::isfinite(p)) ++defined, pmin = std::min(pmin, p), pmax = std::max(pmax, p);
+        if (s.diffs[t][q] * s.diffs[t + 1][q] < 0) ++oscillating;
+    }
+    if (defined)
+        n += fmt::format(" Observed order over {} -> {}: us_km_s p = {}; all quantities p in [{:.3g}, {:.3g}].",
+                         h_label(s.kind, s.h[t]),
+                         h_label(s.kind, s.h[t + 2]), std::isfinite(s.orders[t][us]) ? fmt::format("{:.3g}", s.orders[t][us]) : "-",
+                         pmin, pmax);
+    if (oscillating)
+        n += fmt::format(" {} of {} quantities change direction between the pairs (not monotone: their p is not an order).",
+                         oscillating, st.quantities.size());
+    return n;
+}
+
+void converge_command(const ConvergeArgs& a) {
+    const double speed = parse_number("--speed", a.speed, " (m/s)");
+    if (!(speed > 0)) throw InputError(fmt::format("--speed: impact speed must be positive, got {} m/s", speed));
+    run::ConvergenceOptions opt;
+    opt.impact_speed_m_s = speed;
+    opt.courants = parse_list("--courant", a.courants, "");
+    for (double c : opt.courants)
+        if (!(c > 0 && c < io::kCourantVerletLimit))
+            throw InputError(fmt::format("--courant: {} is outside (0, {:.3f}) (the velocity-Verlet limit)", c, io::kCourantVerletLimit));
+    opt.diameters_m.clear();
+    for (double d : parse_list("--diameters", a.diameters, " (diameters are in um)")) {
+        if (!(d > 0)) throw InputError(fmt::format("--diameters: element diameter must be positive, got {} um", d));
+        opt.diameters_m.push_back(d * units::um);
+    }
+    opt.tau_scaled = a.tau != "fixed";
+    opt.tau_fixed = a.tau != "scaled";
+    opt.jobs = a.jobs;
+    if (a.quick) opt.overrides = kQuickSets;
+    opt.overrides.insert(opt.overrides.end(), a.sets.begin(), a.sets.end());
+    const io::TableFormat format = io::parse_table_format(a.format);
+    const bool csv = format == io::TableFormat::Csv;
+    std::ostream& notes = csv ? std::cerr : std::cout;
+    const char* prefix = csv ? "# " : "";
+    if (!a.quiet)
+        opt.on_run_done = [&](const run::Resolution& r, std::size_t done, std::size_t total, double wall_s) {
+            std::cerr << fmt::format("# converge: run {}/{} done (courant {}, d = {} um, tau {}) in {:.1f} s\n", done, total,
+                                     num(r.courant), num(r.diameter_m / units::um), run::tau_rule_name(r.tau_rule), wall_s);
+        };
+
+    const run::ConvergenceStudy st = run::convergence_study(a.deck, opt);
+
+    notes << fmt::format("{}converge {} at {} m/s: deck d = {} um, Courant {}, {} rows across, tau {}; {} distinct runs\n",
+                         prefix, a.deck, num(speed), num(st.base_diameter_m / units::um), num(st.base_courant),
+                         num(st.rows_across, 3),
+                         st.base_tau_rule == run::TauRule::None
+                             ? std::string("none (no transition)")
+                             : fmt::format("{} ns ({})", num(st.base_tau_s / units::ns), run::tau_rule_name(st.base_tau_rule)),
+                         st.distinct_runs);
+    if (st.base_tau_rule == run::TauRule::None && a.tau_given)
+        notes << prefix << "--tau is ignored: the deck has no transition (material.transition = false)\n";
+
+    // One row per run.
+    std::vector<std::string> cols = {"sweep", "courant", "diameter_um", "tau_ns", "tau_rule", "waves"};
+    for (const auto& q : st.quantities) cols.push_back(q.name);
+    io::Table runs(cols);
+    const int digits = csv ? 10 : 6;
+    for (const auto& row : st.rows) {
+        std::vector<std::string> c = {std::string(run::sweep_name(row.sweep)), num(row.res.courant, digits),
+                                      num(row.res.diameter_m / units::um, digits), num(row.tau_s / units::ns, digits),
+                                      std::string(run::tau_rule_name(row.res.tau_rule)), std::to_string(row.m.waves.size())};
+        const auto v = run::hugoniot_values(row.m, st.max_waves);
+        for (std::size_t q = 0; q < v.size(); ++q) c.push_back(num(v[q] * st.quantities[q].display, digits));
+        if (row.m.waves.empty())
+            for (std::size_t q = 0; q < 4; ++q) c[6 + q] = "nan";
+        runs.add_row(std::move(c));
+    }
+    if (!csv) std::cout << "\nRuns\n";
+    runs.print(std::cout, format);
+
+    if (csv) {
+        // Differences and orders: one CSV block on stderr (lines not starting with '#').
+        std::vector<std::string> dc = {"sweep", "tau_rule", "kind", "h1", "h2", "h3", "ratio"};
+        for (const auto& q : st.quantities) dc.push_back(q.name);
+        io::Table d(dc);
+        for (const auto& s : st.sweeps) {
+            for (std::size_t k = 0; k < s.diffs.size(); ++k) {
+                std::vector<std::string> c = {std::string(run::sweep_name(s.kind)), std::string(run::tau_rule_name(s.tau_rule)),
+                                              "diff", h_value(s.kind, s.h[k]), h_value(s.kind, s.h[k + 1]), "",
+                                              num(s.pair_ratio[k], 10)};
+                for (std::size_t q = 0; q < st.quantities.size(); ++q) c.push_back(num(s.diffs[k][q] * st.quantities[q].display, 10));
+                d.add_row(std::move(c));
+            }
+            for (std::size_t k = 0; k < s.orders.size(); ++k) {
+                std::vector<std::string> c = {std::string(run::sweep_name(s.kind)), std::string(run::tau_rule_name(s.tau_rule)),
+                                              "order", h_value(s.kind, s.h[k]), h_value(s.kind, s.h[k + 1]),
+                                              h_value(s.kind, s.h[k + 2]), num(s.triple_ratio[k], 10)};
+                for (std::size_t q = 0; q < st.quantities.size(); ++q) c.push_back(num(s.orders[k][q], 6));
+                d.add_row(std::move(c));
+            }
+        }
+        for (const auto& s : st.sweeps) std::cerr << "# " << sweep_title(st, s) << ": " << sweep_note(st, s) << '\n';
+        d.print(std::cerr, format);
+        return;
+    }
+    // Human: per sweep, quantity by quantity: the values, the changes between successive resolutions, the order.
+    for (const auto& s : st.sweeps) {
+        std::cout << '\n' << sweep_title(st, s) << '\n';
+        std::vector<std::string> c = {"quantity"};
+        for (double h : s.h) c.push_back(h_label(s.kind, h));
+        for (std::size_t k = 0; k < s.diffs.size(); ++k)
+            c.push_back(fmt::format("diff {}->{}", h_label(s.kind, s.h[k]).substr(2), h_label(s.kind, s.h[k + 1]).substr(2)));
+        for (std::size_t k = 0; k < s.orders.size(); ++k)
+            c.push_back(s.orders.size() == 1 ? std::string("p") : fmt::format("p {}", h_label(s.kind, s.h[k]).substr(2)));
+        io::Table t(c);
+        for (std::size_t q = 0; q < st.quantities.size(); ++q) {
+            const double f = st.quantities[q].display;
+            std::vector<std::string> r = {st.quantities[q].name};
+            for (const auto& v : s.values) r.push_back(num(v[q] * f));
+            for (const auto& d : s.diffs) r.push_back(num(d[q] * f, 3));
+            for (const auto& p : s.orders) r.push_back(std::isfinite(p[q]) ? fmt::format("{:.2f}", p[q]) : "-");
+            t.add_row(std::move(r));
+        }
+        t.print(std::cout, format);
+        std::cout << "note: " << sweep_note(st, s) << '\n';
+    }
+}
+
+} // namespace
+
+void add_converge_command(CLI::App& app, CliState& state) {
+    auto a = std::make_shared<ConvergeArgs>();
+    auto* c = app.add_subcommand("converge", "resolution study of a deck: reruns it at several Courant numbers and "
+                                             "element diameters and prints every Hugoniot quantity per run, the "
+                                             "changes between successive resolutions and the observed order");
+    c->add_option("deck", a->deck, "the deck (flyer-plate or wall set-up)")->required();
+    c->add_option("--speed", a->speed, "impact speed in m/s (replaces geometry.impact_speed)")->required();
+    c->add_option("--courant", a->courants, "Courant numbers of the Courant sweep, at the deck's d (default 0.2,0.1,0.05)");
+    c->add_option("--diameters", a->diameters, "element diameters in um of the diameter sweep, at the deck's Courant "
+                                               "number (default 18,9,4.5)");
+    auto* tau = c->add_option("--tau", a->tau, "relaxation time in the diameter sweep (transition decks): scaled "
+                                               "(tau = d / v_m), fixed (the deck's tau at its d), both (default)")
+                    ->check(CLI::IsMember({"fixed", "scaled", "both"}));
+    c->add_option("--format", a->format, "human (aligned tables and notes) or csv (runs on stdout; notes, differences "
+                                         "and orders on stderr)")
+        ->check(CLI::IsMember({"human", "csv"}));
+    c->add_option("--set", a->sets, "override a deck key for every run (repeatable, one key=value each)")
+        ->allow_extra_args(false);
+    c->add_option("--jobs", a->jobs, "runs in parallel (default: the number of hardware threads)")->check(CLI::Range(1u, 1024u));
+    c->add_flag("--quick", a->quick, "CI sizes: 1500 + 2500 um plates, end_time 0.45 us, snapshots every 25 ns");
+    c->add_flag("--quiet", a->quiet, "no progress lines on stderr");
+    c->callback([a, tau, &state] {
+        a->tau_given = tau->count() > 0;
+        converge_command(*a);
+        state.exit_code = 0;
+    });
+}
+
+} // namespace shockdem::cli
