@@ -91,7 +91,7 @@ std::string sweep_note(const run::ConvergenceStudy& st, const run::Sweep& s) {
         n = fmt::format("Element diameter, thickness, width ({} rows) and profile bin scale with d; {}the model is the same "
                         "in every run, so the changes are the discretisation error.",
                         num(st.rows_across, 3),
-                        s.tau_rule == run::TauRule::Fixed ? fmt::format("tau stays {} ns, so ", num(st.base_tau_s / units::ns)) : "");
+                        s.tau_rule == run::TauRule::Fixed ? fmt::format("tau stays {} ns: ", num(st.base_tau_s / units::ns)) : "");
     }
     std::vector<std::size_t> waves;
     for (std::size_t r : s.rows) waves.push_back(rows[r].m.waves.size());

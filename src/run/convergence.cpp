@@ -188,8 +188,8 @@ ConvergenceStudy convergence_study(const std::filesystem::path& deck_file, const
     std::vector<io::Deck> decks;
     decks.reserve(run_sets.size());
     for (const auto& sets : run_sets) decks.push_back(io::load_deck(deck_file, sets));
-    std::vector<Resolution> run_res(run_sets.size());
-    for (const auto& row : st.rows) run_res[row.run_index] = row.res;
+    std::vector<Resolution> run_res(run_sets.size());  // each run as its first row names it (progress lines)
+    for (auto it = st.rows.rbegin(); it != st.rows.rend(); ++it) run_res[it->run_index] = it->res;
 
     struct Outcome {
         analysis::ShockMeasurement m;

@@ -8,7 +8,6 @@
 #include <cmath>
 
 using namespace shockdem;
-using Catch::Approx;
 
 namespace {
 const std::string kSource = SHOCKDEM_SOURCE_DIR;
