@@ -113,6 +113,7 @@ add_executable(shockdem
   cli/cmd_element.cpp
   cli/cmd_bench_kinetics.cpp
   cli/cmd_bench_mechanics.cpp
+  cli/cmd_bench_coupled.cpp
   cli/cmd_export_lammps.cpp
 )
 target_link_libraries(shockdem PRIVATE shockdem_io shockdem_verification CLI11::CLI11 shockdem_warnings)

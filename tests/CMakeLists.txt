@@ -38,7 +38,7 @@ add_test(NAME paraview:xdmf COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_xdmf_cte
 set_tests_properties(paraview:xdmf PROPERTIES SKIP_RETURN_CODE 77 LABELS paraview TIMEOUT 300)
 # DEM mechanics (issue 4): bond laws, lattice builders, cell list, stepper.
 shockdem_add_tests(test_dem
-  SOURCES dem/test_bond_law.cpp dem/test_lattice.cpp dem/test_simulation.cpp dem/test_dem_cli.cpp
+  SOURCES dem/test_bond_law.cpp dem/test_lattice.cpp dem/test_simulation.cpp dem/test_dem_cli.cpp dem/test_heat_conduction.cpp
   LIBS shockdem_dem fmt::fmt)
 add_dependencies(test_dem shockdem)
 # Per-element kinetics and temperature (issue 3).

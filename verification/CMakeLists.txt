@@ -18,6 +18,7 @@ add_library(shockdem_verification STATIC
   transition/static_curves.cpp
   transition/transition_runs.cpp
   transition/transition_cases.cpp
+  transition/restart.cpp
 )
 target_include_directories(shockdem_verification PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shockdem_verification PUBLIC shockdem_verify shockdem_io PRIVATE shockdem_warnings)

@@ -17,6 +17,7 @@ std::vector<verify::Case> all_cases() {
     add_shock_rankine_hugoniot_cases(out);
     add_shock_validation_cases(out);
     add_transition_cases(out);
+    add_transition_restart_cases(out);
     return out;
 }
 

@@ -22,5 +22,6 @@ void add_dem_mixture_pressure_cases(std::vector<verify::Case>& out);
 void add_shock_rankine_hugoniot_cases(std::vector<verify::Case>& out);
 void add_shock_validation_cases(std::vector<verify::Case>& out);
 void add_transition_cases(std::vector<verify::Case>& out);
+void add_transition_restart_cases(std::vector<verify::Case>& out);
 
 } // namespace shockdem::verification

@@ -25,7 +25,8 @@ CLI::App& bench_command(CLI::App& app);
 void add_bench_thermo_command(CLI::App& app, CliState& state);
 void add_element_command(CLI::App& app, CliState& state);         // shockdem element (src/cli/cmd_element.cpp)
 void add_bench_kinetics_command(CLI::App& app, CliState& state);  // shockdem bench kinetics (src/cli/cmd_bench.cpp)
-void add_bench_mechanics_command(CLI::App& app, CliState& state);  // shockdem bench mechanics (src/cli/cmd_bench_mechanics.cpp)
+void add_bench_mechanics_command(CLI::App& app, CliState& state);
+void add_bench_coupled_command(CLI::App& app, CliState& state);  // shockdem bench coupled (src/cli/cmd_bench_coupled.cpp)
 void add_export_lammps_command(CLI::App& app, CliState& state);    // shockdem export-lammps-table (src/cli/cmd_export_lammps.cpp)
 
 } // namespace shockdem::cli

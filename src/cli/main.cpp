@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
     shockdem::cli::add_element_command(app, state);
     shockdem::cli::add_bench_kinetics_command(app, state);
     shockdem::cli::add_bench_mechanics_command(app, state);
+    shockdem::cli::add_bench_coupled_command(app, state);
     shockdem::cli::add_export_lammps_command(app, state);
     try {
         check_command_words(app, argc, argv);

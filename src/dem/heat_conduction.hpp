@@ -10,8 +10,8 @@
 // continuum of conductivity kappa: for a uniform gradient g along any direction, each site's three bonds
 // (angles theta, theta + 60, theta + 120) carry Q_b = G g l cos(theta_b), and the flux density
 // (1 / (A_cell h)) sum_b Q_b l cos(theta_b) = G g l^2 (3/2) / ((sqrt3/2) l^2 h) = sqrt3 G g / h = kappa g.
-// (verification `coupling.conduction` checks the decay of a temperature mode against the analytic rate of
-// this network.) The same conductance is used for contacts while they touch; the mirror wall is adiabatic.
+// (tests/dem/test_heat_conduction.cpp checks a temperature mode against this network's exact sum and Fourier's
+// law.) The same conductance is used for contacts while they touch; the mirror wall is adiabatic.
 //
 // Nothing here knows about iron: kappa comes from the material through the coupling's parameters.
 #include <cmath>

@@ -251,6 +251,7 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         res.transformed_fraction = built.coupling->transformed_fraction(sim.particles());
         res.ledger = built.coupling->ledger();
         res.coupling_timings = built.coupling->timings();
+        res.kinetics_totals = built.coupling->engine().totals();
     }
     return res;
 }

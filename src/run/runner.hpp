@@ -44,6 +44,7 @@ struct RunResult {
     double transformed_fraction = 0.0;  // mass-weighted mean lambda at the end (0 with the transition off)
     coupling::TransitionLedger ledger;  // the transition's bookkeeping at the end (zero with it off)
     coupling::TransitionTimings coupling_timings;
+    kinetics::KineticsStats kinetics_totals;
 };
 
 RunResult run_deck(const io::Deck& deck, const RunOptions& opt);

@@ -99,8 +99,36 @@ TEST_CASE("command-line overrides (--set) are validated like the file and named 
     expect_error(deck_text(), "expected key=value", {"geometry.impact_speed"});
 }
 
-TEST_CASE("the transition cannot be switched on yet", "[deck][errors]") {
-    expect_error(deck_text(), "not coupled to the mechanics yet", {"material.transition=true"});
+TEST_CASE("the [transition] keys are strict and need transition = true", "[deck][transition]") {
+    const io::Deck d = io::load_deck(kCases / "flyer_plate.toml");
+    CHECK(d.material.transition);
+    REQUIRE(d.transition.order.has_value());
+    CHECK(*d.transition.order == thermo::KineticsOrder::First);
+    CHECK_FALSE(d.transition.tau_s.has_value());  // "d_over_vm"
+    CHECK(d.transition.rtol == 1e-6);
+    const std::string f = (kCases / "flyer_plate.toml").string();
+    const io::Deck fixed = io::load_deck(f, {"transition.tau=9ns", "transition.kinetics_order=2",
+                                             "transition.thermal_conductivity=40 W/(m*K)"});
+    REQUIRE(fixed.transition.tau_s.has_value());
+    CHECK(*fixed.transition.tau_s == Approx(9e-9).epsilon(1e-12));  // unit conversion only
+    CHECK(*fixed.transition.order == thermo::KineticsOrder::Second);
+    CHECK(*fixed.transition.thermal_conductivity_W_mK == 40.0);
+    auto expect_file_error = [&](const std::vector<std::string>& sets, const std::string& fragment) {
+        try {
+            io::load_deck(f, sets);
+            FAIL("no InputError");
+        } catch (const InputError& e) {
+            CHECK_THAT(e.what(), Catch::Contains(fragment));
+        }
+    };
+    expect_file_error({"transition.kinetics_order=3"}, "transition.kinetics_order");
+    expect_file_error({"transition.tau=-9ns"}, "transition.tau");
+    expect_file_error({"transition.tau=9 m/s"}, "transition.tau");
+    expect_file_error({"transition.rtol=1"}, "transition.rtol");
+    expect_file_error({"transition.thermal_conductivity=80"}, "transition.thermal_conductivity");
+    expect_file_error({"transition.tua=9ns"}, "transition.tua");
+    expect_file_error({"material.transition=false"}, "applies to material.transition = true only");
+    expect_file_error({"material.phase=epsilon"}, "parent phase");
 }
 
 TEST_CASE("boundary and set-up combinations are checked", "[deck][errors]") {

@@ -1,0 +1,90 @@
+// shockdem bench coupled: the cost of the coupled transition. The study's flyer plate (cases/flyer_plate.toml,
+// 4926 elements) at 1000 m/s (two waves: about half the target transforms) is run twice in one call, transition
+// on and off, in memory (no files), and a third time with the transition on and conduction off to isolate the
+// heat sub-model of the pair loop. Prints particle-steps per second of both, their ratio (cost_ratio = wall time
+// on / off; target <= 2) and the share of the coupled run's time in mechanics, pressure (J + mixture EOS),
+// heat (conduction in the pair loop), kinetics (the CVODE engine) and the rest of the element update.
+#include "cli/commands.hpp"
+#include "cli/common_options.hpp"
+#include "core/error.hpp"
+#include "io/deck.hpp"
+#include "io/table.hpp"
+#include "run/runner.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+
+#ifndef SHOCKDEM_SOURCE_DIR
+#define SHOCKDEM_SOURCE_DIR "."
+#endif
+
+namespace shockdem::cli {
+namespace {
+
+struct BenchCoupledArgs {
+    FormatOption format;
+    std::string deck = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/flyer_plate.toml";
+    double speed_m_s = 1000.0;
+    std::vector<std::string> sets;
+};
+
+run::RunResult run_variant(const io::Deck& base, bool transition, bool conduction) {
+    io::Deck d = base;
+    d.material.transition = transition;
+    if (!conduction) d.transition.thermal_conductivity_W_mK = 0.0;
+    run::RunOptions opt;
+    opt.quiet = true;
+    return run::run_deck(d, opt);
+}
+
+void run(const BenchCoupledArgs& a) {
+    if (!(a.speed_m_s > 0) || !std::isfinite(a.speed_m_s)) throw InputError("--speed: must be a positive number of m/s");
+    auto sets = a.sets;
+    sets.push_back(fmt::format("geometry.impact_speed={} m/s", a.speed_m_s));
+    const io::Deck deck = io::load_deck(a.deck, sets);
+    if (!deck.material.transition)
+        throw InputError(fmt::format("{}: bench coupled needs a deck with material.transition = true", a.deck));
+    const run::RunResult off = run_variant(deck, false, true);
+    const run::RunResult on = run_variant(deck, true, true);
+    const run::RunResult cold = run_variant(deck, true, false);
+    const double ps = static_cast<double>(on.particles) * static_cast<double>(on.steps);
+    const auto& c = on.coupling_timings;
+    const double coupling_s = c.pressure_s + c.kinetics_s + c.update_s;
+    const double heat_s = std::max(0.0, on.wall_s - cold.wall_s);
+    const double mech_s = std::max(0.0, on.wall_s - coupling_s - heat_s);
+    io::Table t({"particles", "steps", "wall_on_s", "wall_off_s", "particle_steps_per_s", "mechanics_particle_steps_per_s",
+                 "cost_ratio", "share_mechanics", "share_pressure", "share_heat", "share_kinetics", "share_update",
+                 "transformed_fraction", "kinetics_integrated", "kinetics_closed_form", "kinetics_skipped"});
+    const auto& k = on.kinetics_totals;
+    t.add_row({std::to_string(on.particles), std::to_string(on.steps), io::format_number(on.wall_s, 4),
+               io::format_number(off.wall_s, 4), io::format_number(ps / on.wall_s, 4), io::format_number(ps / off.wall_s, 4),
+               io::format_number(on.wall_s / off.wall_s, 3), io::format_number(mech_s / on.wall_s, 3),
+               io::format_number(c.pressure_s / on.wall_s, 3), io::format_number(heat_s / on.wall_s, 3),
+               io::format_number(c.kinetics_s / on.wall_s, 3), io::format_number(c.update_s / on.wall_s, 3),
+               io::format_number(on.transformed_fraction, 4), std::to_string(k.integrated), std::to_string(k.closed_form),
+               std::to_string(k.skipped)});
+    a.format.notes_stream() << fmt::format(
+        "# {} at {} m/s, in memory, one thread; shares of the coupled run's wall time (output = the snapshot analysis, "
+        "inside mechanics); heat from a third run with conduction off ({:.4g} s)\n",
+        deck.file, a.speed_m_s, cold.wall_s);
+    t.print(std::cout, a.format.format());
+}
+
+} // namespace
+
+void add_bench_coupled_command(CLI::App& app, CliState& /*state*/) {
+    auto args = std::make_shared<BenchCoupledArgs>();
+    auto* c = bench_command(app).add_subcommand(
+        "coupled", "cost of the coupled transition: the flyer plate at 1000 m/s with the transition on and off.\n"
+                   "Columns: particles,steps,wall_on_s,wall_off_s,particle_steps_per_s,mechanics_particle_steps_per_s,"
+                   "cost_ratio,share_mechanics,share_pressure,share_heat,share_kinetics,share_update,...");
+    c->add_option("--deck", args->deck, "deck with the transition on (default cases/flyer_plate.toml)");
+    c->add_option("--speed", args->speed_m_s, "impact speed [m/s] (default 1000)");
+    c->add_option("--set", args->sets, "override a deck key (repeatable)")->allow_extra_args(false);
+    args->format.add_to(*c);
+    c->callback([args] { run(*args); });
+}
+
+} // namespace shockdem::cli
