@@ -41,10 +41,7 @@ void run_command(const RunArgs& a) {
                                  r.transformed_fraction, r.final.model_work, r.ledger.transformation_enthalpy_J,
                                  r.ledger.heat_conducted_J, r.ledger.heat_conducted_net_J);
     // The shock in the analysed body (the target, or the block in a wall impact), as `shockdem hugoniot` measures it.
-    analysis::ShockOptions so;
-    so.rho0_kg_m3 = r.rho0_kg_m3;
-    so.t_min_s = 0.1 * deck.run.end_time_s;
-    const analysis::ShockMeasurement m = analysis::measure_shock(r.analysed_profiles, so);
+    const analysis::ShockMeasurement m = run::measure_run_shock(deck, r);
     for (std::size_t k = 0; k < m.waves.size(); ++k)
         std::cout << fmt::format("  wave {}: Us = {:.4g} km/s, up = {:.4g} km/s, sigma_xx = {:.4g} GPa, V/V0 = {:.5f} "
                                  "({} snapshots from {:.3g} to {:.3g} us)\n",

@@ -256,4 +256,20 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     return res;
 }
 
+analysis::ShockMeasurement measure_run_shock(const io::Deck& deck, const RunResult& r) {
+    analysis::ShockOptions so;
+    so.rho0_kg_m3 = r.rho0_kg_m3;
+    so.t_min_s = 0.1 * deck.run.end_time_s;
+    return analysis::measure_shock(r.analysed_profiles, so);
+}
+
+MeasuredRun run_and_measure(const io::Deck& deck) {
+    RunOptions opt;
+    opt.quiet = true;
+    MeasuredRun m;
+    m.result = run_deck(deck, opt);
+    m.shock = measure_run_shock(deck, m.result);
+    return m;
+}
+
 } // namespace shockdem::run

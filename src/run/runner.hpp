@@ -7,6 +7,7 @@
 //   <out>/checkpoint.h5                          every checkpoint_every steps and at the end
 //   <out>/deck.toml                              the deck as run (with the --set overrides noted)
 // A run continued with restart_from is bit-identical to an uninterrupted one.
+#include "analysis/hugoniot.hpp"
 #include "analysis/profile.hpp"
 #include "coupling/transition_coupling.hpp"
 #include "dem/diagnostics.hpp"
@@ -48,6 +49,16 @@ struct RunResult {
 };
 
 RunResult run_deck(const io::Deck& deck, const RunOptions& opt);
+
+// The shock analysis every command applies to a run (`run` summary, `hugoniot`, verification): the analysed
+// body's profiles, snapshots after 10 % of end_time (the waves form and separate after impact).
+analysis::ShockMeasurement measure_run_shock(const io::Deck& deck, const RunResult& r);
+// In memory (no files, no progress): run the deck and measure its shock.
+struct MeasuredRun {
+    RunResult result;
+    analysis::ShockMeasurement shock;
+};
+MeasuredRun run_and_measure(const io::Deck& deck);
 
 // Step at which snapshot k is taken (k = 0 at step 0; the last at the final step) and the number of steps.
 std::int64_t total_steps(const io::Deck& deck, double dt);

@@ -25,16 +25,12 @@ namespace {
 std::unique_ptr<Impact> run_impact(const std::string& deck_name, double speed, std::vector<std::string> sets) {
     sets.push_back(fmt::format("geometry.impact_speed={} m/s", speed));
     const io::Deck deck = io::load_deck(std::filesystem::path(SHOCKDEM_SOURCE_DIR) / "cases" / deck_name, sets);
-    run::RunOptions opt;
-    opt.quiet = true;
-    const run::RunResult r = run::run_deck(deck, opt);
+    const run::MeasuredRun mr = run::run_and_measure(deck);
+    const run::RunResult& r = mr.result;
     auto imp = std::make_unique<Impact>();
     imp->speed_m_s = speed;
     imp->rho0 = r.rho0_kg_m3;
-    analysis::ShockOptions so;
-    so.rho0_kg_m3 = r.rho0_kg_m3;
-    so.t_min_s = 0.1 * deck.run.end_time_s;
-    imp->m = analysis::measure_shock(r.analysed_profiles, so);
+    imp->m = mr.shock;
     dem::BondLawMaterial mat;
     mat.parent = deck.material.initial_phase().eos();
     imp->law = dem::make_bond_law(run::simulation_params(deck).bond_law, mat);
