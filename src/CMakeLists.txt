@@ -93,6 +93,7 @@ target_link_libraries(shockdem_coupling PUBLIC shockdem_dem shockdem_kinetics PR
 add_library(shockdem_run STATIC
   run/build_simulation.cpp
   run/runner.cpp
+  run/parallel_runs.cpp
   run/progress.cpp
   run/convergence.cpp
 )

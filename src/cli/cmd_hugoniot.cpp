@@ -11,6 +11,7 @@
 #include "io/hdf5_file.hpp"
 #include "io/table.hpp"
 #include "numerics/brent_root.hpp"
+#include "run/parallel_runs.hpp"
 #include "run/runner.hpp"
 
 #include <algorithm>
@@ -238,12 +239,11 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
 
     const bool keep_profiles = !a.out.empty();
     std::vector<SpeedResult> results(speeds.size());
-    std::vector<std::exception_ptr> errors(speeds.size());
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> stop{false};
     std::atomic<std::size_t> finished{0};
     std::mutex log;
-    auto run_one = [&](std::size_t i) {
+    // Speeds are taken in order; after a failure no new one starts, and the error reported (the lowest failing
+    // speed) does not depend on --jobs (run::for_each_in_parallel).
+    run::for_each_in_parallel(speeds.size(), jobs, [&](std::size_t i) {
         const auto t0 = std::chrono::steady_clock::now();
         run::RunOptions opt;  // in memory: no files (no HDF5 from worker threads)
         // With several runs at once their progress lines would interleave: one line per finished speed instead.
@@ -252,10 +252,7 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
         SpeedResult& out = results[i];
         out.speed = speeds[i];
         out.rho0_kg_m3 = r.rho0_kg_m3;
-        analysis::ShockOptions so;
-        so.rho0_kg_m3 = r.rho0_kg_m3;
-        so.t_min_s = 0.1 * decks[i].run.end_time_s;
-        out.m = analysis::measure_shock(r.analysed_profiles, so);
+        out.m = run::measure_run_shock(decks[i], r);
         if (keep_profiles) out.profiles = r.analysed_profiles;
         out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::size_t done = ++finished;
@@ -264,31 +261,7 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
             std::cerr << fmt::format("hugoniot: {} m/s done ({}/{}, {:.1f} s): {} wave(s)\n", speeds[i], done,
                                      speeds.size(), out.wall_s, out.m.waves.size());
         if (!out.m.note.empty()) std::cerr << fmt::format("hugoniot: {} m/s: {}\n", speeds[i], out.m.note);
-    };
-    // Speeds are taken in order; after a failure no new one starts. Every speed below a failing one has been
-    // started, so the error reported (the lowest failing speed) does not depend on --jobs.
-    auto worker = [&] {
-        for (;;) {
-            if (stop) return;
-            const std::size_t i = next++;
-            if (i >= speeds.size()) return;
-            try {
-                run_one(i);
-            } catch (...) {
-                errors[i] = std::current_exception();
-                stop = true;
-            }
-        }
-    };
-    if (jobs <= 1) {
-        worker();
-    } else {
-        std::vector<std::thread> pool;
-        for (unsigned k = 0; k < jobs; ++k) pool.emplace_back(worker);
-        for (auto& t : pool) t.join();
-    }
-    for (const auto& e : errors)
-        if (e) std::rethrow_exception(e);
+    });
 
     std::size_t max_waves = 0;
     for (const auto& r : results) max_waves = std::max(max_waves, r.m.waves.size());

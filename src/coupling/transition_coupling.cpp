@@ -18,8 +18,7 @@ double seconds_since(clock::time_point t0) { return std::chrono::duration<double
 
 TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material, const TransitionParams& params,
                                        const dem::Particles& particles)
-    : material_(material), params_(params), parent_(material.parent.eos()), product_(material.product.eos()),
-      ids_(particles.id) {
+    : material_(material), params_(params), parent_(material.parent.eos()), product_(material.product.eos()) {
     const std::size_t n = particles.size();
     if (params.tau_s && !(*params.tau_s > 0.0 && std::isfinite(*params.tau_s)))
         throw InputError(fmt::format("transition: relaxation time {} s must be positive", *params.tau_s));
@@ -33,7 +32,7 @@ TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material,
     // The pool grows on demand; start with room for a front of a few hundred elements.
     engine_ = std::make_unique<kinetics::KineticsEngine>(std::move(model), d, params.kinetics,
                                                          std::min<std::size_t>(n, 256), 0.0);
-    engine_->set_element_ids(ids_);
+    engine_->set_element_ids(particles.id);  // the engine's messages name stable ids
     J_.assign(n, 1.0);
     p_start_.assign(n, 0.0);
     p_end_.assign(n, 0.0);

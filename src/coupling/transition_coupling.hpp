@@ -97,7 +97,6 @@ private:
     TransitionParams params_;
     thermo::MurnaghanEos parent_, product_;
     std::unique_ptr<kinetics::KineticsEngine> engine_;
-    std::vector<std::int64_t> ids_;
     // per step, reused (no allocation in advance())
     dem::VolumeRatioCalculator jcalc_;
     std::vector<double> J_, p_start_, p_end_, q_;

@@ -2,7 +2,6 @@
 
 #include "core/error.hpp"
 #include "dem/cell_list.hpp"
-#include "dem/heat_conduction.hpp"
 #include "dem/pair_kernel.hpp"
 
 #include <fmt/format.h>
@@ -30,11 +29,11 @@ struct VirialSums {
 // scattered. Template flags choose, at compile time, contacts (compression only) vs bonds, damping on/off,
 // lambda mixing on/off and the diagnostics pass (virial + energy, forces not written). Bonds read their stored
 // damping coefficient; contacts compute it from the same formula.
-// Heat: the conduction sub-model (heat_conduction.hpp) with conductance G, from the temperatures into heat_power.
+// Heat: the conduction sub-model (heat_conduction.hpp), from the temperatures into heat_power.
 template <bool CompressionOnly, bool Damped, bool Mixed, bool Diag, class Law, bool Heat = false>
 void pair_loop(const Law& law, const std::uint32_t* start, const std::uint32_t* Jn, const double* damping,
                double contact_damping_factor, double h, const Box& box, Particles& p, VirialSums* diag,
-               double uniform_radius = 0.0, double G = 0.0) {
+               double uniform_radius = 0.0, FourierConduction conduction = {}) {
     // uniform_radius > 0: every element has this radius, so l0 and 1/l0^2 are constants (no load, no division).
     const bool uniform = uniform_radius > 0.0;
     const double l0_u = 2.0 * uniform_radius, inv_l0sq_u = uniform ? 1.0 / (l0_u * l0_u) : 0.0;
@@ -105,7 +104,7 @@ void pair_loop(const Law& law, const std::uint32_t* start, const std::uint32_t* 
                     pw[j] += 0.5 * r.power;
                 }
                 if constexpr (Heat) {
-                    const double q = G * (T[j] - Ti);  // FourierConduction::heat_flow into i
+                    const double q = conduction.heat_flow(Ti, T[j]);
                     hqi += q;
                     hq[j] -= q;
                 }
@@ -163,7 +162,7 @@ Simulation::Simulation(Configuration config, const BondLawMaterial& material, co
     if (!(params.thermal_conductivity_W_mK >= 0.0) || !std::isfinite(params.thermal_conductivity_W_mK))
         throw InputError(fmt::format("simulation: thermal conductivity {} W/(m K) must be >= 0 (0 = off)",
                                      params.thermal_conductivity_W_mK));
-    conductance_ = FourierConduction::for_lattice(params.thermal_conductivity_W_mK, thickness_).conductance_W_K;
+    conduction_ = FourierConduction::for_lattice(params.thermal_conductivity_W_mK, thickness_);
     if (params.piston.enabled && (!std::isfinite(params.piston.vx) || !std::isfinite(params.piston.vy)))
         throw InputError("simulation: piston velocity must be finite");
     if (!material.product) {
@@ -420,36 +419,32 @@ void Simulation::compute_forces(bool zero) {
         std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
     }
     const bool damped = params_.damping_fraction > 0.0;
-    const bool heat = conductance_ > 0.0;
+    const bool heat = conduction_.enabled();
     if (damped) std::fill(p_.dissipated_power.begin(), p_.dissipated_power.end(), 0.0);
     if (heat) std::fill(p_.heat_power.begin(), p_.heat_power.end(), 0.0);
     // Contacts and the wall: c = fraction * 2 sqrt(k0 m_ij) = factor * sqrt(m_ij).
     const double cfac = params_.damping_fraction * 2.0 * std::sqrt(k0_);
-    const double h = thickness_, G = conductance_;
+    const double h = thickness_;
+    // Each runtime switch picks a compile-time instantiation of the loops.
+    const auto tag = [](bool on, auto&& f) { on ? f(std::true_type{}) : f(std::false_type{}); };
     std::visit(
         [&](const auto& law) {
             using LawT = std::decay_t<decltype(law)>;
-            auto run = [&](auto damped_tag, auto mixed_tag, auto heat_tag) {
-                constexpr bool D = decltype(damped_tag)::value, M = decltype(mixed_tag)::value,
-                               H = decltype(heat_tag)::value;
-                pair_loop<false, D, M, false, LawT, H>(law, bond_start_.data(), bonds_.j.data(), bonds_.damping.data(),
-                                                       cfac, h, box_, p_, nullptr, uniform_radius_, G);
-                pair_loop<true, D, M, false, LawT, H>(law, contact_start_.data(), contacts_.j.data(), nullptr, cfac, h,
-                                                      box_, p_, nullptr, 0.0, G);
-                if (params_.wall.kind == WallKind::Mirror)
-                    wall_loop<D, false>(law, contacts_.wall, params_.wall.x, h, cfac, p_, nullptr);
-            };
-            auto with_heat = [&](auto damped_tag, auto mixed_tag) {
-                if (heat) run(damped_tag, mixed_tag, std::true_type{});
-                else run(damped_tag, mixed_tag, std::false_type{});
-            };
-            if (damped) {
-                if (mixed_) with_heat(std::true_type{}, std::true_type{});
-                else with_heat(std::true_type{}, std::false_type{});
-            } else {
-                if (mixed_) with_heat(std::false_type{}, std::true_type{});
-                else with_heat(std::false_type{}, std::false_type{});
-            }
+            tag(damped, [&](auto damped_tag) {
+                tag(mixed_, [&](auto mixed_tag) {
+                    tag(heat, [&](auto heat_tag) {
+                        constexpr bool D = decltype(damped_tag)::value, M = decltype(mixed_tag)::value,
+                                       H = decltype(heat_tag)::value;
+                        pair_loop<false, D, M, false, LawT, H>(law, bond_start_.data(), bonds_.j.data(),
+                                                               bonds_.damping.data(), cfac, h, box_, p_, nullptr,
+                                                               uniform_radius_, conduction_);
+                        pair_loop<true, D, M, false, LawT, H>(law, contact_start_.data(), contacts_.j.data(), nullptr,
+                                                              cfac, h, box_, p_, nullptr, 0.0, conduction_);
+                        if (params_.wall.kind == WallKind::Mirror)
+                            wall_loop<D, false>(law, contacts_.wall, params_.wall.x, h, cfac, p_, nullptr);
+                    });
+                });
+            });
         },
         law_);
 }

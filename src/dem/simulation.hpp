@@ -33,6 +33,7 @@
 #include "dem/diagnostics.hpp"
 #include "dem/element_model.hpp"
 #include "dem/geometry/lattice.hpp"
+#include "dem/heat_conduction.hpp"
 
 #include <cstdint>
 #include <string>
@@ -162,7 +163,7 @@ private:
     std::vector<std::uint32_t> bond_start_, contact_start_;  // CSR offsets of bonds / contacts by i
     double uniform_radius_ = 0.0;  // > 0: all elements share this radius and no model can change it
     bool mixed_ = false;  // evaluate the product phase (a model is set or some lambda != 0)
-    double conductance_ = 0.0;  // FourierConduction G [W/K]; 0: off
+    FourierConduction conduction_;  // pair heat conduction; conductance 0: off
     // The lambda and radius the pair energies were last evaluated with (model work bookkeeping) and a flag per
     // element whose values the model changed in this step.
     std::vector<double> lambda_seen_, radius_seen_;

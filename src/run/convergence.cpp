@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "numerics/brent_root.hpp"
+#include "run/parallel_runs.hpp"
 #include "run/runner.hpp"
 
 #include <algorithm>
@@ -195,49 +196,27 @@ ConvergenceStudy convergence_study(const std::filesystem::path& deck_file, const
         analysis::ShockMeasurement m;
         std::size_t particles = 0;
         double dt_s = 0.0, wall_s = 0.0;
-        std::exception_ptr error;
     };
     std::vector<Outcome> out(run_sets.size());
     numerics::disable_gsl_abort();  // once, before any thread: GSL failures come back as return codes
-    std::atomic<std::size_t> next{0};
     std::size_t done = 0;
     std::mutex lock;
-    auto worker = [&] {
-        for (;;) {
-            const std::size_t i = next.fetch_add(1);
-            if (i >= decks.size()) return;
-            Outcome& o = out[i];
-            try {
-                const auto t0 = std::chrono::steady_clock::now();
-                RunOptions ro;  // in memory: no files; no per-run progress lines (they would interleave)
-                ro.quiet = true;
-                const RunResult r = run_deck(decks[i], ro);
-                analysis::ShockOptions so;
-                so.rho0_kg_m3 = r.rho0_kg_m3;
-                so.t_min_s = 0.1 * decks[i].run.end_time_s;
-                o.m = analysis::measure_shock(r.analysed_profiles, so);
-                o.particles = r.particles;
-                o.dt_s = r.dt_s;
-                o.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            } catch (...) {
-                o.error = std::current_exception();
-            }
-            std::lock_guard<std::mutex> g(lock);
-            ++done;
-            if (opt.on_run_done && !o.error) opt.on_run_done(run_res[i], done, decks.size(), o.wall_s);
-        }
-    };
-    unsigned jobs = opt.jobs ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
-    jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, decks.size()));
-    if (jobs <= 1) {
-        worker();
-    } else {
-        std::vector<std::thread> pool;
-        for (unsigned j = 0; j < jobs; ++j) pool.emplace_back(worker);
-        for (auto& t : pool) t.join();
-    }
-    for (const auto& o : out)
-        if (o.error) std::rethrow_exception(o.error);  // the first failed run in run order
+    const unsigned jobs = opt.jobs ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
+    // The first failed run in run order is rethrown (run::for_each_in_parallel).
+    for_each_in_parallel(decks.size(), jobs, [&](std::size_t i) {
+        Outcome& o = out[i];
+        const auto t0 = std::chrono::steady_clock::now();
+        RunOptions ro;  // in memory: no files; no per-run progress lines (they would interleave)
+        ro.quiet = true;
+        const RunResult r = run_deck(decks[i], ro);
+        o.m = measure_run_shock(decks[i], r);
+        o.particles = r.particles;
+        o.dt_s = r.dt_s;
+        o.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::lock_guard<std::mutex> g(lock);
+        ++done;
+        if (opt.on_run_done) opt.on_run_done(run_res[i], done, decks.size(), o.wall_s);
+    });
 
     for (auto& row : st.rows) {
         const Outcome& o = out[row.run_index];

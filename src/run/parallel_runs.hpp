@@ -1,0 +1,14 @@
+#pragma once
+// Independent runs (impact speeds, resolutions) on several threads, for `hugoniot` and `converge`.
+#include <cstddef>
+#include <functional>
+
+namespace shockdem::run {
+
+// Calls body(i) for every i in [0, n) on `jobs` threads (jobs <= 1: in the calling thread), handing out indices in
+// increasing order. Once a body throws no new index starts; when all threads have joined, the exception of the
+// lowest failing index is rethrown. Every index below a failing one has been started, so which error is reported
+// does not depend on `jobs`. The bodies must not share mutable state without their own locking.
+void for_each_in_parallel(std::size_t n, unsigned jobs, const std::function<void(std::size_t)>& body);
+
+} // namespace shockdem::run
