@@ -129,6 +129,12 @@ void read_geometry(const TomlTable& root, GeometryDeck& g) {
                                      g.width_m * 1e6, g.element_diameter_m * 1e6));
     const double speed = t.quantity("impact_speed", Dimension::Velocity);
     g.impact_speed_m_s = non_negative(t, "impact_speed", speed, "impact speed");
+    // The model's domain: the experimental Hugoniot reaches up = 3 km/s (a 6 km/s symmetric impact); well before
+    // 10 km/s the compression leaves the bond tables (s >= 0.55) and the explicit step's stability (seen: a
+    // transition run at 5 km/s ends in a CVODE failure at 5 TPa). Larger values are typing errors or overflow.
+    if (g.impact_speed_m_s > kMaxImpactSpeed_m_s)
+        throw InputError(fmt::format("{}: impact speed {} m/s is beyond the model's range (at most {} km/s)",
+                                     t.where("impact_speed"), g.impact_speed_m_s, kMaxImpactSpeed_m_s * 1e-3));
     if (g.setup == SetupKind::FlyerPlate) {
         g.flyer_length_m = required_positive(t, "flyer_length", Dimension::Length, "flyer length");
         g.target_length_m = required_positive(t, "target_length", Dimension::Length, "target length");
@@ -184,6 +190,9 @@ void read_boundary(const TomlTable& root, const GeometryDeck& g, BoundaryDeck& b
         b.piston_speed_m_s = t->quantity("piston_speed", Dimension::Velocity);
     else if (t->has("piston_speed"))
         throw InputError(fmt::format("{}: 'piston_speed' applies to left = \"piston\" only", t->where("piston_speed")));
+    if (b.left == LeftBoundary::Piston && !(std::abs(b.piston_speed_m_s) <= kMaxImpactSpeed_m_s))
+        throw InputError(fmt::format("{}: piston speed {} m/s is beyond the model's range (at most {} km/s)",
+                                     t->where("piston_speed"), b.piston_speed_m_s, kMaxImpactSpeed_m_s * 1e-3));
 }
 
 void read_run(const TomlTable& root, const GeometryDeck& g, RunDeck& r) {
@@ -212,6 +221,9 @@ void read_run(const TomlTable& root, const GeometryDeck& g, RunDeck& r) {
 }
 
 std::string read_text(const std::filesystem::path& file) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec))
+        throw InputError(fmt::format("{}: is a directory, not a deck file (e.g. cases/flyer_plate.toml)", file.string()));
     std::ifstream in(file, std::ios::binary);
     if (!in) throw InputError(fmt::format("{}: cannot open deck for reading", file.string()));
     std::ostringstream ss;

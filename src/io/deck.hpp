@@ -98,6 +98,8 @@ struct Deck {
 // Verlet stability limit of the linear triangular lattice as a Courant number c_L dt / d:
 // dt_crit = 2/omega_max, omega_max = sqrt(6 k/m), c_L = (3/(2 sqrt 2)) d sqrt(k/m) -> 3/sqrt(12).
 inline constexpr double kCourantVerletLimit = 0.8660254037844386;
+// Largest impact (or piston) speed a deck accepts [m/s] (deck.cpp says why).
+inline constexpr double kMaxImpactSpeed_m_s = 10000.0;
 
 // `overrides`: "dotted.key=value" strings from --set.
 Deck load_deck(const std::filesystem::path& file, const std::vector<std::string>& overrides = {});

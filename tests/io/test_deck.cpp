@@ -129,6 +129,13 @@ TEST_CASE("the [transition] keys are strict and need transition = true", "[deck]
     expect_file_error({"transition.tua=9ns"}, "transition.tua");
     expect_file_error({"material.transition=false"}, "applies to material.transition = true only");
     expect_file_error({"material.phase=epsilon"}, "parent phase");
+    expect_file_error({"geometry.impact_speed=1e308 m/s"}, "beyond the model's range");
+    try {
+        io::load_deck(kCases);
+        FAIL("no InputError");
+    } catch (const InputError& e) {
+        CHECK_THAT(e.what(), Catch::Contains("is a directory"));
+    }
 }
 
 TEST_CASE("boundary and set-up combinations are checked", "[deck][errors]") {
