@@ -19,6 +19,7 @@ add_library(shockdem_verification STATIC
   transition/transition_runs.cpp
   transition/transition_cases.cpp
   transition/restart.cpp
+  transition/convergence.cpp
 )
 target_include_directories(shockdem_verification PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shockdem_verification PUBLIC shockdem_verify shockdem_io PRIVATE shockdem_warnings)

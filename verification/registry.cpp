@@ -18,6 +18,7 @@ std::vector<verify::Case> all_cases() {
     add_shock_validation_cases(out);
     add_transition_cases(out);
     add_transition_restart_cases(out);
+    add_transition_convergence_cases(out);
     return out;
 }
 

@@ -23,5 +23,6 @@ void add_shock_rankine_hugoniot_cases(std::vector<verify::Case>& out);
 void add_shock_validation_cases(std::vector<verify::Case>& out);
 void add_transition_cases(std::vector<verify::Case>& out);
 void add_transition_restart_cases(std::vector<verify::Case>& out);
+void add_transition_convergence_cases(std::vector<verify::Case>& out);
 
 } // namespace shockdem::verification

@@ -52,6 +52,7 @@ KineticsEngine::KineticsEngine(ElementModel model, std::span<const double> diame
     // Second order reaches its bounds 0.001 / 0.999 in finite time: no cut-off there.
     if (model_.order() == thermo::KineticsOrder::First) completion_ = completion;
     if (settings_.max_internal_steps < 1) throw InputError("kinetics: max_internal_steps must be at least 1");
+    min_cv_ = std::min(model_.cv(0.0), model_.cv(1.0));  // c_v is linear in lambda
     const auto bracket = thermo::pressure_search_bracket(model_.material());
     p_search_lo_ = std::max(bracket.lo_Pa, kRestBandFloor_Pa);
     p_search_hi_ = bracket.hi_Pa;
@@ -197,10 +198,17 @@ KineticsStats KineticsEngine::advance(double dt_s, const StepInputs& in, BranchE
     const Band* B = band_.data();
     long skipped = 0;
     const bool prefetch = settings_.compact_solvers;
+    // Heating too small to matter is no heating: it would change dT_irr by at most 1e-9 atol_dT over the step
+    // (1e-15 K by default; a million steps of it stay three orders below the integrator's own tolerance). The
+    // heating of a body at rest is round-off of that size (velocities of ~1e-15 m/s from the forces of an
+    // unstrained lattice, conduction between temperatures one ulp apart), and without this floor every such element
+    // would take the heated closed-form path (~80 ns) instead of the skip path (~1.5 ns).
+    const double q_floor = kNegligibleHeatingFraction * settings_.atol_dT_K * min_cv_ / dt_s;
     for (std::size_t i = 0; i < n; ++i) {
         // Skip path: no heat and a valid rest band containing p at both ends of the step.
         const double p0 = P0[i], p1 = P1[i];
-        if (Q[i] == 0.0 && p0 >= B[i].lo_Pa && p0 <= B[i].hi_Pa && p1 >= B[i].lo_Pa && p1 <= B[i].hi_Pa) {
+        const double q = std::abs(Q[i]) <= q_floor ? 0.0 : Q[i];
+        if (q == 0.0 && p0 >= B[i].lo_Pa && p0 <= B[i].hi_Pa && p1 >= B[i].lo_Pa && p1 <= B[i].hi_Pa) {
             ++skipped;
             continue;
         }
@@ -211,7 +219,7 @@ KineticsStats KineticsEngine::advance(double dt_s, const StepInputs& in, BranchE
             for (std::size_t o = 0; o < h.bytes; o += kCacheLine)
                 __builtin_prefetch(reinterpret_cast<const void*>(h.lo + o));
         }
-        step_element(i, t0, t1, p0, p1, Q[i], st, events);
+        step_element(i, t0, t1, p0, p1, q, st, events);
     }
     st.skipped += skipped;
     time_ = t1;

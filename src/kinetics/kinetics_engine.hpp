@@ -73,6 +73,8 @@ public:
 // lambda and dT up to 1500 K (tests/kinetics), so each threshold is crossed once; elements in deeper tension
 // take the CVODE path every step.
 inline constexpr double kRestBandFloor_Pa = -5.0e9;
+// Heating below kNegligibleHeatingFraction * atol_dT_K of dT_irr per mechanical step is taken as none (advance()).
+inline constexpr double kNegligibleHeatingFraction = 1.0e-9;
 
 class KineticsEngine {
 public:
@@ -192,6 +194,7 @@ private:
     gsl_root_fsolver* brent_ = nullptr;
     mutable std::size_t bytes_per_solver_ = 0;  // bytes_per_transforming_element()'s cache
     std::vector<std::int64_t> ids_;  // stable element ids for messages (empty: slots)
+    double min_cv_ = 0.0;            // smallest c_v(lambda) [J/(kg K)], for the negligible-heating floor
     // visit_state's buffers for branch and bands in the archive's types.
     std::vector<std::int32_t> io_branch_;
     std::vector<double> io_band_lo_, io_band_hi_;

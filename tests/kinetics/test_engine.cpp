@@ -366,6 +366,24 @@ TEST_CASE("closed-form path: a heated frozen element gets dT = q t / c_v and nev
     CHECK(e.live_solvers() == 0);
 }
 
+TEST_CASE("negligible heating (round-off of a body at rest) takes the skip path; real heating does not",
+          "[kinetics][engine][closed_form]") {
+    const double d[2] = {d9, d9};
+    kinetics::KineticsEngine e(model(), d, {}, 1);
+    e.set_state(0, 0.3, 0.0);
+    e.set_state(1, 0.3, 0.0);
+    const double dt = 0.3 * ns;
+    // Element 0: 1e-20 W/kg (the size of the damping power of a lattice at rest), far below the floor
+    // kNegligibleHeatingFraction * atol_dT c_v / dt ~ 1.5e-3 W/kg. Element 1: 1e6 W/kg (a weak real heating).
+    const std::vector<double> p{11 * GPa, 11 * GPa}, q{1e-20, 1e6};
+    const int steps = 50;
+    for (int k = 0; k < steps; ++k) e.advance(dt, {p, p, q});
+    CHECK(e.dT_irr()[0] == 0.0);
+    CHECK(e.dT_irr()[1] == Approx(1e6 * steps * dt / e.model().cv(0.3)).epsilon(1e-13));
+    CHECK(e.totals().skipped >= steps - 1);  // element 0 after its first (band-solving) step
+    CHECK(e.totals().closed_form == steps);  // element 1 only
+}
+
 TEST_CASE("closed-form path: a transformed element (lambda = 1, forward) under heat stays off CVODE",
           "[kinetics][engine][closed_form]") {
     const double d[1] = {d9};
