@@ -170,9 +170,7 @@ double HydrostaticMurnaghanBond::energy_phase(const Coeff& c, double s) {
 double HydrostaticMurnaghanBond::energy(double s, double lam) const {
     if (lam == 0.0 || !has_product_) return energy_phase(parent_, s);
     if (!(lam < 1.0)) return energy_phase(product_, s);
-    const LambdaBracket b = bracket_lambda(lam, n_lam_);
-    const double lo = energy_node(b.k, s);
-    return b.w == 0.0 ? lo : lo + b.w * (energy_node(b.k + 1, s) - lo);
+    return interpolate_lambda(lam, n_lam_, [&](std::size_t k) { return energy_node(k, s); });
 }
 
 
@@ -291,19 +289,33 @@ class NodePressure {
 public:
     NodePressure(const BondLawMaterial& m, double lam) : m_(m), lam_(lam), V0mix_(mixture_rest_volume(m, lam)) {}
     double operator()(double a) {
-        const auto r = p_last_ ? thermo::mixture_pressure_from(m_.parent, *m_.product, a * V0mix_, lam_, *p_last_)
-                               : thermo::mixture_pressure(m_.parent, *m_.product, a * V0mix_, lam_);
+        const auto r = warm_ ? thermo::mixture_pressure_from(m_.parent, *m_.product, a * V0mix_, lam_, p_last_)
+                             : thermo::mixture_pressure(m_.parent, *m_.product, a * V0mix_, lam_);
         if (!r.converged)
             throw SolverError(fmt::format("bond law: mixture pressure did not converge at lambda {}, V/V0mix {}", lam_, a));
         p_last_ = r.p_Pa;
+        warm_ = true;
         return r.p_Pa;
     }
 
 private:
     const BondLawMaterial& m_;
     double lam_, V0mix_;
-    std::optional<double> p_last_;
+    double p_last_ = 0.0;  // the previous call's pressure, once warm_
+    bool warm_ = false;
 };
+
+// The interior nodes lam_k = k / n_lam, k = 1 .. n_lam - 1, each made by make_node from its pressure-of-ratio.
+template <class MakeNode>
+std::vector<MixtureNode> build_mixture_stack(const BondLawMaterial& m, std::size_t n_lam, MakeNode&& make_node) {
+    std::vector<MixtureNode> stack;
+    stack.reserve(n_lam - 1);
+    for (std::size_t k = 1; k < n_lam; ++k) {
+        NodePressure pk(m, static_cast<double>(k) / static_cast<double>(n_lam));
+        stack.push_back(make_node(pk));
+    }
+    return stack;
+}
 
 std::size_t stack_bytes(const std::vector<MixtureNode>& stack) {
     std::size_t n = 0;
@@ -335,15 +347,12 @@ UniaxialTabulatedBond::UniaxialTabulatedBond(const BondLawMaterial& m, const Bon
     // ~0.5 MB. Only pairs with 0 < lam < 1 touch it. Build time (test_dem "[.measure]", 2 loaded cores):
     // ~35 ms for the two pure phases, ~70 ms more for the stack (warm-started Newton per grid point).
     const Grid gm = make_grid(p.s_min, p.s_max, p.mixture_table_intervals);
-    stack_.reserve(n_lam_ - 1);
-    for (std::size_t k = 1; k < n_lam_; ++k) {
-        const double lam = static_cast<double>(k) / static_cast<double>(n_lam_);
-        NodePressure pk(m, lam);
+    stack_ = build_mixture_stack(m, n_lam_, [&](NodePressure& pk) {
         MixtureNode node;
         node.phi = CubicTable(gm.s_min, gm.s_max, calibrate(std::ref(pk), angle_deg_, gm.s_min, gm.s_max, gm.intervals));
         node.force = make_force_table(gm, [&](double s) { return node.phi.eval(s).phi; });
-        stack_.push_back(std::move(node));
-    }
+        return node;
+    });
 }
 
 std::size_t UniaxialTabulatedBond::mixture_stack_bytes() const { return stack_bytes(stack_); }
@@ -360,10 +369,7 @@ HydrostaticMurnaghanBond::HydrostaticMurnaghanBond(const BondLawMaterial& m, con
     // the force table takes p_lam at its own q nodes directly (psi = p_lam(q)/sqrt3). Memory as for Option A'.
     const Grid gm = make_grid(p.s_min, p.s_max, p.mixture_table_intervals);
     const double dsn = (gm.s_max - gm.s_min) / static_cast<double>(gm.intervals);
-    stack_.reserve(n_lam_ - 1);
-    for (std::size_t k = 1; k < n_lam_; ++k) {
-        const double lam = static_cast<double>(k) / static_cast<double>(n_lam_);
-        NodePressure pk(m, lam);
+    stack_ = build_mixture_stack(m, n_lam_, [&](NodePressure& pk) {
         std::vector<double> phi(gm.intervals + 1);
         for (std::size_t i = 0; i <= gm.intervals; ++i) {
             const double s = gm.s_min + static_cast<double>(i) * dsn;
@@ -372,16 +378,14 @@ HydrostaticMurnaghanBond::HydrostaticMurnaghanBond(const BondLawMaterial& m, con
         MixtureNode node;
         node.phi = CubicTable(gm.s_min, gm.s_max, phi);
         node.force = make_force_table(gm, [&](double s) { return s / sqrt3 * pk(s * s); });
-        stack_.push_back(std::move(node));
-    }
+        return node;
+    });
 }
 
 double UniaxialTabulatedBond::energy(double s, double lam) const {
     if (lam == 0.0 || !has_product_) return parent_.energy(s);
     if (!(lam < 1.0)) return product_.energy(s);
-    const LambdaBracket b = bracket_lambda(lam, n_lam_);
-    const double lo = table_node(b.k).energy(s);
-    return b.w == 0.0 ? lo : lo + b.w * (table_node(b.k + 1).energy(s) - lo);
+    return interpolate_lambda(lam, n_lam_, [&](std::size_t k) { return table_node(k).energy(s); });
 }
 
 double UniaxialTabulatedBond::rest_stiffness() const { return -parent_.eval(1.0).dphi_ds; }

@@ -208,6 +208,18 @@ inline LambdaBracket bracket_lambda(double lam, std::size_t n) {
     if (k >= n) k = n - 1;
     return {k, t - static_cast<double>(k)};
 }
+inline double lerp_lambda(double lo, double hi, double w) { return lo + w * (hi - lo); }
+inline BondValue lerp_lambda(const BondValue& lo, const BondValue& hi, double w) {
+    return {lerp_lambda(lo.phi, hi.phi, w), lerp_lambda(lo.dphi_ds, hi.dphi_ds, w)};
+}
+// The stack's rule for every quantity of a law (force, psi, energy): linear in lambda between the two nodes around
+// lam (0 < lam < 1 of a stack with n intervals); node(k) evaluates node k (0 the parent, n the product).
+template <class Node>
+inline auto interpolate_lambda(double lam, std::size_t n, Node&& node) {
+    const LambdaBracket b = bracket_lambda(lam, n);
+    const auto lo = node(b.k);
+    return b.w == 0.0 ? lo : lerp_lambda(lo, node(b.k + 1), b.w);
+}
 
 class HydrostaticMurnaghanBond {
 public:
@@ -215,14 +227,7 @@ public:
     BondValue eval(double s, double lam) const {
         if (lam == 0.0 || !has_product_) return eval_phase(parent_, s);
         if (!(lam < 1.0)) return eval_phase(product_, s);
-        const LambdaBracket b = bracket_lambda(lam, n_lam_);
-        BondValue v = eval_node(b.k, s);
-        if (b.w != 0.0) {
-            const BondValue w = eval_node(b.k + 1, s);
-            v.phi += b.w * (w.phi - v.phi);
-            v.dphi_ds += b.w * (w.dphi_ds - v.dphi_ds);
-        }
-        return v;
+        return interpolate_lambda(lam, n_lam_, [&](std::size_t k) { return eval_node(k, s); });
     }
     // psi(q) = phi(s)/s at q = s^2 (the force loop's form): pure phases (B0/sqrt3)[q^-beta - 1], closed form;
     // a mixture p_lam(q)/sqrt3 from the stack.
@@ -253,9 +258,7 @@ private:
     }
     double mixed_psi(double q, double lam) const {
         if (!(lam < 1.0)) return psi_phase(product_, q);
-        const LambdaBracket b = bracket_lambda(lam, n_lam_);
-        const double lo = psi_node(b.k, q);
-        return b.w == 0.0 ? lo : lo + b.w * (psi_node(b.k + 1, q) - lo);
+        return interpolate_lambda(lam, n_lam_, [&](std::size_t k) { return psi_node(k, q); });
     }
     Coeff parent_{}, product_{};
     bool has_product_ = false;
@@ -269,14 +272,7 @@ public:
     BondValue eval(double s, double lam) const {
         if (lam == 0.0 || !has_product_) return parent_.eval(s);
         if (!(lam < 1.0)) return product_.eval(s);
-        const LambdaBracket b = bracket_lambda(lam, n_lam_);
-        BondValue v = table_node(b.k).eval(s);
-        if (b.w != 0.0) {
-            const BondValue w = table_node(b.k + 1).eval(s);
-            v.phi += b.w * (w.phi - v.phi);
-            v.dphi_ds += b.w * (w.dphi_ds - v.dphi_ds);
-        }
-        return v;
+        return interpolate_lambda(lam, n_lam_, [&](std::size_t k) { return table_node(k).eval(s); });
     }
     // The force loop's entry: lam == 0 reads only the parent's full table (the hot path, as before the stack).
     double psi(double q, double lam) const {
@@ -311,9 +307,7 @@ private:
     }
     double mixed_psi(double q, double lam) const {
         if (!(lam < 1.0)) return product_force_.psi(q);
-        const LambdaBracket b = bracket_lambda(lam, n_lam_);
-        const double lo = force_node(b.k).psi(q);
-        return b.w == 0.0 ? lo : lo + b.w * (force_node(b.k + 1).psi(q) - lo);
+        return interpolate_lambda(lam, n_lam_, [&](std::size_t k) { return force_node(k).psi(q); });
     }
     CubicTable parent_, product_;
     ForceTable parent_force_, product_force_;
