@@ -12,7 +12,6 @@
 #include <cmath>
 #include <functional>
 #include <memory>
-#include <optional>
 #include <utility>
 
 namespace shockdem::dem {

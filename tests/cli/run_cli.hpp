@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -56,6 +57,15 @@ inline void expect_input_error(const std::string& args, const std::string& fragm
     CHECK(count_lines(r.err) == 1);
     CHECK_THAT(r.err, Catch::Contains(fragment));
     CHECK(r.out.empty());
+}
+
+// A fresh, empty scratch directory <tmp>/shockdem_<suite>_<pid>/<name> (per process, so parallel ctest runs of
+// different test cases do not share one).
+inline std::filesystem::path scratch_dir(const std::string& suite, const std::string& name) {
+    const auto d = std::filesystem::temp_directory_path() / ("shockdem_" + suite + "_" + std::to_string(::getpid())) / name;
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
+    return d;
 }
 
 } // namespace shockdem::test

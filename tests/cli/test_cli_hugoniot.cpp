@@ -22,13 +22,7 @@ const std::string kFlyer = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/flyer_alph
 const std::string kSmall = " --set geometry.flyer_length=500um --set geometry.target_length=1000um "
                            "--set run.end_time=0.12us --set run.snapshot_interval=10ns --quiet";
 
-std::filesystem::path scratch(const std::string& name) {
-    const auto d =
-        std::filesystem::temp_directory_path() / ("shockdem_test_cli_hugoniot_" + std::to_string(::getpid())) / name;
-    std::filesystem::remove_all(d);
-    std::filesystem::create_directories(d);
-    return d;
-}
+std::filesystem::path scratch(const std::string& name) { return shockdem::test::scratch_dir("test_cli_hugoniot", name); }
 
 std::vector<std::string> split(const std::string& line) {
     std::vector<std::string> c;

@@ -22,12 +22,7 @@ const std::string kFlyer = kSource + "/cases/flyer_alpha.toml";
 const std::string kSmall = " --set geometry.flyer_length=200um --set geometry.target_length=400um "
                            "--set run.snapshot_interval=10ns --set run.checkpoint_every=0 --quiet";
 
-std::filesystem::path scratch(const std::string& name) {
-    const auto d = std::filesystem::temp_directory_path() / ("shockdem_test_cli_run_" + std::to_string(::getpid())) / name;
-    std::filesystem::remove_all(d);
-    std::filesystem::create_directories(d);
-    return d;
-}
+std::filesystem::path scratch(const std::string& name) { return shockdem::test::scratch_dir("test_cli_run", name); }
 
 std::string write_deck(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
     const auto p = dir / name;
