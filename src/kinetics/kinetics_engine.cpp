@@ -320,9 +320,12 @@ void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, d
     // that ends inside CVODE's last internal step then costs only the interpolation and the root check on
     // [t0, t1] (which uses p of this step only). When q changes, the history beyond t0 was computed with the
     // old q: restart at t0 if CVODE had stepped past it, and land on t1 exactly (stop time) so a q that keeps
-    // changing costs no restarts.
-    const bool same_heating = !restart && ode.q_W_kg == q;
-    if (!same_heating && !restart && sol.internal_time() > t0) restart = true;
+    // changing costs no restarts. The landing follows every change of q, also the one that forced a restart:
+    // stepping past again right after it would make the next change (the damping power of a shocked element
+    // changes every step) restart again, a CVodeReInit per step (seen: 1.4 M re-inits in 1.4 M element-steps of
+    // the coupled flyer plate). A fresh history (activation, branch switch, pressure jump) may step past.
+    const bool heating_changed = !restart && ode.q_W_kg != q;
+    if (heating_changed && sol.internal_time() > t0) restart = true;
     ode.model = &model_;
     ode.branch = branch_[i];
     ode.tau_s = tau_s_[i];
@@ -332,7 +335,7 @@ void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, d
     ode.pdot_Pa_s = (p1 - p0) / (t1 - t0);
     ode.fire_max = model_.bounds().max - completion_;
     ode.fire_min = model_.bounds().min + completion_;
-    const bool past_end = settings_.step_past_end && (same_heating || restart) && !settings_.reinit_every_step;
+    const bool past_end = settings_.step_past_end && !heating_changed && !settings_.reinit_every_step;
     // Far enough never to bind (a thousand relaxation times), finite so CVODE's tstop logic stays valid.
     const double t_stop = past_end ? t1 + 1000.0 * tau_s_[i] : t1;
     if (restart || settings_.reinit_every_step) sol.restart(t0, lambda_[i], dT_irr_[i], st);

@@ -293,6 +293,36 @@ TEST_CASE("heating that changes every step is integrated exactly (no history pas
     }
 }
 
+TEST_CASE("a transforming element whose heating changes every step is not re-initialised every step",
+          "[kinetics][engine]") {
+    // The coupled DEM's common case: forward branch, q (the damping power) different at every step. CVODE lands
+    // on each step end and keeps its history: the only re-initialisations are the activation and at most one after
+    // the first change of q (the activation step may step past its end). Same lambda and dT_irr as with a stop
+    // time at every step end (which never steps past), to the integrator's tolerance.
+    const double d[1] = {d9};
+    std::vector<double> lam, dT;
+    long reinits[2] = {0, 0};
+    for (bool past : {true, false}) {
+        kinetics::KineticsSettings s;
+        s.step_past_end = past;
+        kinetics::KineticsEngine e(model(), d, s, 1);
+        const std::vector<double> p{20 * GPa};
+        for (int k = 0; k < 60; ++k) {
+            const std::vector<double> q{1e10 * (1.0 + 0.1 * (k % 7))};
+            e.advance(0.3 * ns, {p, p, q});
+        }
+        lam.push_back(e.lambda()[0]);
+        dT.push_back(e.dT_irr()[0]);
+        reinits[past ? 0 : 1] = e.totals().reinits;
+    }
+    CHECK(reinits[0] <= 2);
+    CHECK(reinits[1] <= 1);
+    // Both are CVODE solutions of the same problem at the default tolerances: their difference is bounded by the
+    // sum of local tolerances over the 60 steps, 60 (rtol |y| + atol): 1.2e-4 in lambda, 9e-5 K in dT_irr (~0.5 K).
+    CHECK(lam[0] == Approx(lam[1]).margin(1.2e-4));
+    CHECK(dT[0] == Approx(dT[1]).margin(9e-5));
+}
+
 TEST_CASE("stepping past the step end agrees with a stop time at every step end", "[kinetics][engine]") {
     const double d[1] = {d9};
     kinetics::KineticsSettings past, stop;
