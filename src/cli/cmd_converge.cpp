@@ -2,10 +2,12 @@
 // (run::convergence_study), every Hugoniot quantity per run, the changes between successive resolutions and the
 // observed order. Format and columns: docs/convergence.md.
 #include "cli/commands.hpp"
+#include "cli/common_options.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "io/table.hpp"
 #include "run/convergence.hpp"
+#include "run/runner.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -29,29 +31,10 @@ struct ConvergeArgs {
     bool quick = false, quiet = false, tau_given = false;
 };
 
-// The --quick sizes (the verification suite's CI plates): 1.5 + 2.5 mm, 0.45 us.
-const std::vector<std::string> kQuickSets = {"geometry.flyer_length=1500um", "geometry.target_length=2500um",
-                                             "run.end_time=0.45us", "run.snapshot_interval=25ns"};
-
-double parse_number(const std::string& opt, const std::string& s, const char* unit) {
-    double v = 0;
-    const auto* end = s.data() + s.size();
-    const auto r = std::from_chars(s.data(), end, v);
-    if (s.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
-        throw InputError(fmt::format("{}: '{}' is not a number{}", opt, s, unit));
-    return v;
-}
-
 std::vector<double> parse_list(const std::string& opt, const std::string& text, const char* unit) {
     if (text.empty()) throw InputError(fmt::format("{}: the list is empty", opt));
     std::vector<double> out;
-    std::size_t p = 0;
-    for (;;) {
-        const auto c = text.find(',', p);
-        out.push_back(parse_number(opt, text.substr(p, c == std::string::npos ? std::string::npos : c - p), unit));
-        if (c == std::string::npos) break;
-        p = c + 1;
-    }
+    for (const auto& field : split_fields(text, ',')) out.push_back(parse_finite_number(opt, field, unit));
     return out;
 }
 
@@ -136,7 +119,7 @@ std::string sweep_note(const run::ConvergenceStudy& st, const run::Sweep& s) {
 }
 
 void converge_command(const ConvergeArgs& a) {
-    const double speed = parse_number("--speed", a.speed, " (m/s)");
+    const double speed = parse_finite_number("--speed", a.speed, " (m/s)");
     if (!(speed > 0)) throw InputError(fmt::format("--speed: impact speed must be positive, got {} m/s", speed));
     run::ConvergenceOptions opt;
     opt.impact_speed_m_s = speed;
@@ -152,7 +135,7 @@ void converge_command(const ConvergeArgs& a) {
     opt.tau_scaled = a.tau != "fixed";
     opt.tau_fixed = a.tau != "scaled";
     opt.jobs = a.jobs;
-    if (a.quick) opt.overrides = kQuickSets;
+    if (a.quick) opt.overrides = run::quick_plate_overrides();
     opt.overrides.insert(opt.overrides.end(), a.sets.begin(), a.sets.end());
     const io::TableFormat format = io::parse_table_format(a.format);
     const bool csv = format == io::TableFormat::Csv;

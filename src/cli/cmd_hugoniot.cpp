@@ -46,11 +46,7 @@ struct HugoniotArgs {
 };
 
 double parse_speed(const std::string& s) {
-    double v = 0;
-    const auto* end = s.data() + s.size();
-    const auto r = std::from_chars(s.data(), end, v);
-    if (r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
-        throw InputError(fmt::format("--speeds: '{}' is not a number (speeds are in m/s)", s));
+    const double v = parse_finite_number("--speeds", s, " (speeds are in m/s)");
     if (v <= 0) throw InputError(fmt::format("--speeds: impact speed must be positive, got {} m/s", v));
     return v;
 }
@@ -59,14 +55,7 @@ double parse_speed(const std::string& s) {
 std::vector<double> parse_speed_list(const std::string& text) {
     std::vector<double> out;
     if (text.find(':') != std::string::npos) {
-        std::vector<std::string> parts;
-        std::size_t p = 0;
-        for (;;) {
-            const auto c = text.find(':', p);
-            parts.push_back(text.substr(p, c == std::string::npos ? std::string::npos : c - p));
-            if (c == std::string::npos) break;
-            p = c + 1;
-        }
+        const std::vector<std::string> parts = split_fields(text, ':');
         if (parts.size() != 3) throw InputError(fmt::format("--speeds: '{}': a range is from:to:step", text));
         const double a = parse_speed(parts[0]), b = parse_speed(parts[1]), s = parse_speed(parts[2]);
         if (b < a) throw InputError(fmt::format("--speeds: '{}': 'to' is below 'from'", text));
@@ -74,13 +63,7 @@ std::vector<double> parse_speed_list(const std::string& text) {
         if (n > 1000) throw InputError(fmt::format("--speeds: '{}' gives {} impacts (at most 1000)", text, n + 1));
         for (long long k = 0; k <= n; ++k) out.push_back(a + static_cast<double>(k) * s);
     } else {
-        std::size_t p = 0;
-        for (;;) {
-            const auto c = text.find(',', p);
-            out.push_back(parse_speed(text.substr(p, c == std::string::npos ? std::string::npos : c - p)));
-            if (c == std::string::npos) break;
-            p = c + 1;
-        }
+        for (const auto& field : split_fields(text, ',')) out.push_back(parse_speed(field));
     }
     return out;
 }

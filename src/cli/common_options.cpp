@@ -1,7 +1,12 @@
 #include "cli/common_options.hpp"
 
+#include "core/error.hpp"
+
+#include <charconv>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fmt/format.h>
 #include <iostream>
 
 #ifndef SHOCKDEM_SOURCE_DIR
@@ -44,6 +49,26 @@ std::string python_script_command(const std::string& script, const std::vector<s
     std::string cmd = "'" + python_interpreter() + "' '" + std::string(SHOCKDEM_SOURCE_DIR) + "/scripts/" + script + "'";
     for (const auto& a : args) cmd += " '" + a + "'";
     return cmd;
+}
+
+std::vector<std::string> split_fields(const std::string& text, char sep) {
+    std::vector<std::string> out;
+    std::size_t p = 0;
+    for (;;) {
+        const auto c = text.find(sep, p);
+        out.push_back(text.substr(p, c == std::string::npos ? std::string::npos : c - p));
+        if (c == std::string::npos) return out;
+        p = c + 1;
+    }
+}
+
+double parse_finite_number(const std::string& option, const std::string& text, const std::string& unit_note) {
+    double v = 0;
+    const auto* end = text.data() + text.size();
+    const auto r = std::from_chars(text.data(), end, v);
+    if (r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
+        throw InputError(fmt::format("{}: '{}' is not a number{}", option, text, unit_note));
+    return v;
 }
 
 } // namespace shockdem::cli

@@ -37,4 +37,9 @@ std::string python_script_command(const std::string& script, const std::vector<s
 std::string python_interpreter();
 bool python_has_matplotlib();
 
+// Command-line number lists ("200,400", "100:600:100"): the fields of `text` between `sep`, and one field as a
+// finite number, else InputError "<option>: '<text>' is not a number<unit_note>".
+std::vector<std::string> split_fields(const std::string& text, char sep);
+double parse_finite_number(const std::string& option, const std::string& text, const std::string& unit_note);
+
 } // namespace shockdem::cli

@@ -256,6 +256,11 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     return res;
 }
 
+std::vector<std::string> quick_plate_overrides() {
+    return {"geometry.flyer_length=1500um", "geometry.target_length=2500um", "run.end_time=0.45us",
+            "run.snapshot_interval=25ns"};
+}
+
 analysis::ShockMeasurement measure_run_shock(const io::Deck& deck, const RunResult& r) {
     analysis::ShockOptions so;
     so.rho0_kg_m3 = r.rho0_kg_m3;

@@ -50,6 +50,10 @@ struct RunResult {
 
 RunResult run_deck(const io::Deck& deck, const RunOptions& opt);
 
+// The CI-sized flyer plates of `verify --quick` and `converge --quick`: a 1.5 mm flyer into a 2.5 mm target to
+// 0.45 us, a snapshot every 25 ns (the `--set` overrides of the study's 6.4 mm decks).
+std::vector<std::string> quick_plate_overrides();
+
 // The shock analysis every command applies to a run (`run` summary, `hugoniot`, verification): the analysed
 // body's profiles, snapshots after 10 % of end_time (the waves form and separate after impact).
 analysis::ShockMeasurement measure_run_shock(const io::Deck& deck, const RunResult& r);

@@ -46,14 +46,7 @@ const Impact& impact(double speed, bool quick) {
     static std::map<std::pair<double, bool>, std::unique_ptr<Impact>> cache;
     auto& slot = cache[{speed, quick}];
     if (slot) return *slot;
-    std::vector<std::string> sets;
-    if (quick) {
-        sets.push_back("geometry.flyer_length=1500um");
-        sets.push_back("geometry.target_length=2500um");
-        sets.push_back("run.end_time=0.45us");
-        sets.push_back("run.snapshot_interval=25ns");
-    }
-    slot = run_impact("flyer_alpha.toml", speed, sets);
+    slot = run_impact("flyer_alpha.toml", speed, quick ? run::quick_plate_overrides() : std::vector<std::string>{});
     return *slot;
 }
 

@@ -8,6 +8,7 @@
 // 4.5 um; docs/convergence.md) and whose discretisation error transition.shock_threshold bounds; and the P2 speed
 // at the quick size, whose front fit over 0.45 us resolves it only to ~1 % (1.2 % seen between 9 and 4.5 um).
 #include "run/convergence.hpp"
+#include "run/runner.hpp"
 #include "verification/registry.hpp"
 #include "verification/transition/transition_runs.hpp"
 
@@ -20,7 +21,7 @@ namespace {
 
 void convergence(verify::CaseContext& ctx) {
     run::ConvergenceOptions opt;
-    if (ctx.quick()) opt.overrides = transition::quick_overrides();
+    if (ctx.quick()) opt.overrides = run::quick_plate_overrides();
     opt.impact_speed_m_s = 1000.0;
     opt.courants = {0.1, 0.05};
     opt.diameters_m = {9e-6, 4.5e-6};

@@ -16,16 +16,11 @@ namespace shockdem::verification::transition {
 
 std::string flyer_plate_deck() { return (std::filesystem::path(SHOCKDEM_SOURCE_DIR) / "cases" / "flyer_plate.toml").string(); }
 
-std::vector<std::string> quick_overrides() {
-    return {"geometry.flyer_length=1500um", "geometry.target_length=2500um", "run.end_time=0.45us",
-            "run.snapshot_interval=25ns"};
-}
-
 const TransitionImpact& impact(double speed, bool quick) {
     static std::map<std::pair<double, bool>, std::unique_ptr<TransitionImpact>> cache;
     auto& slot = cache[{speed, quick}];
     if (slot) return *slot;
-    std::vector<std::string> sets = quick ? quick_overrides() : std::vector<std::string>{};
+    std::vector<std::string> sets = quick ? run::quick_plate_overrides() : std::vector<std::string>{};
     sets.push_back(fmt::format("geometry.impact_speed={} m/s", speed));
     const io::Deck deck = io::load_deck(flyer_plate_deck(), sets);
     const run::MeasuredRun mr = run::run_and_measure(deck);

@@ -25,8 +25,6 @@ struct TransitionImpact {
 // quick: 1.5 mm flyer, 2.5 mm target, 0.45 us; otherwise the study's 6.4 mm plates to 1 us.
 const TransitionImpact& impact(double speed_m_s, bool quick);
 
-// The deck overrides of the quick size (also used by the restart case).
-std::vector<std::string> quick_overrides();
 std::string flyer_plate_deck();
 
 } // namespace shockdem::verification::transition
