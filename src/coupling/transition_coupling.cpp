@@ -4,9 +4,11 @@
 #include "dem/bond_law.hpp"
 #include "thermo/mixture.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 
 namespace shockdem::coupling {
 namespace {
@@ -34,6 +36,10 @@ TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material,
                                                          std::min<std::size_t>(n, 256), 0.0);
     engine_->set_element_ids(particles.id);  // the engine's messages name stable ids
     J_.assign(n, 1.0);
+    // NaN: no cached value (caches, not state: a restored run recomputes the same bits).
+    J_last_.assign(n, std::numeric_limits<double>::quiet_NaN());
+    p_J_last_.assign(n, 0.0);
+    dT_last_.assign(n, std::numeric_limits<double>::quiet_NaN());
     p_start_.assign(n, 0.0);
     p_end_.assign(n, 0.0);
     q_.assign(n, 0.0);
@@ -52,6 +58,8 @@ void TransitionCoupling::initialise(dem::Particles& p) const {
 
 void TransitionCoupling::state_restored(const dem::Particles& p) {
     engine_->state_restored();
+    std::fill(J_last_.begin(), J_last_.end(), std::numeric_limits<double>::quiet_NaN());
+    std::fill(dT_last_.begin(), dT_last_.end(), std::numeric_limits<double>::quiet_NaN());
     if (p_start_.size() != p.size())
         throw InputError(fmt::format("checkpoint: coupling/p_start has {} entries for {} elements", p_start_.size(),
                                      p.size()));
@@ -87,11 +95,21 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
     const double V0 = parent_.V0_m3_kg;
     for (std::size_t i = 0; i < n; ++i) {
         const double J = J_[i];
+        q_[i] = (p.dissipated_power[i] + p.heat_power[i]) / p.mass[i];
+        // A pure phase's pressure is a function of J alone (closed form), so an element whose J has not changed by
+        // a bit (a body at rest ahead of the shock) keeps it. Mixed elements solve every step: their Newton result
+        // depends on the warm start in the last bits.
+        const double li = p.lambda[i];
+        if (J == J_last_[i] && (li == 0.0 || li == 1.0)) {
+            p_end_[i] = p_J_last_[i];
+            continue;
+        }
         if (!(J > 0.0) || !std::isfinite(J)) fail(i, p, t1, p.pressure[i], "the element is inverted (J <= 0)");
-        const auto r = thermo::mixture_pressure_from(parent_, product_, J * V0, p.lambda[i], p.pressure[i]);
+        const auto r = thermo::mixture_pressure_from(parent_, product_, J * V0, li, p.pressure[i]);
         if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
         p_end_[i] = r.p_Pa;
-        q_[i] = (p.dissipated_power[i] + p.heat_power[i]) / p.mass[i];
+        J_last_[i] = J;
+        p_J_last_[i] = r.p_Pa;
     }
     timings_.pressure_s += seconds_since(t0);
 
@@ -105,12 +123,14 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
     const dem::BondLawMaterial bm{parent_, product_};
     const auto lam = engine_->lambda();
     const auto dT = engine_->dT_irr();
+    const auto T_end = engine_->temperature_at_end();
     const kinetics::ElementModel& model = engine_->model();
     double enthalpy = 0.0, conducted = 0.0, conducted_net = 0.0, heating = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
         double pi = p_end_[i];
         const double li = lam[i];
-        if (li != p.lambda[i]) {
+        const bool moved = li != p.lambda[i];
+        if (moved) {
             const double T = p.temperature[i];
             enthalpy += p.mass[i] * (li - p.lambda[i]) *
                         (material_.product.enthalpy(pi, T) - material_.parent.enthalpy(pi, T));
@@ -120,10 +140,15 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
             if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
             pi = r.p_Pa;
         }
+        // T = T_r(p, lambda) + dT_irr is a function of (p, lambda, dT_irr): unchanged inputs keep it; the engine
+        // already evaluated it at (p_end, lambda, dT_irr) for the elements it classified at the step end.
+        if (moved || pi != p.pressure[i] || dT[i] != dT_last_[i]) {
+            const double T = !moved && !std::isnan(T_end[i]) ? T_end[i] : model.temperature(pi, li, dT[i]);
+            if (!std::isfinite(T) || !(T > 0.0)) fail(i, p, t1, pi, "the temperature is not positive and finite");
+            p.temperature[i] = T;
+            dT_last_[i] = dT[i];
+        }
         p.pressure[i] = pi;
-        const double T = model.temperature(pi, li, dT[i]);
-        if (!std::isfinite(T) || !(T > 0.0)) fail(i, p, t1, pi, "the temperature is not positive and finite");
-        p.temperature[i] = T;
         const double hq = p.heat_power[i] * ctx.dt;
         conducted += hq > 0.0 ? hq : 0.0;
         conducted_net += hq;

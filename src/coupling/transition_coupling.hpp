@@ -100,6 +100,8 @@ private:
     // per step, reused (no allocation in advance())
     dem::VolumeRatioCalculator jcalc_;
     std::vector<double> J_, p_start_, p_end_, q_;
+    // Per-element caches of advance() (see there); NaN entries mean "none". Reset on restore.
+    std::vector<double> J_last_, p_J_last_, dT_last_;
     TransitionLedger ledger_;
     TransitionTimings timings_;
 };

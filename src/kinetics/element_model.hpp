@@ -51,6 +51,10 @@ public:
     double relaxation_time(double diameter_m) const { return diameter_m / material_.transformation_speed_m_s; }
 
     double reversible_temperature(double p_Pa, double lambda) const {
+        // A pure phase uses its own parameters (Eq. 3 with x^(1/beta) as in its Gibbs energy, so the fused
+        // driving_force below gives the same bits); a mixed element the mass-averaged ones.
+        if (lambda == 0.0) return pure_isentrope(a_, power(a_, p_Pa));
+        if (lambda == 1.0) return pure_isentrope(e_, power(e_, p_Pa));
         return thermo::mixture_isentrope_temperature(parent_, product_, p_Pa, lambda, T_initial_);
     }
     double temperature(double p_Pa, double lambda, double dT_irr_K) const {
@@ -67,6 +71,19 @@ public:
     }
     double driving_force(double p_Pa, double lambda, double dT_irr_K) const {
         return gibbs_difference(p_Pa, temperature(p_Pa, lambda, dT_irr_K));
+    }
+    // The same, also handing back the temperature it was evaluated at (callers that need both pay once). For a
+    // pure phase, T_r's x^(1/beta) is that phase's Gibbs-energy power at the same p: computed once (two pow
+    // calls instead of three).
+    double driving_force(double p_Pa, double lambda, double dT_irr_K, double& T_K) const {
+        if (lambda == 0.0 || lambda == 1.0) {
+            const double sa = power(a_, p_Pa), se = power(e_, p_Pa);
+            T_K = (lambda == 0.0 ? pure_isentrope(a_, sa) : pure_isentrope(e_, se)) + dT_irr_K;
+            const double lnT = std::log(T_K / T0_data_);
+            return gibbs(a_, p_Pa, T_K, lnT, sa) - gibbs(e_, p_Pa, T_K, lnT, se);
+        }
+        T_K = temperature(p_Pa, lambda, dT_irr_K);
+        return gibbs_difference(p_Pa, T_K);
     }
 
     Branch classify(double dG_J_kg) const {
@@ -111,9 +128,13 @@ private:
         double H0, S0, cv, gamma0, V0, B0, beta, inv_beta, pv_coefficient;  // pv = beta V0 B0 / (beta - 1)
     };
     static GibbsParameters gibbs_parameters(const thermo::Phase& ph);
-    double gibbs(const GibbsParameters& g, double p, double T, double lnT) const {
+    // x^(1/beta) with x = p / B0 + 1 (Eqs. 3, 9, 10).
+    static double power(const GibbsParameters& g, double p) { return std::pow(p / g.B0 + 1.0, g.inv_beta); }
+    // Eq. 3 for a pure phase from its power s = x^(1/beta).
+    double pure_isentrope(const GibbsParameters& g, double s) const { return T_initial_ * std::exp(g.gamma0 * (s - 1.0)); }
+    double gibbs(const GibbsParameters& g, double p, double T, double lnT) const { return gibbs(g, p, T, lnT, power(g, p)); }
+    double gibbs(const GibbsParameters& g, double p, double T, double lnT, double s) const {
         const double x = p / g.B0 + 1.0;
-        const double s = std::pow(x, g.inv_beta);
         const double H = g.H0 + g.cv * (T - T0_data_) - g.gamma0 * g.cv * T0_data_ * (s - 1.0) +
                          g.pv_coefficient * (x / s - 1.0);
         const double S = g.S0 + g.cv * lnT - g.gamma0 * g.cv * (s - 1.0);

@@ -1,6 +1,7 @@
 #include "kinetics/kinetics_engine.hpp"
 
 #include "core/error.hpp"
+#include "kinetics/branch_solution.hpp"
 #include "numerics/brent_root.hpp"
 #include "thermo/phase_boundary.hpp"
 
@@ -65,6 +66,9 @@ KineticsEngine::KineticsEngine(ElementModel model, std::span<const double> diame
         tau_s_[i] = model_.relaxation_time(diameters_m[i]);
     }
     p_last_end_.assign(n, std::numeric_limits<double>::quiet_NaN());  // NaN: classify at the first step
+    quiet_steps_.assign(n, 0);
+    dG_end_.assign(n, std::numeric_limits<double>::quiet_NaN());
+    T_end_.assign(n, std::numeric_limits<double>::quiet_NaN());
     branch_.assign(n, Branch::Frozen);
     band_.assign(n, Band{kInf, -kInf});
     solver_of_.assign(n, kNoSolver);
@@ -128,7 +132,10 @@ void KineticsEngine::release_all_solvers() {
     for (std::size_t i = 0; i < size(); ++i) release_solver(i);
 }
 
-void KineticsEngine::restart_point() { release_all_solvers(); }
+void KineticsEngine::restart_point() {
+    release_all_solvers();
+    std::fill(quiet_steps_.begin(), quiet_steps_.end(), 0);
+}
 
 void KineticsEngine::state_restored() {
     const std::size_t n = tau_s_.size();  // the element count fixed at construction (lambda_ was just read)
@@ -165,6 +172,9 @@ void KineticsEngine::state_restored() {
         branch_[i] = static_cast<Branch>(io_branch_[i]);
         band_[i] = Band{io_band_lo_[i], io_band_hi_[i]};
     }
+    std::fill(dG_end_.begin(), dG_end_.end(), std::numeric_limits<double>::quiet_NaN());
+    std::fill(T_end_.begin(), T_end_.end(), std::numeric_limits<double>::quiet_NaN());
+    std::fill(quiet_steps_.begin(), quiet_steps_.end(), 0);
     release_all_solvers();
 }
 
@@ -173,6 +183,7 @@ void KineticsEngine::set_state(std::size_t i, double lambda, double dT_irr_K) {
     dT_irr_[i] = dT_irr_K;
     band_[i] = Band{kInf, -kInf};
     p_last_end_[i] = std::numeric_limits<double>::quiet_NaN();
+    dG_end_[i] = std::numeric_limits<double>::quiet_NaN();
     release_solver(i);
 }
 
@@ -210,6 +221,7 @@ KineticsStats KineticsEngine::advance(double dt_s, const StepInputs& in, BranchE
         const double q = std::abs(Q[i]) <= q_floor ? 0.0 : Q[i];
         if (q == 0.0 && p0 >= B[i].lo_Pa && p0 <= B[i].hi_Pa && p1 >= B[i].lo_Pa && p1 <= B[i].hi_Pa) {
             ++skipped;
+            T_end_[i] = std::numeric_limits<double>::quiet_NaN();
             continue;
         }
         // Warm the cache with the live solver (if any) of the element two ahead while this one integrates:
@@ -234,6 +246,10 @@ void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0
                    fmt::format("got a non-finite input (p_start = {} Pa, p_end = {} Pa, q = {} W/kg)", p0, p1, q));
     Branch br = branch_[i];
     bool restart = false;
+    // dG at the start of the step, when the last step left it (same p, lambda, dT_irr): the exact path needs it.
+    double dG_start = p0 == p_last_end_[i] ? dG_end_[i] : std::numeric_limits<double>::quiet_NaN();
+    dG_end_[i] = std::numeric_limits<double>::quiet_NaN();
+    T_end_[i] = std::numeric_limits<double>::quiet_NaN();
     if (p0 != p_last_end_[i]) {
         // First step, or p jumped since the end of the last step: the branch is whatever dG says now.
         const double dG = model_.driving_force(p0, lambda_[i], dT_irr_[i]);
@@ -247,6 +263,7 @@ void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0
             events->on_event({i, t0, p0, lambda_[i], dT_irr_[i], br, nb, false});
         br = nb;
         restart = true;
+        dG_start = dG;
     }
     // A first-order element that enters a step within completion of the bound its branch drives to (e.g. set
     // there by set_state) is complete: its bound root function could never change sign, so it is set there now.
@@ -256,8 +273,10 @@ void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0
     const double lam = lambda_[i];
     if (model_.kinetics_at_rest(br, lam)) {
         if (q == 0.0) {
+            // Unheated: the skip band, once the element has stayed unheated for kQuietStepsBeforeBand steps.
+            if (quiet_steps_[i] < kQuietStepsBeforeBand) ++quiet_steps_[i];
             Band& b = band_[i];
-            if (!(b.lo_Pa <= b.hi_Pa)) {
+            if (quiet_steps_[i] >= kQuietStepsBeforeBand && !(b.lo_Pa <= b.hi_Pa)) {
                 b = rest_band(br, lam, dT_irr_[i], p0);
                 ++st.band_solves;
                 release_solver(i);
@@ -267,27 +286,68 @@ void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0
                 return;
             }
         } else {
-            // Closed-form path: at rest at the start (the branch carried in, which is dG's classification at p0
-            // whenever that was last classified there) and at the end, where dT_irr has grown linearly:
-            // lambda is constant in between, so d dT_irr/dt = q / c_v(lambda) is constant too. Only the end
-            // points are classified: dG(T) is not monotone at high p (S_eps - S_alpha changes sign near
-            // 25-30 GPa), so a threshold crossed and re-crossed inside one step is not seen (docs/model.md §4).
-            const double dT1 = dT_irr_[i] + q * (t1 - t0) / model_.cv(lam);
-            const double dG1 = model_.driving_force(p1, lam, dT1);
-            const Branch b1 = model_.classify(dG1);
-            if (std::isfinite(dG1) && model_.kinetics_at_rest(b1, lam)) {
-                if (b1 != br && events) events->on_event({i, t1, p1, lam, dT1, br, b1, false});
-                dT_irr_[i] = dT1;
-                branch_[i] = b1;
-                band_[i] = Band{kInf, -kInf};  // the band depends on dT_irr
-                release_solver(i);
-                ++st.closed_form;
-                return;
-            }
+            quiet_steps_[i] = 0;
         }
+        // Closed-form path: at rest at the start (the branch carried in, which is dG's classification at p0
+        // whenever that was last classified there) and at the end, where dT_irr has grown linearly:
+        // lambda is constant in between, so d dT_irr/dt = q / c_v(lambda) is constant too. Only the end
+        // points are classified: dG(T) is not monotone at high p (S_eps - S_alpha changes sign near
+        // 25-30 GPa), so a threshold crossed and re-crossed inside one step is not seen (docs/model.md §4).
+        const double dT1 = q == 0.0 ? dT_irr_[i] : dT_irr_[i] + q * (t1 - t0) / model_.cv(lam);
+        double T1 = 0.0;
+        const double dG1 = model_.driving_force(p1, lam, dT1, T1);
+        const Branch b1 = model_.classify(dG1);
+        if (std::isfinite(dG1) && model_.kinetics_at_rest(b1, lam)) {
+            if (b1 != br && events) events->on_event({i, t1, p1, lam, dT1, br, b1, false});
+            dG_end_[i] = dG1;
+            T_end_[i] = T1;
+            // The band depends on the branch and dT_irr.
+            if (q != 0.0 || b1 != br) band_[i] = Band{kInf, -kInf};
+            dT_irr_[i] = dT1;
+            branch_[i] = b1;
+            release_solver(i);
+            ++st.closed_form;
+            return;
+        }
+        band_[i] = Band{kInf, -kInf};
+        integrate(i, t0, t1, p0, p1, q, restart, st, events);
+        return;
     }
     band_[i] = Band{kInf, -kInf};
+    if (settings_.exact_branch_steps && exact_step(i, t0, t1, p0, p1, q, dG_start, st)) return;
     integrate(i, t0, t1, p0, p1, q, restart, st, events);
+}
+
+bool KineticsEngine::exact_step(std::size_t i, double t0, double t1, double p0, double p1, double q, double dG_start,
+                                KineticsStats& st) {
+    const Branch br = branch_[i];
+    const bool forward = br == Branch::Forward;
+    const double lam0 = lambda_[i], dT0 = dT_irr_[i];
+    const double c_parent = model_.cv(0.0), c_product = model_.cv(1.0);
+    const BranchState end = model_.order() == thermo::KineticsOrder::Second
+                                ? second_order_branch_solution(lam0, dT0, t1 - t0, tau_s_[i], q, c_parent, c_product, forward)
+                                : first_order_branch_solution(lam0, dT0, t1 - t0, tau_s_[i], q, c_parent, c_product, forward);
+    // The bound the branch drives to (or, first order, within completion of it) is reached inside the step: CVODE's
+    // bound root function locates it.
+    const auto& bd = model_.bounds();
+    if (forward ? end.lambda >= bd.max - completion_ : end.lambda <= bd.min + completion_) return false;
+    // The branch holds at both ends, each further inside it than dG moves over the whole step: a crossing and
+    // re-crossing inside the step would need dG to turn by more than its own chord, which a step of ~0.02 tau in a
+    // smooth p(t), T(t) does not do (the same end-point rule as the closed-form path above; docs/model.md §4).
+    const double f0 = std::isnan(dG_start) ? model_.driving_force(p0, lam0, dT0) : dG_start;
+    double T1 = 0.0;
+    const double f1 = model_.driving_force(p1, end.lambda, end.dT_irr_K, T1);
+    const double edge = forward ? model_.dG_forward() : model_.dG_reverse();
+    const double d0 = forward ? f0 - edge : edge - f0;
+    const double d1 = forward ? f1 - edge : edge - f1;
+    if (!(std::min(d0, d1) > std::abs(f1 - f0))) return false;  // also false for a NaN
+    lambda_[i] = end.lambda;
+    dT_irr_[i] = end.dT_irr_K;
+    dG_end_[i] = f1;
+    T_end_[i] = T1;
+    release_solver(i);  // its history no longer describes this element's state
+    ++st.exact;
+    return true;
 }
 
 std::int32_t KineticsEngine::grow_pool(KineticsStats& st) {

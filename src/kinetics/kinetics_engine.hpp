@@ -73,6 +73,11 @@ public:
 // lambda and dT up to 1500 K (tests/kinetics), so each threshold is crossed once; elements in deeper tension
 // take the CVODE path every step.
 inline constexpr double kRestBandFloor_Pa = -5.0e9;
+// An element at rest solves its skip band only after this many consecutive unheated steps (before that each
+// step classifies its end point, one dG evaluation): elements whose heating flickers on and off at the edge of a
+// heated region would otherwise pay a band solve (~40 dG evaluations) for every band their next heated step
+// voids (496 k solves in the coupled flyer plate at 1 per unheated step, 17 k at 32).
+inline constexpr std::uint8_t kQuietStepsBeforeBand = 32;
 // Heating below kNegligibleHeatingFraction * atol_dT_K of dT_irr per mechanical step is taken as none (advance()).
 inline constexpr double kNegligibleHeatingFraction = 1.0e-9;
 
@@ -93,6 +98,10 @@ public:
 
     std::span<const double> lambda() const { return lambda_; }
     std::span<const double> dT_irr() const { return dT_irr_; }
+    // T = T_r(p_end, lambda, dT_irr) after the last advance() for the elements whose step evaluated it (the
+    // closed-form and exact paths, which classify the step's end); NaN for the others. Saves the caller the
+    // same evaluation when lambda, and hence p_end, did not change.
+    std::span<const double> temperature_at_end() const { return T_end_; }
     std::span<const Branch> branch() const { return branch_; }
     double temperature(std::size_t i, double p_Pa) const { return model_.temperature(p_Pa, lambda_[i], dT_irr_[i]); }
 
@@ -161,6 +170,10 @@ private:
 
     void step_element(std::size_t i, double t0, double t1, double p0, double p1, double q, KineticsStats& st,
                       BranchEventSink* events);
+    // The step of an element on a moving branch in closed form, if the branch provably holds (see
+    // KineticsSettings::exact_branch_steps); false: nothing changed, integrate() takes the step.
+    bool exact_step(std::size_t i, double t0, double t1, double p0, double p1, double q, double dG_start,
+                    KineticsStats& st);
     void integrate(std::size_t i, double t0, double t1, double p0, double p1, double q, bool restart,
                    KineticsStats& st, BranchEventSink* events);
     Band rest_band(Branch b, double lambda, double dT, double p_inside);
@@ -182,6 +195,12 @@ private:
     double p_search_lo_, p_search_hi_;
 
     std::vector<double> lambda_, dT_irr_, tau_s_, p_last_end_;
+    // dG at (p_last_end_, lambda_, dT_irr_) where the last step evaluated it, NaN where not (a cache, not state:
+    // recomputing it gives the same bits, so it is not checkpointed); T_end_: see temperature_at_end().
+    std::vector<double> dG_end_, T_end_;
+    // Consecutive unheated at-rest steps, up to kQuietStepsBeforeBand (step_element). Reset at restart points and
+    // on restore, like the solver histories, so a restored run takes the same paths.
+    std::vector<std::uint8_t> quiet_steps_;
     std::vector<Branch> branch_;
     std::vector<Band> band_;
     std::vector<std::int32_t> solver_of_;

@@ -39,6 +39,12 @@ struct KineticsSettings {
     // more than the integration error already allowed. Must lie in [0, 0.5); 0 reproduces the asymptotic law
     // (and the element never leaves CVODE). Second order keeps its finite-time bounds 0.001 / 0.999.
     std::optional<double> completion;
+    // Steps on one branch in closed form (branch_solution.hpp): when an element's branch holds at both ends of a
+    // mechanical step, with a margin larger than dG's change over the step, and lambda does not reach its bound
+    // inside it, the step is the exact solution of Eq. 11 and of d dT_irr/dt = q / c_v(lambda); CVODE integrates
+    // only the steps in which a switch or a bound is located (docs/model.md §4). Off: CVODE integrates every
+    // step of a transforming element (the reference the verification suite checks the closed forms against).
+    bool exact_branch_steps = true;
 };
 
 // Counters for one call of KineticsEngine::advance (or their totals over a run).
@@ -56,6 +62,7 @@ struct KineticsStats {
     long nonlinear_failures = 0;   // CVODE Newton convergence failures (recovered by step reduction)
     long band_solves = 0;          // frozen-band pressure solves (once per element that comes to rest)
     long closed_form = 0;          // heated element-steps at rest at both ends: lambda constant, dT_irr linear
+    long exact = 0;                // element-steps on a moving branch solved in closed form (exact_branch_steps)
     long pool_growths = 0;         // CVODE solvers created because the pool had no free one
 
     KineticsStats& operator+=(const KineticsStats& o) {
@@ -72,6 +79,7 @@ struct KineticsStats {
         nonlinear_failures += o.nonlinear_failures;
         band_solves += o.band_solves;
         closed_form += o.closed_form;
+        exact += o.exact;
         pool_growths += o.pool_growths;
         return *this;
     }

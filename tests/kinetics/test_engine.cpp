@@ -30,6 +30,14 @@ const double tau9 = 9 * ns;
 
 kinetics::ElementModel model(KineticsOrder o = KineticsOrder::First) { return {test::table1_iron(), o, 300.0}; }
 
+// Every step of a transforming element through CVODE (the closed forms of exact_branch_steps off): the tests of
+// CVODE's own behaviour (history, stepping past step ends, the pool) use this.
+kinetics::KineticsSettings cvode_only() {
+    kinetics::KineticsSettings s;
+    s.exact_branch_steps = false;
+    return s;
+}
+
 // Hold one element at constant p for `steps` steps of dt; returns lambda after each step.
 [[gnu::noinline]] std::vector<double> hold(kinetics::KineticsEngine& e, double p, double dt, int steps, double q = 0.0) {
     std::vector<double> p0(e.size(), p), p1(e.size(), p), qq(e.size(), q), out;
@@ -80,13 +88,17 @@ TEST_CASE("frozen between the thresholds: lambda exactly unchanged, skip path ta
     CHECK(e.lambda()[0] == 0.3);
     CHECK(e.branch()[0] == Branch::Frozen);
     CHECK(e.totals().integrated == 0);
-    CHECK(e.totals().skipped == 50);
+    // The first kQuietStepsBeforeBand - 1 unheated steps classify their end point; then the band is solved and
+    // every further step is skipped.
+    CHECK(e.totals().closed_form == kinetics::kQuietStepsBeforeBand - 1);
+    CHECK(e.totals().skipped == 50 - (kinetics::kQuietStepsBeforeBand - 1));
+    CHECK(e.totals().band_solves == 1);
     CHECK(e.live_solvers() == 0);
 }
 
 TEST_CASE("forward at 20 GPa follows 1 - exp(-t/tau)", "[kinetics][engine][branch]") {
     const double d[1] = {d9};
-    kinetics::KineticsEngine e(model(), d, {}, 1);
+    kinetics::KineticsEngine e(model(), d, cvode_only(), 1);
     const auto l = hold(e, 20 * GPa, 0.3 * ns, 100);
     for (std::size_t k = 0; k < l.size(); ++k) {
         const double t = 0.3 * ns * static_cast<double>(k + 1);
@@ -182,8 +194,8 @@ TEST_CASE("many elements in one engine give the single-element results; only act
     kinetics::KineticsEngine bulk(model(), d, {}, n);
     for (int k = 0; k < 30; ++k) {
         const auto st = bulk.advance(0.3 * ns, {p, p, q});
-        CHECK(st.integrated == 3);
-        CHECK(st.skipped == 3);
+        CHECK(st.integrated + st.exact == 3);     // the forward ones, off CVODE once their branch is clear
+        CHECK(st.skipped + st.closed_form == 3);  // the frozen ones: no solver (a band after 32 quiet steps)
     }
     for (std::size_t i = 0; i < n; ++i) {
         const double di[1] = {d[i]};
@@ -325,7 +337,7 @@ TEST_CASE("a transforming element whose heating changes every step is not re-ini
 
 TEST_CASE("stepping past the step end agrees with a stop time at every step end", "[kinetics][engine]") {
     const double d[1] = {d9};
-    kinetics::KineticsSettings past, stop;
+    kinetics::KineticsSettings past = cvode_only(), stop = cvode_only();
     stop.step_past_end = false;
     kinetics::KineticsEngine a(model(KineticsOrder::Second), d, past, 1), b(model(KineticsOrder::Second), d, stop, 1);
     const auto la = hold(a, 20 * GPa, 0.3 * ns, 150);
@@ -410,8 +422,9 @@ TEST_CASE("negligible heating (round-off of a body at rest) takes the skip path;
     for (int k = 0; k < steps; ++k) e.advance(dt, {p, p, q});
     CHECK(e.dT_irr()[0] == 0.0);
     CHECK(e.dT_irr()[1] == Approx(1e6 * steps * dt / e.model().cv(0.3)).epsilon(1e-13));
-    CHECK(e.totals().skipped >= steps - 1);  // element 0 after its first (band-solving) step
-    CHECK(e.totals().closed_form == steps);  // element 1 only
+    // Element 0 counts as unheated: it classifies its end point for kQuietStepsBeforeBand - 1 steps, then skips.
+    CHECK(e.totals().skipped == steps - (kinetics::kQuietStepsBeforeBand - 1));
+    CHECK(e.totals().closed_form == steps + kinetics::kQuietStepsBeforeBand - 1);  // element 1 every step
 }
 
 TEST_CASE("closed-form path: a transformed element (lambda = 1, forward) under heat stays off CVODE",
@@ -522,7 +535,7 @@ TEST_CASE("pool grows on demand: capacity 1, 100 active elements, same results a
         p1[i] = p0[i];
         q[i] = i % 3 == 0 ? 1e9 : 0.0;
     }
-    kinetics::KineticsEngine small(model(), d, {}, 1), large(model(), d, {}, n);
+    kinetics::KineticsEngine small(model(), d, cvode_only(), 1), large(model(), d, cvode_only(), n);
     for (int k = 0; k < 40; ++k) {
         const auto a = small.advance(0.3 * ns, {p0, p1, q});
         const auto b = large.advance(0.3 * ns, {p0, p1, q});
