@@ -1,0 +1,294 @@
+#!/usr/bin/env python3
+"""Independent reference values for `shockdem verify`: a second implementation of the study's model.
+
+Usage:  python3 verification/reference/make_reference_table.py [OUT.csv]      (default: stdout)
+
+Nothing here comes from shockdem: the study's Table 1 numbers are typed below, every equation is written out
+again from the spec (Liu et al. 2014, Eqs. 3 and 8-11; docs/model.md for the mixture rule; spec §5 for the
+bond-law designs), integrals are done by quadrature (not closed forms) and roots by mpmath's bracketing
+solvers at 40 significant digits. The C++ cases (`basis = independent`) compare with the table this writes,
+`verification/reference/reference_table.csv`; the test `reference:table_fresh` regenerates it and fails if the
+committed file differs. Needs Debian's python3-mpmath (installed by scripts/dev.sh).
+
+Table: one value per row, `name,arg,value,unit`; `arg` is the curve abscissa (empty for a scalar). Values are
+rounded to 15 significant digits, so the file is the same for any mpmath version.
+"""
+import sys
+
+import mpmath as mp
+
+mp.mp.dps = 40
+
+COMMAND = "python3 verification/reference/make_reference_table.py verification/reference/reference_table.csv"
+
+# ---- Table 1 of the study (SI: J/kg, J/(kg K), Pa, kg/m^3), typed from the paper, not read from shockdem ----
+T0 = mp.mpf(300)
+ALPHA = dict(rho0=mp.mpf(7870), gamma0=mp.mpf("1.68"), cv=mp.mpf("441.4"), H0=mp.mpf("79.3e3"), S0=mp.mpf(489),
+             KT=mp.mpf("166e9"), beta=mp.mpf("4.25"))
+EPS = dict(rho0=mp.mpf(8280), gamma0=mp.mpf("2.24"), cv=mp.mpf("446.0"), H0=None, S0=mp.mpf(539),
+           KT=mp.mpf("139.6e9"), beta=mp.mpf("4.4"))
+for ph in (ALPHA, EPS):
+    ph["B0"] = ph["KT"] / ph["beta"]
+    ph["V0"] = 1 / ph["rho0"]
+P_EQ_STUDY = mp.mpf("11.15e9")  # Table 1 note (a): G_alpha = G_eps at 11.15 GPa, 300 K
+H0_EPS_PRINTED = mp.mpf("169e3")
+DG_F, DG_B = mp.mpf("13.40e3"), mp.mpf("-8.24e3")  # §2.3, J/kg
+P_F_STUDY, P_B_STUDY = mp.mpf("13.37e9"), mp.mpf("9.80e9")
+TAU = mp.mpf("9e-6") / mp.mpf("1e3")  # tau = d / v_m = 9 um / (1 km/s) = 9 ns (§2.3)
+LAMBDA0_FIRST, LAMBDA0_SECOND = mp.mpf(0), mp.mpf("0.001")  # Eq. 11 start values
+GPA, NS = mp.mpf("1e9"), mp.mpf("1e-9")
+
+
+# ---- Eqs. 8-10: Gibbs energy of one phase, x = p/B0 + 1 ----
+def x_of(ph, p):
+    return p / ph["B0"] + 1
+
+
+def enthalpy(ph, p, T, H0=None):
+    x, b = x_of(ph, p), ph["beta"]
+    H0 = ph["H0"] if H0 is None else H0
+    return (H0 + ph["cv"] * (T - T0) - ph["gamma0"] * ph["cv"] * T0 * (x ** (1 / b) - 1)
+            + b * ph["V0"] * ph["B0"] / (b - 1) * (x ** (1 - 1 / b) - 1))
+
+
+def entropy(ph, p, T):
+    x, b = x_of(ph, p), ph["beta"]
+    return ph["S0"] + ph["cv"] * mp.log(T / T0) - ph["gamma0"] * ph["cv"] * (x ** (1 / b) - 1)
+
+
+def gibbs(ph, p, T, H0=None):
+    return enthalpy(ph, p, T, H0) - T * entropy(ph, p, T)
+
+
+def dG(p, T, H0_eps=None):
+    """G_alpha - G_epsilon (J/kg)."""
+    return gibbs(ALPHA, p, T) - gibbs(EPS, p, T, H0_eps)
+
+
+# ---- Eq. 3: the isentrope; with the mass-average mixture rule of docs/model.md §2 ----
+def isentrope_T(ph, p, T_init=T0):
+    return T_init * mp.exp(ph["gamma0"] * (x_of(ph, p) ** (1 / ph["beta"]) - 1))
+
+
+def mixture_isentrope_T(p, lam, T_init=T0):
+    mix = {k: (1 - lam) * ALPHA[k] + lam * EPS[k] for k in ("gamma0", "B0", "beta")}
+    return T_init * mp.exp(mix["gamma0"] * ((p / mix["B0"] + 1) ** (1 / mix["beta"]) - 1))
+
+
+def root(f, lo, hi, what):
+    """Bracketed root by the Illinois method (regula falsi that halves the stale end's weight), to a bracket
+    of 1e-30 relative: our own solver, not shockdem's GSL Brent."""
+    lo, hi = mp.mpf(lo), mp.mpf(hi)
+    flo, fhi = f(lo), f(hi)
+    if flo * fhi > 0:
+        raise SystemExit(f"{what}: no sign change in [{lo}, {hi}]")
+    side = 0
+    for _ in range(1000):
+        if abs(hi - lo) <= mp.mpf(10) ** -30 * max(1, abs(lo), abs(hi)) or flo == 0 or fhi == 0:
+            break
+        x = (lo * fhi - hi * flo) / (fhi - flo)
+        fx = f(x)
+        if fx * fhi < 0:
+            lo, flo = hi, fhi
+            side = 0
+        else:
+            flo = flo / 2 if side == -1 else flo
+            side = -1
+        hi, fhi = x, fx
+    else:
+        raise SystemExit(f"{what}: no convergence")
+    return lo if abs(flo) < abs(fhi) else hi
+
+
+def pressure_root(f, what):
+    # Between 0 and 50 GPa Delta G rises monotonically (V_alpha > V_eps there): one physical root.
+    return root(f, mp.mpf(0), 50 * GPA, what)
+
+
+# ---- Murnaghan pressure and the Rayleigh-line Hugoniot of one phase from its own rest state ----
+def murnaghan_p(ph, a):
+    return ph["B0"] * (a ** (-ph["beta"]) - 1)
+
+
+def hugoniot_state(ph, up):
+    """(a = V/V0, Us, sigma) with sigma = p(a) on the Rayleigh line: p(a) (1 - a) = rho0 up^2."""
+    a = root(lambda a: murnaghan_p(ph, a) * (1 - a) - ph["rho0"] * up ** 2, mp.mpf("0.3"), 1 - mp.mpf(10) ** -30,
+             f"hugoniot {up}")
+    us = up / (1 - a)
+    return a, us, ph["rho0"] * us * up
+
+
+# ---- The flyer-geometry curves of the coupled model (spec §5, Option A' with rows along y) ----
+def sigma_eps_flyer(a):
+    """Fully transformed lattice (rest length shrunk by the radius rule) in the alpha lattice's periodic width:
+    the +-30 deg bonds map to the eps table's calibration strain a_e, sigma_xx = p_eps(a_e) a / a_e."""
+    astar = EPS["V0"] / ALPHA["V0"]
+    ae = mp.sqrt(((mp.mpf(3) / 4 * a ** 2 + mp.mpf(1) / 4) / astar - mp.mpf(1) / 4) / (mp.mpf(3) / 4))
+    return murnaghan_p(EPS, ae) * a / ae
+
+
+def rh_heat_alpha(a):
+    """Energy of the jump beyond the cold curve: sigma (V0 - V)/2 - integral_V^V0 p dV (by quadrature)."""
+    V0 = ALPHA["V0"]
+    cold = mp.quad(lambda x: murnaghan_p(ALPHA, x) * V0, [a, 1])
+    return murnaghan_p(ALPHA, a) * V0 * (1 - a) / 2 - cold
+
+
+def shock_path_T(a):
+    return isentrope_T(ALPHA, murnaghan_p(ALPHA, a)) + rh_heat_alpha(a) / ALPHA["cv"]
+
+
+# ---- Option A' (30 deg calibration) and Option A force per length, F/l, per thickness h ----
+def f_over_l_A1(s):
+    """Option A' closed form at 30 deg: a bond of length s d0 belongs to the calibration strain a with
+    s^2 = 3/4 a^2 + 1/4, and F/l = p(a) / (sqrt3 a)."""
+    a = mp.sqrt((s ** 2 - mp.mpf(1) / 4) / (mp.mpf(3) / 4))
+    return murnaghan_p(ALPHA, a) / (mp.sqrt(3) * a)
+
+
+def f_over_l_A(s):
+    return ALPHA["B0"] / mp.sqrt(3) * (s ** (-2 * ALPHA["beta"]) - 1)
+
+
+def sigma_xx_uniaxial(f_over_l, angle_deg, a):
+    """Triangular lattice (spacing d0 = 1), uniaxial strain a along x, three bond directions per site at
+    angle, angle + 60, angle + 120 deg: sigma_xx = sum_b (F/l)_b l_bx^2 / cell area."""
+    total = mp.mpf(0)
+    for k in range(3):
+        th = mp.radians(angle_deg + 60 * k)
+        lx, ly = a * mp.cos(th), mp.sin(th)
+        total += f_over_l(mp.sqrt(lx ** 2 + ly ** 2)) * lx ** 2
+    return total / (mp.sqrt(3) / 2 * a)
+
+
+def main(out):
+    rows = []
+
+    def put(name, value, unit, arg=""):
+        rows.append((name, arg, format(float(value), ".15g"), unit))
+
+    # H0(eps): G is linear in H0, so the condition gives it explicitly.
+    EPS["H0"] = dG(P_EQ_STUDY, T0, H0_eps=mp.mpf(0))
+    put("H0_epsilon", EPS["H0"] / 1e3, "J/g")
+    # Equilibrium boundary p_eq(T) and its Clausius-Clapeyron slope by implicit differentiation of dG = 0.
+    for T in range(200, 1001, 100):
+        p = pressure_root(lambda p: dG(p, T), f"p_eq({T} K)")
+        put("p_eq", p / GPA, "GPa", T)
+    for T in (300, 500, 700, 900):
+        p = pressure_root(lambda p: dG(p, T), f"p_eq({T} K)")
+        dG_dp = mp.diff(lambda q: dG(q, T), p)
+        dG_dT = mp.diff(lambda t: dG(p, t), T)
+        put("clapeyron_dT_dp", -dG_dp / dG_dT * GPA, "K/GPa", T)  # dT/dp along dG = 0
+    p169 = pressure_root(lambda p: dG(p, T0, H0_eps=H0_EPS_PRINTED), "p_eq with H0 = 169 J/g")
+    put("p_eq_300K_printed_H0", p169 / GPA, "GPa")
+    # Thresholds: dG = dG_f / dG_b at 300 K and along each phase's isentrope through 300 K (Eq. 3).
+    for tag, target in (("forward", DG_F), ("reverse", DG_B)):
+        p = pressure_root(lambda p: dG(p, T0) - target, f"{tag} 300 K")
+        put(f"p_threshold_300K_{tag}", p / GPA, "GPa")
+        for name, ph in (("alpha", ALPHA), ("epsilon", EPS)):
+            p = pressure_root(lambda p: dG(p, isentrope_T(ph, p)) - target, f"{tag} {name} isentrope")
+            put(f"p_threshold_isentrope_{name}_{tag}", p / GPA, "GPa")
+            put(f"T_threshold_isentrope_{name}_{tag}", isentrope_T(ph, p), "K")
+    put("dG_at_13.37GPa_300K", dG(P_F_STUDY, T0) / 1e3, "J/g")
+    put("dG_at_9.80GPa_300K", dG(P_B_STUDY, T0) / 1e3, "J/g")
+    put("ddG_dp_12GPa_300K", mp.diff(lambda p: dG(p, T0), 12 * GPA) * 1e3, "cm3/g")  # m^3/kg -> cm^3/g
+
+    # Eq. 11 closed forms at t/tau = 0, 0.5, ..., 10 (tau = 9 ns, first order from 0, second from 0.001).
+    put("tau_d9um", TAU / NS, "ns")
+    for k in range(21):
+        s = mp.mpf(k) / 2
+        put("eq11_first_lambda", 1 - (1 - LAMBDA0_FIRST) * mp.exp(-s), "-", format(float(s), "g"))
+        put("eq11_second_lambda", 1 / (1 + (1 - LAMBDA0_SECOND) / LAMBDA0_SECOND * mp.exp(-s)), "-", format(float(s), "g"))
+
+    # The load-unload ramp of kinetics.ramp, first order, T from the mixture isentrope (no heating):
+    # p = 5 GPa + 0.5 GPa/ns t to 16 GPa, then down at 0.5 GPa/ns to 0.
+    p0, rate, peak = 5 * GPA, mp.mpf("0.5") * GPA / NS, 16 * GPA
+    t_peak = (peak - p0) / rate
+    t_stop = t_peak + peak / rate
+    p_of_t = lambda t: p0 + rate * t if t <= t_peak else peak - rate * (t - t_peak)
+    put("ramp_p0", p0 / GPA, "GPa")
+    put("ramp_rate", rate / (GPA / NS), "GPa/ns")
+    put("ramp_peak", peak / GPA, "GPa")
+    t_on = root(lambda t: dG(p_of_t(t), isentrope_T(ALPHA, p_of_t(t))) - DG_F, mp.mpf(0), t_peak, "ramp onset")
+    lam = lambda t: 1 - mp.exp(-(t - t_on) / TAU)
+    g_end = lambda t, l: dG(p_of_t(t), mixture_isentrope_T(p_of_t(t), l)) - DG_F
+    t_end = root(lambda t: g_end(t, lam(t)), t_peak, t_stop, "ramp forward end")
+    lam_end = lam(t_end)
+    g_rev = lambda t, l: dG(p_of_t(t), mixture_isentrope_T(p_of_t(t), l)) - DG_B
+    t_rev = root(lambda t: g_rev(t, lam_end), t_end, t_stop, "ramp reverse onset")
+    # Sensitivities to an integration error e in lambda (the integrated lambda = closed form + e near t_end):
+    # the end event moves by dt_end/de, the frozen lambda by 1 + lambda' dt_end/de, the reverse onset by
+    # (dt_rev/dlambda)(dlambda_end/de).
+    dt_end_de = -mp.diff(lambda l: g_end(t_end, l), lam_end) / mp.diff(lambda t: g_end(t, lam(t)), t_end)
+    dlam_end_de = 1 + mp.diff(lam, t_end) * dt_end_de
+    dt_rev_dlam = -mp.diff(lambda l: g_rev(t_rev, l), lam_end) / mp.diff(lambda t: g_rev(t, lam_end), t_rev)
+    put("ramp_onset_time", t_on / NS, "ns")
+    put("ramp_onset_pressure", p_of_t(t_on) / GPA, "GPa")
+    put("ramp_forward_end_time", t_end / NS, "ns")
+    put("ramp_lambda_at_forward_end", lam_end, "-")
+    put("ramp_reverse_onset_time", t_rev / NS, "ns")
+    put("ramp_dt_end_de", dt_end_de / NS, "ns")
+    put("ramp_dlambda_end_de", dlam_end_de, "-")
+    put("ramp_dt_rev_de", dt_rev_dlam * dlam_end_de / NS, "ns")
+
+    # Rayleigh-line Hugoniots of the alpha and epsilon Murnaghan EOS from their own rest states.
+    for name, ph in (("alpha", ALPHA), ("epsilon", EPS)):
+        for k in range(1, 601):
+            up = mp.mpf(k) * 5  # m/s, 5 ... 3000
+            a, us, sigma = hugoniot_state(ph, up)
+            put(f"hugoniot_{name}_us", us / 1e3, "km/s", format(float(up / 1e3), "g"))
+
+    # The coupled model's shock threshold on the alpha Hugoniot (Eq. 3 + Rankine-Hugoniot heat), the two-jump
+    # state at u = 500 m/s (a 1000 m/s symmetric impact) and the overdrive (Rayleigh line through P1 meets the
+    # transformed lattice's curve in the flyer geometry).
+    a1 = root(lambda a: dG(murnaghan_p(ALPHA, a), shock_path_T(a)) - DG_F, mp.mpf("0.85"), mp.mpf("0.999"),
+              "shock threshold")
+    s1 = murnaghan_p(ALPHA, a1)
+    u1 = mp.sqrt(s1 * (1 - a1) / ALPHA["rho0"])
+    put("shock_threshold_sigma", s1 / GPA, "GPa")
+    put("shock_threshold_v_over_v0", a1, "-")
+    put("shock_threshold_T", shock_path_T(a1), "K")
+    put("shock_threshold_heat", rh_heat_alpha(a1) / 1e3, "J/g")
+    put("shock_threshold_up", u1, "m/s")
+    put("shock_threshold_us", u1 / (1 - a1) / 1e3, "km/s")
+    u2 = mp.mpf(500)
+    rhs = ALPHA["rho0"] * (u2 - u1) ** 2
+    a2 = root(lambda a: (sigma_eps_flyer(a) - s1) * (a1 - a) - rhs, mp.mpf("0.6"), a1 - mp.mpf("1e-9"), "two-jump")
+    U = (u2 - u1) / (a1 - a2)
+    put("two_jump_u500_sigma", sigma_eps_flyer(a2) / GPA, "GPa")
+    put("two_jump_u500_v_over_v0", a2, "-")
+    put("two_jump_u500_us2_lab", (u1 + U * a1) / 1e3, "km/s")
+    slope = s1 / (1 - a1)
+    ao = root(lambda a: sigma_eps_flyer(a) - slope * (1 - a), mp.mpf("0.55"), a1 - mp.mpf("1e-6"), "overdrive")
+    so = sigma_eps_flyer(ao)
+    put("overdrive_sigma", so / GPA, "GPa")
+    put("overdrive_v_over_v0", ao, "-")
+    put("overdrive_impact_speed", 2 * mp.sqrt(so * (1 - ao) / ALPHA["rho0"]), "m/s")
+
+    # Lattice designs (spec §5): Option A' calibrated at 30 deg, loaded at 0 deg (a bond along x); Option A in
+    # uniaxial strain at 30 deg.
+    for a in ("0.93", "0.90", "0.85"):
+        s0 = sigma_xx_uniaxial(f_over_l_A1, 0, mp.mpf(a))
+        s30 = sigma_xx_uniaxial(f_over_l_A1, 30, mp.mpf(a))
+        put("A1_sigma_xx_0deg", s0 / GPA, "GPa", a)
+        put("A1_sigma_xx_30deg", s30 / GPA, "GPa", a)
+    a = mp.mpf("0.93")
+    put("A_uniaxial_over_p", sigma_xx_uniaxial(f_over_l_A, 30, a) / murnaghan_p(ALPHA, a), "-", "0.93")
+
+    out.write("# Independent reference values for `shockdem verify` (Liu et al. 2014, Table 1 typed in; mpmath at "
+              "40 digits, rounded to 15).\n")
+    out.write(f"# Made by: {COMMAND}\n")
+    out.write("# Do not edit: regenerate with the command above (the test reference:table_fresh checks it).\n")
+    out.write("name,arg,value,unit\n")
+    for r in rows:
+        out.write(",".join(str(c) for c in r) + "\n")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) > 2:
+        raise SystemExit(__doc__)
+    if len(sys.argv) == 2:
+        with open(sys.argv[1], "w", encoding="utf-8") as f:
+            main(f)
+    else:
+        main(sys.stdout)
