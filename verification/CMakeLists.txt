@@ -1,7 +1,9 @@
-# Verification cases: each file registers cases that compare shockdem against an independent reference.
+# Verification cases: each file registers cases whose rows compare shockdem with a reference of a stated basis.
 add_library(shockdem_verification STATIC
   registry.cpp
   study_material.cpp
+  reference/reference_table.cpp
+  thermo/table1_check.cpp
   thermo/reference_enthalpy.cpp
   thermo/phase_boundary.cpp
   thermo/thresholds.cpp
@@ -12,6 +14,7 @@ add_library(shockdem_verification STATIC
   shock/shock_runs.cpp
   shock/rankine_hugoniot.cpp
   shock/validation.cpp
+  shock/transition_predictions.cpp
   kinetics/closed_form.cpp
   kinetics/ramp.cpp
   kinetics/temperature.cpp

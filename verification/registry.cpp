@@ -4,6 +4,7 @@ namespace shockdem::verification {
 
 std::vector<verify::Case> all_cases() {
     std::vector<verify::Case> out;
+    add_thermo_table1_cases(out);
     add_thermo_reference_enthalpy_cases(out);
     add_thermo_phase_boundary_cases(out);
     add_thermo_threshold_cases(out);
@@ -16,6 +17,7 @@ std::vector<verify::Case> all_cases() {
     add_dem_mixture_pressure_cases(out);
     add_shock_rankine_hugoniot_cases(out);
     add_shock_validation_cases(out);
+    add_shock_transition_prediction_cases(out);
     add_transition_cases(out);
     add_transition_restart_cases(out);
     add_transition_convergence_cases(out);

@@ -9,6 +9,7 @@ namespace shockdem::verification {
 std::vector<verify::Case> all_cases();
 
 // One function per file of cases; registry.cpp calls them in order.
+void add_thermo_table1_cases(std::vector<verify::Case>& out);
 void add_thermo_reference_enthalpy_cases(std::vector<verify::Case>& out);
 void add_thermo_phase_boundary_cases(std::vector<verify::Case>& out);
 void add_thermo_threshold_cases(std::vector<verify::Case>& out);
@@ -21,6 +22,7 @@ void add_dem_static_cases(std::vector<verify::Case>& out);
 void add_dem_mixture_pressure_cases(std::vector<verify::Case>& out);
 void add_shock_rankine_hugoniot_cases(std::vector<verify::Case>& out);
 void add_shock_validation_cases(std::vector<verify::Case>& out);
+void add_shock_transition_prediction_cases(std::vector<verify::Case>& out);
 void add_transition_cases(std::vector<verify::Case>& out);
 void add_transition_restart_cases(std::vector<verify::Case>& out);
 void add_transition_convergence_cases(std::vector<verify::Case>& out);

@@ -52,8 +52,7 @@ void run_verify(const VerifyArgs& a, CliState& state) {
         print_human(run);
     }
     std::ostream& summary = a.format == "csv" ? std::cerr : std::cout;
-    summary << fmt::format("\nverify: {} cases; {} PASS, {} FAIL, {} REPORT\n", run.cases.size(), run.passed, run.failed,
-                           run.reported);
+    summary << "\nverify: " << run.summary_line() << '\n';
     if (!a.report_dir.empty()) {
         const auto figures = io::write_verification_report(a.report_dir, run);
         if (!figures.empty()) {
@@ -73,7 +72,8 @@ void run_verify(const VerifyArgs& a, CliState& state) {
 void add_verify_command(CLI::App& app, CliState& state) {
     auto args = std::make_shared<VerifyArgs>();
     auto* c = app.add_subcommand("verify", "run the verification suite: one row per check (id, quantity, measured, "
-                                           "reference, tolerance, unit, PASS/FAIL/REPORT); exit 1 if any check fails");
+                                           "reference, tolerance, unit, PASS/FAIL/REPORT, basis); exit 1 if any check "
+                                           "fails");
     c->add_flag("--quick", args->quick, "smaller sizes for the expensive cases (CI)");
     c->add_option("--only", args->only, "run only cases whose id contains one of these comma-separated patterns");
     c->add_option("--report", args->report_dir, "also write CSV, JSON, figures (PNG) and report.md to this directory");

@@ -21,18 +21,18 @@ nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 } // namespace
 
 std::vector<std::string> verification_columns(bool machine) {
-    if (machine) return {"id", "quantity", "measured", "reference", "tolerance", "tolerance_kind", "unit", "verdict"};
-    return {"id", "quantity", "measured", "reference", "tolerance", "unit", "verdict"};
+    if (machine) return {"id", "quantity", "measured", "reference", "tolerance", "tolerance_kind", "unit", "verdict", "basis"};
+    return {"id", "quantity", "measured", "reference", "tolerance", "unit", "verdict", "basis"};
 }
 
 std::vector<std::string> verification_cells(const verify::CheckRow& r, bool machine) {
     if (!machine)
         return {r.id, r.quantity, format_number(r.measured, 7), format_number(r.reference, 7), verify::format_tolerance(r),
-                r.unit, verify::verdict_name(r.verdict)};
+                r.unit, verify::verdict_name(r.verdict), verify::basis_name(r.basis)};
     const bool report = r.verdict == verify::Verdict::Report;
     return {r.id, r.quantity, fmt::format("{}", r.measured), fmt::format("{}", r.reference),
             report ? "" : fmt::format("{}", r.tolerance.value), report ? "" : (r.tolerance.relative ? "relative" : "absolute"),
-            r.unit, verify::verdict_name(r.verdict)};
+            r.unit, verify::verdict_name(r.verdict), verify::basis_name(r.basis)};
 }
 
 Table verification_csv_table(const verify::RunSummary& run) {
@@ -60,7 +60,15 @@ std::vector<std::filesystem::path> write_verification_report(const std::filesyst
     }
     {   // results.json
         nlohmann::json j;
-        j["summary"] = {{"passed", run.passed}, {"failed", run.failed}, {"reported", run.reported}};
+        nlohmann::json by;
+        for (std::size_t b = 0; b < verify::kBasisCount; ++b)
+            if (run.passed_by_basis[b] > 0) by[verify::basis_name(static_cast<verify::Basis>(b))] = run.passed_by_basis[b];
+        j["summary"] = {{"passed", run.passed},
+                        {"validation_passed", run.validation_passed()},
+                        {"consistency_passed", run.passed_with(verify::Basis::Consistency)},
+                        {"passed_by_basis", by},
+                        {"failed", run.failed},
+                        {"reported", run.reported}};
         for (const auto& c : run.cases) {
             nlohmann::json jc{{"id", c.info.id}, {"title", c.info.title}, {"seconds", c.seconds}};
             for (const auto& r : c.rows)
@@ -69,27 +77,41 @@ std::vector<std::filesystem::path> write_verification_report(const std::filesyst
                                       {"tolerance", r.verdict == verify::Verdict::Report ? nlohmann::json(nullptr)
                                                                                          : nlohmann::json(r.tolerance.value)},
                                       {"tolerance_relative", r.tolerance.relative}, {"unit", r.unit},
-                                      {"verdict", verify::verdict_name(r.verdict)}, {"note", r.note}});
+                                      {"verdict", verify::verdict_name(r.verdict)},
+                                      {"basis", verify::basis_name(r.basis)}, {"note", r.note}});
             j["cases"].push_back(jc);
         }
         open_out(dir / "results.json") << j.dump(2) << '\n';
     }
     std::vector<std::filesystem::path> figure_files;
     std::ofstream md = open_out(dir / "report.md");
-    md << "# shockdem verification report\n\n"
-       << fmt::format("{} PASS, {} FAIL, {} REPORT. REPORT rows show a statement of the study next to what its "
-                      "equations give; they neither pass nor fail.\n\n",
-                      run.passed, run.failed, run.reported);
-    for (const auto& c : run.cases) {
-        md << "## " << c.info.id << " — " << c.info.title << "\n\n"
-           << "| id | quantity | measured | reference | tolerance | unit | verdict |\n|---|---|---|---|---|---|---|\n";
-        for (const auto& r : c.rows) {
-            auto cells = verification_cells(r);
+    md << "# shockdem verification report\n\n" << run.summary_line() << ".\n\n"
+       << "Every row names its basis (docs/verification.md): analytic, independent (verification/reference/), "
+          "conservation, convergence and experiment rows are validation; consistency rows (round trips, identities, "
+          "calibration targets) are regression guards and are not; study rows (REPORT) show a statement of the study "
+          "next to what its equations give and neither pass nor fail.\n\n";
+    // The rows grouped by basis, validation first.
+    md << "## Rows by basis\n\n";
+    for (std::size_t b = 0; b < verify::kBasisCount; ++b) {
+        const auto basis = static_cast<verify::Basis>(b);
+        std::vector<const verify::CheckRow*> rows;
+        for (const auto& c : run.cases)
+            for (const auto& r : c.rows)
+                if (r.basis == basis) rows.push_back(&r);
+        if (rows.empty()) continue;
+        md << "### " << verify::basis_name(basis) << " (" << rows.size() << " rows)\n\n"
+           << "| id | quantity | measured | reference | tolerance | unit | verdict | basis |\n"
+              "|---|---|---|---|---|---|---|---|\n";
+        for (const auto* r : rows) {
             md << "|";
-            for (const auto& s : cells) md << ' ' << s << " |";
+            for (const auto& cell : verification_cells(*r)) md << ' ' << cell << " |";
             md << '\n';
         }
         md << '\n';
+    }
+    md << "## Cases\n\n";
+    for (const auto& c : run.cases) {
+        md << "### " << c.info.id << " — " << c.info.title << "\n\n";
         for (const auto& r : c.rows)
             if (!r.note.empty()) md << "- `" << r.id << "`: " << r.note << '\n';
         md << '\n';

@@ -1,12 +1,13 @@
 #pragma once
-// The verification harness: a case computes measured values and compares each with an independent
-// reference (analytic, conservation law, or published data with its source).
+// The verification harness: a case computes measured values and compares each with a reference; every row
+// says what that reference is (its basis, docs/verification.md "What a row is checked against").
 //
 // Verdicts:
 //   PASS/FAIL - |measured - reference| <= tolerance (absolute, or relative to |reference|); the tolerance is
-//               justified where the check is written.
-//   REPORT    - a statement of the study compared and shown with both numbers; it cannot pass or fail
-//               (e.g. the study's value is not what its own equations give). The note says what follows.
+//               fixed a priori and justified where the check is written.
+//   REPORT    - a statement of the study (or an experiment the model is not expected to match) shown next to
+//               what the model gives, with the deviation in %; it cannot pass or fail. Basis `study`, always.
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
@@ -15,6 +16,25 @@ namespace shockdem::verify {
 
 enum class Verdict { Pass, Fail, Report };
 const char* verdict_name(Verdict v);
+
+// What a PASS/FAIL row's reference is. Validation: analytic .. experiment. Consistency rows (round trips,
+// identities, a design checked against its own calibration target, bit identity) are regression guards,
+// counted apart and never summarised as validation. Study: the REPORT rows. None: a case that could not run
+// (its one FAIL row carries the error).
+enum class Basis {
+    Analytic,      // a closed form derived and typed in the case
+    Independent,   // the second implementation, verification/reference/ (Python, mpmath)
+    Conservation,  // a conservation law (mass, momentum, energy) or a symmetry
+    Convergence,   // an observed order against the scheme's order, or a finer run
+    Experiment,    // measured data with its source, within a stated expected tolerance
+    Consistency,   // round trip, identity, calibration target: not validation
+    Study,         // REPORT: a statement of the study next to what its equations give
+    None,          // the case raised an error or recorded nothing
+};
+inline constexpr std::size_t kBasisCount = 8;
+const char* basis_name(Basis b);
+inline constexpr Basis kValidationBases[] = {Basis::Analytic, Basis::Independent, Basis::Conservation,
+                                             Basis::Convergence, Basis::Experiment};
 
 struct Tolerance {
     double value = 0.0;
@@ -32,6 +52,7 @@ struct CheckRow {
     Tolerance tolerance;
     std::string unit;
     Verdict verdict = Verdict::Report;
+    Basis basis = Basis::Study;
     std::string note;      // source of the reference, or what a REPORT row means
 };
 
@@ -63,10 +84,10 @@ public:
     CaseContext(std::string case_id, bool quick) : case_id_(std::move(case_id)), quick_(quick) {}
     bool quick() const { return quick_; }
 
-    // PASS if |measured - reference| <= tolerance, else FAIL.
-    void check(const std::string& id, const std::string& quantity, double measured, double reference, Tolerance tol,
-               const std::string& unit, const std::string& note = "");
-    // A study statement compared and shown, neither passing nor failing.
+    // PASS if |measured - reference| <= tolerance, else FAIL; `basis` says what the reference is.
+    void check(Basis basis, const std::string& id, const std::string& quantity, double measured, double reference,
+               Tolerance tol, const std::string& unit, const std::string& note = "");
+    // A study statement compared and shown, neither passing nor failing (basis `study`).
     void report(const std::string& id, const std::string& quantity, double measured, double study_value,
                 const std::string& unit, const std::string& note);
     void figure(Figure f) { figures_.push_back(std::move(f)); }
@@ -75,7 +96,11 @@ public:
     const std::vector<CheckRow>& rows() const { return rows_; }
     const std::vector<Figure>& figures() const { return figures_; }
     const std::vector<DataTable>& tables() const { return tables_; }
-    void fail_with_error(const std::string& message);  // a case that threw: one FAIL row with the message
+    // A case that threw: one FAIL row with the message (basis None: nothing was compared).
+    void fail_with_error(const std::string& message);
+    // A reference the case needs is missing or unreadable (e.g. the experimental data file): one FAIL row with
+    // the basis the comparison would have had, so the missing comparison turns the suite red.
+    void fail_missing_reference(Basis basis, const std::string& id, const std::string& message);
 
 private:
     std::string case_id_;

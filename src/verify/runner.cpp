@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <exception>
+#include <fmt/format.h>
 #include <sstream>
 
 namespace shockdem::verify {
@@ -34,13 +35,30 @@ RunSummary run_cases(const std::vector<Case>& cases, bool quick, const std::stri
         const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         CaseResult r{c, ctx.rows(), ctx.figures(), ctx.tables(), secs};
         for (const auto& row : r.rows) {
-            if (row.verdict == Verdict::Pass) ++s.passed;
+            if (row.verdict == Verdict::Pass) {
+                ++s.passed;
+                ++s.passed_by_basis[static_cast<std::size_t>(row.basis)];
+            }
             else if (row.verdict == Verdict::Fail) ++s.failed;
             else ++s.reported;
         }
         s.cases.push_back(std::move(r));
     }
     return s;
+}
+
+int RunSummary::validation_passed() const {
+    int n = 0;
+    for (Basis b : kValidationBases) n += passed_with(b);
+    return n;
+}
+
+std::string RunSummary::summary_line() const {
+    std::string by;
+    for (Basis b : kValidationBases) by += fmt::format("{}{} {}", by.empty() ? "" : ", ", basis_name(b), passed_with(b));
+    return fmt::format("{} cases; {} validation PASS ({}); {} consistency PASS (round trips, identities, calibration "
+                       "targets: regression guards, not validation); {} FAIL; {} REPORT (study)",
+                       cases.size(), validation_passed(), by, passed_with(Basis::Consistency), failed, reported);
 }
 
 } // namespace shockdem::verify

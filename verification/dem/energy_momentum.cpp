@@ -9,6 +9,7 @@
 namespace shockdem::verification {
 namespace {
 
+using verify::Basis;
 using verify::Tolerance;
 using namespace dem_cases;
 
@@ -35,12 +36,12 @@ void run_energy(verify::CaseContext& ctx) {
     // The stiffest lattice mode has omega_max dt = 2 C / 0.866 = 0.23 at C = 0.1; velocity Verlet's energy error for
     // a mode is bounded by ~(omega dt)^2 / 8 of its energy, and the stiffest modes hold a small share of the impact
     // energy, so 1e-3 of the impact energy is a bound the scheme must meet (not a fitted number).
-    ctx.check("drift_C0.1", "max |E - E0| / K0 over 1e4 steps, damping off, Courant 0.1", e1, 0.0, Tolerance::absolute(1e-3),
+    ctx.check(Basis::Conservation, "drift_C0.1", "max |E - E0| / K0 over 1e4 steps, damping off, Courant 0.1", e1, 0.0, Tolerance::absolute(1e-3),
               "-", "velocity Verlet, flyer impact at 500 m/s, " + std::to_string(6 * cols) + " elements");
     const double order = std::log2(e1 / e2);
     // Second order in dt; the max-norm of an oscillating error sampled at discrete times and the non-smooth
     // onset of compression-only contacts perturb the ratio, so +-0.3 on the order.
-    ctx.check("order", "observed order of the energy error (Courant 0.1 vs 0.05, same physical time)", order, 2.0,
+    ctx.check(Basis::Convergence, "order", "observed order of the energy error (Courant 0.1 vs 0.05, same physical time)", order, 2.0,
               Tolerance::absolute(0.3), "-", "velocity Verlet is second order");
 }
 
@@ -54,9 +55,9 @@ void run_momentum(verify::CaseContext& ctx) {
     const auto t1 = sim.totals();
     // Every pair force is applied as +f / -f, so the momentum changes only by round-off: each step adds
     // ~eps * sum|f_i| dt, a random walk; over 1e4 steps that stays below 1e-11 |p0| (measured ~1e-14).
-    ctx.check("px", "|px(end) - px(0)| / |px(0)| after 1e4 steps of an impact", std::abs(t1.px - t0.px) / std::abs(t0.px),
+    ctx.check(Basis::Conservation, "px", "|px(end) - px(0)| / |px(0)| after 1e4 steps of an impact", std::abs(t1.px - t0.px) / std::abs(t0.px),
               0.0, Tolerance::absolute(1e-11), "-", "pair forces equal and opposite");
-    ctx.check("py", "|py(end)| / |px(0)|", std::abs(t1.py) / std::abs(t0.px), 0.0, Tolerance::absolute(1e-11), "-",
+    ctx.check(Basis::Conservation, "py", "|py(end)| / |px(0)|", std::abs(t1.py) / std::abs(t0.px), 0.0, Tolerance::absolute(1e-11), "-",
               "no transverse momentum initially");
 }
 

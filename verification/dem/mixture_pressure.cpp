@@ -1,10 +1,11 @@
 // dem.mixture_pressure: mechanics and thermodynamics agree on the pressure for every epsilon mass fraction
-// lambda (spec §1 req. 2 and 3). A perfect lattice of mixture lambda (every pair at lam = lambda, rest length
+// lambda (spec §1 req. 2 and 3). The lambda stack of the bond law is built to meet this target, so every row
+// here is a design checked against its own calibration target (basis consistency). A perfect lattice of mixture lambda (every pair at lam = lambda, rest length
 // from dem::rest_radius_ratio), strained uniaxially along x from ITS OWN rest state to the specific volume
 // V = (V/V0alpha) V0alpha, has sigma_xx (lattice sum through the pair kernel, dem/lattice_response.hpp) equal to
 // the mixture pressure p_mix(V, lambda) of the common-pressure mixture (1 - lambda) V_alpha(p) + lambda V_eps(p)
 // = V, in the bond law's calibration orientation. The reference is solved here with its own Brent root finder
-// on Murnaghan volumes typed from Table 1 (not thermo::mixture_pressure, not the bond law). Off-node lambdas
+// on Murnaghan volumes typed from Table 1 (verification/table1.hpp; not thermo::mixture_pressure, not the bond law). Off-node lambdas
 // (0.1, 0.3, 0.6) test the law's interpolation between its lambda tables.
 // Also: each lambda lattice at rest is stress free and at zero mixture pressure; and (REPORT) what the study's
 // Eq. 12 radius would give instead.
@@ -14,6 +15,7 @@
 #include "thermo/mixture.hpp"
 #include "verification/dem/dem_cases_common.hpp"
 #include "verification/registry.hpp"
+#include "verification/table1.hpp"
 
 #include <fmt/format.h>
 
@@ -23,25 +25,19 @@
 namespace shockdem::verification {
 namespace {
 
+using verify::Basis;
 using verify::Tolerance;
 using namespace dem_cases;
 constexpr double GPa = 1e9;
 
-// Table 1 of the study, typed in (independent of the material file; a check row below confirms they agree).
-struct Murnaghan {
-    double rho0, KT, beta;
-    double V0() const { return 1.0 / rho0; }
-    double B0() const { return KT / beta; }
-    double volume(double p) const { return V0() * std::pow(1.0 + p / B0(), -1.0 / beta); }
-};
-constexpr Murnaghan alpha_t1{7870.0, 166e9, 4.25};
-constexpr Murnaghan epsilon_t1{8280.0, 139.6e9, 4.4};
+using table1::alpha;
+using table1::epsilon;
 
 // p with (1 - lam) V_alpha(p) + lam V_eps(p) = V (mass fractions at a common pressure), by bracketed Brent.
 double reference_mixture_pressure(double V, double lam) {
-    const auto f = [&](double p) { return (1.0 - lam) * alpha_t1.volume(p) + lam * epsilon_t1.volume(p) - V; };
+    const auto f = [&](double p) { return (1.0 - lam) * alpha.volume(p) + lam * epsilon.volume(p) - V; };
     // From deep tension (-0.9 of the smaller B0: both volumes finite, ~1.7 V0) to 300 GPa: brackets every V here.
-    const double lo = -0.9 * std::min(alpha_t1.B0(), epsilon_t1.B0()), hi = 300e9;
+    const double lo = -0.9 * std::min(alpha.B0(), epsilon.B0()), hi = 300e9;
     const auto root = numerics::brent_root(f, lo, hi, {1e-4, 1e-14, 300});
     if (!root) throw SolverError(fmt::format("dem.mixture_pressure: V = {} not bracketed", V));
     return *root;
@@ -49,12 +45,7 @@ double reference_mixture_pressure(double V, double lam) {
 
 void run_mixture_pressure(verify::CaseContext& ctx) {
     const auto m = iron_bond_material();
-    // The typed Table 1 data must be the shipped material's (else the comparison below means nothing).
-    ctx.check("table1_V0_epsilon", "epsilon V0 typed from Table 1 vs the material file", m.product->V0_m3_kg,
-              epsilon_t1.V0(), Tolerance::relative_to_reference(1e-12), "m^3/kg", "Table 1: rho0 = 8280 kg/m^3");
-    ctx.check("table1_B0_epsilon", "epsilon B0 typed from Table 1 vs the material file", m.product->B0_Pa / GPa,
-              epsilon_t1.B0() / GPa, Tolerance::relative_to_reference(1e-12), "GPa", "Table 1: K_T / beta = 139.6 / 4.4");
-    const double V0a = alpha_t1.V0();
+    const double V0a = alpha.V0();
     // 0.5 % is the requirement, the same bar as the pure phases' calibration (spec §1 req. 1); by
     // construction the agreement is the law's lambda interpolation error (<= 6e-6 at 30 deg, <= 3e-5 at 0 deg,
     // bond_law.hpp BondLawParams). Where the
@@ -69,7 +60,7 @@ void run_mixture_pressure(verify::CaseContext& ctx) {
             for (double v : {1.0, 0.9, 0.8}) {
                 const auto st = dem::uniaxial_lattice_stress_from_rest(law, m, angle, v, lam);
                 const double ref = reference_mixture_pressure(v * V0a, lam);
-                ctx.check(fmt::format("A1_{:.0f}deg_lam{:.2f}_V{:.2f}", angle, lam, v),
+                ctx.check(Basis::Consistency, fmt::format("A1_{:.0f}deg_lam{:.2f}_V{:.2f}", angle, lam, v),
                           fmt::format("Option A' ({:.0f} deg), lambda = {:.2f}, uniaxial from its rest state to V/V0alpha = "
                                       "{:.2f}: sigma_xx",
                                       angle, lam, v),
@@ -84,7 +75,7 @@ void run_mixture_pressure(verify::CaseContext& ctx) {
         for (double v : {0.9, 0.8}) {
             const double c = dem::rest_radius_ratio(m, lam), f = std::sqrt(v);
             const auto st = dem::homogeneous_lattice_stress(lawA, 30.0, f, 0.0, 0.0, f, lam, c);
-            ctx.check(fmt::format("A_iso_lam{:.2f}_V{:.2f}", lam, v),
+            ctx.check(Basis::Consistency, fmt::format("A_iso_lam{:.2f}_V{:.2f}", lam, v),
                       fmt::format("Option A, lambda = {:.2f}, isotropic to V/V0alpha = {:.2f}: mean stress", lam, v),
                       0.5 * (st.sxx + st.syy) / GPa, reference_mixture_pressure(v * V0a, lam) / GPa, rel, "GPa",
                       "p_mix (Brent, Table 1)");
@@ -96,12 +87,12 @@ void run_mixture_pressure(verify::CaseContext& ctx) {
     for (double lam : lambdas) {
         const double c = dem::rest_radius_ratio(m, lam);
         const auto st = dem::uniaxial_lattice_stress_from_rest(law30, m, 30.0, c * c, lam);
-        ctx.check(fmt::format("rest_sxx_lam{:.2f}", lam), fmt::format("lambda = {:.2f} lattice at rest: sigma_xx", lam),
+        ctx.check(Basis::Consistency, fmt::format("rest_sxx_lam{:.2f}", lam), fmt::format("lambda = {:.2f} lattice at rest: sigma_xx", lam),
                   st.sxx / GPa, 0.0, abs0, "GPa", "all bonds at their rest length");
-        ctx.check(fmt::format("rest_syy_lam{:.2f}", lam), fmt::format("lambda = {:.2f} lattice at rest: sigma_yy", lam),
+        ctx.check(Basis::Consistency, fmt::format("rest_syy_lam{:.2f}", lam), fmt::format("lambda = {:.2f} lattice at rest: sigma_yy", lam),
                   st.syy / GPa, 0.0, abs0, "GPa", "all bonds at their rest length");
         const auto pr = thermo::mixture_pressure(m.parent, *m.product, st.J * m.parent.V0_m3_kg, lam);
-        ctx.check(fmt::format("rest_pmix_lam{:.2f}", lam),
+        ctx.check(Basis::Consistency, fmt::format("rest_pmix_lam{:.2f}", lam),
                   fmt::format("lambda = {:.2f} lattice at rest: mixture pressure at its J", lam), pr.p_Pa / GPa, 0.0, abs0,
                   "GPa", "rest area = V0mix(lambda) / V0alpha, the mixture's zero-pressure volume");
     }

@@ -2,9 +2,13 @@
 //   Option A, isotropic compression: mean stress = Murnaghan p(V/V0);
 //   Option A', uniaxial strain in its calibration orientation (30 deg: perpendicular to close-packed rows, the
 //   study's flyer; 0 deg: along a row): sigma_xx = p(V/V0); and the element pressure from J equals sigma_xx.
-// dem.anisotropy: sigma_xx vs lattice orientation at finite uniaxial strain for Option A' (REPORT rows, spec §5).
+// These rows check each law against its own calibration target (basis consistency: the design holds, not
+// validation). dem.anisotropy: sigma_xx vs lattice orientation at finite uniaxial strain for Option A'
+// (calibrated at 30 deg, loaded at 0 deg) and Option A in uniaxial strain, against the same lattice sums done by
+// the independent implementation from the laws' closed-form designs (verification/reference/).
 #include "dem/lattice_response.hpp"
 #include "verification/dem/dem_cases_common.hpp"
+#include "verification/reference/reference_table.hpp"
 #include "verification/registry.hpp"
 
 #include <fmt/format.h>
@@ -15,6 +19,7 @@
 namespace shockdem::verification {
 namespace {
 
+using verify::Basis;
 using verify::Tolerance;
 using namespace dem_cases;
 constexpr double sqrt3 = 1.7320508075688772;
@@ -60,18 +65,18 @@ void run_static(verify::CaseContext& ctx) {
     for (double a : {0.9, 0.8, 0.7}) {
         const double p = eos.pressure_at_ratio(a) / GPa;
         const auto iso = deformed_block(law(dem::BondLawKind::HydrostaticMurnaghan), 30.0, false, std::sqrt(a), std::sqrt(a));
-        ctx.check(fmt::format("A_isotropic_{:.2f}", a), fmt::format("Option A, isotropic V/V0 = {:.2f}: mean stress", a),
+        ctx.check(Basis::Consistency, fmt::format("A_isotropic_{:.2f}", a), fmt::format("Option A, isotropic V/V0 = {:.2f}: mean stress", a),
                   0.5 * (iso.sxx + iso.syy) / GPa, p, tol, "GPa", "Murnaghan p = B0[(V0/V)^beta - 1], alpha");
         const auto u30 = deformed_block(law(dem::BondLawKind::UniaxialTabulated, 30.0), 30.0, true, a, 1.0);
-        ctx.check(fmt::format("A1_uniaxial30_{:.2f}", a),
+        ctx.check(Basis::Consistency, fmt::format("A1_uniaxial30_{:.2f}", a),
                   fmt::format("Option A' (30 deg), uniaxial V/V0 = {:.2f} perpendicular to rows: sigma_xx", a), u30.sxx / GPa,
                   p, tol, "GPa", "Murnaghan p(V/V0), alpha");
         const auto u0 = deformed_block(law(dem::BondLawKind::UniaxialTabulated, 0.0), 0.0, true, a, 1.0);
-        ctx.check(fmt::format("A1_uniaxial0_{:.2f}", a),
+        ctx.check(Basis::Consistency, fmt::format("A1_uniaxial0_{:.2f}", a),
                   fmt::format("Option A' (0 deg), uniaxial V/V0 = {:.2f} along a row: sigma_xx", a), u0.sxx / GPa, p, tol,
                   "GPa", "Murnaghan p(V/V0), alpha");
         // Element pressure from J through the EOS equals sigma_xx in the 1D case (spec §1 req. 3).
-        ctx.check(fmt::format("p_from_J_{:.2f}", a), fmt::format("element pressure from J vs sigma_xx, V/V0 = {:.2f}", a),
+        ctx.check(Basis::Consistency, fmt::format("p_from_J_{:.2f}", a), fmt::format("element pressure from J vs sigma_xx, V/V0 = {:.2f}", a),
                   u30.p_from_J / GPa, u30.sxx / GPa, tol, "GPa", "p_i = p_EOS(J_i V0) (diagnostics.hpp)");
     }
 }
@@ -91,24 +96,29 @@ void run_anisotropy(verify::CaseContext& ctx) {
         t.rows.push_back(row);
     }
     ctx.table(t);
-    // spec §5 states the 0 vs 30 deg difference of sigma_xx as ~6-9 % at 0.93, ~14 % at 0.90, ~25-30 % at 0.85.
-    const double spec_mid[] = {7.5, 14.0, 27.5};
+    // The spline tables reproduce their closed-form design to ~3e-10 of the stress (bond_law.hpp, node tables); in
+    // the anisotropy in % that is ~1e-7 points. 1e-4 points (1e-6 of the stress ratio) is far above it.
     const char* spec_text[] = {"6-9 %", "14 %", "25-30 %"};
+    const char* arg[] = {"0.93", "0.90", "0.85"};
     for (int k = 0; k < 3; ++k) {
         const double a = ratios[k];
         const double s0 = dem::uniaxial_lattice_stress(lawA1, 0.0, a).sxx, s30 = dem::uniaxial_lattice_stress(lawA1, 30.0, a).sxx;
-        ctx.report(fmt::format("A1_0_vs_30_{:.2f}", a),
-                   fmt::format("Option A': |sigma_xx(0 deg) / sigma_xx(30 deg) - 1| at V/V0 = {:.2f}", a),
-                   100.0 * std::abs(s0 / s30 - 1.0), spec_mid[k], "%",
-                   fmt::format("spec §5 states {}; a nearest-neighbour central-force lattice is anisotropic at finite "
-                               "strain (sigma_xx(0) = {:.3f} GPa, sigma_xx(30) = {:.3f} GPa)",
-                               spec_text[k], s0 / GPa, s30 / GPa));
+        const double ref = 100.0 * std::abs(reference::value_at("A1_sigma_xx_0deg", a) / reference::value_at("A1_sigma_xx_30deg", a) - 1.0);
+        ctx.check(Basis::Independent, fmt::format("A1_0_vs_30_{}", arg[k]),
+                  fmt::format("Option A': |sigma_xx(0 deg) / sigma_xx(30 deg) - 1| at V/V0 = {:.2f}", a),
+                  100.0 * std::abs(s0 / s30 - 1.0), ref, Tolerance::absolute(1e-4), "%",
+                  fmt::format("lattice sum of the 30 deg closed-form design loaded at 0 deg, mpmath (sigma_xx(0) = {:.4f} "
+                              "GPa); spec §5 expects {} (a nearest-neighbour central-force lattice is anisotropic at finite "
+                              "strain); the code's sigma_xx(0) = {:.4f}, sigma_xx(30) = {:.4f} GPa",
+                              reference::value_at("A1_sigma_xx_0deg", a), spec_text[k], s0 / GPa, s30 / GPa));
     }
     const double a = 0.93;
     const double p = m.parent.pressure_at_ratio(a);
-    ctx.report("A_uniaxial_over_p_0.93", "Option A: sigma_xx / p in uniaxial strain at V/V0 = 0.93 (30 deg)",
-               dem::uniaxial_lattice_stress(lawA, 30.0, a).sxx / p, 1.5, "-",
-               "spec §5: Option A's uniaxial stress is ~1.5 p (P-wave modulus 1.5 K), so its Hugoniot is too stiff");
+    ctx.check(Basis::Independent, "A_uniaxial_over_p_0.93", "Option A: sigma_xx / p in uniaxial strain at V/V0 = 0.93 (30 deg)",
+              dem::uniaxial_lattice_stress(lawA, 30.0, a).sxx / p, reference::value_at("A_uniaxial_over_p", a),
+              Tolerance::relative_to_reference(1e-6), "-",
+              "lattice sum of F(r) = (h r/sqrt3) B0 [(r0/r)^(2 beta) - 1], mpmath; spec §5: ~1.5 (P-wave modulus 1.5 K), "
+              "so Option A's Hugoniot is too stiff");
 }
 
 } // namespace

@@ -1,9 +1,12 @@
 // dem.wave_speed: a small-amplitude longitudinal wave driven by a piston into a periodic strip, at lattice
 // angles 0 (along a bond) and 30 deg (perpendicular to close-packed rows), against the analytic long-wave speed
-// of the triangular lattice c_L = sqrt(9 k0 d^2 / (8 m)) (bond_law.hpp), which for Option A' is sqrt(K/rho0).
+// of Option A' by design, c_L = sqrt(K_T / rho0) with Table 1 typed (verification/table1.hpp): sigma_xx = p at small
+// uniaxial strain means a longitudinal modulus K_T. (cL_formula: the law's own lattice formula
+// c_L = sqrt(9 k0 d^2 / (8 m)) (bond_law.hpp) agrees with that design target - a consistency row.)
 #include "verification/dem/dem_cases_common.hpp"
 #include "analysis/fronts.hpp"
 #include "verification/registry.hpp"
+#include "verification/table1.hpp"
 
 #include <fmt/format.h>
 
@@ -14,6 +17,7 @@
 namespace shockdem::verification {
 namespace {
 
+using verify::Basis;
 using verify::Tolerance;
 using namespace dem_cases;
 constexpr double sqrt3 = 1.7320508075688772;
@@ -39,7 +43,10 @@ double front_position(const dem::Particles& p, double pitch, double x0, double h
     return front;
 }
 
-double measured_speed(double angle, std::size_t length_pitches, const dem::BondLaw& law_for_cl, double& c_analytic) {
+// c_L of Option A' from Table 1 as typed: sqrt(166 GPa / 7870 kg/m^3) = 4592.7 m/s.
+double design_wave_speed() { return std::sqrt(table1::alpha.KT / table1::alpha.rho0); }
+
+double measured_speed(double angle, std::size_t length_pitches) {
     const double d = 9e-6, up = 1.0;  // 1 m/s: u_p / c_L ~ 2e-4, nonlinear speed shift ~ 1.3 u_p / c ~ 3e-4
     const double pitch = angle == 0.0 ? d : 0.5 * sqrt3 * d;
     const double height = angle == 0.0 ? 2 * sqrt3 * d : 3 * d;  // >= 2 d: no pair bonds through two images
@@ -58,8 +65,7 @@ double measured_speed(double angle, std::size_t length_pitches, const dem::BondL
     sp.bond_law = law(dem::BondLawKind::UniaxialTabulated);
     sp.piston = {true, 9, up, 0.0};
     dem::Simulation sim(std::move(c), iron_bond_material(), sp);
-    c_analytic = dem::lattice_wave_speed(law_for_cl, rho0_alpha());
-    const double L = r.length, transit = L / c_analytic;
+    const double L = r.length, transit = L / design_wave_speed();
     // Fit the front position over [0.25, 0.8] of the transit time (away from the piston's start-up transient and
     // the far free end).
     std::vector<double> ts, xs;
@@ -78,18 +84,18 @@ void run(verify::CaseContext& ctx) {
     const std::size_t n = ctx.quick() ? 600 : 2000;
     const auto lawA1 = dem::make_bond_law(law(dem::BondLawKind::UniaxialTabulated), iron_bond_material());
     for (double angle : {0.0, 30.0}) {
-        double c = 0.0;
-        const double v = measured_speed(angle, n, lawA1, c);
+        const double v = measured_speed(angle, n);
         // The half-amplitude point of a dispersive step front travels at the long-wave speed; its spread grows
         // like t^(1/3) symmetrically, the linear fit removes the start-up offset, and the 1 m/s amplitude shifts
         // the speed by ~3e-4. 0.5 % covers these plus the bin interpolation (a fraction of d over > 400 d).
-        ctx.check(fmt::format("cL_{:.0f}deg", angle),
-                  fmt::format("front speed of a 1 m/s piston wave at lattice angle {:.0f} deg (Option A')", angle), v, c,
-                  Tolerance::relative_to_reference(5e-3), "m/s", "analytic c_L = sqrt(9 k0 d^2/(8 m)) = sqrt(K/rho0)");
+        ctx.check(Basis::Analytic, fmt::format("cL_{:.0f}deg", angle),
+                  fmt::format("front speed of a 1 m/s piston wave at lattice angle {:.0f} deg (Option A')", angle), v,
+                  design_wave_speed(), Tolerance::relative_to_reference(5e-3), "m/s",
+                  "c_L = sqrt(K_T / rho0), Table 1 typed (Option A' design: longitudinal modulus K_T)");
     }
-    ctx.check("cL_formula", "analytic c_L of Option A' vs sqrt(K_T/rho0)", dem::lattice_wave_speed(lawA1, rho0_alpha()),
-              std::sqrt(study_iron().material.parent.data().KT_Pa / rho0_alpha()), Tolerance::relative_to_reference(1e-8),
-              "m/s", "sigma_xx = p at small strain means a longitudinal modulus K_T (spline error ~1e-10)");
+    ctx.check(Basis::Consistency, "cL_formula", "lattice c_L of the Option A' table vs its design target sqrt(K_T/rho0)",
+              dem::lattice_wave_speed(lawA1, rho0_alpha()), design_wave_speed(), Tolerance::relative_to_reference(1e-8), "m/s",
+              "the law's calibration target (spline error ~1e-10)");
 }
 
 } // namespace

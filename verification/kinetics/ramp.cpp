@@ -1,14 +1,16 @@
-// kinetics.ramp: branch switching times found by CVODE root finding vs roots of dG(p(t), T(t)) = threshold
-// solved independently with GSL (Brent), for a load-unload ramp from T0 = 300 K:
+// kinetics.ramp: branch switching times found by CVODE root finding vs the independent implementation
+// (verification/reference/make_reference_table.py: Eqs. 3 and 8-10, the mass-average mixture rule of
+// docs/model.md §2 and the first-order closed form of Eq. 11, with its own root finder), for a load-unload ramp
+// from T0 = 300 K:
 //   p(t) = 5 GPa + 0.5 GPa/ns t up to 16 GPa (t = 22 ns), then down at 0.5 GPa/ns to 0 GPa (t = 54 ns).
 // First-order kinetics, d = 9 um (tau = 9 ns), default tolerances. Three switches:
-//   onset   frozen -> forward, lambda = 0:   dG(p, T_r,alpha(p)) = dG_f (thermo::threshold_pressure_isentrope)
-//   end     forward -> frozen on unloading:  dG(p(t), T(p(t), lambda(t))) = dG_f, lambda(t) in closed form
-//   reverse frozen -> reverse, lambda frozen: dG(p(t), T(p(t), lambda_frozen)) = dG_b
+//   onset   frozen -> forward, lambda = 0:   dG(p, T_r,alpha(p)) = dG_f
+//   end     forward -> frozen on unloading:  dG(p(t), T_r(p(t), lambda(t))) = dG_f, lambda(t) = 1 - exp(-(t - t_on)/tau)
+//   reverse frozen -> reverse, lambda frozen: dG(p(t), T_r(p(t), lambda_end)) = dG_b
+// Nothing of the reference goes through the model's driving_force or the code's threshold solvers.
 #include "core/units.hpp"
 #include "kinetics/element_history.hpp"
-#include "numerics/brent_root.hpp"
-#include "thermo/phase_boundary.hpp"
+#include "verification/reference/reference_table.hpp"
 #include "verification/registry.hpp"
 #include "verification/study_material.hpp"
 
@@ -21,12 +23,11 @@ namespace {
 
 using units::GPa;
 using units::ns;
+using verify::Basis;
 using verify::Tolerance;
 
 constexpr double kP0 = 5.0 * GPa, kRate = 0.5 * GPa / ns, kPeak = 16.0 * GPa;
 constexpr double kTPeak = (kPeak - kP0) / kRate, kTEnd = kTPeak + kPeak / kRate;
-
-double p_of_t(double t) { return t <= kTPeak ? kP0 + kRate * t : kPeak - kRate * (t - kTPeak); }
 
 const kinetics::BranchEvent& find_event(const std::vector<kinetics::BranchEvent>& ev, kinetics::Branch from,
                                         kinetics::Branch to) {
@@ -35,58 +36,64 @@ const kinetics::BranchEvent& find_event(const std::vector<kinetics::BranchEvent>
     throw std::runtime_error(fmt::format("no {} -> {} switch in the ramp", kinetics::branch_name(from), kinetics::branch_name(to)));
 }
 
-double root_in_time(const std::function<double(double)>& g, double lo, double hi, const char* what) {
-    if (auto t = numerics::brent_root(g, lo, hi, {0.0, 1e-14, 200})) return *t;
-    throw std::runtime_error(fmt::format("GSL found no {} time in [{}, {}] ns", what, lo / ns, hi / ns));
-}
+// The global error of CVODE's lambda at the default tolerances, C x rtol with C = 10 fixed a priori (first
+// order contracts errors at rate 1/tau; kinetics.closed_form_first checks the same bound).
+constexpr double kLambdaBound = 10.0;
+// CVODE locates a root to ~100 u (|t| + |h|) ~ 1e-13 relative; the table is good to 15 digits: 1e-9 relative
+// is margin for round-off in dG near the root.
+constexpr double kRootRel = 1e-9;
+constexpr const char* kReference = "verification/reference/make_reference_table.py (mpmath)";
 
 void run(verify::CaseContext& ctx) {
     const auto& m = study_iron().material;
+    // The reference table was made for this ramp; a different one here would compare unlike things.
+    const auto differs = [](double a, double b) { return std::abs(a - b) > 1e-12 * std::abs(b); };
+    if (differs(reference::value("ramp_p0"), kP0 / GPa) || differs(reference::value("ramp_rate"), kRate / (GPa / ns)) ||
+        differs(reference::value("ramp_peak"), kPeak / GPa))
+        throw std::runtime_error("kinetics.ramp: the reference table's ramp differs from this case's");
     const kinetics::ElementModel model(m, thermo::KineticsOrder::First, 300.0);
-    const double d = 9.0e-6, tau = model.relaxation_time(d);
+    const double d = 9.0e-6;
     const double t[3] = {0.0, kTPeak, kTEnd};
     const double p[3] = {kP0, kPeak, 0.0};
     kinetics::ElementHistoryOptions o;
     o.diameter_m = d;
     o.dt_s = 0.3 * ns;  // a DEM-like mechanical step; the switches fall inside steps
     const auto r = kinetics::integrate_element_history(model, t, p, o);
+    const double lambda_error = kLambdaBound * o.settings.rtol;
 
-    // Onset: before it lambda = 0 and dT_irr = 0, so T is the alpha isentrope of Eq. 3 through 300 K.
+    // Onset: before it lambda = 0 and dT_irr = 0, so T is the alpha isentrope of Eq. 3 through 300 K; the root
+    // function is exact there (constant state).
     const auto& on = find_event(r.events, kinetics::Branch::Frozen, kinetics::Branch::Forward);
-    const double p_on = thermo::threshold_pressure_isentrope(m, m.thresholds.dG_forward_J_kg, m.parent);
-    const double t_on = (p_on - kP0) / kRate;
-    // Tolerance: CVODE locates a root to 100 u (|t| + |h|) ~ 1e-13 relative, Brent to 1e-14 relative in p; the
-    // root function is exact here (constant state), so 1e-9 relative is margin for round-off in dG only.
-    ctx.check("onset_time", "time of frozen -> forward on loading (CVODE root vs GSL)", on.t_s / ns, t_on / ns,
-              Tolerance::relative_to_reference(1e-9), "ns", fmt::format("GSL: dG = dG_f on the alpha isentrope at {:.6f} GPa", p_on / GPa));
+    const double t_on = reference::value("ramp_onset_time");
+    ctx.check(Basis::Independent, "onset_time", "time of frozen -> forward on loading (CVODE root)", on.t_s / ns, t_on,
+              Tolerance::relative_to_reference(kRootRel), "ns",
+              fmt::format("{}: dG = dG_f on the alpha isentrope at {:.6f} GPa", kReference,
+                          reference::value("ramp_onset_pressure")));
 
-    // End of forward transformation on unloading: lambda(t) = 1 - exp(-(t - t_on)/tau) from the GSL onset.
+    // End of forward transformation on unloading. An error e in CVODE's lambda moves the root by dt_end/de
+    // (from the table, mpmath derivatives of its own dG): tolerance |dt_end/de| C rtol + the root margin.
     const auto& end = find_event(r.events, kinetics::Branch::Forward, kinetics::Branch::Frozen);
-    const auto lambda_cf = [&](double tt) { return 1.0 - std::exp(-(tt - t_on) / tau); };
-    const auto g_end = [&](double tt) { return model.driving_force(p_of_t(tt), lambda_cf(tt), 0.0) - model.dG_forward(); };
-    const double t_end = root_in_time(g_end, kTPeak, kTEnd, "forward-end");
-    // Tolerance from the integration error: lambda is known to ~10 rtol, and an error dl moves the root by
-    // |dg/dlambda| dl / |dg/dt| (both by central differences here), plus the 1e-9 relative root margin above.
-    const double h = 1e-6;
-    const double dg_dl = (model.driving_force(p_of_t(t_end), lambda_cf(t_end) + h, 0.0) -
-                          model.driving_force(p_of_t(t_end), lambda_cf(t_end) - h, 0.0)) / (2 * h);
-    const double dg_dt = (g_end(t_end + 1e-12) - g_end(t_end - 1e-12)) / 2e-12;
-    const double tol_end = 10.0 * o.settings.rtol * std::abs(dg_dl / dg_dt) + 1e-9 * t_end;
-    ctx.check("forward_end_time", "time of forward -> frozen on unloading (CVODE root vs GSL)", end.t_s / ns, t_end / ns,
-              Tolerance::absolute(tol_end / ns), "ns",
-              fmt::format("GSL root with lambda(t) in closed form; lambda = {:.6f} there", lambda_cf(t_end)));
-    ctx.check("lambda_at_forward_end", "lambda when the forward branch ends vs closed form", end.lambda, lambda_cf(t_end),
-              Tolerance::absolute(10.0 * o.settings.rtol + std::abs((end.t_s - t_end) / tau)), "",
-              "10 rtol, plus the slope times the root-time difference");
+    const double t_end = reference::value("ramp_forward_end_time");
+    ctx.check(Basis::Independent, "forward_end_time", "time of forward -> frozen on unloading (CVODE root)", end.t_s / ns,
+              t_end, Tolerance::absolute(std::abs(reference::value("ramp_dt_end_de")) * lambda_error + kRootRel * t_end),
+              "ns",
+              fmt::format("{}: root with lambda(t) in closed form; sensitivity {:.4g} ns per unit lambda error, lambda "
+                          "error <= {:.0f} rtol",
+                          kReference, reference::value("ramp_dt_end_de"), kLambdaBound));
+    ctx.check(Basis::Independent, "lambda_at_forward_end", "lambda when the forward branch ends",
+              end.lambda, reference::value("ramp_lambda_at_forward_end"),
+              Tolerance::absolute(std::abs(reference::value("ramp_dlambda_end_de")) * lambda_error + 1e-9), "",
+              fmt::format("{}: closed form at the reference end time; {:.0f} rtol times d lambda_end / de", kReference,
+                          kLambdaBound));
 
-    // Reverse onset: lambda frozen at its value when the forward branch ended.
+    // Reverse onset: lambda frozen at its value when the forward branch ended; the table's dt_rev/de carries
+    // the error of that frozen lambda through both roots.
     const auto& rev = find_event(r.events, kinetics::Branch::Frozen, kinetics::Branch::Reverse);
+    const double t_rev = reference::value("ramp_reverse_onset_time");
+    ctx.check(Basis::Independent, "reverse_onset_time", "time of frozen -> reverse on unloading (CVODE root)", rev.t_s / ns,
+              t_rev, Tolerance::absolute(std::abs(reference::value("ramp_dt_rev_de")) * lambda_error + kRootRel * t_rev), "ns",
+              fmt::format("{}: dG = dG_b at the frozen lambda; CVODE's frozen lambda {:.7f}", kReference, end.lambda));
     const double lf = end.lambda;
-    const auto g_rev = [&](double tt) { return model.driving_force(p_of_t(tt), lf, 0.0) - model.dG_reverse(); };
-    const double t_rev = root_in_time(g_rev, end.t_s, kTEnd, "reverse-onset");
-    ctx.check("reverse_onset_time", "time of frozen -> reverse on unloading (CVODE root vs GSL)", rev.t_s / ns, t_rev / ns,
-              Tolerance::relative_to_reference(1e-9), "ns",
-              fmt::format("GSL: dG = dG_b at lambda = {:.6f} (frozen), p = {:.6f} GPa", lf, p_of_t(t_rev) / GPa));
     ctx.report("reverse_onset_pressure", "pressure at which reverse transformation starts in this ramp", rev.p_Pa / GPa,
                study::p_reverse_GPa, "GPa",
                fmt::format("study's 9.80 GPa is a 300 K statement; here T = {:.1f} K and lambda = {:.3f} at the switch",

@@ -31,10 +31,6 @@ std::unique_ptr<Impact> run_impact(const std::string& deck_name, double speed, s
     imp->speed_m_s = speed;
     imp->rho0 = r.rho0_kg_m3;
     imp->m = mr.shock;
-    dem::BondLawMaterial mat;
-    mat.parent = deck.material.initial_phase().eos();
-    imp->law = dem::make_bond_law(run::simulation_params(deck).bond_law, mat);
-    imp->angle_deg = deck.geometry.lattice_angle_deg;
     imp->particles = r.particles;
     imp->end_time_s = deck.run.end_time_s;
     return imp;

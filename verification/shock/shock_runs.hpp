@@ -3,9 +3,7 @@
 // through the same runner as `shockdem run` and analysed like `shockdem hugoniot`. Results are cached per
 // (speed, quick) so the Rankine-Hugoniot and the validation cases share their runs.
 #include "analysis/hugoniot.hpp"
-#include "dem/bond_law.hpp"
 
-#include <optional>
 #include <vector>
 
 namespace shockdem::verification::shock {
@@ -14,8 +12,6 @@ struct Impact {
     double speed_m_s = 0.0;
     analysis::ShockMeasurement m;
     double rho0 = 0.0;
-    std::optional<dem::BondLaw> law;  // the run's bond law (for the model's own static response)
-    double angle_deg = 30.0;    // the plates' lattice orientation
     std::size_t particles = 0;
     double end_time_s = 0.0;
 };

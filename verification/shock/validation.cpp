@@ -1,22 +1,25 @@
-// shock.validation: the simulated alpha Hugoniot against (1) the alpha branch of the study's EOS (Murnaghan,
-// Table 1) - the Hugoniot the study's Fig. 4 compares with experiment - and (2) the experimental Hugoniot
-// points of data/iron_hugoniot_experiments.csv (shipped with the project, data/README.md) where comparable.
-// A missing or unreadable data file is one FAIL row naming it: a comparison that silently disappears would
-// look like a passing suite.
-//
-// (1) PASS/FAIL at 1 %: with the default bond law (Option A', spec §5) the lattice's uniaxial sigma_xx(V/V0)
-// is the Murnaghan p(V/V0), so the simulated (us, up) must lie on the EOS's Rayleigh-line Hugoniot.
-// (2) REPORT only: every experimental point in the file has up >= 0.57 km/s and P >= 21 GPa, above the
-// 13 GPa alpha -> epsilon transition. Those are two-wave states whose listed Us is the Rayleigh-line speed of a
-// mixed/epsilon final state; an alpha-only model cannot reproduce them by construction. The rows show by how
-// much the alpha branch misses them, to compare once the transition is coupled.
+// shock.validation: the model against experiment.
+//  (1) PASS/FAIL, basis experiment: the model's shock threshold (the alpha jump to dG = dG_f with its
+//      Rankine-Hugoniot heat, no DEM: verification/transition/static_curves.hpp) lies in Barker & Hollenbach's
+//      measured transition window 12.9-13.7 GPa, which the study chose its dG_f to match (§2.3).
+//  (2) REPORT, with the deviation in %: the experimental Hugoniot points of data/iron_hugoniot_experiments.csv
+//      (shipped with the project, data/README.md). Every point has up >= 0.57 km/s and P >= 21 GPa, above the
+//      13 GPa transition: two-wave states whose Us is the Rayleigh-line speed of a mixed/epsilon final state, which
+//      an alpha-only model cannot reproduce by construction. The rows show by how much the alpha branch misses.
+// A missing or unreadable data file is a FAIL row naming it: a comparison that silently disappears would look
+// like a passing suite. SHOCKDEM_DATA_DIR, if set, replaces the data/ directory (tests use it to take it away).
+// The simulated alpha Hugoniot against the alpha Murnaghan EOS is shock.rankine_hugoniot's.
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "verification/registry.hpp"
 #include "verification/shock/shock_runs.hpp"
+#include "verification/reference/reference_table.hpp"
 #include "verification/study_material.hpp"
+#include "verification/table1.hpp"
+#include "verification/transition/static_curves.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
@@ -29,6 +32,7 @@
 namespace shockdem::verification {
 namespace {
 
+using verify::Basis;
 using verify::Tolerance;
 
 struct Experiment {
@@ -69,11 +73,31 @@ std::vector<Experiment> load_experiments(const std::filesystem::path& file) {
     return out;
 }
 
+std::filesystem::path data_dir() {
+    if (const char* d = std::getenv("SHOCKDEM_DATA_DIR"); d && *d) return d;
+    return std::filesystem::path(SHOCKDEM_SOURCE_DIR) / "data";
+}
+
 void validation(verify::CaseContext& ctx) {
-    const auto& alpha = study_iron().material.parent;
+    const auto& mat = study_iron().material;
+    const auto& alpha = mat.parent;
     const double rho0 = alpha.data().rho0_kg_m3;
     const auto eos_curve = [&](double a) { return alpha.eos().pressure_at_ratio(a); };
-    verify::DataTable table{"shock_alpha_hugoniot", "simulated alpha Hugoniot vs the study's alpha EOS",
+
+    // (1) Barker & Hollenbach 1974 (and Boettger & Wallace 1997): forward transition on the Hugoniot at
+    // 12.9-13.7 GPa; the model can be expected inside it because the study chose dG_f there. Tolerance = the
+    // window's half-width about its centre.
+    const transition::FlyerCurves curves(mat);
+    const auto th = transition::shock_threshold(mat, curves);
+    ctx.check(Basis::Experiment, "threshold_in_window", "model shock threshold (alpha Hugoniot + RH heat, no DEM) vs the "
+              "measured transition stress window", th.sigma_Pa * 1e-9, 13.3, Tolerance::absolute(0.4), "GPa",
+              fmt::format("Barker & Hollenbach 1974: forward transition at 12.9-13.7 GPa on the Hugoniot; the model's {:.3f} "
+                          "GPa at T = {:.1f} K (the coupled DEM's P1, transition.shock_threshold, sits ~2 % lower from the "
+                          "discretisation)",
+                          th.sigma_Pa * 1e-9, th.T_K));
+
+    // Figure: the simulated alpha Hugoniot on the alpha EOS Hugoniot (reference table) with the experiments.
+    verify::DataTable table{"shock_alpha_hugoniot", "simulated alpha Hugoniot vs the study's alpha EOS (reference table)",
                             {"impact_m_s", "up_km_s", "us_km_s", "sigma_xx_GPa", "v_over_v0", "us_eos_km_s", "sigma_eos_GPa"},
                             {}};
     verify::Series dem_pts{"DEM (alpha, transition off)", {}, {}, "markers"};
@@ -81,43 +105,38 @@ void validation(verify::CaseContext& ctx) {
         const shock::Impact& imp = shock::impact(v, ctx.quick());
         if (imp.m.waves.size() != 1) continue;  // shock.rankine_hugoniot reports it
         const auto& w = imp.m.waves[0];
-        const auto s = analysis::shock_state_on_curve(eos_curve, rho0, w.up_m_s);
-        ctx.check(fmt::format("v{:.0f}/us_vs_alpha_eos", v), "shock speed vs the alpha Murnaghan Hugoniot at the same up",
-                  w.us_m_s * 1e-3, s.us_m_s * 1e-3, Tolerance::relative_to_reference(0.01), "km/s",
-                  "study's EOS (Table 1, alpha): Rayleigh line meets p(V) = B0[(V0/V)^beta - 1]; Option A' is calibrated "
-                  "to it in uniaxial strain");
-        ctx.check(fmt::format("v{:.0f}/sigma_vs_alpha_eos", v), "sigma_xx vs the alpha Murnaghan Hugoniot at the same up",
-                  w.sigma_xx_Pa * 1e-9, s.sigma_Pa * 1e-9, Tolerance::relative_to_reference(0.01), "GPa",
-                  "as above");
-        table.rows.push_back({v, w.up_m_s * 1e-3, w.us_m_s * 1e-3, w.sigma_xx_Pa * 1e-9, w.v_over_v0, s.us_m_s * 1e-3,
-                              s.sigma_Pa * 1e-9});
+        const double us_eos = reference::interpolate("hugoniot_alpha_us", w.up_m_s * 1e-3);
+        table.rows.push_back({v, w.up_m_s * 1e-3, w.us_m_s * 1e-3, w.sigma_xx_Pa * 1e-9, w.v_over_v0, us_eos,
+                              table1::alpha.rho0 * us_eos * w.up_m_s * 1e-6});
         dem_pts.x.push_back(w.up_m_s * 1e-3);
         dem_pts.y.push_back(w.us_m_s * 1e-3);
     }
     ctx.table(table);
 
-    const auto file = std::filesystem::path(SHOCKDEM_SOURCE_DIR) / "data" / "iron_hugoniot_experiments.csv";
+    const auto file = data_dir() / "iron_hugoniot_experiments.csv";
     std::vector<Experiment> exp;
     try {
         exp = load_experiments(file);
     } catch (const std::exception& e) {
-        ctx.fail_with_error(e.what());  // one FAIL row naming the file; the alpha-EOS rows above still stand
+        ctx.fail_missing_reference(Basis::Experiment, "experiments/data", e.what());
     }
     verify::Series eos{"alpha EOS Hugoniot (study Table 1)", {}, {}, "line"};
     for (double up = 0.02; up <= 1.5; up += 0.02) {
         eos.x.push_back(up);
-        eos.y.push_back(analysis::shock_state_on_curve(eos_curve, rho0, up * 1e3).us_m_s * 1e-3);
+        eos.y.push_back(reference::interpolate("hugoniot_alpha_us", up));
     }
     verify::Series exp_pts{"experiments (LASL 1980, Brown et al. 2000)", {}, {}, "markers"};
+    std::string caption = "Simulated alpha Hugoniot (markers) on the alpha branch of the study's EOS (line); experiments are "
+                          "two-wave states above the 13 GPa transition and are not comparable with an alpha-only model.";
     if (!exp.empty()) {
         const auto below = std::count_if(exp.begin(), exp.end(), [](const Experiment& e) { return e.p_GPa < 13.0; });
-        ctx.report("experiments/below_transition", "experimental points below the 13 GPa transition",
-                   static_cast<double>(below), static_cast<double>(exp.size()), "points",
-                   fmt::format("NOT COMPARABLE: {} of the {} points in {} lie below 13 GPa (the lowest is {:.1f} GPa at "
-                               "up = {:.3f} km/s); the alpha-only model has no like-for-like experimental point",
-                               below, exp.size(), file.filename().string(),
-                               std::min_element(exp.begin(), exp.end(), [](auto& a, auto& b) { return a.p_GPa < b.p_GPa; })->p_GPa,
-                               std::min_element(exp.begin(), exp.end(), [](auto& a, auto& b) { return a.up_km_s < b.up_km_s; })->up_km_s));
+        // Not a row: the file has no point the alpha-only model is comparable with; said in the figure caption.
+        const std::string below_note =
+            fmt::format("{} of the {} points in {} lie below 13 GPa (the lowest is {:.1f} GPa at up = {:.3f} km/s)", below,
+                        exp.size(), file.filename().string(),
+                        std::min_element(exp.begin(), exp.end(), [](auto& a, auto& b) { return a.p_GPa < b.p_GPa; })->p_GPa,
+                        std::min_element(exp.begin(), exp.end(), [](auto& a, auto& b) { return a.up_km_s < b.up_km_s; })->up_km_s);
+        caption += " " + below_note + ".";
         // The three lowest-up points: how far the alpha branch (extrapolated into epsilon territory) is from them.
         auto sorted = exp;
         std::sort(sorted.begin(), sorted.end(), [](auto& a, auto& b) { return a.up_km_s < b.up_km_s; });
@@ -128,7 +147,7 @@ void validation(verify::CaseContext& ctx) {
                        fmt::format("alpha-EOS Us at up = {:.3f} km/s vs experimental Rayleigh-line Us", e.up_km_s), us,
                        e.us_km_s, "km/s",
                        fmt::format("CANNOT PASS BY CONSTRUCTION: experiment at {:.1f} GPa is a two-wave alpha->epsilon state "
-                                   "({}); the alpha branch is {:+.1f} % stiffer",
+                                   "({}); the alpha branch deviates by {:+.1f} %",
                                    e.p_GPa, e.source, 100.0 * (us - e.us_km_s) / e.us_km_s));
         }
         // Full size only: a DEM impact at the lowest experimental up (equal plates: v = 2 up), transition off.
@@ -153,8 +172,7 @@ void validation(verify::CaseContext& ctx) {
         }
     }
     ctx.figure({"shock_us_up", "Us-up: alpha iron, transition off", "u_p (km/s)", "U_s (km/s)", {eos, dem_pts, exp_pts},
-                "Simulated alpha Hugoniot (markers) on the alpha branch of the study's EOS (line); experiments are "
-                "two-wave states above the 13 GPa transition and are not comparable with an alpha-only model."});
+                caption});
 }
 
 } // namespace

@@ -3,6 +3,7 @@
 #include "core/units.hpp"
 #include "io/material_file.hpp"
 #include "thermo/phase_boundary.hpp"
+#include "verification/reference/reference_table.hpp"
 #include "verification/registry.hpp"
 #include "verification/study_material.hpp"
 
@@ -17,7 +18,14 @@ namespace {
 
 using units::GPa;
 using units::J_per_g;
+using verify::Basis;
 using verify::Tolerance;
+
+// Against the Python table (roots to 1e-30 relative, printed to 15 digits): the code's pressures are solved to
+// ~1e-9 GPa, so 1e-7 GPa (factor 100); temperatures on an isentrope then move by dT/dp ~ 3 K/GPa x 1e-9 GPa, so
+// 1e-6 K; dG evaluated directly is round-off only (~1e-12 of G ~ 100 J/g), so 1e-8 J/g.
+constexpr double kPressureGPa = 1e-7, kTemperatureK = 1e-6, kEnergyJ_g = 1e-8;
+constexpr const char* kReference = "verification/reference/make_reference_table.py (mpmath)";
 
 // Round-trip tolerance on dG at a solved pressure: the pressure is solved to ~1e-9 GPa and dG/dp ~ 7 J/g/GPa,
 // so |dG - target| ~ 1e-8 J/g; 1e-7 J/g allows for round-off.
@@ -27,10 +35,16 @@ void isothermal(verify::CaseContext& ctx) {
     const auto& m = study_iron().material;
     const double pf = thermo::threshold_pressure_isothermal(m, study::dG_forward_J_g * J_per_g, 300.0);
     const double pb = thermo::threshold_pressure_isothermal(m, study::dG_reverse_J_g * J_per_g, 300.0);
-    ctx.check("forward_round_trip", "dG at the 300 K forward threshold pressure", m.gibbs_difference(pf, 300.0) / J_per_g,
-              study::dG_forward_J_g, Tolerance::absolute(kRoundTripJ_g), "J/g", "solver round trip");
-    ctx.check("reverse_round_trip", "dG at the 300 K reverse threshold pressure", m.gibbs_difference(pb, 300.0) / J_per_g,
-              study::dG_reverse_J_g, Tolerance::absolute(kRoundTripJ_g), "J/g", "solver round trip");
+    ctx.check(Basis::Independent, "forward_p_300K_independent", "pressure where dG = 13.40 J/g at 300 K", pf / GPa,
+              reference::value("p_threshold_300K_forward"), Tolerance::absolute(kPressureGPa), "GPa", kReference);
+    ctx.check(Basis::Independent, "reverse_p_300K_independent", "pressure where dG = -8.24 J/g at 300 K", pb / GPa,
+              reference::value("p_threshold_300K_reverse"), Tolerance::absolute(kPressureGPa), "GPa", kReference);
+    ctx.check(Basis::Consistency, "forward_round_trip", "dG at the 300 K forward threshold pressure",
+              m.gibbs_difference(pf, 300.0) / J_per_g, study::dG_forward_J_g, Tolerance::absolute(kRoundTripJ_g), "J/g",
+              "solver round trip");
+    ctx.check(Basis::Consistency, "reverse_round_trip", "dG at the 300 K reverse threshold pressure",
+              m.gibbs_difference(pb, 300.0) / J_per_g, study::dG_reverse_J_g, Tolerance::absolute(kRoundTripJ_g), "J/g",
+              "solver round trip");
     ctx.report("forward_p_300K", "pressure where dG = 13.40 J/g at 300 K", pf / GPa, study::p_forward_300K_GPa, "GPa",
                fmt::format("NOT REPRODUCED: Eqs. 8-10 with Table 1 give {:.3f} GPa, the study states 13.37 GPa "
                            "({:+.2f} GPa). Reaching 13.37 GPa would need dG_f = {:.2f} J/g",
@@ -48,9 +62,20 @@ void isentropes(verify::CaseContext& ctx) {
         const auto& name = path->data().name;
         const double pf = thermo::threshold_pressure_isentrope(m, study::dG_forward_J_g * J_per_g, *path);
         const double pb = thermo::threshold_pressure_isentrope(m, study::dG_reverse_J_g * J_per_g, *path);
-        ctx.check(fmt::format("forward_round_trip_{}", name), fmt::format("dG at the forward threshold on the {} isentrope", name),
+        ctx.check(Basis::Consistency, fmt::format("forward_round_trip_{}", name),
+                  fmt::format("dG at the forward threshold on the {} isentrope", name),
                   m.gibbs_difference(pf, path->isentrope_temperature(pf)) / J_per_g, study::dG_forward_J_g,
                   Tolerance::absolute(kRoundTripJ_g), "J/g", "solver round trip, T from Eq. 3");
+        for (const auto& [dir, p] : {std::pair{"forward", pf}, std::pair{"reverse", pb}}) {
+            ctx.check(Basis::Independent, fmt::format("{}_p_isentrope_{}_independent", dir, name),
+                      fmt::format("{} threshold pressure on the {} isentrope", dir, name), p / GPa,
+                      reference::value(fmt::format("p_threshold_isentrope_{}_{}", name, dir)), Tolerance::absolute(kPressureGPa),
+                      "GPa", kReference);
+            ctx.check(Basis::Independent, fmt::format("{}_T_isentrope_{}_independent", dir, name),
+                      fmt::format("temperature at the {} threshold on the {} isentrope (Eq. 3)", dir, name),
+                      path->isentrope_temperature(p), reference::value(fmt::format("T_threshold_isentrope_{}_{}", name, dir)),
+                      Tolerance::absolute(kTemperatureK), "K", kReference);
+        }
         ctx.report(fmt::format("forward_p_isentrope_{}", name),
                    fmt::format("pressure where dG = 13.40 J/g on the {} isentrope", name), pf / GPa,
                    study::p_shock_threshold_GPa, "GPa",
@@ -78,6 +103,10 @@ void energies(verify::CaseContext& ctx) {
     const auto& m = study_iron().material;
     const double dGf = thermo::threshold_energy(m, study::p_forward_300K_GPa * GPa, 300.0);
     const double dGb = thermo::threshold_energy(m, study::p_reverse_GPa * GPa, 300.0);
+    ctx.check(Basis::Independent, "dG_13.37GPa_independent", "dG at 13.37 GPa, 300 K", dGf / J_per_g,
+              reference::value("dG_at_13.37GPa_300K"), Tolerance::absolute(kEnergyJ_g), "J/g", kReference);
+    ctx.check(Basis::Independent, "dG_9.80GPa_independent", "dG at 9.80 GPa, 300 K", dGb / J_per_g,
+              reference::value("dG_at_9.80GPa_300K"), Tolerance::absolute(kEnergyJ_g), "J/g", kReference);
     ctx.report("dG_13.37GPa", "dG at 13.37 GPa, 300 K", dGf / J_per_g, study::dG_forward_J_g, "J/g",
                "NOT REPRODUCED: the study pairs 13.40 J/g with 13.37 GPa at 300 K");
     ctx.report("dG_9.80GPa", "dG at 9.80 GPa, 300 K", dGb / J_per_g, study::dG_reverse_J_g, "J/g",
@@ -96,7 +125,7 @@ void energies(verify::CaseContext& ctx) {
     swap_line("forward_threshold_dG", "forward_critical_pressure = \"13.37 GPa\"\ncritical_temperature = \"300 K\"");
     swap_line("reverse_threshold_dG", "reverse_critical_pressure = \"9.80 GPa\"");
     const auto mp = io::load_material_string(text, "<thresholds-as-pressures>").material;
-    ctx.check("pressure_input_round_trip", "300 K threshold pressure of a file that gives 13.37 GPa",
+    ctx.check(Basis::Consistency, "pressure_input_round_trip", "300 K threshold pressure of a file that gives 13.37 GPa",
               thermo::threshold_pressure_isothermal(mp, mp.thresholds.dG_forward_J_kg, 300.0) / GPa, study::p_forward_300K_GPa,
               Tolerance::absolute(1e-6), "GPa", "critical pressure -> energy at load -> pressure again");
 }
@@ -120,14 +149,14 @@ void dG_figure(verify::CaseContext& ctx) {
     ctx.figure({"thermo_dG", "G_alpha - G_epsilon vs pressure", "p (GPa)", "dG (J/g)", {iso, ia, ie, fwd, rev, claims},
                 "Where each curve crosses a threshold line is the threshold pressure on that path; the markers are "
                 "where the study places them at 300 K."});
-    // Thermodynamic identity behind the model: dG/dp = V at T = T0, so d(dG)/dp = V_alpha - V_epsilon > 0 and each
-    // threshold pressure is unique. Central difference with h = 0.01 GPa: truncation ~ h^2/6 * V'' / V ~ 1e-9
-    // relative; 1e-6 relative is far above it and far below any modelling error.
+    // d(dG)/dp at 12 GPa, 300 K: the code's dG by central difference against the Python table's derivative of
+    // its own dG (at T = T0 it is V_alpha - V_epsilon). h = 0.01 GPa: truncation ~ h^2/6 V''/V ~ 1e-9 relative,
+    // round-off ~ 1e-13 J/kg / h ~ 1e-11 relative; 1e-6 relative is far above both and far below any modelling error.
     const double p0 = 12.0 * GPa, h = 0.01 * GPa;
     const double fd = (m.gibbs_difference(p0 + h, 300.0) - m.gibbs_difference(p0 - h, 300.0)) / (2 * h);
-    const double dV = m.parent.volume(p0) - m.product.volume(p0);
-    ctx.check("dG_slope_12GPa", "d(dG)/dp at 12 GPa, 300 K (finite difference) vs V_alpha - V_epsilon", fd / units::cm3_per_g,
-              dV / units::cm3_per_g, Tolerance::relative_to_reference(1e-6), "cm3/g", "dG/dp = dV at T = T0 (Eqs. 9-10)");
+    ctx.check(Basis::Independent, "dG_slope_12GPa", "d(dG)/dp at 12 GPa, 300 K (finite difference of the code's dG)",
+              fd / units::cm3_per_g, reference::value("ddG_dp_12GPa_300K"), Tolerance::relative_to_reference(1e-6), "cm3/g",
+              kReference);
 }
 
 } // namespace

@@ -41,7 +41,7 @@ void convergence(verify::CaseContext& ctx) {
             if (std::find(checked.begin(), checked.end(), name) == checked.end()) continue;
             const double coarse = sw.values[0][q], fine = sw.values[1][q];
             const double k = st.quantities[q].display;
-            ctx.check(fmt::format("{}/{}", sweep, name),
+            ctx.check(verify::Basis::Convergence, fmt::format("{}/{}", sweep, name),
                       fmt::format("{} at the finer {} vs the coarser (two finest, tau fixed)", name,
                                   sw.kind == run::SweepKind::Courant ? "Courant number 0.05" : "diameter 4.5 um"),
                       coarse * k, fine * k, verify::Tolerance::relative_to_reference(0.01), "",

@@ -46,12 +46,12 @@ void restart_identity(verify::CaseContext& ctx) {
             differing += 1.0;
             if (first.empty()) first = n;
         }
-    ctx.check("checkpoint_datasets", "checkpoint datasets that differ: continuous vs restarted at a restart point",
+    ctx.check(verify::Basis::Consistency, "checkpoint_datasets", "checkpoint datasets that differ: continuous vs restarted at a restart point",
               differing, 0.0, verify::Tolerance::absolute(0.0), "-",
               fmt::format("{} datasets compared byte for byte (particles, bonds, contacts, kinetics, coupling){}; "
                           "epsilon fraction at the end {:.4f}",
                           names.size(), first.empty() ? "" : ", first differing: " + first, ra.transformed_fraction));
-    ctx.check("transformed_fraction", "epsilon mass fraction at the end: restarted vs continuous", rb.transformed_fraction,
+    ctx.check(verify::Basis::Consistency, "transformed_fraction", "epsilon mass fraction at the end: restarted vs continuous", rb.transformed_fraction,
               ra.transformed_fraction, verify::Tolerance::absolute(0.0), "-", "bit-identical state gives identical sums");
     std::filesystem::remove_all(dir);
 }

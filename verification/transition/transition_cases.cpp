@@ -41,12 +41,12 @@ void shock_threshold(verify::CaseContext& ctx) {
     // (`shockdem converge`, docs/convergence.md: 12.55 / 12.69 / 12.76 GPa at Courant 0.2 / 0.1 / 0.05, and
     // 12.50 / 12.69 / 12.81 GPa at d = 18 / 9 / 4.5 um with tau fixed, against the prediction 12.92 GPa). The deck's
     // resolution sits 1.5-2 % low; 3 % bounds that error with margin. docs/verification.md says so plainly.
-    ctx.check("p1_sigma_vs_prediction", "P1 amplitude (sigma_xx behind the first wave) vs the threshold without the DEM",
+    ctx.check(verify::Basis::Analytic, "p1_sigma_vs_prediction", "P1 amplitude (sigma_xx behind the first wave) vs the threshold without the DEM",
               p1.sigma_xx_Pa * 1e-9, th.sigma_Pa * 1e-9, Tolerance::relative_to_reference(0.03), "GPa",
               fmt::format("prediction: alpha Hugoniot (Murnaghan, Option A' uniaxial) + Rankine-Hugoniot heat {:.3f} J/g "
                           "(T = {:.2f} K) until dG = dG_f (GSL Brent); {}",
                           th.heat_J_kg * 1e-3, th.T_K, run_note(imp)));
-    ctx.check("p1_temperature_vs_prediction", "temperature behind P1 vs T_r(p) + RH heat / c_v at the threshold",
+    ctx.check(verify::Basis::Analytic, "p1_temperature_vs_prediction", "temperature behind P1 vs T_r(p) + RH heat / c_v at the threshold",
               p1.temperature_K, th.T_K, Tolerance::absolute(2.0), "K",
               "2 K: the RH heat is 6.7 K; the plateau T is a mean over elements that rang differently in the front");
     ctx.report("p1_vs_study", "P1 amplitude vs the study's shock threshold (§3.1)", p1.sigma_xx_Pa * 1e-9,
@@ -54,7 +54,7 @@ void shock_threshold(verify::CaseContext& ctx) {
                "study: 12.95 GPa on its simulated Hugoniot; its equations give the prediction above");
     ctx.report("p1_vs_experiment", "P1 amplitude vs the measured transition stress on the Hugoniot", p1.sigma_xx_Pa * 1e-9,
                13.0, "GPa", "Barker & Hollenbach 1974; Boettger & Wallace 1997: 13 GPa");
-    ctx.check("p1_lambda", "epsilon fraction behind P1 (untransformed)", p1.lambda, 0.0, Tolerance::absolute(1e-3), "-",
+    ctx.check(verify::Basis::Analytic, "p1_lambda", "epsilon fraction behind P1 (untransformed)", p1.lambda, 0.0, Tolerance::absolute(1e-3), "-",
               "first order starts from lambda = 0; nothing behind P1 is above the threshold");
 }
 
@@ -65,13 +65,13 @@ void wave_count(verify::CaseContext& ctx) {
         const char* why = v == kOneWave ? "below the threshold (~7.7 GPa): one alpha shock"
                           : v == kTwoWaves ? "between threshold and overdrive: P1 (alpha shock) + P2 (transformation wave)"
                                            : "above overdrive: one shock into the transformed state";
-        ctx.check(fmt::format("v{:.0f}/waves", v), fmt::format("waves in the target at {} m/s", v),
+        ctx.check(verify::Basis::Analytic, fmt::format("v{:.0f}/waves", v), fmt::format("waves in the target at {} m/s", v),
                   static_cast<double>(imp.m.waves.size()), expected, Tolerance::absolute(0.0), "-",
                   fmt::format("{}; {}", why, run_note(imp)));
     }
     const auto& od = impact(kOverdriven, ctx.quick());
     if (!od.m.waves.empty())
-        ctx.check("v2600/lambda", "epsilon fraction behind the overdriven shock", od.m.final_state.lambda, 1.0,
+        ctx.check(verify::Basis::Analytic, "v2600/lambda", "epsilon fraction behind the overdriven shock", od.m.final_state.lambda, 1.0,
                   Tolerance::absolute(0.01), "-",
                   "fully transformed; 0.01: the plateau average reaches into the relaxation zone behind the front, "
                   "lambda = 1 - exp(-t/tau) over Us tau ln(1/rtol) ~ 0.7 mm");
@@ -89,10 +89,10 @@ void jump_conditions(verify::CaseContext& ctx) {
             const auto& w = imp.m.waves[k];
             const double D = w.fit.speed;  // lab frame (the target is at rest)
             const std::string id = fmt::format("v{:.0f}/P{}", v, k + 1);
-            ctx.check(id + "_mass", fmt::format("P{} at {} m/s: mass flux behind / ahead", k + 1, v),
+            ctx.check(verify::Basis::Conservation, id + "_mass", fmt::format("P{} at {} m/s: mass flux behind / ahead", k + 1, v),
                       (D - w.up_m_s) / w.v_over_v0, (D - u0) / a0, Tolerance::relative_to_reference(0.01), "m/s",
                       "Rankine-Hugoniot mass balance across the wave; " + run_note(imp));
-            ctx.check(id + "_momentum", fmt::format("P{} at {} m/s: sigma_xx jump vs rho u_rel du", k + 1, v),
+            ctx.check(verify::Basis::Conservation, id + "_momentum", fmt::format("P{} at {} m/s: sigma_xx jump vs rho u_rel du", k + 1, v),
                       (w.sigma_xx_Pa - s0) * 1e-9, imp.rho0 / a0 * (D - u0) * (w.up_m_s - u0) * 1e-9,
                       Tolerance::relative_to_reference(0.01), "GPa", "Rankine-Hugoniot momentum balance across the wave");
             u0 = w.up_m_s;
@@ -121,13 +121,13 @@ void two_jump(verify::CaseContext& ctx) {
         th.sigma_Pa * 1e-9, run_note(imp));
     // 2 %: the requirement. The prediction assumes lambda = 1 behind P2 (first order completes) and a
     // steady two-wave structure; the measurement errors are ~0.1 %.
-    ctx.check("final_sigma", "sigma_xx behind P2 vs the two-jump prediction", f.sigma_xx_Pa * 1e-9, s.sigma2 * 1e-9,
+    ctx.check(verify::Basis::Analytic, "final_sigma", "sigma_xx behind P2 vs the two-jump prediction", f.sigma_xx_Pa * 1e-9, s.sigma2 * 1e-9,
               Tolerance::relative_to_reference(0.02), "GPa", note);
-    ctx.check("final_v_over_v0", "V/V0 behind P2 vs the two-jump prediction", f.v_over_v0, s.a2,
+    ctx.check(verify::Basis::Analytic, "final_v_over_v0", "V/V0 behind P2 vs the two-jump prediction", f.v_over_v0, s.a2,
               Tolerance::relative_to_reference(0.02), "-", note);
     // The P2 speed is not compared here: it depends on the P1 amplitude (2.4 % for the 0.27 GPa P1 deficit above);
     // transition.jump_conditions checks it against the measured states on both sides.
-    ctx.check("final_lambda", "epsilon fraction behind P2", f.lambda, 1.0, Tolerance::absolute(0.01), "-",
+    ctx.check(verify::Basis::Analytic, "final_lambda", "epsilon fraction behind P2", f.lambda, 1.0, Tolerance::absolute(0.01), "-",
               "first-order kinetics above the reverse threshold completes the transformation; 0.01: the plateau "
               "average reaches into the relaxation zone behind P2 (lambda = 1 - exp(-t/tau))");
 }
@@ -154,9 +154,9 @@ void overdrive(verify::CaseContext& ctx) {
     const double lo = (1.0 - margin) * od.impact_m_s, hi = (1.0 + margin) * od.impact_m_s;
     const auto& below = impact(std::round(lo / 10.0) * 10.0, ctx.quick());
     const auto& above = impact(std::round(hi / 10.0) * 10.0, ctx.quick());
-    ctx.check("dem_below", fmt::format("waves at {:.0f} m/s ({:.0f} % below the predicted overdrive)", below.speed_m_s, 100 * margin),
+    ctx.check(verify::Basis::Analytic, "dem_below", fmt::format("waves at {:.0f} m/s ({:.0f} % below the predicted overdrive)", below.speed_m_s, 100 * margin),
               static_cast<double>(below.m.waves.size()), 2.0, Tolerance::absolute(0.0), "-", run_note(below));
-    ctx.check("dem_above", fmt::format("waves at {:.0f} m/s ({:.0f} % above the predicted overdrive)", above.speed_m_s, 100 * margin),
+    ctx.check(verify::Basis::Analytic, "dem_above", fmt::format("waves at {:.0f} m/s ({:.0f} % above the predicted overdrive)", above.speed_m_s, 100 * margin),
               static_cast<double>(above.m.waves.size()), 1.0, Tolerance::absolute(0.0), "-", run_note(above));
     if (!above.m.waves.empty())
         ctx.report("dem_sigma_above", "sigma_xx of the single overdriven wave just above overdrive",
@@ -169,12 +169,12 @@ void energy_ledger(verify::CaseContext& ctx) {
     // 1e-4 of the impact kinetic energy: the requirement. Velocity Verlet at Courant 0.1 conserves the
     // energy of the transition-off flyer to ~1e-5; the damping work is a first-order estimate (~0.6 % of the
     // dissipated energy, here ~1 % of the impact energy).
-    ctx.check("closure", "|E_end - E_0| / impact kinetic energy, E = K + U + D - W_model (damping and transition on)",
+    ctx.check(verify::Basis::Conservation, "closure", "|E_end - E_0| / impact kinetic energy, E = K + U + D - W_model (damping and transition on)",
               std::abs(e1 - e0) / imp.impact_kinetic_J, 0.0, Tolerance::absolute(1e-4), "-",
               fmt::format("K0 = {:.6g} J; at the end K = {:.6g}, U = {:.6g}, D = {:.6g}, W_model = {:.6g} J; {}",
                           imp.impact_kinetic_J, imp.final.kinetic, imp.final.potential, imp.final.dissipated,
                           imp.final.model_work, run_note(imp)));
-    ctx.check("momentum", "x momentum change / initial momentum", std::abs(imp.final.px - imp.initial.px) / imp.initial.px, 0.0,
+    ctx.check(verify::Basis::Conservation, "momentum", "x momentum change / initial momentum", std::abs(imp.final.px - imp.initial.px) / imp.initial.px, 0.0,
               Tolerance::absolute(1e-12), "-", "pair forces are equal and opposite: round-off only");
 }
 
