@@ -1,12 +1,14 @@
 #!/bin/sh
-# ctest driver for scripts/check_xdmf.py: runs a small flyer deck, then opens its XDMF with ParaView's pvpython.
-# Exits 77 (ctest SKIP_RETURN_CODE) with a message when pvpython is not installed (Debian package `paraview`).
+# ctest driver for scripts/check_xdmf.py: runs a small flyer deck, then opens its XDMF with ParaView's pvpython
+# (headless) and compares every field at every time step with the HDF5 files. It FAILS, not skips, when pvpython
+# or h5py is missing: a check that silently does not run tells a user nothing. scripts/dev.sh installs Debian's
+# `paraview` and `python3-paraview` (both are needed for pvpython) and `python3-h5py`.
 # Usage: check_xdmf_ctest.sh <shockdem binary> <source dir> <scratch dir>
 set -u
 bin=$1; src=$2; out=$3
 if ! command -v pvpython >/dev/null 2>&1; then
-    echo "SKIPPED: pvpython not found (install Debian's 'paraview' to run the ParaView XDMF check)"
-    exit 77
+    echo "FAILED: pvpython not found: install Debian's 'paraview' and 'python3-paraview' (bash scripts/dev.sh test does)"
+    exit 1
 fi
 rm -rf "$out"
 # 200 um flyer + 400 um target: 78 columns x 3 rows = 234 elements; snapshots at 0, 10, 20, 30 ns.

@@ -12,12 +12,15 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${SHOCKDEM_BUILD_DIR:-$repo/build}
 jobs=$(nproc 2>/dev/null || echo 2)
 
-# Debian packages shockdem builds and runs with (README "Dependencies").
+# Debian packages shockdem builds, runs and is tested with (README "Dependencies"). python3-mpmath: the
+# independent reference implementation (verification/reference/, test reference:table_fresh). paraview and
+# python3-paraview: pvpython for the ParaView XDMF check (test paraview:xdmf; both are needed for pvpython).
 packages=(
   build-essential cmake pkg-config
   libsundials-dev libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev catch2
-  python3 python3-matplotlib python3-numpy python3-h5py
+  python3 python3-matplotlib python3-numpy python3-h5py python3-mpmath
+  paraview python3-paraview
 )
 
 install_missing() {

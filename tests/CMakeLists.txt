@@ -17,6 +17,14 @@ add_subdirectory(deps)
 # The verification suite at its CI size: every PASS/FAIL row must pass (REPORT rows never fail).
 add_test(NAME verification:quick COMMAND shockdem verify --quick)
 set_tests_properties(verification:quick PROPERTIES LABELS verification)
+# The full suite at the study's sizes (several minutes on 2 cores, includes transition.convergence at full size):
+# excluded from the default `ctest -LE long`, run with `ctest --test-dir build -L long`.
+add_test(NAME verification:full COMMAND shockdem verify)
+set_tests_properties(verification:full PROPERTIES LABELS "verification;long" TIMEOUT 3600)
+# The independent reference table (verification/reference/) is what its script makes: regenerated and compared.
+add_test(NAME reference:table_fresh COMMAND ${PROJECT_SOURCE_DIR}/verification/reference/check_fresh.sh
+         ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/reference_table_regenerated.csv)
+set_tests_properties(reference:table_fresh PROPERTIES SKIP_RETURN_CODE 77 LABELS reference TIMEOUT 300)
 shockdem_add_tests(test_core SOURCES core/test_units.cpp LIBS shockdem_thermo)
 shockdem_add_tests(test_thermo
   SOURCES thermo/test_murnaghan.cpp thermo/test_phase.cpp thermo/test_mixture.cpp thermo/test_phase_boundary.cpp
@@ -32,10 +40,11 @@ shockdem_add_tests(test_analysis SOURCES analysis/test_fronts.cpp analysis/test_
 shockdem_add_tests(test_run SOURCES run/test_progress.cpp LIBS shockdem_run)
 shockdem_add_tests(test_cli_run SOURCES cli/test_cli_run.cpp cli/test_cli_hugoniot.cpp LIBS shockdem_output)
 add_dependencies(test_cli_run shockdem)
-# ParaView 5.11 opens the XDMF of a run (pvpython, headless); skipped with a message where pvpython is absent.
+# ParaView 5.11 opens the XDMF of a run (pvpython, headless) and every field at every time step equals the HDF5
+# data; fails (does not skip) where pvpython is absent: scripts/dev.sh installs paraview and python3-paraview.
 add_test(NAME paraview:xdmf COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_xdmf_ctest.sh $<TARGET_FILE:shockdem>
          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/paraview_xdmf_check)
-set_tests_properties(paraview:xdmf PROPERTIES SKIP_RETURN_CODE 77 LABELS paraview TIMEOUT 300)
+set_tests_properties(paraview:xdmf PROPERTIES LABELS paraview TIMEOUT 300)
 # DEM mechanics (issue 4): bond laws, lattice builders, cell list, stepper.
 shockdem_add_tests(test_dem
   SOURCES dem/test_bond_law.cpp dem/test_lattice.cpp dem/test_simulation.cpp dem/test_dem_cli.cpp dem/test_heat_conduction.cpp

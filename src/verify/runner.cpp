@@ -1,6 +1,9 @@
 #include "verify/runner.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <map>
+#include <utility>
 #include <exception>
 #include <fmt/format.h>
 #include <sstream>
@@ -15,6 +18,24 @@ bool selected(const std::string& id, const std::string& only) {
     while (std::getline(ss, pattern, ','))
         if (!pattern.empty() && id.find(pattern) != std::string::npos) return true;
     return false;
+}
+
+// A PASS row that repeats another's measured and reference values bit for bit checks nothing the other does not
+// (e.g. the same quantity compared with the same curve in two cases): it would inflate the PASS count. Exact
+// integers (wave counts, flags) and zeros legitimately recur and are not compared.
+void flag_duplicates(RunSummary& s) {
+    std::map<std::pair<double, double>, std::string> seen;
+    for (auto& c : s.cases)
+        for (const auto& r : c.rows) {
+            if (r.verdict != Verdict::Pass || r.measured == std::round(r.measured) || r.reference == 0.0) continue;
+            const auto [it, fresh] = seen.emplace(std::pair{r.measured, r.reference}, r.id);
+            if (fresh) continue;
+            CaseContext dup(c.info.id, false);
+            dup.fail_with_error(fmt::format("{} repeats {}: the same measured and reference values", r.id, it->second));
+            c.rows.push_back(dup.rows().front());
+            ++s.failed;
+            break;  // one row per case is enough to turn the suite red and name the pair
+        }
 }
 
 } // namespace
@@ -44,6 +65,7 @@ RunSummary run_cases(const std::vector<Case>& cases, bool quick, const std::stri
         }
         s.cases.push_back(std::move(r));
     }
+    flag_duplicates(s);
     return s;
 }
 
