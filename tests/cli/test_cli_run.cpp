@@ -4,10 +4,12 @@
 #include "run_cli.hpp"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 using shockdem::test::count_lines;
 using shockdem::test::expect_input_error;
@@ -97,11 +99,26 @@ TEST_CASE("run writes snapshots, XDMF, profiles, time series and a checkpoint", 
     const auto up = f.read<double>("/profile_analysed/up_m_s");
     const auto px = f.read<double>("/profile_analysed/x_m");
     REQUIRE(up.size() == px.size());
-    // Target only: bins behind the shock move at the symmetric-impact velocity 250 m/s, the rest at 0.
-    double umax = 0;
-    for (double u : up)
-        if (u == u) umax = std::max(umax, u);
-    CHECK(umax == Approx(250.0).epsilon(0.2));  // ringing behind a damped lattice shock: within 20 %
+    // Target only: bins behind the shock move at the symmetric-impact velocity v/2 = 250 m/s (momentum
+    // conservation between equal plates), the bins ahead of it at 0. At 30 ns the shock has crossed ~150 um of
+    // target (Us ~ 4.9 km/s): about five 27 um bins. The damped lattice rings behind its front by ~0.1 % here;
+    // each shocked bin within 1 % of 250 m/s and their mean within 0.3 % bound that with margin; the front bin
+    // (partly shocked) is excluded by taking bins above 90 % of 250 m/s.
+    std::vector<double> shocked;
+    int at_rest = 0;
+    for (double u : up) {
+        if (!(u == u)) continue;
+        if (u > 0.9 * 250.0) shocked.push_back(u);
+        if (std::abs(u) < 1.0) ++at_rest;
+    }
+    REQUIRE(shocked.size() >= 4);
+    double mean = 0;
+    for (double u : shocked) {
+        CHECK(u == Approx(250.0).epsilon(0.01));
+        mean += u / static_cast<double>(shocked.size());
+    }
+    CHECK(mean == Approx(250.0).epsilon(0.003));
+    CHECK(at_rest >= 6);  // the undisturbed rest of the 400 um target
 }
 
 TEST_CASE("restart is bit-identical: N + M steps == N, checkpoint, restart, M", "[cli][run][restart]") {

@@ -173,8 +173,14 @@ TEST_CASE("bond law parameters are validated", "[dem][bond_law]") {
     const auto m = test::iron_eos();
     auto p = test::law_params(BondLawKind::UniaxialTabulated, 15.0);
     CHECK_THROWS_AS(dem::make_bond_law(p, m), InputError);
-    p.calibration_angle_deg = 90.0;  // = 30 mod 60
-    CHECK_NOTHROW(dem::make_bond_law(p, m));
+    p.calibration_angle_deg = 90.0;  // = 30 mod 60: the triangular lattice's sixfold symmetry, the same law
+    const auto law90 = dem::make_bond_law(p, m);
+    const auto law30 = dem::make_bond_law(test::law_params(BondLawKind::UniaxialTabulated, 30.0), m);
+    for (double s : {0.7, 0.95, 1.0, 1.2})  // the same table: equal to round-off
+        CHECK(dem::bond_value(law90, s, 0.0).phi == Approx(dem::bond_value(law30, s, 0.0).phi).epsilon(1e-12).margin(1e-3));
+    // ... so it meets the 30 deg calibration target: sigma_xx = Murnaghan p at V/V0 = 0.8 (31.5 GPa), to the
+    // spline's ~1e-9 (1e-6 bounds it, as above).
+    CHECK(dem::uniaxial_lattice_stress(law90, 30.0, 0.8).sxx == Approx(m.parent.pressure_at_ratio(0.8)).epsilon(1e-6));
     p.s_min = 0.5;
     CHECK_THROWS_AS(dem::make_bond_law(p, m), InputError);
     for (BondLawKind k : {BondLawKind::UniaxialTabulated, BondLawKind::HydrostaticMurnaghan}) {

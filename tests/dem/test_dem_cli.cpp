@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -48,10 +49,28 @@ TEST_CASE("export-lammps-table writes N/R lines and SI force = h d phi(r/d)", "[
     CHECK(bad.err.find("--units") != std::string::npos);
 }
 
-TEST_CASE("bench mechanics prints one row with a throughput", "[dem][cli]") {
+TEST_CASE("bench mechanics prints one row whose numbers add up and whose energy is conserved", "[dem][cli]") {
     const auto r = test::run_shockdem("bench mechanics --n 1000 --steps 20 --format csv");
     REQUIRE(r.exit_code == 0);
-    CHECK(r.out.find("particle_steps_per_s") != std::string::npos);
+    std::istringstream out(r.out);
+    std::string header, row;
+    std::getline(out, header);
+    std::getline(out, row);
+    CHECK(header == "N,nx,ny,steps,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,rel_energy_error");
+    std::vector<double> v;
+    std::istringstream cells(row);
+    for (std::string c; std::getline(cells, c, ',');) v.push_back(std::stod(c));
+    REQUIRE(v.size() == 10);
+    const double N = v[0], steps = v[3], loop_s = v[5], rate = v[6], ns_per = v[7], rel_energy = v[9];
+    // The lattice is whole columns and rows, so N is the nearest fit to --n: within one column (3 % here).
+    CHECK(N == Approx(1000).epsilon(0.03));
+    CHECK(steps == 20);
+    // rate = N steps / loop time, and ns per particle-step its inverse, to the 5 printed digits.
+    CHECK(rate == Approx(N * steps / loop_s).epsilon(1e-3));
+    CHECK(ns_per == Approx(1e9 / rate).epsilon(1e-3));
+    // Damping off by default: velocity Verlet at Courant 0.1 keeps |dE|/E below 1e-3 of the impact energy (the
+    // a-priori bound of dem.energy: (omega_max dt)^2 / 8 of the stiffest modes' share).
+    CHECK(std::abs(rel_energy) < 1e-3);
     const auto bad = test::run_shockdem("bench mechanics --n 10");
     CHECK(bad.exit_code == 2);
 }
