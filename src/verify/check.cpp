@@ -35,6 +35,7 @@ std::string format_tolerance(const CheckRow& r) {
         return r.reference != 0.0 && std::isfinite(r.measured) && std::isfinite(r.reference)
                    ? fmt::format("(dev {:+.3g} %)", 100.0 * (r.measured - r.reference) / std::abs(r.reference))
                    : "-";
+    if (!std::isfinite(r.reference)) return "-";  // an error row: nothing was compared
     if (r.tolerance.relative) return fmt::format("{:.3g} %", 100.0 * r.tolerance.value);
     return fmt::format("±{:.3g}", r.tolerance.value);
 }

@@ -3,7 +3,8 @@
 //   second order lambda(t) = 1 / (1 + (1 - lambda0)/lambda0 exp(-t/tau)),    lambda0 = 0.001   (logistic)
 // evaluated by the independent implementation (verification/reference/, mpmath) at t/tau = 0, 0.5, ..., 10, with
 // the study's tau = 9 um / (1 km/s) = 9 ns and lambda0 typed there and in verification/table1.hpp, not taken from
-// the model. Element: d = 9 um, p = 20 GPa held for 10 tau, mechanical steps of tau/2 (so CVODE's own error
+// the model. The element starts from the model's own start value (so a wrong default would show here).
+// Element: d = 9 um, p = 20 GPa held for 10 tau, mechanical steps of tau/2 (so CVODE's own error
 // control, not the step, sets the step size); three tolerances, and the error's scaling in the tolerance.
 #include "core/units.hpp"
 #include "kinetics/element_history.hpp"
@@ -49,7 +50,6 @@ SweepPoint max_error(thermo::KineticsOrder order, double rtol, verify::Series* c
     kinetics::ElementHistoryOptions o;
     o.diameter_m = kDiameter;
     o.dt_s = 0.5 * kTau;
-    o.lambda0 = order == thermo::KineticsOrder::First ? table1::lambda0_first : table1::lambda0_second;
     o.settings.rtol = rtol;
     o.settings.atol_lambda = rtol * 1e-3;  // the engine's default ratio (kinetics_settings.hpp)
     o.settings.atol_dT_K = rtol;
