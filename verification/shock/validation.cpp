@@ -121,13 +121,17 @@ void validation(verify::CaseContext& ctx) {
         ctx.fail_missing_reference(Basis::Experiment, "experiments/data", e.what());
     }
     verify::Series eos{"alpha EOS Hugoniot (study Table 1)", {}, {}, "line"};
+    verify::Series eos_eps{"epsilon EOS Hugoniot from its own rest state (study Table 1)", {}, {}, "line"};
     for (double up = 0.02; up <= 1.5; up += 0.02) {
         eos.x.push_back(up);
         eos.y.push_back(reference::interpolate("hugoniot_alpha_us", up));
+        eos_eps.x.push_back(up);
+        eos_eps.y.push_back(reference::interpolate("hugoniot_epsilon_us", up));
     }
     verify::Series exp_pts{"experiments (LASL 1980, Brown et al. 2000)", {}, {}, "markers"};
-    std::string caption = "Simulated alpha Hugoniot (markers) on the alpha branch of the study's EOS (line); experiments are "
-                          "two-wave states above the 13 GPa transition and are not comparable with an alpha-only model.";
+    std::string caption = "Simulated alpha Hugoniot (markers) on the alpha branch of the study's EOS (line; the epsilon "
+                          "branch for orientation); experiments are two-wave states above the 13 GPa transition and are not "
+                          "comparable with an alpha-only model.";
     if (!exp.empty()) {
         const auto below = std::count_if(exp.begin(), exp.end(), [](const Experiment& e) { return e.p_GPa < 13.0; });
         // Not a row: the file has no point the alpha-only model is comparable with; said in the figure caption.
@@ -171,7 +175,7 @@ void validation(verify::CaseContext& ctx) {
             exp_pts.y.push_back(e.us_km_s);
         }
     }
-    ctx.figure({"shock_us_up", "Us-up: alpha iron, transition off", "u_p (km/s)", "U_s (km/s)", {eos, dem_pts, exp_pts},
+    ctx.figure({"shock_us_up", "Us-up: alpha iron, transition off", "u_p (km/s)", "U_s (km/s)", {eos, eos_eps, dem_pts, exp_pts},
                 caption});
 }
 
