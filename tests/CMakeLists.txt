@@ -5,6 +5,14 @@ target_link_libraries(shockdem_catch_main PUBLIC Catch2::Catch2)
 # shockdem_add_tests(<name> SOURCES ... LIBS ...)
 function(shockdem_add_tests name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  # catch_discover_tests splits a test name at ';' (a CMake list separator): the pieces become CTest tests that
+  # select no Catch test case and pass without running anything. Refuse such names.
+  foreach(src ${T_SOURCES})
+    file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${src} bad REGEX "TEST_CASE\\(\"[^\"]*[;]")
+    if(bad)
+      message(FATAL_ERROR "tests/${src}: a TEST_CASE name contains ';', which CTest would split into tests that run nothing")
+    endif()
+  endforeach()
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:shockdem_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 shockdem_warnings ${T_LIBS})
   target_compile_definitions(${name} PRIVATE SHOCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -71,13 +71,13 @@ TEST_CASE("two waves: one front per plateau step", "[analysis][fronts]") {
     CHECK(w.fronts[1].level_m_s == Approx(200.0).epsilon(1e-6));
 }
 
-TEST_CASE("no wave in an undisturbed body; no ahead state once the wave has left", "[analysis][fronts]") {
+TEST_CASE("no wave in an undisturbed body, no ahead state once the wave has left", "[analysis][fronts]") {
     CHECK(find_fronts(synthetic(0.0, {0.0}, {})).waves() == 0);
     const WaveProfile gone = find_fronts(synthetic(1e-7, {0.0, 250.0}, {2990e-6}));
     CHECK(gone.waves() == 0);
 }
 
-TEST_CASE("wave speeds by a linear fit over snapshots; plateau states", "[analysis][hugoniot]") {
+TEST_CASE("wave speeds by a linear fit over snapshots, plateau states", "[analysis][hugoniot]") {
     const double us1 = 5200.0, us2 = 4100.0, rho0 = 7870.0;
     std::vector<Profile> series;
     for (int k = 0; k <= 10; ++k) {

@@ -195,7 +195,7 @@ TEST_CASE("bond law parameters are validated", "[dem][bond_law]") {
     CHECK(dem::parse_bond_law_kind("murnaghan_hydrostatic", "x") == BondLawKind::HydrostaticMurnaghan);
 }
 
-TEST_CASE("the rest radius rule is the mass-fraction mixture volume; Eq. 12 differs by 0.032 %", "[dem][bond_law][mixture]") {
+TEST_CASE("the rest radius rule is the mass-fraction mixture volume, Eq. 12 differs by 0.032 %", "[dem][bond_law][mixture]") {
     const auto m = test::iron_eos();
     const double Va = 1 / 7870.0, Ve = 1 / 8280.0;
     for (double lam : {0.0, 0.25, 0.5, 1.0})

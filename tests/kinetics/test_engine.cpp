@@ -171,7 +171,7 @@ TEST_CASE("a pressure jump between steps re-classifies the branch", "[kinetics][
     CHECK(e.lambda()[0] > 0.0);
 }
 
-TEST_CASE("many elements in one engine give the single-element results; only active ones are integrated",
+TEST_CASE("many elements in one engine give the single-element results, only active ones are integrated",
           "[kinetics][engine]") {
     const std::size_t n = 6;
     std::vector<double> d(n), p(n), q(n, 0.0);
@@ -396,7 +396,7 @@ TEST_CASE("closed-form path: a heated frozen element gets dT = q t / c_v and nev
     CHECK(e.live_solvers() == 0);
 }
 
-TEST_CASE("negligible heating (round-off of a body at rest) takes the skip path; real heating does not",
+TEST_CASE("negligible heating (round-off of a body at rest) takes the skip path, real heating does not",
           "[kinetics][engine][closed_form]") {
     const double d[2] = {d9, d9};
     kinetics::KineticsEngine e(model(), d, {}, 1);

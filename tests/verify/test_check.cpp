@@ -25,7 +25,7 @@ TEST_CASE("checks pass within tolerance and fail outside, NaN fails", "[verify]"
     CHECK(c.rows()[4].basis == Basis::Study);  // every REPORT row is a study row
 }
 
-TEST_CASE("a PASS/FAIL row needs a reference basis; REPORT rows show their deviation in %", "[verify]") {
+TEST_CASE("a PASS/FAIL row needs a reference basis, REPORT rows show their deviation in %", "[verify]") {
     CaseContext c("x", false);
     CHECK_THROWS_AS(c.check(Basis::Study, "a", "q", 1, 1, Tolerance::absolute(0), ""), std::logic_error);
     CHECK_THROWS_AS(c.check(Basis::None, "a", "q", 1, 1, Tolerance::absolute(0), ""), std::logic_error);
@@ -71,7 +71,7 @@ TEST_CASE("a PASS row repeating another's measured and reference values is flagg
     CHECK(run_cases(counts, false, "").failed == 0);
 }
 
-TEST_CASE("a case that throws becomes a FAIL row; selection by pattern", "[verify]") {
+TEST_CASE("a case that throws becomes a FAIL row, selection by pattern", "[verify]") {
     std::vector<Case> cases{
         {"thermo.a", "t", [](CaseContext& c) { c.check(Basis::Analytic, "ok", "q", 1, 1, Tolerance::absolute(0), ""); }},
         {"kinetics.b", "t", [](CaseContext&) { throw std::runtime_error("boom"); }}};
@@ -84,7 +84,7 @@ TEST_CASE("a case that throws becomes a FAIL row; selection by pattern", "[verif
     CHECK(only.cases.size() == 1);
 }
 
-TEST_CASE("a case that records no row fails; a missing reference is a FAIL row with its basis", "[verify]") {
+TEST_CASE("a case that records no row fails, a missing reference is a FAIL row with its basis", "[verify]") {
     std::vector<Case> cases{{"empty", "t", [](CaseContext&) {}}};
     CHECK(run_cases(cases, false, "").failed == 1);
     CaseContext c("x", false);
