@@ -22,6 +22,7 @@ add_library(shockdem_verification STATIC
   transition/transition_runs.cpp
   transition/transition_cases.cpp
   transition/restart.cpp
+  transition/branch_steps.cpp
   transition/convergence.cpp
 )
 target_include_directories(shockdem_verification PUBLIC ${PROJECT_SOURCE_DIR})

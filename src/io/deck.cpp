@@ -101,6 +101,14 @@ void read_transition(const TomlTable& root, const MaterialDeck& m, TransitionDec
             throw InputError(fmt::format("{}: CVODE relative tolerance must be in [1e-12, 1e-2], got {}", t->where("rtol"), *r));
         tr.rtol = *r;
     }
+    if (t->has("branch_steps")) {
+        const auto v = t->string("branch_steps");
+        if (v != "exact" && v != "cvode")
+            throw InputError(fmt::format("{}: must be \"exact\" (steps on one branch in closed form, CVODE at switches) "
+                                         "or \"cvode\" (CVODE on every step of a transforming element), got \"{}\"",
+                                         t->where("branch_steps"), v));
+        tr.exact_branch_steps = v == "exact";
+    }
     if (auto k = t->optional_quantity("thermal_conductivity", Dimension::ThermalConductivity)) {
         if (!std::isfinite(*k) || *k < 0.0 || *k >= 1e5)
             throw InputError(fmt::format("{}: thermal conductivity must be in [0, 1e5) W/(m*K) (0 = no conduction), got {}",

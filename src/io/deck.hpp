@@ -44,6 +44,7 @@ struct TransitionDeck {
     std::optional<thermo::KineticsOrder> order;           // kinetics_order; default: the material file's
     std::optional<double> tau_s;                          // tau = "<time>"; empty: "d_over_vm" (tau = d / v_m)
     double rtol = 1.0e-6;                                 // CVODE relative tolerance (absolute ones tied to it)
+    bool exact_branch_steps = true;                       // branch_steps = "exact" | "cvode" (KineticsSettings)
     std::optional<double> thermal_conductivity_W_mK;      // override of the material file's kappa
 };
 

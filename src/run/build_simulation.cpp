@@ -35,6 +35,7 @@ coupling::TransitionParams transition_params(const io::Deck& d) {
     t.kinetics.rtol = d.transition.rtol;
     t.kinetics.atol_lambda = 1.0e-3 * d.transition.rtol;
     t.kinetics.atol_dT_K = d.transition.rtol;
+    t.kinetics.exact_branch_steps = d.transition.exact_branch_steps;
     t.tau_s = d.transition.tau_s;
     t.restart_every_steps = d.run.checkpoint_every_steps;
     return t;

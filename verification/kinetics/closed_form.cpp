@@ -5,7 +5,10 @@
 // the study's tau = 9 um / (1 km/s) = 9 ns and lambda0 typed there and in verification/table1.hpp, not taken from
 // the model. The element starts from the model's own start value (so a wrong default would show here).
 // Element: d = 9 um, p = 20 GPa held for 10 tau, mechanical steps of tau/2 (so CVODE's own error
-// control, not the step, sets the step size); three tolerances, and the error's scaling in the tolerance.
+// control, not the step, sets the step size); three tolerances, and the error's scaling in the tolerance. These
+// rows run CVODE on every step (KineticsSettings::exact_branch_steps off). One more row runs the engine's default,
+// which takes such steps in the closed form of kinetics/branch_solution.hpp: it must match the mpmath table to
+// round-off.
 #include "core/units.hpp"
 #include "kinetics/element_history.hpp"
 #include "verification/reference/reference_table.hpp"
@@ -42,7 +45,7 @@ struct SweepPoint {
 };
 
 // Max |lambda - reference| over the samples at the end of every mechanical step (t = k tau/2).
-SweepPoint max_error(thermo::KineticsOrder order, double rtol, verify::Series* curve) {
+SweepPoint max_error(thermo::KineticsOrder order, double rtol, verify::Series* curve, bool cvode = true) {
     const char* ref_name = order == thermo::KineticsOrder::First ? "eq11_first_lambda" : "eq11_second_lambda";
     const kinetics::ElementModel model(study_iron().material, order, 300.0);
     const double t[2] = {0.0, 10.0 * kTau};
@@ -53,6 +56,7 @@ SweepPoint max_error(thermo::KineticsOrder order, double rtol, verify::Series* c
     o.settings.rtol = rtol;
     o.settings.atol_lambda = rtol * 1e-3;  // the engine's default ratio (kinetics_settings.hpp)
     o.settings.atol_dT_K = rtol;
+    o.settings.exact_branch_steps = !cvode;
     const auto r = kinetics::integrate_element_history(model, t, p, o);
     double err = 0.0;
     for (const auto& s : r.samples) {
@@ -93,6 +97,14 @@ void run(verify::CaseContext& ctx, thermo::KineticsOrder order) {
                               "with C = {:.0f} fixed a priori; {} internal steps; error / rtol = {:.3g}",
                               first ? table1::lambda0_first : table1::lambda0_second, C, sp.internal_steps, err[k] / tols[k]));
     }
+    // The default engine: each tau/2 step on the forward branch is one evaluation of the closed form (CVODE only
+    // for the last step, where first order reaches its completion bound). 1e-13: a few hundred roundings of
+    // O(1) numbers (~1e-16 each) across 20 steps, far below any CVODE tolerance.
+    const auto ex = max_error(order, 1e-6, nullptr, false);
+    ctx.check(Basis::Independent, "exact_branch_steps", fmt::format("max |lambda - Eq. 11| over 10 tau, {} order, default engine", name),
+              ex.max_error, 0.0, Tolerance::absolute(1e-13), "",
+              fmt::format("branch steps in closed form (branch_solution.hpp) vs the mpmath table; {} CVODE internal steps",
+                          ex.internal_steps));
     // Scaling: observed order of the error in the tolerance between rtol 1e-4 and 1e-8. CVODE's error is
     // proportional to the tolerance in the asymptotic regime (slope 1); +-0.5 allows for the order and step
     // selection changing with the tolerance.

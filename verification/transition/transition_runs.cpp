@@ -16,12 +16,13 @@ namespace shockdem::verification::transition {
 
 std::string flyer_plate_deck() { return (std::filesystem::path(SHOCKDEM_SOURCE_DIR) / "cases" / "flyer_plate.toml").string(); }
 
-const TransitionImpact& impact(double speed, bool quick) {
-    static std::map<std::pair<double, bool>, std::unique_ptr<TransitionImpact>> cache;
-    auto& slot = cache[{speed, quick}];
-    if (slot) return *slot;
+const TransitionImpact& impact(double speed, bool quick, const std::vector<std::string>& extra_sets) {
+    static std::map<std::vector<std::string>, std::unique_ptr<TransitionImpact>> cache;
     std::vector<std::string> sets = quick ? run::quick_plate_overrides() : std::vector<std::string>{};
     sets.push_back(fmt::format("geometry.impact_speed={} m/s", speed));
+    sets.insert(sets.end(), extra_sets.begin(), extra_sets.end());
+    auto& slot = cache[sets];
+    if (slot) return *slot;
     const io::Deck deck = io::load_deck(flyer_plate_deck(), sets);
     const run::MeasuredRun mr = run::run_and_measure(deck);
     const run::RunResult& r = mr.result;

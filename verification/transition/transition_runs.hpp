@@ -22,8 +22,9 @@ struct TransitionImpact {
     std::string deck;                // the deck file run
 };
 
-// quick: 1.5 mm flyer, 2.5 mm target, 0.45 us; otherwise the study's 6.4 mm plates to 1 us.
-const TransitionImpact& impact(double speed_m_s, bool quick);
+// quick: 1.5 mm flyer, 2.5 mm target, 0.45 us; otherwise the study's 6.4 mm plates to 1 us. extra_sets: more deck
+// overrides (KEY=VALUE, as `--set`), part of the cache key.
+const TransitionImpact& impact(double speed_m_s, bool quick, const std::vector<std::string>& extra_sets = {});
 
 std::string flyer_plate_deck();
 
