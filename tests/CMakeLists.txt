@@ -60,6 +60,7 @@ shockdem_add_tests(test_dem
 add_dependencies(test_dem shockdem)
 # Per-element kinetics and temperature (issue 3).
 shockdem_add_tests(test_kinetics SOURCES kinetics/test_element_model.cpp kinetics/test_engine.cpp kinetics/test_branch_solution.cpp LIBS shockdem_kinetics)
+shockdem_add_tests(test_coupling SOURCES coupling/test_transition_coupling.cpp LIBS shockdem_coupling)
 shockdem_add_tests(test_cli_element SOURCES cli/test_cli_element.cpp LIBS fmt::fmt)
 add_dependencies(test_cli_element shockdem)
 # Resolution study (shockdem converge): observed orders, resolution -> deck mapping, the command.

@@ -35,6 +35,17 @@ TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material,
     engine_ = std::make_unique<kinetics::KineticsEngine>(std::move(model), d, params.kinetics,
                                                          std::min<std::size_t>(n, 256), 0.0);
     engine_->set_element_ids(particles.id);  // the engine's messages name stable ids
+    // p(J) of each pure phase, V = J V0_parent: Murnaghan p = B0 ((V0/V)^beta - 1), dp/dJ = -beta B0 (V0/V)^beta / J.
+    // J in [0.6, 1.25) (p from ~-25 to ~150 GPa for alpha) on 4096 intervals: the cubic Hermite error
+    // h^4 max|p^(4)| / 384 is below 0.01 Pa there (p^(4) ~ B0 beta^4 J^(-beta-4) ~ 3e15 Pa at J = 0.6); outside, the
+    // closed form. Tested against it.
+    pure_pressure_ = numerics::HermiteTable<2>(kPressureTableJ[0], kPressureTableJ[1], 4096,
+                                               [&](double J, std::array<double, 2>& v, std::array<double, 2>& d) {
+                                                   const double V = J * parent_.V0_m3_kg;
+                                                   v = {parent_.pressure(V), product_.pressure(V)};
+                                                   d = {-parent_.beta * parent_.B0_Pa * std::pow(parent_.V0_m3_kg / V, parent_.beta) / J,
+                                                        -product_.beta * product_.B0_Pa * std::pow(product_.V0_m3_kg / V, product_.beta) / J};
+                                               });
     J_.assign(n, 1.0);
     // NaN: no cached value (caches, not state: a restored run recomputes the same bits).
     J_last_.assign(n, std::numeric_limits<double>::quiet_NaN());
@@ -100,16 +111,23 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
         // a bit (a body at rest ahead of the shock) keeps it. Mixed elements solve every step: their Newton result
         // depends on the warm start in the last bits.
         const double li = p.lambda[i];
-        if (J == J_last_[i] && (li == 0.0 || li == 1.0)) {
+        const bool pure = li == 0.0 || li == 1.0;
+        if (J == J_last_[i] && pure) {
             p_end_[i] = p_J_last_[i];
             continue;
         }
         if (!(J > 0.0) || !std::isfinite(J)) fail(i, p, t1, p.pressure[i], "the element is inverted (J <= 0)");
-        const auto r = thermo::mixture_pressure_from(parent_, product_, J * V0, li, p.pressure[i]);
-        if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
-        p_end_[i] = r.p_Pa;
+        double pe;
+        if (pure && pure_pressure_.contains(J)) {
+            pe = pure_pressure_(J)[li == 0.0 ? 0 : 1];
+        } else {
+            const auto r = thermo::mixture_pressure_from(parent_, product_, J * V0, li, p.pressure[i]);
+            if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
+            pe = r.p_Pa;
+        }
+        p_end_[i] = pe;
         J_last_[i] = J;
-        p_J_last_[i] = r.p_Pa;
+        p_J_last_[i] = pe;
     }
     timings_.pressure_s += seconds_since(t0);
 
@@ -132,8 +150,7 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
         const bool moved = li != p.lambda[i];
         if (moved) {
             const double T = p.temperature[i];
-            enthalpy += p.mass[i] * (li - p.lambda[i]) *
-                        (material_.product.enthalpy(pi, T) - material_.parent.enthalpy(pi, T));
+            enthalpy += p.mass[i] * (li - p.lambda[i]) * model.enthalpy_of_transformation(pi, T);
             p.lambda[i] = li;
             p.radius[i] = p.radius0[i] * dem::rest_radius_ratio(bm, li);
             const auto r = thermo::mixture_pressure_from(parent_, product_, J_[i] * V0, li, pi);

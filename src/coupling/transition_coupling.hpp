@@ -26,6 +26,7 @@
 #include "dem/diagnostics.hpp"
 #include "dem/element_model.hpp"
 #include "kinetics/kinetics_engine.hpp"
+#include "numerics/hermite_table.hpp"
 #include "thermo/two_phase.hpp"
 
 #include <cstdint>
@@ -60,6 +61,12 @@ struct TransitionTimings {
 
 class TransitionCoupling : public dem::ElementModel {
 public:
+    // The J range of the pure-phase pressure tables (outside it the Murnaghan closed form).
+    static constexpr double kPressureTableJ[2] = {0.6, 1.25};
+    // The pressure the coupling gives a pure-phase element at J (0: parent, 1: product), for tests.
+    double pure_phase_pressure(double J, int phase) const {
+        return pure_pressure_.contains(J) ? pure_pressure_(J)[phase] : (phase == 0 ? parent_ : product_).pressure(J * parent_.V0_m3_kg);
+    }
     // `particles`: the configuration the coupling will drive (its radius0 and mass fix tau and the ids).
     TransitionCoupling(const thermo::TwoPhaseMaterial& material, const TransitionParams& params,
                        const dem::Particles& particles);
@@ -96,6 +103,7 @@ private:
     thermo::TwoPhaseMaterial material_;
     TransitionParams params_;
     thermo::MurnaghanEos parent_, product_;
+    numerics::HermiteTable<2> pure_pressure_;  // p(J) of the pure parent and product (constructor)
     std::unique_ptr<kinetics::KineticsEngine> engine_;
     // per step, reused (no allocation in advance())
     dem::VolumeRatioCalculator jcalc_;

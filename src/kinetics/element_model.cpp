@@ -28,7 +28,7 @@ ElementModel::ElementModel(const thermo::TwoPhaseMaterial& material, thermo::Kin
       dG_f_(material.thresholds.dG_forward_J_kg), dG_b_(material.thresholds.dG_reverse_J_kg),
       parent_(thermo::PhaseThermalParameters::of(material.parent)),
       product_(thermo::PhaseThermalParameters::of(material.product)), a_(gibbs_parameters(material.parent)),
-      e_(gibbs_parameters(material.product)) {
+      e_(gibbs_parameters(material.product)), dcv_(a_.cv - e_.cv), tables_(build_tables()) {
     if (!(T_initial_K > 0.0) || !std::isfinite(T_initial_K))
         throw InputError(fmt::format("kinetics: initial temperature must be a positive number of kelvin (got {})", T_initial_K));
     if (!(dG_b_ < dG_f_))
@@ -39,4 +39,41 @@ ElementModel::ElementModel(const thermo::TwoPhaseMaterial& material, thermo::Kin
         throw InputError("kinetics: transformation speed v_m must be positive");
 }
 
+ElementModel::Tables ElementModel::build_tables() const {
+    // Values and exact p-derivatives at the nodes (x = p/B0 + 1, s = x^(1/beta)):
+    //   ds/dp = s / (beta B0 x),  d(x/s)/dp = (1 - 1/beta) / (B0 s),
+    //   dA/dp = -gamma0 c_v T0 ds/dp + pv d(x/s)/dp,  dB/dp = gamma0 c_v ds/dp,  dT_r/dp = T_r gamma0 ds/dp.
+    struct Parts {
+        double A, B, dA, dB, Tr, dTr;
+    };
+    const auto parts = [this](const GibbsParameters& g, double p) {
+        const double x = p / g.B0 + 1.0;
+        const double s = power(g, p);
+        const double ds = s / (g.beta * g.B0 * x);
+        const double dxs = (1.0 - g.inv_beta) / (g.B0 * s);
+        const double Tr = pure_isentrope(g, s);
+        return Parts{g.H0 - g.cv * T0_data_ - g.gamma0 * g.cv * T0_data_ * (s - 1.0) + g.pv_coefficient * (x / s - 1.0),
+                     g.cv - g.S0 + g.gamma0 * g.cv * (s - 1.0),
+                     -g.gamma0 * g.cv * T0_data_ * ds + g.pv_coefficient * dxs,
+                     g.gamma0 * g.cv * ds,
+                     Tr,
+                     Tr * g.gamma0 * ds};
+    };
+    Tables t;
+    t.gibbs = numerics::HermiteTable<2>(kTableMin_Pa, kTableMax_Pa, kTableIntervals,
+                                        [&](double p, std::array<double, 2>& v, std::array<double, 2>& d) {
+                                            const Parts a = parts(a_, p), e = parts(e_, p);
+                                            v = {a.A - e.A, a.B - e.B};
+                                            d = {a.dA - e.dA, a.dB - e.dB};
+                                        });
+    t.isentropes = numerics::HermiteTable<2>(kTableMin_Pa, kTableMax_Pa, kTableIntervals,
+                                             [&](double p, std::array<double, 2>& v, std::array<double, 2>& d) {
+                                                 const Parts a = parts(a_, p), e = parts(e_, p);
+                                                 v = {a.Tr, e.Tr};
+                                                 d = {a.dTr, e.dTr};
+                                             });
+    return t;
+}
+
 } // namespace shockdem::kinetics
+

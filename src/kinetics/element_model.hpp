@@ -15,6 +15,7 @@
 //   d dT_irr/dt = q / c_v(lambda)                                             (Eqs. 5-7 as a rate)
 // The reverse law is the forward law mirrored under lambda -> 1 - lambda (docs/model.md §3): the same
 // relaxation time, driving the element back to the parent phase.
+#include "numerics/hermite_table.hpp"
 #include "thermo/mixture_rules.hpp"
 #include "thermo/two_phase.hpp"
 
@@ -51,10 +52,12 @@ public:
     double relaxation_time(double diameter_m) const { return diameter_m / material_.transformation_speed_m_s; }
 
     double reversible_temperature(double p_Pa, double lambda) const {
-        // A pure phase uses its own parameters (Eq. 3 with x^(1/beta) as in its Gibbs energy, so the fused
-        // driving_force below gives the same bits); a mixed element the mass-averaged ones.
-        if (lambda == 0.0) return pure_isentrope(a_, power(a_, p_Pa));
-        if (lambda == 1.0) return pure_isentrope(e_, power(e_, p_Pa));
+        // A pure phase: its own Eq. 3, from the table inside its range; a mixed element the mass-averaged
+        // parameters (thermo/mixture_rules.hpp).
+        if (lambda == 0.0 || lambda == 1.0) {
+            if (tables_.isentropes.contains(p_Pa)) return tables_.isentropes(p_Pa)[lambda == 0.0 ? 0 : 1];
+            return lambda == 0.0 ? pure_isentrope(a_, power(a_, p_Pa)) : pure_isentrope(e_, power(e_, p_Pa));
+        }
         return thermo::mixture_isentrope_temperature(parent_, product_, p_Pa, lambda, T_initial_);
     }
     double temperature(double p_Pa, double lambda, double dT_irr_K) const {
@@ -63,28 +66,48 @@ public:
     double cv(double lambda) const { return thermo::mixture_cv(parent_, product_, lambda); }
     double cv_derivative() const { return thermo::mixture_cv_derivative(parent_, product_); }
 
-    // dG = G_parent - G_product at (p, T): the same Eqs. 9-10 as thermo::Phase, with each phase's
-    // x^(1/beta) computed once (x^(1 - 1/beta) = x / x^(1/beta)); tests check it against Phase::gibbs.
+    // dG = G_parent - G_product at (p, T), Eqs. 9-10. Each G_i is A_i(p) + B_i(p) T - c_vi T ln(T/T0) with
+    //   A_i = H0 - c_v T0 - gamma0 c_v T0 (s - 1) + pv (x/s - 1),   B_i = c_v - S0 + gamma0 c_v (s - 1),
+    // s = x^(1/beta), x = p/B0 + 1: inside the tables' range dA(p) and dB(p) come from one table lookup and dG
+    // costs one log; outside it both phases are evaluated directly. tests/kinetics check both against
+    // thermo::Phase::gibbs.
     double gibbs_difference(double p_Pa, double T_K) const {
         const double lnT = std::log(T_K / T0_data_);
+        if (tables_.gibbs.contains(p_Pa)) {
+            const auto ab = tables_.gibbs(p_Pa);
+            return ab[0] + T_K * (ab[1] - dcv_ * lnT);
+        }
         return gibbs(a_, p_Pa, T_K, lnT) - gibbs(e_, p_Pa, T_K, lnT);
+    }
+    // H_product - H_parent at (p, T) (Eq. 9): H_i = A_i(p) + c_vi T, so from the same table as dG.
+    double enthalpy_of_transformation(double p_Pa, double T_K) const {
+        if (tables_.gibbs.contains(p_Pa)) return -(tables_.gibbs(p_Pa)[0] + dcv_ * T_K);
+        return enthalpy(e_, p_Pa, T_K) - enthalpy(a_, p_Pa, T_K);
+    }
+    // The direct evaluation of Eqs. 9-10 for both phases (no table): the tables' reference in tests.
+    double gibbs_difference_direct(double p_Pa, double T_K) const {
+        const double lnT = std::log(T_K / T0_data_);
+        return gibbs(a_, p_Pa, T_K, lnT) - gibbs(e_, p_Pa, T_K, lnT);
+    }
+    // Eq. 3 of a pure phase evaluated directly (no table; the reference in tests). lambda: 0 or 1.
+    double pure_isentrope_direct(double p_Pa, double lambda) const {
+        return lambda == 0.0 ? pure_isentrope(a_, power(a_, p_Pa)) : pure_isentrope(e_, power(e_, p_Pa));
     }
     double driving_force(double p_Pa, double lambda, double dT_irr_K) const {
         return gibbs_difference(p_Pa, temperature(p_Pa, lambda, dT_irr_K));
     }
-    // The same, also handing back the temperature it was evaluated at (callers that need both pay once). For a
-    // pure phase, T_r's x^(1/beta) is that phase's Gibbs-energy power at the same p: computed once (two pow
-    // calls instead of three).
+    // The same, also handing back the temperature it was evaluated at (callers that need both pay once).
     double driving_force(double p_Pa, double lambda, double dT_irr_K, double& T_K) const {
-        if (lambda == 0.0 || lambda == 1.0) {
-            const double sa = power(a_, p_Pa), se = power(e_, p_Pa);
-            T_K = (lambda == 0.0 ? pure_isentrope(a_, sa) : pure_isentrope(e_, se)) + dT_irr_K;
-            const double lnT = std::log(T_K / T0_data_);
-            return gibbs(a_, p_Pa, T_K, lnT, sa) - gibbs(e_, p_Pa, T_K, lnT, se);
-        }
         T_K = temperature(p_Pa, lambda, dT_irr_K);
         return gibbs_difference(p_Pa, T_K);
     }
+    // The tables' pressure range [Pa]: inside it the pure-phase T_r and dG are interpolated.
+    static constexpr double kTableMin_Pa = -5.0e9, kTableMax_Pa = 100.0e9;
+    // 4096 intervals, h = 25.6 MPa: the cubic Hermite error is <= h^4 max|f^(4)| / 384. The largest term is
+    // pv (x/s - 1) in A (pv ~ 6.5e6 J/kg, fourth derivative ~ pv / (B0 x)^4, B0 x = 34 GPa at -5 GPa): ~6e-9 J/kg in
+    // dG (5e-13 of dG_f; near 100 GPa the round-off of A_i ~ 1e7 J/kg in either form is as large), ~1e-14 relative
+    // in T_r (tested against the direct forms). 2 x 256 KB.
+    static constexpr std::size_t kTableIntervals = 4096;
 
     Branch classify(double dG_J_kg) const {
         if (dG_J_kg > dG_f_) return Branch::Forward;
@@ -128,11 +151,20 @@ private:
         double H0, S0, cv, gamma0, V0, B0, beta, inv_beta, pv_coefficient;  // pv = beta V0 B0 / (beta - 1)
     };
     static GibbsParameters gibbs_parameters(const thermo::Phase& ph);
+    struct Tables {
+        numerics::HermiteTable<2> gibbs;       // dA(p), dB(p)
+        numerics::HermiteTable<2> isentropes;  // T_r of the pure parent and product, Eq. 3
+    };
+    Tables build_tables() const;
     // x^(1/beta) with x = p / B0 + 1 (Eqs. 3, 9, 10).
     static double power(const GibbsParameters& g, double p) { return std::pow(p / g.B0 + 1.0, g.inv_beta); }
     // Eq. 3 for a pure phase from its power s = x^(1/beta).
     double pure_isentrope(const GibbsParameters& g, double s) const { return T_initial_ * std::exp(g.gamma0 * (s - 1.0)); }
     double gibbs(const GibbsParameters& g, double p, double T, double lnT) const { return gibbs(g, p, T, lnT, power(g, p)); }
+    double enthalpy(const GibbsParameters& g, double p, double T) const {
+        const double x = p / g.B0 + 1.0, s = power(g, p);
+        return g.H0 + g.cv * (T - T0_data_) - g.gamma0 * g.cv * T0_data_ * (s - 1.0) + g.pv_coefficient * (x / s - 1.0);
+    }
     double gibbs(const GibbsParameters& g, double p, double T, double lnT, double s) const {
         const double x = p / g.B0 + 1.0;
         const double H = g.H0 + g.cv * (T - T0_data_) - g.gamma0 * g.cv * T0_data_ * (s - 1.0) +
@@ -150,6 +182,8 @@ private:
     double dG_f_, dG_b_;
     thermo::PhaseThermalParameters parent_, product_;
     GibbsParameters a_, e_;
+    double dcv_;  // c_v parent - c_v product
+    Tables tables_;
 };
 
 } // namespace shockdem::kinetics

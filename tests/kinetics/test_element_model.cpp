@@ -128,3 +128,31 @@ TEST_CASE("dG(p, T_r(p, lambda) + dT) increases with p above the band floor (the
             }
         }
 }
+
+TEST_CASE("tabulated dG and pure-phase T_r match the direct Eqs. 3 and 8-10 across the tables' range",
+          "[kinetics][element_model][tables]") {
+    for (const auto order : {thermo::KineticsOrder::First, thermo::KineticsOrder::Second}) {
+        const kinetics::ElementModel m(test::table1_iron(), order, 300.0);
+        double worst_dG = 0.0, worst_T = 0.0;
+        // 20011 pressures (not on the nodes) from -5 to 100 GPa, five temperatures from 200 to 3000 K.
+        for (int k = 0; k <= 20010; ++k) {
+            const double p = kinetics::ElementModel::kTableMin_Pa +
+                             (kinetics::ElementModel::kTableMax_Pa - kinetics::ElementModel::kTableMin_Pa) * k / 20011.0;
+            for (const double T : {200.0, 300.0, 700.0, 1500.0, 3000.0})
+                worst_dG = std::max(worst_dG, std::abs(m.gibbs_difference(p, T) - m.gibbs_difference_direct(p, T)));
+            for (const double lam : {0.0, 1.0}) {
+                const double ref = m.pure_isentrope_direct(p, lam);
+                worst_T = std::max(worst_T, std::abs(m.reversible_temperature(p, lam) - ref) / ref);
+            }
+        }
+        INFO("worst dG error " << worst_dG << " J/kg, worst T_r error " << worst_T);
+        // The tables' interpolation error is ~6e-9 J/kg in dG at the -5 GPa end (element_model.hpp); near 100 GPa the
+        // round-off of A_i ~ 1e7 J/kg (both forms, ~1e-15 relative) is of the same size: 2e-8 J/kg bounds both
+        // (1.5e-12 of dG_f). T_r: ~1e-14 relative.
+        CHECK(worst_dG < 2e-8);
+        CHECK(worst_T < 1e-13);
+        // Outside the range: the direct forms, exactly.
+        CHECK(m.gibbs_difference(150e9, 900.0) == m.gibbs_difference_direct(150e9, 900.0));
+        CHECK(m.reversible_temperature(150e9, 1.0) == m.pure_isentrope_direct(150e9, 1.0));
+    }
+}

@@ -40,7 +40,9 @@ void shock_threshold(verify::CaseContext& ctx) {
     // the P1 plateau sits below the threshold by an amount that shrinks at about first order in dt and d
     // (`shockdem converge`, docs/convergence.md: 12.55 / 12.69 / 12.76 GPa at Courant 0.2 / 0.1 / 0.05, and
     // 12.50 / 12.69 / 12.81 GPa at d = 18 / 9 / 4.5 um with tau fixed, against the prediction 12.92 GPa). The deck's
-    // resolution sits 1.5-2 % low; 3 % bounds that error with margin. docs/verification.md says so plainly.
+    // resolution sits 1.5-2 % low; 3 % bounds that error with margin. The 1 % statement is checked where it holds,
+    // on the converged model: transition.convergence extrapolates P1 to d -> 0 (12.95 GPa, +0.2 %) and checks the
+    // d = 2.25 um run (12.86 GPa, -0.5 %). docs/verification.md says so plainly.
     ctx.check(verify::Basis::Analytic, "p1_sigma_vs_prediction", "P1 amplitude (sigma_xx behind the first wave) vs the threshold without the DEM",
               p1.sigma_xx_Pa * 1e-9, th.sigma_Pa * 1e-9, Tolerance::relative_to_reference(0.03), "GPa",
               fmt::format("prediction: alpha Hugoniot (Murnaghan, Option A' uniaxial) + Rankine-Hugoniot heat {:.3f} J/g "
