@@ -46,6 +46,16 @@ TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material,
                                                    d = {-parent_.beta * parent_.B0_Pa * std::pow(parent_.V0_m3_kg / V, parent_.beta) / J,
                                                         -product_.beta * product_.B0_Pa * std::pow(product_.V0_m3_kg / V, product_.beta) / J};
                                                });
+    // V(p) of each phase for the mixture Newton: V0 (p/B0 + 1)^(-1/beta), dV/dp = -V / (beta B0 x). On the kinetics
+    // tables' range (-5 to 100 GPa, 4096 intervals) the cubic Hermite error is ~2e-15 relative (fourth derivative
+    // ~2 V / (B0 x)^4), which moves the Newton root by ~3e-4 Pa; outside, the closed form.
+    phase_volumes_ = numerics::HermiteTable<2>(kinetics::ElementModel::kTableMin_Pa, kinetics::ElementModel::kTableMax_Pa,
+                                               kinetics::ElementModel::kTableIntervals,
+                                               [&](double pr, std::array<double, 2>& v, std::array<double, 2>& d) {
+                                                   v = {parent_.volume(pr), product_.volume(pr)};
+                                                   d = {-v[0] / (parent_.beta * parent_.B0_Pa * (pr / parent_.B0_Pa + 1.0)),
+                                                        -v[1] / (product_.beta * product_.B0_Pa * (pr / product_.B0_Pa + 1.0))};
+                                               });
     J_.assign(n, 1.0);
     // NaN: no cached value (caches, not state: a restored run recomputes the same bits).
     J_last_.assign(n, std::numeric_limits<double>::quiet_NaN());
@@ -54,6 +64,19 @@ TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material,
     p_start_.assign(n, 0.0);
     p_end_.assign(n, 0.0);
     q_.assign(n, 0.0);
+}
+
+thermo::MixturePressureResult TransitionCoupling::mixed_pressure(double V_m3_kg, double lambda, double p_start_Pa) const {
+    return thermo::mixture_pressure_newton(parent_, product_, V_m3_kg, lambda, p_start_Pa, [this](double pr, double& Va, double& Vb) {
+        if (phase_volumes_.contains(pr)) {
+            const auto v = phase_volumes_(pr);
+            Va = v[0];
+            Vb = v[1];
+        } else {
+            Va = parent_.volume(pr);
+            Vb = product_.volume(pr);
+        }
+    });
 }
 
 void TransitionCoupling::initialise(dem::Particles& p) const {
@@ -121,7 +144,7 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
         if (pure && pure_pressure_.contains(J)) {
             pe = pure_pressure_(J)[li == 0.0 ? 0 : 1];
         } else {
-            const auto r = thermo::mixture_pressure_from(parent_, product_, J * V0, li, p.pressure[i]);
+            const auto r = mixed_pressure(J * V0, li, p.pressure[i]);
             if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
             pe = r.p_Pa;
         }
@@ -153,7 +176,7 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
             enthalpy += p.mass[i] * (li - p.lambda[i]) * model.enthalpy_of_transformation(pi, T);
             p.lambda[i] = li;
             p.radius[i] = p.radius0[i] * dem::rest_radius_ratio(bm, li);
-            const auto r = thermo::mixture_pressure_from(parent_, product_, J_[i] * V0, li, pi);
+            const auto r = mixed_pressure(J_[i] * V0, li, pi);
             if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
             pi = r.p_Pa;
         }

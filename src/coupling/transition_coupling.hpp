@@ -27,6 +27,7 @@
 #include "dem/element_model.hpp"
 #include "kinetics/kinetics_engine.hpp"
 #include "numerics/hermite_table.hpp"
+#include "thermo/mixture.hpp"
 #include "thermo/two_phase.hpp"
 
 #include <cstdint>
@@ -63,6 +64,8 @@ class TransitionCoupling : public dem::ElementModel {
 public:
     // The J range of the pure-phase pressure tables (outside it the Murnaghan closed form).
     static constexpr double kPressureTableJ[2] = {0.6, 1.25};
+    // The pressure the coupling gives a mixed element at J (cold start at 0 Pa), for tests.
+    double mixed_phase_pressure(double J, double lambda) const { return mixed_pressure(J * parent_.V0_m3_kg, lambda, 0.0).p_Pa; }
     // The pressure the coupling gives a pure-phase element at J (0: parent, 1: product), for tests.
     double pure_phase_pressure(double J, int phase) const {
         return pure_pressure_.contains(J) ? pure_pressure_(J)[phase] : (phase == 0 ? parent_ : product_).pressure(J * parent_.V0_m3_kg);
@@ -104,6 +107,8 @@ private:
     TransitionParams params_;
     thermo::MurnaghanEos parent_, product_;
     numerics::HermiteTable<2> pure_pressure_;  // p(J) of the pure parent and product (constructor)
+    numerics::HermiteTable<2> phase_volumes_;  // V(p) of the parent and product, for the mixture Newton
+    thermo::MixturePressureResult mixed_pressure(double V_m3_kg, double lambda, double p_start_Pa) const;
     std::unique_ptr<kinetics::KineticsEngine> engine_;
     // per step, reused (no allocation in advance())
     dem::VolumeRatioCalculator jcalc_;

@@ -9,29 +9,50 @@ namespace shockdem::dem {
 
 void VolumeRatioCalculator::compute(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J) {
     const std::size_t n = p.size();
-    for (auto* v : {&a11_, &a12_, &a21_, &a22_, &b11_, &b12_, &b22_}) v->assign(n, 0.0);  // no reallocation once sized
-    // A bond seen from either end gives the same products dx dX^T and dX dX^T, so each bond adds to both.
+    // The reference sums B = sum dX dX^T depend on the bond list only: summed when it changes (bonds only ever
+    // break, which shortens the list; a rebuilt list is a new allocation), kept as 1 / det B (0: the bonds do not
+    // span 2D, J = 1).
+    if (n != ref_elements_ || bonds.size() != ref_bonds_ || bonds.ref_dx.data() != ref_data_) {
+        std::vector<double> b11(n, 0.0), b12(n, 0.0), b22(n, 0.0);
+        for (std::size_t b = 0; b < bonds.size(); ++b) {
+            const double dX = bonds.ref_dx[b], dY = bonds.ref_dy[b];
+            for (const std::uint32_t k : {bonds.i[b], bonds.j[b]}) {
+                b11[k] += dX * dX;
+                b12[k] += dX * dY;
+                b22[k] += dY * dY;
+            }
+        }
+        inv_detB_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const double detB = b11[i] * b22[i] - b12[i] * b12[i], tr = b11[i] + b22[i];
+            inv_detB_[i] = detB > 1e-8 * tr * tr ? 1.0 / detB : 0.0;
+        }
+        ref_elements_ = n;
+        ref_bonds_ = bonds.size();
+        ref_data_ = bonds.ref_dx.data();
+    }
+    // A = sum dx dX^T, one element's four sums adjacent (one cache line per bond end). A bond seen from either end
+    // gives the same product, so each bond adds to both.
+    a_.assign(n, Sums{});
+    const double* x = p.x.data();
+    const double* y = p.y.data();
     for (std::size_t b = 0; b < bonds.size(); ++b) {
         const std::uint32_t i = bonds.i[b], j = bonds.j[b];
-        const double dx = p.x[j] - p.x[i], dy = box.min_image_dy(p.y[j] - p.y[i]);
+        const double dx = x[j] - x[i], dy = box.min_image_dy(y[j] - y[i]);
         const double dX = bonds.ref_dx[b], dY = bonds.ref_dy[b];
         const double q11 = dx * dX, q12 = dx * dY, q21 = dy * dX, q22 = dy * dY;
-        const double r11 = dX * dX, r12 = dX * dY, r22 = dY * dY;
         for (const std::uint32_t k : {i, j}) {
-            a11_[k] += q11;
-            a12_[k] += q12;
-            a21_[k] += q21;
-            a22_[k] += q22;
-            b11_[k] += r11;
-            b12_[k] += r12;
-            b22_[k] += r22;
+            Sums& a = a_[k];
+            a.a11 += q11;
+            a.a12 += q12;
+            a.a21 += q21;
+            a.a22 += q22;
         }
     }
     J.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-        const double detB = b11_[i] * b22_[i] - b12_[i] * b12_[i], tr = b11_[i] + b22_[i];
-        // Bonds that do not span 2D give no deformation gradient: J = 1.
-        J[i] = detB > 1e-8 * tr * tr ? (a11_[i] * a22_[i] - a12_[i] * a21_[i]) / detB : 1.0;
+        const Sums& a = a_[i];
+        J[i] = inv_detB_[i] != 0.0 ? (a.a11 * a.a22 - a.a12 * a.a21) * inv_detB_[i] : 1.0;
     }
 }
 

@@ -44,14 +44,21 @@ struct Totals {
 // J per element (see above). Allocates its sums on every call; per-step callers use VolumeRatioCalculator.
 void compute_volume_ratio(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
 
-// The same J, allocation-free after the first call: the per-element sums A = sum dx dX^T and B = sum dX dX^T live
-// in the calculator and J = det A / det B (= det(A B^-1)). For the per-step coupling (an ElementModel).
+// The same J, allocation-free after the first call: the per-element sums A = sum dx dX^T live in the calculator,
+// the reference sums B = sum dX dX^T are kept as 1 / det B while the bond list is unchanged, and
+// J = det A / det B (= det(A B^-1)). For the per-step coupling (an ElementModel).
 class VolumeRatioCalculator {
 public:
     void compute(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
 
 private:
-    std::vector<double> a11_, a12_, a21_, a22_, b11_, b12_, b22_;
+    struct Sums {
+        double a11 = 0.0, a12 = 0.0, a21 = 0.0, a22 = 0.0;
+    };
+    std::vector<Sums> a_;
+    std::vector<double> inv_detB_;  // per element, of the reference sums; 0 where the bonds do not span 2D
+    std::size_t ref_elements_ = 0, ref_bonds_ = 0;
+    const double* ref_data_ = nullptr;  // the bond list the reference sums were taken from
 };
 
 // Pressure from the EOS at J and lambda (parent EOS only when `m.product` is absent).

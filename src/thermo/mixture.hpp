@@ -21,10 +21,12 @@ struct MixturePressureResult {
     bool converged = false;
 };
 
-// Newton iteration from a given start pressure (any p > -B0 of both phases). The DEM calls this with the
-// element's pressure of the previous step, which is usually within a few MPa of the answer.
-inline MixturePressureResult mixture_pressure_from(const MurnaghanEos& parent, const MurnaghanEos& product,
-                                                   double V_m3_kg, double lambda, double p_start_Pa) {
+// Newton iteration from a given start pressure (any p > -B0 of both phases), with each phase's volume at p from
+// `volumes(p, V_parent, V_product)` (the Murnaghan closed form below, or a caller's table of it). The DEM calls
+// this with the element's pressure of the previous step, which is usually within a few MPa of the answer.
+template <class Volumes>
+inline MixturePressureResult mixture_pressure_newton(const MurnaghanEos& parent, const MurnaghanEos& product, double V_m3_kg,
+                                                     double lambda, double p_start_Pa, Volumes&& volumes) {
     if (!(V_m3_kg > 0.0) || !(lambda >= 0.0 && lambda <= 1.0)) return {};
     const double w0 = 1.0 - lambda;
     const double w1 = lambda;
@@ -36,8 +38,8 @@ inline MixturePressureResult mixture_pressure_from(const MurnaghanEos& parent, c
     for (int it = 1; it <= 50; ++it) {
         const double xa = p / parent.B0_Pa + 1.0;
         const double xb = p / product.B0_Pa + 1.0;
-        const double Va = parent.V0_m3_kg * std::pow(xa, -1.0 / parent.beta);
-        const double Vb = product.V0_m3_kg * std::pow(xb, -1.0 / product.beta);
+        double Va = 0.0, Vb = 0.0;
+        volumes(p, Va, Vb);
         const double f = w0 * Va + w1 * Vb - V_m3_kg;
         const double df = -(w0 * Va / (parent.beta * parent.B0_Pa * xa) + w1 * Vb / (product.beta * product.B0_Pa * xb));
         double p_new = p - f / df;
@@ -54,6 +56,14 @@ inline MixturePressureResult mixture_pressure_from(const MurnaghanEos& parent, c
         if (!clamped && step <= 1.0e-6 * scale) return {p, it, true};
     }
     return {p, 50, false};
+}
+
+inline MixturePressureResult mixture_pressure_from(const MurnaghanEos& parent, const MurnaghanEos& product,
+                                                   double V_m3_kg, double lambda, double p_start_Pa) {
+    return mixture_pressure_newton(parent, product, V_m3_kg, lambda, p_start_Pa, [&](double p, double& Va, double& Vb) {
+        Va = parent.V0_m3_kg * std::pow(p / parent.B0_Pa + 1.0, -1.0 / parent.beta);
+        Vb = product.V0_m3_kg * std::pow(p / product.B0_Pa + 1.0, -1.0 / product.beta);
+    });
 }
 
 // Cold start: scale V to each phase's reference volume, invert each Murnaghan law exactly and weight the two

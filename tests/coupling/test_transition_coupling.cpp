@@ -3,6 +3,7 @@
 #include "../thermo/iron_data.hpp"
 #include "coupling/transition_coupling.hpp"
 #include "dem/particles.hpp"
+#include "thermo/mixture.hpp"
 
 #include <catch2/catch.hpp>
 #include <algorithm>
@@ -47,4 +48,26 @@ TEST_CASE("tabulated transformation enthalpy matches thermo::Phase", "[coupling]
     INFO("worst enthalpy difference " << worst << " J/kg");
     // Same table as dG (tests/kinetics: <= 2e-8 J/kg, interpolation and round-off of ~1e7 J/kg terms).
     CHECK(worst < 2e-8);
+}
+
+TEST_CASE("the mixture Newton with tabulated phase volumes matches the closed-form one", "[coupling][tables]") {
+    const auto mat = test::table1_iron();
+    dem::Particles p;
+    p.resize(1);
+    p.radius0[0] = p.radius[0] = 4.5e-6;
+    p.mass[0] = 1e-12;
+    const coupling::TransitionCoupling c(mat, {}, p);
+    const double V0 = mat.parent.eos().V0_m3_kg;
+    double worst = 0.0;
+    for (const double lam : {0.01, 0.3, 0.5, 0.9, 0.999})
+        for (int k = 0; k <= 200; ++k) {
+            const double J = 0.7 + 0.35 * k / 200.0;  // about -4 to 80 GPa
+            const auto ref = thermo::mixture_pressure_from(mat.parent.eos(), mat.product.eos(), J * V0, lam, 0.0);
+            REQUIRE(ref.converged);
+            worst = std::max(worst, std::abs(c.mixed_phase_pressure(J, lam) - ref.p_Pa));
+        }
+    INFO("worst |p_table - p_closed| = " << worst << " Pa");
+    // The tables move the root by ~3e-4 Pa (transition_coupling.cpp); Newton stops within ~0.04 Pa of its own root
+    // (thermo/mixture.hpp), and the two runs may stop after different iterations: 0.1 Pa bounds both.
+    CHECK(worst < 0.1);
 }
