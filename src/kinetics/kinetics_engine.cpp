@@ -14,6 +14,7 @@
 #include <gsl/gsl_roots.h>
 #include <limits>
 #include <malloc.h>
+#include <type_traits>
 
 namespace shockdem::kinetics {
 namespace {
@@ -40,6 +41,21 @@ double threshold_residual(double p, void* data) {
 }
 
 } // namespace
+
+// The first time in [a, b] where g (> 0 at a, < 0 at b) changes sign, to 1e-13 relative in t (CVODE's root finding
+// reaches ~1e-13 too); the end of the final bracket on the negative side.
+template <class G>
+double KineticsEngine::crossing_time(G&& g, double a, double b) {
+    using Fn = std::remove_reference_t<G>;
+    gsl_function F{[](double t, void* c) { return (*static_cast<Fn*>(c))(t); }, const_cast<void*>(static_cast<const void*>(&g))};
+    if (gsl_root_fsolver_set(brent_, &F, a, b) != GSL_SUCCESS) return b;
+    for (int it = 0; it < 200; ++it) {
+        if (gsl_root_fsolver_iterate(brent_) != GSL_SUCCESS) break;
+        const double lo = gsl_root_fsolver_x_lower(brent_), hi = gsl_root_fsolver_x_upper(brent_);
+        if (gsl_root_test_interval(lo, hi, 0.0, 1.0e-13) == GSL_SUCCESS) return g(lo) < 0.0 ? lo : hi;
+    }
+    return gsl_root_fsolver_x_upper(brent_);
+}
 
 KineticsEngine::KineticsEngine(ElementModel model, std::span<const double> diameters_m, KineticsSettings settings,
                                std::size_t pool_capacity, double t_start_s)
@@ -310,11 +326,18 @@ void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0
             return;
         }
         band_[i] = Band{kInf, -kInf};
+        if (settings_.exact_branch_steps) {
+            closed_form_events_step(i, t0, t1, p0, p1, q, dG_start, st, events);
+            return;
+        }
         integrate(i, t0, t1, p0, p1, q, restart, st, events);
         return;
     }
     band_[i] = Band{kInf, -kInf};
-    if (settings_.exact_branch_steps && exact_step(i, t0, t1, p0, p1, q, dG_start, st)) return;
+    if (settings_.exact_branch_steps) {
+        if (!exact_step(i, t0, t1, p0, p1, q, dG_start, st)) closed_form_events_step(i, t0, t1, p0, p1, q, dG_start, st, events);
+        return;
+    }
     integrate(i, t0, t1, p0, p1, q, restart, st, events);
 }
 
@@ -348,6 +371,129 @@ bool KineticsEngine::exact_step(std::size_t i, double t0, double t1, double p0, 
     release_solver(i);  // its history no longer describes this element's state
     ++st.exact;
     return true;
+}
+
+// One mechanical step of element i with its switches and bound in closed form: each stretch on one branch is the
+// exact solution (branch_solution.hpp; lambda constant and dT_irr linear at rest), the bound time is solved
+// analytically, and a threshold crossing is located by GSL Brent on dG(t) along that solution, under the same rules
+// as CVODE's root functions (cvode_element_solver.cpp: hysteresis when leaving a branch entered at a threshold, the
+// crossing direction decides the new branch, completion snaps lambda onto its bound). Within each stretch the end
+// points are classified, with the guard of exact_step plus a midpoint check where the guard fails: a crossing and
+// re-crossing inside half a step is not resolved (docs/model.md §4, item 4a).
+void KineticsEngine::closed_form_events_step(std::size_t i, double t0, double t1, double p0, double p1, double q,
+                                             double dG_start, KineticsStats& st, BranchEventSink* events) {
+    const auto& bd = model_.bounds();
+    const double tau = tau_s_[i];
+    const double pdot = (p1 - p0) / (t1 - t0);
+    const auto p_at = [&](double t) { return t >= t1 ? p1 : p0 + pdot * (t - t0); };
+    const bool second = model_.order() == thermo::KineticsOrder::Second;
+    const double c_parent = model_.cv(0.0), c_product = model_.cv(1.0);
+    double t = t0, lam = lambda_[i], dT = dT_irr_[i];
+    Branch br = branch_[i];
+    double f = std::isnan(dG_start) ? model_.driving_force(p0, lam, dT) : dG_start;
+    // The state at time ta >= t on the current stretch.
+    const auto state_at = [&](double ta) -> BranchState {
+        const double s = ta - t;
+        if (model_.kinetics_at_rest(br, lam)) return {lam, dT + q * s / model_.cv(lam)};
+        const bool fwd = br == Branch::Forward;
+        return second ? second_order_branch_solution(lam, dT, s, tau, q, c_parent, c_product, fwd)
+                      : first_order_branch_solution(lam, dT, s, tau, q, c_parent, c_product, fwd);
+    };
+    // How far dG is inside the current branch (negative: the branch is left), with the CVODE root functions'
+    // hysteresis for a branch entered at a threshold.
+    const auto inside = [&](double dG) {
+        switch (br) {
+        case Branch::Forward: return dG - (model_.dG_forward() - kSwitchHysteresis_J_kg);
+        case Branch::Reverse: return (model_.dG_reverse() + kSwitchHysteresis_J_kg) - dG;
+        case Branch::Frozen: break;
+        }
+        return std::min(model_.dG_forward() - dG, dG - model_.dG_reverse());
+    };
+    for (int roots = 0;; ++roots) {
+        if (roots > kMaxRootsPerStep)
+            fail_state(i, t, p_at(t), lam, dT, br,
+                       fmt::format("switched branch more than {} times in one step (chattering at a threshold)",
+                                   kMaxRootsPerStep));
+        // The bound the moving branch drives to: its time from Eq. 11 (first order: within completion of it).
+        double t_end = t1;
+        bool bound = false;
+        if (!model_.kinetics_at_rest(br, lam)) {
+            const bool fwd = br == Branch::Forward;
+            double s_b = kInf;
+            if (second) {
+                const double odds = lam / (1.0 - lam);
+                const double target = fwd ? bd.max / (1.0 - bd.max) : bd.min / (1.0 - bd.min);
+                s_b = tau * std::abs(std::log(target / odds));
+            } else if (completion_ > 0.0) {
+                s_b = tau * std::log((fwd ? 1.0 - lam : lam) / completion_);
+            }
+            if (t + s_b < t1) {
+                t_end = t + s_b;
+                bound = true;
+            }
+        }
+        BranchState e = state_at(t_end);
+        if (bound) e.lambda = br == Branch::Forward ? bd.max : bd.min;
+        double T_e = 0.0;
+        double f_e = model_.driving_force(p_at(t_end), e.lambda, e.dT_irr_K, T_e);
+        if (!std::isfinite(f_e))
+            fail_state(i, t_end, p_at(t_end), e.lambda, e.dT_irr_K, br,
+                       fmt::format("dG is not finite at p = {:.6g} GPa (outside the EOS domain p > {:.6g} GPa?)",
+                                   p_at(t_end) / 1e9, model_.material().min_pressure() / 1e9));
+        // Is the branch left inside [t, t_end]? At the end, or (guard failing) at the midpoint.
+        double t_out = kInf, f_out = f_e;
+        if (inside(f_e) < 0.0) {
+            t_out = t_end;
+        } else if (!(std::min(inside(f), inside(f_e)) > std::abs(f_e - f))) {
+            const double tm = 0.5 * (t + t_end);
+            const BranchState m = state_at(tm);
+            const double f_m = model_.driving_force(p_at(tm), m.lambda, m.dT_irr_K);
+            if (inside(f_m) < 0.0) {
+                t_out = tm;
+                f_out = f_m;
+            }
+        }
+        if (t_out == kInf) {
+            if (bound) {
+                if (events) events->on_event({i, t_end, p_at(t_end), e.lambda, e.dT_irr_K, br, br, true});
+                ++st.root_events;
+                t = t_end;
+                lam = e.lambda;
+                dT = e.dT_irr_K;
+                f = f_e;
+                if (t < t1) continue;
+            }
+            lambda_[i] = e.lambda;
+            dT_irr_[i] = e.dT_irr_K;
+            branch_[i] = br;
+            dG_end_[i] = f_e;
+            T_end_[i] = T_e;
+            break;
+        }
+        // Locate the first crossing in [t, t_out]: inside() changes sign there. The new side's end of the final
+        // bracket is taken, so dG is already past the threshold there (as CVODE reports a root).
+        const auto g = [&](double ta) {
+            const BranchState s = state_at(ta);
+            return inside(model_.driving_force(p_at(ta), s.lambda, s.dT_irr_K));
+        };
+        const double t_r = crossing_time(g, t, t_out);
+        const BranchState r = state_at(t_r);
+        const double f_r = model_.driving_force(p_at(t_r), r.lambda, r.dT_irr_K);
+        // The threshold crossed decides the new branch (a frozen element leaves through the one dG is past at t_out).
+        // The root may sit exactly on it (Brent can find an exact zero): the new branch's hysteresis keeps it there.
+        Branch to = Branch::Frozen;
+        if (br == Branch::Frozen)
+            to = model_.dG_forward() - f_out < f_out - model_.dG_reverse() ? Branch::Forward : Branch::Reverse;
+        if (events) events->on_event({i, t_r, p_at(t_r), r.lambda, r.dT_irr_K, br, to, false});
+        ++st.root_events;
+        t = t_r;
+        br = to;
+        lam = snap_to_bound(to, r.lambda);
+        dT = r.dT_irr_K;
+        f = f_r;
+    }
+    release_solver(i);
+    ++st.exact_events;
 }
 
 std::int32_t KineticsEngine::grow_pool(KineticsStats& st) {

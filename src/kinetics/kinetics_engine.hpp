@@ -174,6 +174,11 @@ private:
     // KineticsSettings::exact_branch_steps); false: nothing changed, integrate() takes the step.
     bool exact_step(std::size_t i, double t0, double t1, double p0, double p1, double q, double dG_start,
                     KineticsStats& st);
+    // The step of element i with its switches and bound located in closed form (kinetics_engine.cpp).
+    void closed_form_events_step(std::size_t i, double t0, double t1, double p0, double p1, double q, double dG_start,
+                                 KineticsStats& st, BranchEventSink* events);
+    template <class G>
+    double crossing_time(G&& g, double a, double b);
     void integrate(std::size_t i, double t0, double t1, double p0, double p1, double q, bool restart,
                    KineticsStats& st, BranchEventSink* events);
     Band rest_band(Branch b, double lambda, double dT, double p_inside);

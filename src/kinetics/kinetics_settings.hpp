@@ -63,6 +63,7 @@ struct KineticsStats {
     long band_solves = 0;          // frozen-band pressure solves (once per element that comes to rest)
     long closed_form = 0;          // heated element-steps at rest at both ends: lambda constant, dT_irr linear
     long exact = 0;                // element-steps on a moving branch solved in closed form (exact_branch_steps)
+    long exact_events = 0;         // element-steps with a switch or bound, located in closed form (exact_branch_steps)
     long pool_growths = 0;         // CVODE solvers created because the pool had no free one
 
     KineticsStats& operator+=(const KineticsStats& o) {
@@ -80,6 +81,7 @@ struct KineticsStats {
         band_solves += o.band_solves;
         closed_form += o.closed_form;
         exact += o.exact;
+        exact_events += o.exact_events;
         pool_growths += o.pool_growths;
         return *this;
     }

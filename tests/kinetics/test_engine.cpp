@@ -207,7 +207,7 @@ TEST_CASE("many elements in one engine give the single-element results, only act
 
 TEST_CASE("CVODE failure is a SolverError with the element's state", "[kinetics][engine][errors]") {
     const double d[2] = {d9, d9};
-    kinetics::KineticsSettings s;
+    kinetics::KineticsSettings s = cvode_only();
     s.max_internal_steps = 2;  // far too few for a 100 tau step
     kinetics::KineticsEngine e(model(), d, s, 2);
     const std::vector<double> p{11 * GPa, 20 * GPa}, q{0.0, 0.0};
@@ -440,7 +440,7 @@ TEST_CASE("closed-form path: a transformed element (lambda = 1, forward) under h
     CHECK(e.totals().integrated == 0);
 }
 
-TEST_CASE("closed-form path: heating across the forward threshold switches via CVODE at the crossing time",
+TEST_CASE("closed-form path: heating across the forward threshold switches at the crossing time",
           "[kinetics][engine][closed_form]") {
     const auto m = model();
     const double p = 12.5 * GPa;  // frozen at 300 K (dG ~ 10 J/g); ~70 K of heating reaches dG_f = 13.40 J/g
@@ -561,7 +561,7 @@ TEST_CASE("failure messages name the element's stable id, p, T, lambda, branch a
     const double d[2] = {d9, d9};
     const std::int64_t ids[2] = {7001, 7002};
     SECTION("CVODE failure") {
-        kinetics::KineticsSettings s;
+        kinetics::KineticsSettings s = cvode_only();
         s.max_internal_steps = 2;
         kinetics::KineticsEngine e(model(), d, s, 2);
         e.set_element_ids(ids);
@@ -638,24 +638,29 @@ struct Ensemble {
 
 TEST_CASE("restart point: N steps, restart_point, M steps == N steps, checkpoint, restore, M steps, bit for bit",
           "[kinetics][engine][restart]") {
+    // The same body for both integrations of a transforming element: CVODE on every step (live solvers whose
+    // history the restart point drops) and the default closed forms (no history; caches and counters only).
+    for (const bool cvode : {true, false})
     for (const auto order : {KineticsOrder::First, KineticsOrder::Second}) {
+        INFO("cvode on every step: " << cvode);
         const Ensemble ens(64);
         const double dt = 0.3 * ns;
         const int N = 173, M = 211;  // restart point mid-cycle: many elements active, some just switched
-        kinetics::KineticsEngine a(model(order), ens.d, {}, 8), b(model(order), ens.d, {}, 8);
+        const kinetics::KineticsSettings s = cvode ? cvode_only() : kinetics::KineticsSettings{};
+        kinetics::KineticsEngine a(model(order), ens.d, s, 8), b(model(order), ens.d, s, 8);
         ens.init(a);
         ens.init(b);
         for (int k = 0; k < N; ++k) {
             ens.step(a, dt);
             ens.step(b, dt);
         }
-        REQUIRE(a.live_solvers() > 0);  // the restart point really drops history
+        if (cvode) REQUIRE(a.live_solvers() > 0);  // the restart point really drops history
         a.restart_point();
         CHECK(a.live_solvers() == 0);
         Archive ar;
         b.visit_state(Saver{ar});
         // C: a fresh engine (other pool size) with the default state, overwritten from the checkpoint.
-        kinetics::KineticsEngine c(model(order), ens.d, {}, 3);
+        kinetics::KineticsEngine c(model(order), ens.d, s, 3);
         c.visit_state(Loader{ar});
         c.state_restored();
         CHECK(c.time() == a.time());
