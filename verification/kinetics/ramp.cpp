@@ -65,7 +65,7 @@ void run(verify::CaseContext& ctx) {
     // function is exact there (constant state).
     const auto& on = find_event(r.events, kinetics::Branch::Frozen, kinetics::Branch::Forward);
     const double t_on = reference::value("ramp_onset_time");
-    ctx.check(Basis::Independent, "onset_time", "time of frozen -> forward on loading (CVODE root)", on.t_s / ns, t_on,
+    ctx.check(Basis::Independent, "onset_time", "time of frozen -> forward on loading (the engine's root location)", on.t_s / ns, t_on,
               Tolerance::relative_to_reference(kRootRel), "ns",
               fmt::format("{}: dG = dG_f on the alpha isentrope at {:.6f} GPa", kReference,
                           reference::value("ramp_onset_pressure")));
@@ -74,7 +74,7 @@ void run(verify::CaseContext& ctx) {
     // (from the table, mpmath derivatives of its own dG): tolerance |dt_end/de| C rtol + the root margin.
     const auto& end = find_event(r.events, kinetics::Branch::Forward, kinetics::Branch::Frozen);
     const double t_end = reference::value("ramp_forward_end_time");
-    ctx.check(Basis::Independent, "forward_end_time", "time of forward -> frozen on unloading (CVODE root)", end.t_s / ns,
+    ctx.check(Basis::Independent, "forward_end_time", "time of forward -> frozen on unloading (the engine's root location)", end.t_s / ns,
               t_end, Tolerance::absolute(std::abs(reference::value("ramp_dt_end_de")) * lambda_error + kRootRel * t_end),
               "ns",
               fmt::format("{}: root with lambda(t) in closed form; sensitivity {:.4g} ns per unit lambda error, lambda "
@@ -90,7 +90,7 @@ void run(verify::CaseContext& ctx) {
     // the error of that frozen lambda through both roots.
     const auto& rev = find_event(r.events, kinetics::Branch::Frozen, kinetics::Branch::Reverse);
     const double t_rev = reference::value("ramp_reverse_onset_time");
-    ctx.check(Basis::Independent, "reverse_onset_time", "time of frozen -> reverse on unloading (CVODE root)", rev.t_s / ns,
+    ctx.check(Basis::Independent, "reverse_onset_time", "time of frozen -> reverse on unloading (the engine's root location)", rev.t_s / ns,
               t_rev, Tolerance::absolute(std::abs(reference::value("ramp_dt_rev_de")) * lambda_error + kRootRel * t_rev), "ns",
               fmt::format("{}: dG = dG_b at the frozen lambda; CVODE's frozen lambda {:.7f}", kReference, end.lambda));
     const double lf = end.lambda;
