@@ -56,7 +56,7 @@ void run(const BenchCoupledArgs& a) {
     const double mech_s = std::max(0.0, on.wall_s - coupling_s - heat_s);
     io::Table t({"particles", "steps", "wall_on_s", "wall_off_s", "particle_steps_per_s", "mechanics_particle_steps_per_s",
                  "cost_ratio", "share_mechanics", "share_pressure", "share_heat", "share_kinetics", "share_update",
-                 "transformed_fraction", "kinetics_integrated", "kinetics_exact", "kinetics_closed_form", "kinetics_skipped", "kinetics_band_solves",
+                 "transformed_fraction", "kinetics_integrated", "kinetics_exact", "kinetics_exact_events", "kinetics_closed_form", "kinetics_skipped", "kinetics_band_solves",
                  "cvode_internal_steps", "cvode_reinits", "cvode_root_evals"});
     const auto& k = on.kinetics_totals;
     t.add_row({std::to_string(on.particles), std::to_string(on.steps), io::format_number(on.wall_s, 4),
@@ -64,7 +64,8 @@ void run(const BenchCoupledArgs& a) {
                io::format_number(on.wall_s / off.wall_s, 3), io::format_number(mech_s / on.wall_s, 3),
                io::format_number(c.pressure_s / on.wall_s, 3), io::format_number(heat_s / on.wall_s, 3),
                io::format_number(c.kinetics_s / on.wall_s, 3), io::format_number(c.update_s / on.wall_s, 3),
-               io::format_number(on.transformed_fraction, 4), std::to_string(k.integrated), std::to_string(k.exact), std::to_string(k.closed_form),
+               io::format_number(on.transformed_fraction, 4), std::to_string(k.integrated), std::to_string(k.exact), std::to_string(k.exact_events),
+               std::to_string(k.closed_form),
                std::to_string(k.skipped), std::to_string(k.band_solves), std::to_string(k.internal_steps), std::to_string(k.reinits),
                std::to_string(k.root_evals)});
     a.format.notes_stream() << fmt::format(

@@ -11,13 +11,20 @@
 
 using namespace shockdem;
 
-TEST_CASE("pure-phase pressure tables match the Murnaghan closed form", "[coupling][tables]") {
-    const auto mat = test::table1_iron();
+namespace {
+// A coupling over one 9 um element (the tables do not depend on the particles).
+coupling::TransitionCoupling one_element_coupling(const thermo::TwoPhaseMaterial& mat) {
     dem::Particles p;
     p.resize(1);
     p.radius0[0] = p.radius[0] = 4.5e-6;
     p.mass[0] = 1e-12;
-    const coupling::TransitionCoupling c(mat, {}, p);
+    return coupling::TransitionCoupling(mat, {}, p);
+}
+} // namespace
+
+TEST_CASE("pure-phase pressure tables match the Murnaghan closed form", "[coupling][tables]") {
+    const auto mat = test::table1_iron();
+    const coupling::TransitionCoupling c = one_element_coupling(mat);
     const double V0 = mat.parent.eos().V0_m3_kg;
     double worst = 0.0;
     const double lo = coupling::TransitionCoupling::kPressureTableJ[0], hi = coupling::TransitionCoupling::kPressureTableJ[1];
@@ -52,11 +59,7 @@ TEST_CASE("tabulated transformation enthalpy matches thermo::Phase", "[coupling]
 
 TEST_CASE("the mixture Newton with tabulated phase volumes matches the closed-form one", "[coupling][tables]") {
     const auto mat = test::table1_iron();
-    dem::Particles p;
-    p.resize(1);
-    p.radius0[0] = p.radius[0] = 4.5e-6;
-    p.mass[0] = 1e-12;
-    const coupling::TransitionCoupling c(mat, {}, p);
+    const coupling::TransitionCoupling c = one_element_coupling(mat);
     const double V0 = mat.parent.eos().V0_m3_kg;
     double worst = 0.0;
     for (const double lam : {0.01, 0.3, 0.5, 0.9, 0.999})
