@@ -39,6 +39,7 @@ add_library(shockdem_output STATIC
   io/xdmf_writer.cpp
   io/timeseries_writer.cpp
   io/checkpoint_archive.cpp
+  io/model_file.cpp
 )
 target_include_directories(shockdem_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shockdem_output PUBLIC fmt::fmt HDF5::HDF5 PRIVATE shockdem_warnings)
@@ -48,6 +49,10 @@ add_library(shockdem_analysis STATIC
   analysis/profile.cpp
   analysis/fronts.cpp
   analysis/hugoniot.cpp
+  analysis/poly/front_line.cpp
+  analysis/poly/boundary_statistics.cpp
+  analysis/poly/pressure_lambda.cpp
+  analysis/poly/seed_spread.cpp
 )
 target_include_directories(shockdem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shockdem_analysis PUBLIC shockdem_thermo PRIVATE shockdem_warnings)
@@ -71,6 +76,10 @@ add_library(shockdem_dem STATIC
   dem/particles.cpp
   dem/bond_law.cpp
   dem/geometry/lattice.cpp
+  dem/geometry/voronoi_grains.cpp
+  dem/geometry/gap_filler.cpp
+  dem/geometry/power_cells.cpp
+  dem/geometry/polycrystal.cpp
   dem/diagnostics.cpp
   dem/lattice_response.cpp
   dem/simulation.cpp
@@ -96,6 +105,8 @@ add_library(shockdem_run STATIC
   run/parallel_runs.cpp
   run/progress.cpp
   run/convergence.cpp
+  run/poly_run.cpp
+  run/poly_study.cpp
 )
 target_include_directories(shockdem_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shockdem_run PUBLIC shockdem_dem shockdem_coupling shockdem_io shockdem_output shockdem_analysis Threads::Threads PRIVATE shockdem_warnings)
@@ -116,6 +127,8 @@ add_executable(shockdem
   cli/cmd_bench_mechanics.cpp
   cli/cmd_bench_coupled.cpp
   cli/cmd_export_lammps.cpp
+  cli/cmd_build.cpp
+  cli/cmd_poly.cpp
 )
 target_link_libraries(shockdem PRIVATE shockdem_io shockdem_verification CLI11::CLI11 shockdem_warnings)
 target_link_libraries(shockdem PRIVATE shockdem_kinetics)

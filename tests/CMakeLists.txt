@@ -44,7 +44,7 @@ add_dependencies(test_cli shockdem)
 # Run pipeline (issue 4): decks, HDF5/XDMF output and checkpoints, shock analysis.
 shockdem_add_tests(test_deck SOURCES io/test_deck.cpp LIBS shockdem_io)
 shockdem_add_tests(test_output SOURCES io/test_output.cpp LIBS shockdem_output shockdem_thermo)
-shockdem_add_tests(test_analysis SOURCES analysis/test_fronts.cpp analysis/test_profile_fields.cpp LIBS shockdem_analysis)
+shockdem_add_tests(test_analysis SOURCES analysis/test_fronts.cpp analysis/test_profile_fields.cpp analysis/test_poly_analysis.cpp LIBS shockdem_analysis)
 shockdem_add_tests(test_run SOURCES run/test_progress.cpp LIBS shockdem_run)
 shockdem_add_tests(test_cli_run SOURCES cli/test_cli_run.cpp cli/test_cli_hugoniot.cpp LIBS shockdem_output)
 add_dependencies(test_cli_run shockdem)
@@ -56,6 +56,7 @@ set_tests_properties(paraview:xdmf PROPERTIES LABELS paraview TIMEOUT 300)
 # DEM mechanics (issue 4): bond laws, lattice builders, cell list, stepper.
 shockdem_add_tests(test_dem
   SOURCES dem/test_bond_law.cpp dem/test_lattice.cpp dem/test_simulation.cpp dem/test_dem_cli.cpp dem/test_heat_conduction.cpp
+          dem/test_polycrystal.cpp
   LIBS shockdem_dem fmt::fmt)
 add_dependencies(test_dem shockdem)
 # Per-element kinetics and temperature (issue 3).
@@ -65,4 +66,6 @@ add_dependencies(test_cli_element shockdem)
 # Resolution study (shockdem converge): observed orders, resolution -> deck mapping, the command.
 shockdem_add_tests(test_convergence SOURCES run/test_convergence.cpp LIBS shockdem_run)
 shockdem_add_tests(test_cli_converge SOURCES cli/test_cli_converge.cpp LIBS fmt::fmt)
+shockdem_add_tests(test_cli_poly SOURCES cli/test_cli_poly.cpp LIBS fmt::fmt)
+add_dependencies(test_cli_poly shockdem)
 add_dependencies(test_cli_converge shockdem)

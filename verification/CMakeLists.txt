@@ -24,6 +24,10 @@ add_library(shockdem_verification STATIC
   transition/restart.cpp
   transition/branch_steps.cpp
   transition/convergence.cpp
+  poly/poly_models.cpp
+  poly/builder.cpp
+  poly/single_crystal.cpp
+  poly/study_statements.cpp
 )
 target_include_directories(shockdem_verification PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shockdem_verification PUBLIC shockdem_verify shockdem_io PRIVATE shockdem_warnings)

@@ -22,6 +22,9 @@ std::vector<verify::Case> all_cases() {
     add_transition_restart_cases(out);
     add_transition_branch_steps_cases(out);
     add_transition_convergence_cases(out);
+    add_poly_builder_cases(out);
+    add_poly_single_crystal_cases(out);
+    add_poly_study_cases(out);
     return out;
 }
 

@@ -27,6 +27,8 @@ void add_element_command(CLI::App& app, CliState& state);         // shockdem el
 void add_bench_kinetics_command(CLI::App& app, CliState& state);  // shockdem bench kinetics (src/cli/cmd_bench.cpp)
 void add_bench_mechanics_command(CLI::App& app, CliState& state);
 void add_bench_coupled_command(CLI::App& app, CliState& state);  // shockdem bench coupled (src/cli/cmd_bench_coupled.cpp)
+void add_build_command(CLI::App& app, CliState& state);  // shockdem build (src/cli/cmd_build.cpp)
+void add_poly_command(CLI::App& app, CliState& state);   // shockdem poly (src/cli/cmd_poly.cpp)
 void add_export_lammps_command(CLI::App& app, CliState& state);    // shockdem export-lammps-table (src/cli/cmd_export_lammps.cpp)
 
 } // namespace shockdem::cli

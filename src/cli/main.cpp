@@ -59,6 +59,8 @@ int main(int argc, char** argv) {
     shockdem::cli::add_bench_mechanics_command(app, state);
     shockdem::cli::add_bench_coupled_command(app, state);
     shockdem::cli::add_export_lammps_command(app, state);
+    shockdem::cli::add_build_command(app, state);
+    shockdem::cli::add_poly_command(app, state);
     try {
         check_command_words(app, argc, argv);
         app.parse(argc, argv);

@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 #include "io/toml_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
@@ -120,7 +121,8 @@ void read_transition(const TomlTable& root, const MaterialDeck& m, TransitionDec
 void read_geometry(const TomlTable& root, GeometryDeck& g) {
     const auto t = root.require_table("geometry");
     (void)t.string("setup");  // required: missing -> "missing key 'geometry.setup'"
-    g.setup = choice<SetupKind>(t, "setup", {{"flyer_plate", SetupKind::FlyerPlate}, {"rigid_wall", SetupKind::RigidWall}},
+    g.setup = choice<SetupKind>(t, "setup", {{"flyer_plate", SetupKind::FlyerPlate}, {"rigid_wall", SetupKind::RigidWall},
+                                                      {"polycrystal", SetupKind::Polycrystal}},
                                 SetupKind::FlyerPlate);
     g.element_diameter_m = required_positive(t, "element_diameter", Dimension::Length, "element diameter");
     g.thickness_m = optional_positive(t, "thickness", Dimension::Length, "thickness h").value_or(g.element_diameter_m);
@@ -157,6 +159,56 @@ void read_geometry(const TomlTable& root, GeometryDeck& g) {
     }
 }
 
+// Mirrors dem::build_polycrystal's checks with file:line:key (the builder's own messages cover programmatic use).
+void read_grains(const TomlTable& root, const GeometryDeck& g, GrainsDeck& gr) {
+    const auto t = root.table("grains");
+    if (g.setup != SetupKind::Polycrystal) {
+        if (t) throw InputError(fmt::format("{}: the [grains] table applies to geometry.setup = \"polycrystal\" only",
+                                            t->where(t->keys().empty() ? std::string() : t->keys().front())));
+        return;
+    }
+    if (!t) throw InputError(fmt::format("{}: setup \"polycrystal\" needs a [grains] table (count or mean_size)", root.where("geometry")));
+    const double area = g.body_length_m * g.width_m, d = g.element_diameter_m;
+    if (t->has("count") == t->has("mean_size"))
+        throw InputError(fmt::format("{}: give exactly one of 'count' and 'mean_size'",
+                                     t->where(t->has("count") ? "count" : "mean_size")));
+    if (t->has("count")) {
+        const long long n = t->integer("count");
+        if (n < 1) throw InputError(fmt::format("{}: number of grains must be at least 1, got {}", t->where("count"), n));
+        gr.count = static_cast<std::size_t>(n);
+    } else {
+        const double size = positive(*t, "mean_size", t->quantity("mean_size", Dimension::Length), "mean grain size");
+        gr.count = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(area / (size * size))));
+    }
+    const double mean = std::sqrt(area / static_cast<double>(gr.count));
+    if (gr.count > 1 && mean < 2.0 * d)
+        throw InputError(fmt::format("{}: mean grain size {:.4g} um is below two element diameters ({:.4g} um)",
+                                     t->where(t->has("count") ? "count" : "mean_size"), mean * 1e6, 2e6 * d));
+    if (auto s = t->optional_integer("seed")) {
+        if (*s < 0) throw InputError(fmt::format("{}: seed must be an integer >= 0, got {}", t->where("seed"), *s));
+        gr.seed = static_cast<std::uint64_t>(*s);
+    }
+    // (2/sqrt3 - 1): the largest hole of a perfect lattice (dem::kMinFillerRatio).
+    constexpr double kLatticeHole = 0.15470053837925153;
+    if (auto f = t->optional_quantity("filler_ratio", Dimension::Dimensionless)) {
+        if (!(*f > kLatticeHole && *f < 1.0))
+            throw InputError(fmt::format("{}: filler diameter ratio must lie in ({:.4f}, 1) (at or below {:.4f} every "
+                                         "interstice of a perfect lattice would be filled), got {}",
+                                         t->where("filler_ratio"), kLatticeHole, kLatticeHole, *f));
+        gr.filler_ratio = *f;
+    }
+    if (auto e = t->optional_quantity("gap_tolerance", Dimension::Dimensionless)) {
+        if (!(*e > 0.0 && *e < 0.1))
+            throw InputError(fmt::format("{}: gap tolerance must lie in (0, 0.1), got {}", t->where("gap_tolerance"), *e));
+        gr.gap_tolerance = *e;
+    }
+    if (auto a = t->optional_quantity("angle_deg", Dimension::Dimensionless)) {
+        if (!std::isfinite(*a) || *a < 0.0 || *a >= 60.0)
+            throw InputError(fmt::format("{}: grain lattice angle must be in [0, 60) degrees, got {}", t->where("angle_deg"), *a));
+        gr.angle_deg = *a;
+    }
+}
+
 void read_bond_law(const TomlTable& root, BondLawDeck& b) {
     const auto t = root.require_table("bond_law");
     b.model = choice<BondLawKind>(t, "model",
@@ -182,15 +234,16 @@ void read_bond_law(const TomlTable& root, BondLawDeck& b) {
 
 void read_boundary(const TomlTable& root, const GeometryDeck& g, BoundaryDeck& b) {
     const auto t = root.table("boundary");
-    const LeftBoundary fallback = g.setup == SetupKind::RigidWall ? LeftBoundary::Wall : LeftBoundary::Free;
+    const bool wall_setup = g.setup == SetupKind::RigidWall || g.setup == SetupKind::Polycrystal;
+    const LeftBoundary fallback = wall_setup ? LeftBoundary::Wall : LeftBoundary::Free;
     if (!t) {
         b.left = fallback;
         return;
     }
     b.left = choice<LeftBoundary>(*t, "left", {{"free", LeftBoundary::Free}, {"wall", LeftBoundary::Wall}, {"piston", LeftBoundary::Piston}},
                                   fallback);
-    if (g.setup == SetupKind::RigidWall && b.left != LeftBoundary::Wall)
-        throw InputError(fmt::format("{}: setup rigid_wall needs left = \"wall\"", t->where("left")));
+    if (wall_setup && b.left != LeftBoundary::Wall)
+        throw InputError(fmt::format("{}: setup {} needs left = \"wall\"", t->where("left"), setup_name(g.setup)));
     b.wall = choice<WallKind>(*t, "wall", {{"reflecting", WallKind::Reflecting}, {"mirror", WallKind::Mirror}}, WallKind::Reflecting);
     if (t->has("wall") && b.left != LeftBoundary::Wall)
         throw InputError(fmt::format("{}: 'wall' applies to left = \"wall\" only", t->where("wall")));
@@ -241,7 +294,9 @@ std::string read_text(const std::filesystem::path& file) {
 
 } // namespace
 
-std::string_view setup_name(SetupKind k) { return k == SetupKind::FlyerPlate ? "flyer_plate" : "rigid_wall"; }
+std::string_view setup_name(SetupKind k) {
+    return k == SetupKind::FlyerPlate ? "flyer_plate" : k == SetupKind::RigidWall ? "rigid_wall" : "polycrystal";
+}
 std::string_view bond_law_name(BondLawKind k) {
     return k == BondLawKind::UniaxialTabulated ? "uniaxial_tabulated" : "murnaghan_hydrostatic";
 }
@@ -264,6 +319,7 @@ Deck load_deck_string(std::string_view text, const std::string& display_name, co
     read_material(root, base_dir, d.material);
     read_transition(root, d.material, d.transition);
     read_geometry(root, d.geometry);
+    read_grains(root, d.geometry, d.grains);
     read_bond_law(root, d.bond_law);
     read_boundary(root, d.geometry, d.boundary);
     read_run(root, d.geometry, d.run);

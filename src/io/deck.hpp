@@ -8,6 +8,7 @@
 // Nothing here knows about particles; src/run/ turns a Deck into a simulation.
 #include "io/material_file.hpp"
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -19,6 +20,7 @@ namespace shockdem::io {
 enum class SetupKind {
     FlyerPlate,  // flyer (left) moving at +impact_speed into a target at rest; periodic y, free x
     RigidWall,   // one body moving at -impact_speed into a rigid wall on its left; free on the right
+    Polycrystal, // rigid_wall with a body of Voronoi grains ([grains], dem/geometry/polycrystal.hpp)
 };
 enum class BondLawKind {
     UniaxialTabulated,     // Option A': tabulated, uniaxial-strain Hugoniot calibrated (default)
@@ -60,6 +62,15 @@ struct GeometryDeck {
     double impact_speed_m_s = 0.0;   // flyer speed (flyer_plate) or body speed toward the wall (rigid_wall)
 };
 
+// [grains]: only with setup = "polycrystal".
+struct GrainsDeck {
+    std::size_t count = 0;            // number of grains (count, or from mean_size = sqrt(area / count))
+    std::uint64_t seed = 1;           // seed of the grain generator (same seed, same model bit for bit)
+    double filler_ratio = 0.5;        // smallest boundary filler diameter / d
+    double gap_tolerance = 0.01;      // |l / (r_i + r_j) - 1| below which two elements touch (bond)
+    double angle_deg = -1.0;          // >= 0: every grain at this lattice angle (single-crystal checks); < 0: random
+};
+
 struct BondLawDeck {
     BondLawKind model = BondLawKind::UniaxialTabulated;
     CalibrationOrientation calibration = CalibrationOrientation::RowsAlongY;
@@ -91,6 +102,7 @@ struct Deck {
     MaterialDeck material;
     TransitionDeck transition;
     GeometryDeck geometry;
+    GrainsDeck grains;
     BondLawDeck bond_law;
     BoundaryDeck boundary;
     RunDeck run;

@@ -41,6 +41,23 @@ coupling::TransitionParams transition_params(const io::Deck& d) {
     return t;
 }
 
+dem::PolycrystalParams polycrystal_params(const io::Deck& d) {
+    dem::PolycrystalParams pp;
+    pp.length = d.geometry.body_length_m;
+    pp.width = d.geometry.width_m;
+    pp.diameter = d.geometry.element_diameter_m;
+    pp.grains = d.grains.count;
+    pp.seed = d.grains.seed;
+    pp.filler_ratio = d.grains.filler_ratio;
+    pp.gap_tolerance = d.grains.gap_tolerance;
+    pp.fixed_angle_deg = d.grains.angle_deg;
+    pp.impact_speed = d.geometry.impact_speed_m_s;
+    pp.thickness = d.geometry.thickness_m;
+    pp.density = d.material.initial_phase().data().rho0_kg_m3;
+    pp.temperature_K = d.material.data.material.T0_K;
+    return pp;
+}
+
 BuiltSimulation build_simulation(const io::Deck& d) {
     const thermo::Phase& phase = d.material.initial_phase();
     BuiltSimulation b;
@@ -61,6 +78,12 @@ BuiltSimulation build_simulation(const io::Deck& d) {
         fp.temperature_K = T0;
         config = dem::build_flyer_plate(fp);
         b.analysed_body = 1;
+    } else if (d.geometry.setup == io::SetupKind::Polycrystal) {
+        auto model = std::make_shared<dem::PolycrystalModel>(dem::build_polycrystal(polycrystal_params(d)));
+        config = std::move(model->config);
+        model->config = dem::Configuration{};
+        b.polycrystal = std::move(model);
+        b.analysed_body = 0;
     } else {
         dem::WallImpactParams wp;
         wp.length = d.geometry.body_length_m;

@@ -2,6 +2,7 @@
 // Turns a validated deck into a DEM simulation through the mechanics API (dem::build_flyer_plate /
 // build_wall_impact, dem::Simulation). The only place that maps deck vocabulary onto mechanics parameters.
 #include "coupling/transition_coupling.hpp"
+#include "dem/geometry/polycrystal.hpp"
 #include "dem/simulation.hpp"
 #include "io/deck.hpp"
 
@@ -16,12 +17,16 @@ struct BuiltSimulation {
     double rho0_kg_m3 = 0.0;      // initial phase density
     std::int32_t analysed_body = 0;  // the body the shock runs into toward +x (target, or the wall-impact body)
     double impact_speed_m_s = 0.0;
+    // setup = "polycrystal": the builder's grains, flags and statistics (its config moved into sim), else null.
+    std::shared_ptr<const dem::PolycrystalModel> polycrystal;
 };
 
 BuiltSimulation build_simulation(const io::Deck& deck);
 
 // The mechanics parameters a deck asks for (exposed for tests and the verification cases).
 dem::SimulationParams simulation_params(const io::Deck& deck);
+// The polycrystal builder's parameters (setup = "polycrystal"; the body moves at -impact_speed).
+dem::PolycrystalParams polycrystal_params(const io::Deck& deck);
 // The transition parameters a deck asks for (defaults from its material file).
 coupling::TransitionParams transition_params(const io::Deck& deck);
 

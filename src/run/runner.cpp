@@ -202,6 +202,7 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
             counters.snapshots_written = static_cast<std::int64_t>(series->size());
         }
         res.analysed_profiles.push_back(std::move(f.analysed));
+        if (opt.on_snapshot) opt.on_snapshot(built);
         ++next_snapshot;
         ++taken;
     };

@@ -15,17 +15,22 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <vector>
 
 namespace shockdem::run {
 
+struct BuiltSimulation;  // run/build_simulation.hpp
+
 struct RunOptions {
     std::filesystem::path out_dir;                 // empty: no files at all (in-memory run, e.g. hugoniot)
     std::optional<std::filesystem::path> restart_from;
     bool quiet = false;
     std::ostream* progress = nullptr;              // default std::cerr
+    // Called at every snapshot, after the profiles are taken (e.g. the polycrystal analysis of run/poly_run.hpp).
+    std::function<void(const BuiltSimulation&)> on_snapshot;
 };
 
 struct RunResult {

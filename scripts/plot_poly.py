@@ -1,0 +1,140 @@
+#!/usr/bin/env python3
+"""Figures of a polycrystal study (shockdem poly): front lines (cf. Liu et al. 2014 Fig. 6/7), irregularity vs
+distance (Fig. 8), lambda and pressure maps near the front (Fig. 9), grain-boundary share of the transformed
+elements vs time, and the 27 um windows' p-lambda cloud with the static data anchors of Taylor, Pasternak &
+Jeanloz 1991 (Fig. 10). Usage: plot_poly.py <out_dir>"""
+import csv
+import os
+import sys
+from collections import defaultdict
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+# Taylor, Pasternak & Jeanloz (1991), hydrostatic, compression (spec §6).
+TAYLOR_1991 = [(9.0, 0.0, "onset ~9 GPa"), (15.0, 0.5, "50 % eps by 15 GPa")]
+STUDY_CRITICAL = {1: 8.0, 2: 10.0}
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def main():
+    out = sys.argv[1]
+    irr = rows(os.path.join(out, "irregularity.csv"))
+    cases = sorted({(int(r["order"]), int(r["seed"])) for r in irr})
+    first = cases[0]
+
+    # Front lines of the first case at up to 6 times.
+    fl = [r for r in rows(os.path.join(out, "front_lines.csv")) if (int(r["order"]), int(r["seed"])) == first]
+    by_t = defaultdict(list)
+    for r in fl:
+        by_t[float(r["time_s"])].append((float(r["y_um"]), float(r["x_front_um"])))
+    times = sorted(t for t in by_t if t > 0)
+    pick = times[:: max(1, len(times) // 6)][:6]
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for t in pick:
+        pts = np.array(sorted(by_t[t]))
+        ok = np.isfinite(pts[:, 1])
+        line, = ax.plot(pts[ok, 1], pts[ok, 0], "-", lw=1.2, label=f"t = {t * 1e9:.0f} ns")
+        if ok.any():
+            ax.axvline(pts[ok, 1].mean(), color=line.get_color(), ls=":", lw=1)
+    ax.set_xlabel("front position x (um)")
+    ax.set_ylabel("y (um)")
+    ax.set_title(f"Shock front (u - u0 = 0.5 v) and its midline (dotted), order {first[0]}, seed {first[1]}")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "front_lines.png"), dpi=130)
+    plt.close(fig)
+
+    # Irregularity vs distance.
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for (o, s) in cases:
+        pts = [(float(r["midline_um"]), float(r["irregularity_um"])) for r in irr
+               if (int(r["order"]), int(r["seed"])) == (o, s) and float(r["time_s"]) > 0]
+        pts = np.array([p for p in pts if np.isfinite(p[0])])
+        if len(pts):
+            ax.plot(pts[:, 0], pts[:, 1], "-", lw=0.7, alpha=0.5, color=f"C{o - 1}")
+    binned = rows(os.path.join(out, "irregularity_binned.csv"))
+    for o in sorted({int(r["order"]) for r in binned}):
+        b = [r for r in binned if int(r["order"]) == o and int(r["seeds"]) > 0]
+        ax.errorbar([float(r["distance_um"]) for r in b], [float(r["irregularity_mean_um"]) for r in b],
+                    yerr=[float(r["irregularity_spread_um"]) for r in b], fmt="o-", color=f"C{o - 1}", capsize=3,
+                    label=f"order {o}: mean ± spread over seeds")
+    ax.set_xlabel("propagation distance x_m (um)")
+    ax.set_ylabel("front irregularity (um)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "irregularity.png"), dpi=130)
+    plt.close(fig)
+
+    # Maps near the front (first case).
+    with h5py.File(os.path.join(out, "poly.h5"), "r") as f:
+        g = f[f"/order{first[0]}/seed{first[1]}/maps"]
+        x, y = g["x_m"][()] * 1e6, g["y_m"][()] * 1e6
+        lam, p = g["lambda"][()], g["pressure_Pa"][()] * 1e-9
+        xm = g.attrs["midline_m"] * 1e6
+        tm = g.attrs["time_s"] * 1e9
+    sel = np.abs(x - xm) < 400 if np.isfinite(xm) else np.ones_like(x, bool)
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6.5))
+    for ax, val, lab, cmap in [(axes[0], lam, "lambda (epsilon mass fraction)", "viridis"),
+                               (axes[1], p, "pressure (GPa)", "inferno")]:
+        sc = ax.scatter(x[sel], y[sel], c=val[sel], s=2.5, cmap=cmap, linewidths=0)
+        fig.colorbar(sc, ax=ax, label=lab)
+        ax.set_aspect("equal")
+        ax.set_ylabel("y (um)")
+    axes[1].set_xlabel("x (um)")
+    axes[0].set_title(f"Fields near the front at t = {tm:.0f} ns (order {first[0]}, seed {first[1]})")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "maps.png"), dpi=130)
+    plt.close(fig)
+
+    # Grain-boundary share vs time.
+    gb = rows(os.path.join(out, "gb_statistics.csv"))
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for k, (o, s) in enumerate(cases):
+        r = [q for q in gb if (int(q["order"]), int(q["seed"])) == (o, s) and int(q["transformed"]) > 0]
+        t = [float(q["time_s"]) * 1e9 for q in r]
+        ax.plot(t, [float(q["boundary_share_transformed"]) for q in r], "-", color=f"C{o - 1}", lw=1,
+                label=f"transformed, order {o}" if k == 0 or s == cases[0][1] else None)
+        ax.plot(t, [float(q["boundary_share_shocked"]) for q in r], ":", color=f"C{o - 1}", lw=1,
+                label=f"shocked (reference), order {o}" if k == 0 or s == cases[0][1] else None)
+    ax.set_xlabel("t (ns)")
+    ax.set_ylabel("grain-boundary share")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "gb_first.png"), dpi=130)
+    plt.close(fig)
+
+    # p-lambda windows.
+    pl = rows(os.path.join(out, "pressure_lambda.csv"))
+    curve = rows(os.path.join(out, "pressure_lambda_curve.csv"))
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for o in sorted({int(r["order"]) for r in pl}):
+        pts = np.array([(float(r["pressure_GPa"]), float(r["lambda"])) for r in pl if int(r["order"]) == o])
+        ax.plot(pts[:, 0], pts[:, 1], ".", ms=2, alpha=0.3, color=f"C{o - 1}")
+        c = np.array([(float(r["pressure_GPa"]), float(r["lambda_mean"])) for r in curve if int(r["order"]) == o])
+        ax.plot(c[:, 0], c[:, 1], "-", color=f"C{o - 1}", lw=2, label=f"order {o}: bin mean")
+        ax.axvline(STUDY_CRITICAL[o], color=f"C{o - 1}", ls="--", lw=1, label=f"study: critical ~{STUDY_CRITICAL[o]:.0f} GPa (order {o})")
+    for (pp, ll, lab) in TAYLOR_1991:
+        ax.plot([pp], [ll], "s", color="tab:green", mec="k", ms=8, label=f"Taylor et al. 1991: {lab}")
+    ax.set_xlabel("window mean pressure (GPa)")
+    ax.set_ylabel("window mean lambda")
+    ax.set_ylim(-0.03, 1.03)
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "pressure_lambda.png"), dpi=130)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,196 @@
+#include "dem/geometry/polycrystal.hpp"
+
+#include "core/error.hpp"
+#include "dem/cell_list.hpp"
+#include "dem/geometry/gap_filler.hpp"
+#include "dem/geometry/power_cells.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace shockdem::dem {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void validate(const PolycrystalParams& q) {
+    if (!(q.density > 0)) throw InputError("polycrystal: density must be positive");
+    if (!(q.length > 0) || !(q.width > 0) || !(q.diameter > 0))
+        throw InputError("polycrystal: length, width and element diameter must be positive");
+    if (q.grains == 0) throw InputError("polycrystal: the number of grains must be at least 1 (got 0)");
+    const double size = mean_grain_size(q.length, q.width, q.grains);
+    if (q.grains > 1 && size < 2.0 * q.diameter)
+        throw InputError(fmt::format("polycrystal: mean grain size {:.4g} um is below two element diameters ({:.4g} um)",
+                                     size * 1e6, 2e6 * q.diameter));
+    if (!(q.filler_ratio > kMinFillerRatio && q.filler_ratio < 1.0))
+        throw InputError(fmt::format("polycrystal: filler diameter ratio {} must lie in ({:.4f}, 1) (at or below "
+                                     "{:.4f} every interstice of a perfect lattice would be filled)",
+                                     q.filler_ratio, kMinFillerRatio, kMinFillerRatio));
+    if (!(q.gap_tolerance > 0.0 && q.gap_tolerance < 0.1))
+        throw InputError(fmt::format("polycrystal: gap tolerance {} must lie in (0, 0.1)", q.gap_tolerance));
+    if (!std::isfinite(q.impact_speed)) throw InputError("polycrystal: impact speed must be finite");
+}
+
+PolycrystalModel single_crystal(const PolycrystalParams& q) {
+    WallImpactParams w;
+    w.length = q.length;
+    w.width = q.width;
+    w.diameter = q.diameter;
+    w.angle_deg = q.fixed_angle_deg >= 0.0 ? q.fixed_angle_deg : 30.0;
+    w.impact_speed = q.impact_speed;
+    w.thickness = q.thickness;
+    w.density = q.density;
+    w.temperature_K = q.temperature_K;
+    PolycrystalModel m;
+    m.config = build_wall_impact(w);
+    m.grains = random_voronoi_grains(q.length, q.width, 1, q.seed, w.angle_deg);
+    const std::size_t n = m.config.particles.size();
+    m.boundary.assign(n, 0);
+    m.filler.assign(n, 0);
+    m.boundary_distance.assign(n, std::numeric_limits<double>::infinity());
+    m.lattice_elements = n;
+    m.bonds = m.config.bonds.size();
+    for (std::size_t i = 0; i < n; ++i) m.cell_area_sum += m.config.particles.cell_area[i];
+    return m;
+}
+
+} // namespace
+
+double mean_grain_size(double length, double width, std::size_t count) {
+    return std::sqrt(length * width / static_cast<double>(std::max<std::size_t>(count, 1)));
+}
+
+std::size_t grain_count_for_size(double length, double width, double size) {
+    return std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(length * width / (size * size))));
+}
+
+PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
+    validate(q);
+    if (q.grains == 1) return single_crystal(q);
+    const double d = q.diameter, r = 0.5 * d, L = q.length, W = q.width;
+    const double h = q.thickness > 0 ? q.thickness : d;
+    PolycrystalModel m;
+    m.grains = random_voronoi_grains(L, W, q.grains, q.seed, q.fixed_angle_deg);
+    const VoronoiGrains& G = m.grains;
+    const std::size_t ng = G.size();
+
+    // Reach of each cell from its seed, from a raster of spacing d/2 (+ 2 d margin for the raster's error).
+    std::vector<double> reach(ng, 0.0);
+    for (double x = 0.0; x <= L; x += 0.5 * d)
+        for (double y = 0.0; y < W; y += 0.5 * d) {
+            double s = 0.0;
+            const std::size_t k = G.nearest(x, y, &s);
+            reach[k] = std::max(reach[k], std::hypot(x - G.seed_x[k], y - (G.seed_y[k] + s)));
+        }
+
+    // 2. Lattice sites kept in their own cell.
+    struct Site { double x, y; std::int32_t grain; double depth; };
+    std::vector<Site> sites;
+    for (std::size_t k = 0; k < ng; ++k) {
+        const double t = G.angle_deg[k] * kPi / 180.0;
+        const double a1x = d * std::cos(t), a1y = d * std::sin(t);
+        const double a2x = d * std::cos(t + kPi / 3), a2y = d * std::sin(t + kPi / 3);
+        const double R = reach[k] + 2.0 * d;
+        const long nmax = static_cast<long>(std::ceil(R / (0.5 * std::sqrt(3.0) * d))) + 1;
+        for (long n2 = -nmax; n2 <= nmax; ++n2)
+            for (long n1 = -2 * nmax; n1 <= 2 * nmax; ++n1) {
+                const double x = G.seed_x[k] + static_cast<double>(n1) * a1x + static_cast<double>(n2) * a2x;
+                const double y = G.seed_y[k] + static_cast<double>(n1) * a1y + static_cast<double>(n2) * a2y;
+                if (std::hypot(x - G.seed_x[k], y - G.seed_y[k]) > R) continue;
+                if (x - r < 0.0 || x + r > L) continue;
+                double s = 0.0;
+                if (G.nearest(x, y, &s) != k || s != 0.0) continue;
+                sites.push_back({x, y, static_cast<std::int32_t>(k), G.distance_to_boundary(x, y, k)});
+            }
+    }
+    m.lattice_elements = sites.size();
+
+    // 3. Overlaps across boundaries: shallowest first, drop a site that still overlaps a kept one.
+    Configuration tmp = empty_configuration(0.0, W, true, d, h, q.density);
+    for (const Site& s : sites) tmp.particles.add(s.x, tmp.box.wrap_y(s.y), 0, 0, 1, 1, r, 0, s.grain, 0, 0);
+    std::vector<std::vector<std::uint32_t>> conflicts(sites.size());
+    const double too_close = d * (1.0 - q.gap_tolerance);
+    for_each_close_pair(tmp.particles, tmp.box, 0.0, [&](std::uint32_t i, std::uint32_t j, double dx, double dy) {
+        if (dx * dx + dy * dy < too_close * too_close) {
+            conflicts[i].push_back(j);
+            conflicts[j].push_back(i);
+        }
+    });
+    std::vector<std::size_t> order(sites.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return sites[a].depth < sites[b].depth; });
+    std::vector<std::uint8_t> alive(sites.size(), 1);
+    for (const std::size_t i : order)
+        for (const std::uint32_t j : conflicts[i])
+            if (alive[j]) {
+                alive[i] = 0;
+                break;
+            }
+    std::vector<Disc> discs;
+    std::vector<Site> kept;
+    for (std::size_t i = 0; i < sites.size(); ++i)
+        if (alive[i]) {
+            kept.push_back(sites[i]);
+            discs.push_back({sites[i].x, tmp.box.wrap_y(sites[i].y), r});
+        }
+    m.removed_overlaps = sites.size() - kept.size();
+
+    // 4. Fillers.
+    const GapFillResult fill = fill_gaps(discs, L, W, 0.5 * q.filler_ratio * d, r);
+    m.fillers = fill.fillers.size();
+    m.largest_remaining_hole = fill.largest_remaining;
+
+    // Assemble: lattice elements, then fillers (ids = slots).
+    Configuration& c = m.config;
+    c = empty_configuration(0.0, W, true, d, h, q.density);
+    c.particles.reserve(kept.size() + fill.fillers.size());
+    for (const Site& s : kept)
+        c.particles.add(s.x, c.box.wrap_y(s.y), -q.impact_speed, 0.0, 0.0, 0.0, r, 0, s.grain,
+                        static_cast<std::int64_t>(c.particles.size()), q.temperature_K);
+    for (const Disc& f : fill.fillers) {
+        double s = 0.0;
+        const std::size_t k = G.nearest(f.x, f.y, &s);
+        c.particles.add(f.x, f.y, -q.impact_speed, 0.0, 0.0, 0.0, f.r, 0, static_cast<std::int32_t>(k),
+                        static_cast<std::int64_t>(c.particles.size()), q.temperature_K);
+    }
+    const std::size_t n = c.particles.size();
+    m.filler.assign(n, 0);
+    for (std::size_t i = kept.size(); i < n; ++i) m.filler[i] = 1;
+    m.boundary_distance.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        double s = 0.0;
+        const std::size_t k = G.nearest(c.particles.x[i], c.particles.y[i], &s);
+        m.boundary_distance[i] = G.distance_to_boundary(c.particles.x[i], c.particles.y[i], k, s);
+    }
+
+    // 6. Masses from power cells.
+    const std::vector<double> areas = power_cell_areas(c.particles, c.box, 0.0, L, 2.0 * d);
+    for (std::size_t i = 0; i < n; ++i) {
+        c.particles.cell_area[i] = areas[i];
+        c.particles.mass[i] = q.density * areas[i] * h;
+        m.cell_area_sum += areas[i];
+        m.disc_area += kPi * c.particles.radius[i] * c.particles.radius[i];
+    }
+    m.box_area = L * W;
+
+    // 5. Bonds, 7. flags.
+    form_bonds(c, q.gap_tolerance);
+    m.bonds = c.bonds.size();
+    m.boundary = m.filler;
+    const auto& p = c.particles;
+    for (std::size_t b = 0; b < c.bonds.size(); ++b) {
+        const std::uint32_t i = c.bonds.i[b], j = c.bonds.j[b];
+        const double l = std::hypot(c.bonds.ref_dx[b], c.bonds.ref_dy[b]);
+        m.largest_overlap = std::max(m.largest_overlap, 1.0 - l / (p.radius[i] + p.radius[j]));
+        if (p.grain[i] != p.grain[j] || m.filler[i] || m.filler[j]) {
+            m.boundary[i] = m.boundary[j] = 1;
+            if (p.grain[i] != p.grain[j]) ++m.cross_boundary_bonds;
+        }
+    }
+    return m;
+}
+
+} // namespace shockdem::dem

@@ -1,0 +1,54 @@
+#pragma once
+// One polycrystal impact (setup = "polycrystal") run in memory with the analysis of issue 9 at every snapshot:
+// the shock-front line, its midline and irregularity; the grain-boundary statistics of the transformed elements;
+// the 27 um windows' pressure and lambda (the p-lambda cloud); and, at one snapshot, the element fields near the
+// front for maps (the study's Fig. 9). The analysis itself is in src/analysis/poly/ (no particles, no files).
+#include "analysis/poly/boundary_statistics.hpp"
+#include "analysis/poly/front_line.hpp"
+#include "analysis/poly/pressure_lambda.hpp"
+#include "io/deck.hpp"
+#include "run/runner.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace shockdem::run {
+
+struct PolyOptions {
+    double front_level = 0.5;        // the front: u - u_initial = front_level x impact speed (the study's 0.5)
+    double front_y_bin_m = 18e-6;    // y bins of the front line (2 d)
+    double front_x_bin_m = 9e-6;     // x bins inside each (d)
+    double window_m = 27e-6;         // p-lambda windows along x (the study's 27 um)
+    double lambda_transformed = 0.5; // "transformed" for the grain-boundary statistics
+    double map_at_fraction = 0.5;    // maps at the snapshot whose front midline is nearest this fraction of the length
+};
+
+struct PolySnapshot {
+    double time_s = 0.0;
+    analysis::FrontLine front;
+    analysis::BoundaryStatistics gb;
+    double transformed_fraction = 0.0;  // mass-weighted mean lambda
+};
+
+struct PolyMaps {
+    double time_s = 0.0, midline_m = 0.0;
+    std::vector<double> x, y, radius, lambda, pressure_Pa;
+    std::vector<std::int64_t> grain, boundary;
+};
+
+struct PolyRunResult {
+    RunResult run;
+    std::vector<PolySnapshot> snapshots;
+    std::vector<analysis::PressureLambdaPoint> windows;  // every window of every snapshot
+    PolyMaps maps;
+    std::size_t elements = 0, fillers = 0, grains = 0, boundary_elements = 0;
+    double impact_speed_m_s = 0.0;
+};
+
+PolyRunResult run_polycrystal(const io::Deck& deck, const PolyOptions& opt = {});
+
+// The CI size of `shockdem poly --quick` and the verification cases: 810 um x 135 um (the decks' grain size kept,
+// so about 6 coarse or 24 fine grains, ~1600 elements) to 0.12 us, a snapshot every 10 ns.
+std::vector<std::string> quick_poly_overrides();
+
+} // namespace shockdem::run

@@ -1,0 +1,110 @@
+#include "run/poly_study.hpp"
+
+#include "core/error.hpp"
+#include "run/parallel_runs.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace shockdem::run {
+namespace {
+
+void summarise_case(PolyCase& c, const PolyStudyOptions& o) {
+    const auto& snaps = c.result.snapshots;
+    for (const auto& s : snaps)
+        if (std::isfinite(s.front.midline_m) && s.front.bins_found > 0 && s.time_s > 0.0) {
+            c.irregularity.x.push_back(s.front.midline_m);
+            c.irregularity.y.push_back(s.front.irregularity_m);
+        }
+    c.irregularity_slope = analysis::slope(c.irregularity);
+    const double nan = std::nan("");
+    c.final_irregularity_m = c.irregularity.y.empty() ? nan : c.irregularity.y.back();
+    c.final_midline_m = c.irregularity.x.empty() ? nan : c.irregularity.x.back();
+    c.critical_pressure_Pa = analysis::pressure_lambda_curve(c.result.windows, o.pressure_bin_Pa, o.lambda_onset).critical_pressure_Pa;
+    c.gb_share_transformed_early = c.gb_share_shocked_early = c.distance_transformed_early_m = c.distance_shocked_early_m = nan;
+    for (const auto& s : snaps)
+        if (s.gb.transformed >= 20) {
+            c.gb_share_transformed_early = s.gb.boundary_share_transformed;
+            c.gb_share_shocked_early = s.gb.boundary_share_shocked;
+            c.distance_transformed_early_m = s.gb.mean_distance_transformed_m;
+            c.distance_shocked_early_m = s.gb.mean_distance_shocked_m;
+            break;
+        }
+    c.gb_share_transformed_late = snaps.empty() ? nan : snaps.back().gb.boundary_share_transformed;
+    c.gb_share_shocked_late = snaps.empty() ? nan : snaps.back().gb.boundary_share_shocked;
+}
+
+} // namespace
+
+PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& o) {
+    if (o.seeds == 0) throw InputError("--seeds: must be at least 1");
+    const io::Deck base = io::load_deck(deck_file, o.sets);
+    if (base.geometry.setup != io::SetupKind::Polycrystal)
+        throw InputError(fmt::format("{}: shockdem poly needs geometry.setup = \"polycrystal\"", deck_file));
+    std::vector<int> orders = o.orders;
+    if (orders.empty())
+        orders.push_back(base.transition.order.value_or(base.material.data.material.kinetics_order) == thermo::KineticsOrder::Second ? 2 : 1);
+    // All decks are read before any run (a bad override fails at once; workers share no parser state).
+    std::vector<io::Deck> decks;
+    PolyStudy st;
+    st.deck = deck_file;
+    for (int order : orders)
+        for (unsigned k = 0; k < o.seeds; ++k) {
+            std::vector<std::string> sets = o.sets;
+            if (o.quick) {
+                const auto q = quick_poly_overrides();
+                sets.insert(sets.end(), q.begin(), q.end());
+            }
+            sets.push_back(fmt::format("grains.seed={}", base.grains.seed + k));
+            if (o.speed_m_s >= 0.0) sets.push_back(fmt::format("geometry.impact_speed={} m/s", o.speed_m_s));
+            if (base.material.transition) sets.push_back(fmt::format("transition.kinetics_order={}", order));
+            decks.push_back(io::load_deck(deck_file, sets));
+            PolyCase c;
+            c.order = order;
+            c.seed = base.grains.seed + k;
+            st.cases.push_back(std::move(c));
+        }
+    st.speed_m_s = decks.front().geometry.impact_speed_m_s;
+    st.length_m = decks.front().geometry.body_length_m;
+    st.width_m = decks.front().geometry.width_m;
+    for_each_in_parallel(decks.size(), o.jobs, [&](std::size_t i) {
+        st.cases[i].result = run_polycrystal(decks[i], o.analysis);
+        summarise_case(st.cases[i], o);
+    });
+    for (int order : orders) {
+        PolyOrderSummary s;
+        s.order = order;
+        std::vector<double> slope, fin, pc, gte, gse, gtl, gsl, dte, dse;
+        std::vector<analysis::Curve> curves;
+        std::vector<analysis::PressureLambdaPoint> pooled;
+        for (const auto& c : st.cases) {
+            if (c.order != order) continue;
+            slope.push_back(c.irregularity_slope);
+            fin.push_back(c.final_irregularity_m);
+            pc.push_back(c.critical_pressure_Pa);
+            gte.push_back(c.gb_share_transformed_early);
+            gse.push_back(c.gb_share_shocked_early);
+            gtl.push_back(c.gb_share_transformed_late);
+            gsl.push_back(c.gb_share_shocked_late);
+            dte.push_back(c.distance_transformed_early_m);
+            dse.push_back(c.distance_shocked_early_m);
+            curves.push_back(c.irregularity);
+            pooled.insert(pooled.end(), c.result.windows.begin(), c.result.windows.end());
+        }
+        s.slope = analysis::mean_spread(slope);
+        s.final_irregularity_m = analysis::mean_spread(fin);
+        s.critical_pressure_Pa = analysis::mean_spread(pc);
+        s.gb_share_transformed_early = analysis::mean_spread(gte);
+        s.gb_share_shocked_early = analysis::mean_spread(gse);
+        s.gb_share_transformed_late = analysis::mean_spread(gtl);
+        s.gb_share_shocked_late = analysis::mean_spread(gsl);
+        s.distance_transformed_early_m = analysis::mean_spread(dte);
+        s.distance_shocked_early_m = analysis::mean_spread(dse);
+        s.irregularity_vs_distance = analysis::bin_curves(curves, 0.0, st.length_m, o.distance_bins);
+        s.pooled_curve = analysis::pressure_lambda_curve(pooled, o.pressure_bin_Pa, o.lambda_onset);
+        st.orders.push_back(std::move(s));
+    }
+    return st;
+}
+
+} // namespace shockdem::run

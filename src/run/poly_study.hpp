@@ -1,0 +1,61 @@
+#pragma once
+// The polycrystal study of issue 9 over several seeds (and kinetics orders): one run_polycrystal per
+// (order, seed), in parallel, and the seed-to-seed statistics of what the study states: irregularity vs
+// propagation distance and its growth; the grain-boundary share of the transformed elements early and late
+// against their share of the shocked elements; the p-lambda curve and its critical pressure.
+#include "analysis/poly/seed_spread.hpp"
+#include "run/poly_run.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shockdem::run {
+
+struct PolyStudyOptions {
+    std::vector<std::string> sets;  // --set overrides (applied first)
+    double speed_m_s = -1.0;        // < 0: the deck's
+    unsigned seeds = 1;             // seeds deck seed, +1, ...
+    std::vector<int> orders;        // kinetics orders; empty: the deck's
+    unsigned jobs = 1;
+    bool quick = false;             // quick_poly_overrides()
+    PolyOptions analysis;
+    double pressure_bin_Pa = 0.5e9;  // p-lambda curve bins
+    double lambda_onset = 0.01;      // critical pressure: onset of lambda > 0.01
+    std::size_t distance_bins = 12;  // irregularity vs distance, over [0, length)
+};
+
+struct PolyCase {
+    int order = 1;
+    std::uint64_t seed = 0;
+    PolyRunResult result;
+    analysis::Curve irregularity;        // x: front midline [m], y: irregularity [m]
+    double irregularity_slope = 0.0;     // d(irregularity)/d(distance), least squares
+    double final_irregularity_m = 0.0, final_midline_m = 0.0;
+    double critical_pressure_Pa = 0.0;
+    // Grain-boundary share of the transformed elements at the first snapshot with >= 20 transformed ("early")
+    // and at the last, with the share among shocked elements at the same instants.
+    double gb_share_transformed_early = 0.0, gb_share_shocked_early = 0.0;
+    double gb_share_transformed_late = 0.0, gb_share_shocked_late = 0.0;
+    double distance_transformed_early_m = 0.0, distance_shocked_early_m = 0.0;
+};
+
+struct PolyOrderSummary {
+    int order = 1;
+    analysis::MeanSpread slope, final_irregularity_m, critical_pressure_Pa;
+    analysis::MeanSpread gb_share_transformed_early, gb_share_shocked_early, gb_share_transformed_late,
+        gb_share_shocked_late, distance_transformed_early_m, distance_shocked_early_m;
+    analysis::BinnedCurves irregularity_vs_distance;
+    analysis::PressureLambdaCurve pooled_curve;  // all seeds' windows
+};
+
+struct PolyStudy {
+    std::string deck;
+    double speed_m_s = 0.0, length_m = 0.0, width_m = 0.0;
+    std::vector<PolyCase> cases;  // order-major, then seed
+    std::vector<PolyOrderSummary> orders;
+};
+
+PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& opt);
+
+} // namespace shockdem::run
