@@ -70,9 +70,10 @@ void build_command(const BuildArgs& a, const std::string& command_line) {
                              n, n - m.fillers, m.removed_overlaps, m.fillers, gb, 100.0 * static_cast<double>(gb) / static_cast<double>(n));
     std::cout << fmt::format("  bonds {} ({} across boundaries); coverage (disc area / box area) {:.4f} (perfect lattice "
                              "{:.4f}); cell areas / box area {:.9f}; largest overlap {:.3g} of r_i + r_j; largest "
-                             "hole left {:.3g} d; {:.2f} s\n",
+                             "hole left {:.3g} d; {} weakly bonded elements removed and refilled ({} left); {:.2f} s\n",
                              m.bonds, m.cross_boundary_bonds, m.disc_area / m.box_area, 3.14159265358979 / (2 * std::sqrt(3.0)),
-                             m.cell_area_sum / m.box_area, m.largest_overlap, m.largest_remaining_hole / m.config.diameter, secs);
+                             m.cell_area_sum / m.box_area, m.largest_overlap, m.largest_remaining_hole / m.config.diameter,
+                             m.repaired, m.weakly_bonded, secs);
     write_model(out, deck, m, command_line);
     std::filesystem::path png = out;
     png.replace_extension(".png");

@@ -10,6 +10,15 @@
 //    F = (sum_b dx_b dX_b^T)(sum_b dX_b dX_b^T)^-1 (2x2, closed form), dX the reference and dx the current bond
 //    vector (minimum image). Frame invariant; exact for a homogeneous deformation. An element with bonds
 //    spanning less than 2D (fewer than 2 non-parallel bonds) gets J = 1.
+//    Non-affine guard: with few bonds (a boundary filler has three) the neighbours can slide around an element,
+//    rotating its bond vectors toward one line while their lengths hardly change; det F then falls toward 0
+//    (seen: J = 0.22 with bond stretches 0.94-1.17, a 21 TPa "pressure") although nothing is compressed. So J
+//    is replaced by the isotropic bond measure mean(s_b^2), s_b = |dx_b| / |dX_b|, when J / mean(s^2) leaves
+//    [kNonAffineLow, 1 / kNonAffineHigh] = [0.8, 1.053]. A homogeneously strained lattice stays inside: uniaxial
+//    strain a (the shock state) gives J = a and, averaging a^2 cos^2 t + sin^2 t over the three bond families,
+//    mean s^2 = (1 + a^2)/2 for every orientation, a ratio 2a/(1 + a^2) in [0.845, 1] for a >= 0.55 (the bond
+//    table's end) and in tension; isotropic strain gives 1. (A surface element with four bonds reaches 0.8 at
+//    a = 0.62, ~100 GPa.) So the lattice cases keep det F; only non-affine neighbourhoods change.
 //  - Pressure p_i from the mixture EOS at the element's specific volume V_i = J_i V0_parent and lambda_i
 //    (thermo::mixture_pressure). In uniaxial strain along the calibration direction of Option A', p_i equals
 //    sigma_xx by construction.
@@ -50,8 +59,12 @@ class VolumeRatioCalculator {
 public:
     void compute(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
 
+    // J / mean(s^2) outside [kNonAffineLow, 1 / kNonAffineHigh]: non-affine, use mean(s^2).
+    static constexpr double kNonAffineLow = 0.8, kNonAffineHigh = 0.95;
+
 private:
-    std::vector<double> a11_, a12_, a21_, a22_, b11_, b12_, b22_;
+    std::vector<double> a11_, a12_, a21_, a22_, b11_, b12_, b22_, s2_;
+    std::vector<int> count_;
 };
 
 // Pressure from the EOS at J and lambda (parent EOS only when `m.product` is absent).

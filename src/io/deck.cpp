@@ -207,6 +207,11 @@ void read_grains(const TomlTable& root, const GeometryDeck& g, GrainsDeck& gr) {
             throw InputError(fmt::format("{}: grain lattice angle must be in [0, 60) degrees, got {}", t->where("angle_deg"), *a));
         gr.angle_deg = *a;
     }
+    if (auto c = t->optional_integer("wall_layer_columns")) {
+        if (*c < 0 || *c > 1000)
+            throw InputError(fmt::format("{}: wall layer columns must be an integer in [0, 1000], got {}", t->where("wall_layer_columns"), *c));
+        gr.wall_layer_columns = *c;
+    }
 }
 
 void read_bond_law(const TomlTable& root, BondLawDeck& b) {

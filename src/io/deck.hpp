@@ -69,6 +69,7 @@ struct GrainsDeck {
     double filler_ratio = 0.5;        // smallest boundary filler diameter / d
     double gap_tolerance = 0.01;      // |l / (r_i + r_j) - 1| below which two elements touch (bond)
     double angle_deg = -1.0;          // >= 0: every grain at this lattice angle (single-crystal checks); < 0: random
+    long long wall_layer_columns = 3; // columns of flyer-orientation lattice against the wall (0: none)
 };
 
 struct BondLawDeck {

@@ -51,6 +51,7 @@ dem::PolycrystalParams polycrystal_params(const io::Deck& d) {
     pp.filler_ratio = d.grains.filler_ratio;
     pp.gap_tolerance = d.grains.gap_tolerance;
     pp.fixed_angle_deg = d.grains.angle_deg;
+    pp.wall_layer_columns = static_cast<std::size_t>(d.grains.wall_layer_columns);
     pp.impact_speed = d.geometry.impact_speed_m_s;
     pp.thickness = d.geometry.thickness_m;
     pp.density = d.material.initial_phase().data().rho0_kg_m3;

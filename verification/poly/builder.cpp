@@ -96,16 +96,18 @@ void run(verify::CaseContext& ctx) {
         ctx.check(Basis::Conservation, tag + "_mass", fmt::format("{}: sum of element cell areas / box area", tag),
                   m.cell_area_sum / m.box_area, 1.0, Tolerance::relative_to_reference(1e-9), "",
                   "total mass = rho0 x L x W x h (round-off of ~N polygon areas)");
-        // Coverage against the perfect lattice pi/(2 sqrt3): a boundary layer holding a share f <= 0.3 of the
-        // elements, packed no looser than 0.75 (below 2D random loose packing, ~0.77), costs at most
-        // 0.3 x (0.907 - 0.75) < 0.05; the grains' interiors are perfect lattices.
+        // Coverage against the perfect lattice pi/(2 sqrt3): the grains' interiors are perfect lattices; a
+        // boundary layer holding a share f of the elements, packed no looser than 0.75 (below 2D random loose
+        // packing, ~0.77), costs at most f x (0.907 - 0.75).
         std::size_t gb = 0, fillers = m.fillers;
         for (auto f : m.boundary) gb += f;
+        const double share = static_cast<double>(gb) / static_cast<double>(n);
         ctx.check(Basis::Analytic, tag + "_coverage",
                   fmt::format("{}: coverage (disc area / box area); {} elements, {} fillers, {:.1f} % grain-boundary", tag,
-                              n, fillers, 100.0 * static_cast<double>(gb) / static_cast<double>(n)),
-                  m.disc_area / m.box_area, kPi / (2.0 * std::sqrt(3.0)), Tolerance::absolute(0.05), "",
-                  "perfect triangular lattice pi/(2 sqrt3); tolerance: a boundary layer (see case source)");
+                              n, fillers, 100.0 * share),
+                  m.disc_area / m.box_area, kPi / (2.0 * std::sqrt(3.0)),
+                  Tolerance::absolute(share * (kPi / (2.0 * std::sqrt(3.0)) - 0.75)), "",
+                  "perfect triangular lattice pi/(2 sqrt3); tolerance: GB share x (0.907 - 0.75), see case source");
         // Seed reproducibility.
         const dem::PolycrystalModel again = dem::build_polycrystal(q);
         ctx.check(Basis::Consistency, tag + "_reproducible", fmt::format("{}: values differing between two builds with one seed", tag),

@@ -85,6 +85,40 @@ double constraint_value(const DiscGrid& g, long id, double x, double y, double* 
     return l - d.r;
 }
 
+// Newton on g_k(p) = r for the three constraints `ids` (the disc tangent to all three); false if singular or
+// not converged.
+bool newton_tangent(const DiscGrid& g, const long ids[3], double& px, double& py, double& r, double cap) {
+    for (int it = 0; it < 40; ++it) {
+        double J[3][3], F[3];
+        for (int k = 0; k < 3; ++k) {
+            double gx, gy;
+            F[k] = constraint_value(g, ids[k], px, py, &gx, &gy) - r;
+            J[k][0] = gx;
+            J[k][1] = gy;
+            J[k][2] = -1.0;
+        }
+        auto det3 = [](const double M[3][3]) {
+            return M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                   M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+        };
+        const double det = det3(J);
+        if (!(std::abs(det) > 1e-12)) return false;
+        double step[3];
+        for (int col = 0; col < 3; ++col) {  // Cramer's rule for J step = -F
+            double M[3][3];
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b) M[a][b] = b == col ? -F[a] : J[a][b];
+            step[col] = det3(M) / det;
+        }
+        px += step[0];
+        py += step[1];
+        r += step[2];
+        if (!std::isfinite(px) || !std::isfinite(py) || !std::isfinite(r)) return false;
+        if (std::abs(step[0]) + std::abs(step[1]) + std::abs(step[2]) < 1e-12 * cap) return r > 0;
+    }
+    return false;
+}
+
 // Local maximum of the clearance near (x, y): compass search, then Newton on the three nearest constraints.
 Disc refine(const DiscGrid& g, double x, double y, double step, double cap) {
     double c = g.clearance(x, y, cap);
@@ -100,46 +134,30 @@ Disc refine(const DiscGrid& g, double x, double y, double step, double cap) {
         if (!moved) step *= 0.5;
     }
     if (c >= cap) return {x, y, cap};
-    // The three smallest constraints at the compass optimum.
-    std::array<std::pair<double, long>, 3> best{{{1e300, 0}, {1e300, 0}, {1e300, 0}}};
+    // The five smallest constraints at the compass optimum; Newton on each triple of them (the compass search
+    // may stall on a ridge of two, so the third is not always the nearest), keeping the largest valid disc.
+    constexpr int kNear = 5;
+    std::array<std::pair<double, long>, kNear> best;
+    best.fill({1e300, 0});
     g.clearance(x, y, cap, [&](long id, double v) {
-        if (v < best[2].first) {
-            best[2] = {v, id};
+        if (v < best[kNear - 1].first) {
+            best[kNear - 1] = {v, id};
             std::sort(best.begin(), best.end());
         }
     });
-    if (best[2].first > 1e299) return {x, y, c};
-    double px = x, py = y, r = c;
-    for (int it = 0; it < 30; ++it) {
-        // F_k = g_k(p) - r = 0, J = [grad g_k, -1]
-        double J[3][3], F[3];
-        for (int k = 0; k < 3; ++k) {
-            double gx, gy;
-            F[k] = constraint_value(g, best[k].second, px, py, &gx, &gy) - r;
-            J[k][0] = gx; J[k][1] = gy; J[k][2] = -1.0;
-        }
-        const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
-                           J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
-                           J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
-        if (std::abs(det) < 1e-12) break;
-        // Cramer's rule for J d = -F
-        double d[3];
-        for (int col = 0; col < 3; ++col) {
-            double M[3][3];
-            for (int a = 0; a < 3; ++a)
-                for (int b = 0; b < 3; ++b) M[a][b] = b == col ? -F[a] : J[a][b];
-            d[col] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
-                      M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det;
-        }
-        px += d[0]; py += d[1]; r += d[2];
-        if (std::abs(d[0]) + std::abs(d[1]) + std::abs(d[2]) < 1e-12 * cap) break;
-    }
-    // Keep Newton's point only if it is a true improvement that cuts no other disc (its own clearance is r).
-    if (std::isfinite(px) && std::isfinite(py) && std::hypot(px - x, g.dy(py, y)) < 2.0 * cap) {
-        const double cn = g.clearance(px, py, cap);
-        if (cn >= c && cn >= r * (1.0 - 1e-9)) return {px, py, std::min(cn, cap)};
-    }
-    return {x, y, c};
+    Disc result{x, y, c};
+    for (int a = 0; a < kNear; ++a)
+        for (int b = a + 1; b < kNear; ++b)
+            for (int e = b + 1; e < kNear; ++e) {
+                if (best[e].first > 1e299) continue;
+                const long ids[3] = {best[a].second, best[b].second, best[e].second};
+                double px = x, py = y, r = c;
+                if (!newton_tangent(g, ids, px, py, r, cap)) continue;
+                if (!(r > result.r) || std::hypot(px - x, g.dy(py, y)) > 2.0 * cap) continue;
+                const double cn = g.clearance(px, py, cap);
+                if (cn >= r * (1.0 - 1e-9)) result = {px, py, std::min(cn, cap)};
+            }
+    return result;
 }
 
 double wrap(double y, double W) {

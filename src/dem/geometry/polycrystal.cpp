@@ -57,6 +57,78 @@ PolycrystalModel single_crystal(const PolycrystalParams& q) {
     return m;
 }
 
+constexpr int kRepairPasses = 3;
+// An element is weakly bonded if its bond directions n do not span the plane: fewer than two bonds, or the
+// eigenvalue ratio of sum n n^T below 0.1 (two bonds more than ~145 deg or less than ~35 deg apart).
+constexpr double kSpanRatio = 0.1;
+
+std::vector<std::size_t> weakly_bonded(const Configuration& c) {
+    const std::size_t n = c.particles.size();
+    std::vector<double> bxx(n, 0.0), byy(n, 0.0), bxy(n, 0.0);
+    for (std::size_t b = 0; b < c.bonds.size(); ++b) {
+        const double l = std::hypot(c.bonds.ref_dx[b], c.bonds.ref_dy[b]);
+        const double nx = c.bonds.ref_dx[b] / l, ny = c.bonds.ref_dy[b] / l;
+        for (const auto i : {c.bonds.i[b], c.bonds.j[b]}) {
+            bxx[i] += nx * nx;
+            byy[i] += ny * ny;
+            bxy[i] += nx * ny;
+        }
+    }
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double tr = bxx[i] + byy[i], det = bxx[i] * byy[i] - bxy[i] * bxy[i];
+        const double disc = std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
+        const double lo = 0.5 * tr - disc, hi = 0.5 * tr + disc;
+        if (!(hi > 0.0) || lo < kSpanRatio * hi) out.push_back(i);
+    }
+    return out;
+}
+
+// Elements from the discs (slots = ids), flags, distances, power-cell masses, bonds and boundary flags.
+void assemble(PolycrystalModel& m, const PolycrystalParams& q, const std::vector<Disc>& discs,
+              const std::vector<std::int32_t>& grain, const std::vector<std::uint8_t>& filler, double h) {
+    const VoronoiGrains& G = m.grains;
+    const double d = q.diameter, L = q.length, W = q.width;
+    Configuration& c = m.config;
+    c = empty_configuration(0.0, W, true, d, h, q.density);
+    c.particles.reserve(discs.size());
+    for (std::size_t i = 0; i < discs.size(); ++i)
+        c.particles.add(discs[i].x, c.box.wrap_y(discs[i].y), -q.impact_speed, 0.0, 0.0, 0.0, discs[i].r, 0, grain[i],
+                        static_cast<std::int64_t>(i), q.temperature_K);
+    const std::size_t n = c.particles.size();
+    m.filler = filler;
+    m.boundary_distance.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        double s = 0.0;
+        const std::size_t k = G.nearest(c.particles.x[i], c.particles.y[i], &s);
+        m.boundary_distance[i] = G.distance_to_boundary(c.particles.x[i], c.particles.y[i], k, s);
+    }
+    const std::vector<double> areas = power_cell_areas(c.particles, c.box, 0.0, L, 2.0 * d);
+    m.cell_area_sum = m.disc_area = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        c.particles.cell_area[i] = areas[i];
+        c.particles.mass[i] = q.density * areas[i] * h;
+        m.cell_area_sum += areas[i];
+        m.disc_area += kPi * c.particles.radius[i] * c.particles.radius[i];
+    }
+    m.box_area = L * W;
+    form_bonds(c, q.gap_tolerance);
+    m.bonds = c.bonds.size();
+    m.boundary = m.filler;
+    m.cross_boundary_bonds = 0;
+    m.largest_overlap = 0.0;
+    const auto& p = c.particles;
+    for (std::size_t b = 0; b < c.bonds.size(); ++b) {
+        const std::uint32_t i = c.bonds.i[b], j = c.bonds.j[b];
+        const double l = std::hypot(c.bonds.ref_dx[b], c.bonds.ref_dy[b]);
+        m.largest_overlap = std::max(m.largest_overlap, 1.0 - l / (p.radius[i] + p.radius[j]));
+        if (p.grain[i] != p.grain[j] || m.filler[i] || m.filler[j]) {
+            m.boundary[i] = m.boundary[j] = 1;
+            if (p.grain[i] != p.grain[j]) ++m.cross_boundary_bonds;
+        }
+    }
+}
+
 } // namespace
 
 double mean_grain_size(double length, double width, std::size_t count) {
@@ -89,6 +161,22 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
     // 2. Lattice sites kept in their own cell.
     struct Site { double x, y; std::int32_t grain; double depth; };
     std::vector<Site> sites;
+    // The wall layer: `wall_layer_columns` columns of the flyer-orientation lattice (rows along y, the first
+    // column d/2 from the wall, as build_wall_impact), grain id = number of grains; the grains start behind it.
+    const double dxc = 0.5 * std::sqrt(3.0) * d;
+    const double x_layer = q.wall_layer_columns > 0 ? static_cast<double>(q.wall_layer_columns) * dxc + 0.5 * d - 0.5 * dxc : 0.0;
+    if (q.wall_layer_columns > 0) {
+        const double rows = W / d;
+        if (std::abs(rows - std::round(rows)) > 1e-9 * rows)
+            throw InputError(fmt::format("polycrystal: a wall layer needs a width that is a whole number of d ({} m is {} d)", W, rows));
+        for (std::size_t col = 0; col < q.wall_layer_columns; ++col)
+            for (long l = 0; l < std::lround(rows); ++l) {
+                const double x = 0.5 * d + static_cast<double>(col) * dxc;
+                const double y = (static_cast<double>(l) + 0.25 + (col % 2 ? 0.5 : 0.0)) * d;
+                // Depth: the layer is kept against any grain site (removal goes shallowest first).
+                sites.push_back({x, y, static_cast<std::int32_t>(ng), 1e300});
+            }
+    }
     for (std::size_t k = 0; k < ng; ++k) {
         const double t = G.angle_deg[k] * kPi / 180.0;
         const double a1x = d * std::cos(t), a1y = d * std::sin(t);
@@ -100,7 +188,7 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
                 const double x = G.seed_x[k] + static_cast<double>(n1) * a1x + static_cast<double>(n2) * a2x;
                 const double y = G.seed_y[k] + static_cast<double>(n1) * a1y + static_cast<double>(n2) * a2y;
                 if (std::hypot(x - G.seed_x[k], y - G.seed_y[k]) > R) continue;
-                if (x - r < 0.0 || x + r > L) continue;
+                if (x - r < 0.0 || x + r > L || x < x_layer) continue;
                 double s = 0.0;
                 if (G.nearest(x, y, &s) != k || s != 0.0) continue;
                 sites.push_back({x, y, static_cast<std::int32_t>(k), G.distance_to_boundary(x, y, k)});
@@ -138,58 +226,42 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
         }
     m.removed_overlaps = sites.size() - kept.size();
 
-    // 4. Fillers.
-    const GapFillResult fill = fill_gaps(discs, L, W, 0.5 * q.filler_ratio * d, r);
-    m.fillers = fill.fillers.size();
-    m.largest_remaining_hole = fill.largest_remaining;
-
-    // Assemble: lattice elements, then fillers (ids = slots).
-    Configuration& c = m.config;
-    c = empty_configuration(0.0, W, true, d, h, q.density);
-    c.particles.reserve(kept.size() + fill.fillers.size());
-    for (const Site& s : kept)
-        c.particles.add(s.x, c.box.wrap_y(s.y), -q.impact_speed, 0.0, 0.0, 0.0, r, 0, s.grain,
-                        static_cast<std::int64_t>(c.particles.size()), q.temperature_K);
-    for (const Disc& f : fill.fillers) {
-        double s = 0.0;
-        const std::size_t k = G.nearest(f.x, f.y, &s);
-        c.particles.add(f.x, f.y, -q.impact_speed, 0.0, 0.0, 0.0, f.r, 0, static_cast<std::int32_t>(k),
-                        static_cast<std::int64_t>(c.particles.size()), q.temperature_K);
-    }
-    const std::size_t n = c.particles.size();
-    m.filler.assign(n, 0);
-    for (std::size_t i = kept.size(); i < n; ++i) m.filler[i] = 1;
-    m.boundary_distance.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        double s = 0.0;
-        const std::size_t k = G.nearest(c.particles.x[i], c.particles.y[i], &s);
-        m.boundary_distance[i] = G.distance_to_boundary(c.particles.x[i], c.particles.y[i], k, s);
-    }
-
-    // 6. Masses from power cells.
-    const std::vector<double> areas = power_cell_areas(c.particles, c.box, 0.0, L, 2.0 * d);
-    for (std::size_t i = 0; i < n; ++i) {
-        c.particles.cell_area[i] = areas[i];
-        c.particles.mass[i] = q.density * areas[i] * h;
-        m.cell_area_sum += areas[i];
-        m.disc_area += kPi * c.particles.radius[i] * c.particles.radius[i];
-    }
-    m.box_area = L * W;
-
-    // 5. Bonds, 7. flags.
-    form_bonds(c, q.gap_tolerance);
-    m.bonds = c.bonds.size();
-    m.boundary = m.filler;
-    const auto& p = c.particles;
-    for (std::size_t b = 0; b < c.bonds.size(); ++b) {
-        const std::uint32_t i = c.bonds.i[b], j = c.bonds.j[b];
-        const double l = std::hypot(c.bonds.ref_dx[b], c.bonds.ref_dy[b]);
-        m.largest_overlap = std::max(m.largest_overlap, 1.0 - l / (p.radius[i] + p.radius[j]));
-        if (p.grain[i] != p.grain[j] || m.filler[i] || m.filler[j]) {
-            m.boundary[i] = m.boundary[j] = 1;
-            if (p.grain[i] != p.grain[j]) ++m.cross_boundary_bonds;
+    // 4.-7. Fillers, assembly, bonds; then repair: an element whose bonds do not span the plane well has no
+    // usable deformation gradient (its J, hence its pressure, is ill-conditioned or undefined; dem/diagnostics.hpp),
+    // so it is removed and the hole refilled, a few passes.
+    std::vector<std::int32_t> disc_grain;
+    for (const Site& s : kept) disc_grain.push_back(s.grain);
+    std::vector<std::uint8_t> is_filler(discs.size(), 0);
+    for (int pass = 0;; ++pass) {
+        const GapFillResult fill = fill_gaps(discs, L, W, 0.5 * q.filler_ratio * d, r);
+        for (const Disc& f : fill.fillers) {
+            double s = 0.0;
+            discs.push_back(f);
+            disc_grain.push_back(static_cast<std::int32_t>(G.nearest(f.x, f.y, &s)));
+            is_filler.push_back(1);
         }
+        m.largest_remaining_hole = fill.largest_remaining;
+        assemble(m, q, discs, disc_grain, is_filler, h);
+        const std::vector<std::size_t> weak = weakly_bonded(m.config);
+        m.weakly_bonded = weak.size();
+        if (weak.empty() || pass == kRepairPasses) break;
+        std::vector<std::uint8_t> drop(discs.size(), 0);
+        for (auto i : weak) drop[i] = 1;
+        std::size_t w = 0;
+        for (std::size_t i = 0; i < discs.size(); ++i)
+            if (!drop[i]) {
+                discs[w] = discs[i];
+                disc_grain[w] = disc_grain[i];
+                is_filler[w] = is_filler[i];
+                ++w;
+            }
+        m.repaired += discs.size() - w;
+        discs.resize(w);
+        disc_grain.resize(w);
+        is_filler.resize(w);
     }
+    m.fillers = 0;
+    for (auto f : m.filler) m.fillers += f;
     return m;
 }
 

@@ -23,6 +23,13 @@
 //     rho0 length width h exactly.
 //  7. Flags: an element is a grain-boundary element if it is a filler, or is bonded to a filler or to an element
 //     of another grain.
+//  8. Repair: an element whose bond directions do not span the plane (fewer than two bonds, or the eigenvalue
+//     ratio of sum n n^T below 0.1) has no well-conditioned deformation gradient, so no usable J and pressure
+//     for the transition; it is removed and the hole refilled (steps 4-7 again), up to three passes.
+// Wall layer: the first `wall_layer_columns` columns (x < (n - 1/2) d cos30 + d/2) are a perfect lattice in the
+// flyer orientation (rows along y, the first column d/2 from the wall), grain id = number of grains, so the mirror
+// wall meets a regular surface: irregular boundary packings (fillers) against the wall collapse under the
+// impact stress there (their bond-based J fell to ~0.1 and the kinetics failed); the grains start behind it.
 // One grain (count = 1) is the single crystal: a lattice rectangle exactly as build_wall_impact makes it
 // (angle 0 or 30, tiling the period, first column d/2 from the wall, masses the lattice cell), no fillers.
 // The specimen is body 0 moving at -impact_speed toward the wall at x = 0.
@@ -43,6 +50,7 @@ struct PolycrystalParams {
     double filler_ratio = 0.5;      // smallest filler diameter / d, in (kMinFillerRatio, 1)
     double gap_tolerance = 0.01;    // bonds and overlaps: |l / (r_i + r_j) - 1| <= tol is touching
     double fixed_angle_deg = -1.0;  // >= 0: every grain at this angle (single-crystal checks)
+    std::size_t wall_layer_columns = 3;  // columns of flyer-orientation lattice against the wall (0: none)
     double impact_speed = 0.0;      // the body moves at -impact_speed [m/s]
     double thickness = 0.0;         // h; 0 means d
     double density = 0.0;           // rho0 [kg/m^3], required
@@ -63,6 +71,8 @@ struct PolycrystalModel {
     // Builder statistics.
     std::size_t lattice_elements = 0, fillers = 0, removed_overlaps = 0;
     std::size_t bonds = 0, cross_boundary_bonds = 0;
+    std::size_t repaired = 0;       // weakly bonded elements removed (and their holes refilled)
+    std::size_t weakly_bonded = 0;  // left after the repair passes (bonds not spanning the plane)
     double largest_overlap = 0.0;       // max over touching pairs of 1 - l / (r_i + r_j) (> 0: overlap)
     double largest_remaining_hole = 0.0;  // largest clearance left after filling [m]
     double disc_area = 0.0, box_area = 0.0, cell_area_sum = 0.0;  // [m^2]
