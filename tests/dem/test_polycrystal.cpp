@@ -19,7 +19,7 @@ constexpr double d = 9e-6;
 dem::PolycrystalParams small_model() {
     dem::PolycrystalParams p;
     p.length = 400e-6;
-    p.width = 120e-6;
+    p.width = 126e-6;  // 14 d: the wall layer tiles the period
     p.grains = 4;  // mean size 110 um
     p.seed = 3;
     p.density = 7870.0;
@@ -40,7 +40,7 @@ TEST_CASE("power cells of a perfect periodic lattice are the hexagon (sqrt3/2) d
         xmin = std::min(xmin, p.x[i]);
         xmax = std::max(xmax, p.x[i]);
     }
-    const auto a = dem::power_cell_areas(p, c.box, 0.0, 1.0, 2 * d);
+    const auto a = dem::power_cell_areas(p, c.box, 0.0, xmax + 0.25 * sqrt3 * d, 2 * d);
     // Interior columns (more than a column spacing from either end): exactly the hexagon, to round-off.
     for (std::size_t i = 0; i < p.size(); ++i)
         if (p.x[i] > xmin + d && p.x[i] < xmax - d) CHECK(a[i] == Approx(0.5 * sqrt3 * d * d).epsilon(1e-12));
@@ -66,10 +66,9 @@ TEST_CASE("the gap filler puts a full element back into a vacancy", "[dem][polyc
     CHECK(r.fillers[0].x == Approx(p.x[gone]).margin(1e-6 * d));
     CHECK(r.fillers[0].y == Approx(p.y[gone]).margin(1e-6 * d));
     CHECK(r.fillers[0].r == Approx(0.5 * d).epsilon(1e-9));
-    // Nothing admitting r_min = 0.25 d is left: the lattice's own interstices are 0.077 d, the half-gaps at the
-    // x ends (between a column and the wall) 0.125 d.
+    // Nothing admitting r_min = 0.25 d is left; the lattice's own interstices (2/sqrt3 - 1)/2 d = 0.077 d remain.
     CHECK(r.largest_remaining < 0.25 * d);
-    CHECK(r.largest_remaining > 0.12 * d);
+    CHECK(r.largest_remaining > 0.07 * d);
 }
 
 TEST_CASE("the gap filler finds the disc tangent to three discs (Apollonius)", "[dem][polycrystal]") {
@@ -108,12 +107,13 @@ TEST_CASE("the polycrystal builder keeps its invariants", "[dem][polycrystal]") 
         CHECK(p.x[i] - p.radius[i] >= -1e-12 * d);
         CHECK(p.x[i] + p.radius[i] <= q.length + 1e-12 * d);
         CHECK(p.vx[i] == -q.impact_speed);
-        if (!m.boundary[i] && m.boundary_distance[i] > 2 * d) {
+        // Away from boundaries, the wall layer (3 columns, 30 um) and the free end, the perfect lattice's cell.
+        if (!m.boundary[i] && m.boundary_distance[i] > 2 * d && p.x[i] > 50e-6 && p.x[i] < q.length - 2 * d) {
             ++interior;
             CHECK(p.cell_area[i] == Approx(0.5 * sqrt3 * d * d).epsilon(1e-9));
         }
     }
-    CHECK(interior > p.size() / 2);
+    CHECK(interior > p.size() / 3);  // 4 grains of ~110 um: most elements are more than 2 d inside
     // Bonds: strain within the tolerance, and every bond across grains marks both ends as boundary elements.
     for (std::size_t b = 0; b < m.config.bonds.size(); ++b) {
         const auto i = m.config.bonds.i[b], j = m.config.bonds.j[b];
