@@ -14,6 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.collections import EllipseCollection
 
 # Taylor, Pasternak & Jeanloz (1991), hydrostatic, compression (spec §6).
 TAYLOR_1991 = [(9.0, 0.0, "onset ~9 GPa"), (15.0, 0.5, "50 % eps by 15 GPa")]
@@ -80,13 +81,22 @@ def main():
         g = f[f"/order{first[0]}/seed{first[1]}/maps"]
         x, y = g["x_m"][()] * 1e6, g["y_m"][()] * 1e6
         lam, p = g["lambda"][()], g["pressure_Pa"][()] * 1e-9
+        rad = g["radius_m"][()] * 1e6
         xm = g.attrs["midline_m"] * 1e6
         tm = g.attrs["time_s"] * 1e9
     sel = np.abs(x - xm) < 400 if np.isfinite(xm) else np.ones_like(x, bool)
     fig, axes = plt.subplots(2, 1, figsize=(10, 6.5))
     for ax, val, lab, cmap in [(axes[0], lam, "lambda (epsilon mass fraction)", "viridis"),
                                (axes[1], p, "pressure (GPa)", "inferno")]:
-        sc = ax.scatter(x[sel], y[sel], c=val[sel], s=2.5, cmap=cmap, linewidths=0)
+        # Colour range: the 1st-99th percentiles (a few crushed boundary elements would otherwise set it).
+        lo, hi = np.percentile(val[sel], [1, 99])
+        sc = EllipseCollection(2 * rad[sel], 2 * rad[sel], np.zeros(sel.sum()), offsets=np.c_[x[sel], y[sel]],
+                               units="xy", transOffset=ax.transData, cmap=cmap, linewidths=0)
+        sc.set_array(val[sel])
+        sc.set_clim(min(lo, 0.0), max(hi, 1e-9))
+        ax.add_collection(sc)
+        ax.set_xlim(x[sel].min() - 5, x[sel].max() + 5)
+        ax.set_ylim(y.min() - 5, y.max() + 5)
         fig.colorbar(sc, ax=ax, label=lab)
         ax.set_aspect("equal")
         ax.set_ylabel("y (um)")

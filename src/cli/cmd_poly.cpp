@@ -145,6 +145,10 @@ void write_summary(const std::filesystem::path& out, const run::PolyStudy& st, c
                       st.cases.size() / st.orders.size(), st.orders.size(), c0.run.wall_s, c0.run.particle_steps_per_s * 1e-6,
                       100.0 * c0.run.coupling_timings.kinetics_s / std::max(1e-12, c0.run.wall_s));
     md << "Values are mean ± sample standard deviation over the seeds.\n\n";
+    for (const auto& c : st.cases)
+        if (!c.result.failure.empty())
+            md << fmt::format("- order {}, seed {}: {} (its snapshots up to then are analysed)\n", c.order, c.seed, c.result.failure);
+    md << "\n";
     md << "| order | irregularity growth d(sigma)/d(x_m) | final irregularity (um) | final midline (um) | GB share of "
           "transformed, early | GB share of shocked, early | GB share of transformed, late | GB share of shocked, late "
           "| mean distance to GB: transformed / shocked, early (um) | critical pressure, per seed (GPa) | critical "
@@ -208,6 +212,8 @@ void poly_command(const PolyArgs& a, const std::string& command_line) {
                                  s.order, ms(s.slope, 1.0), ms(s.final_irregularity_m, 1e6), ms(s.gb_share_transformed_early, 1.0),
                                  ms(s.gb_share_shocked_early, 1.0), ms(s.critical_pressure_Pa, 1e-9),
                                  s.pooled_curve.critical_pressure_Pa * 1e-9);
+    for (const auto& c : st.cases)
+        if (!c.result.failure.empty()) std::cout << fmt::format("order {}, seed {}: {}\n", c.order, c.seed, c.result.failure);
     std::cout << fmt::format("wrote {}/summary.md (CSV, poly.h5{})\n", out.string(), a.no_png ? "" : ", PNG");
 }
 

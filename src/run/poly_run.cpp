@@ -77,7 +77,12 @@ PolyRunResult run_polycrystal(const io::Deck& deck, const PolyOptions& o) {
         }
         res.snapshots.push_back(std::move(s));
     };
-    res.run = run_deck(deck, ro);
+    try {
+        res.run = run_deck(deck, ro);
+    } catch (const SolverError& e) {
+        res.failure = fmt::format("stopped after t = {:.4g} ns: {}", res.snapshots.empty() ? 0.0 : res.snapshots.back().time_s * 1e9,
+                                  e.what());
+    }
     return res;
 }
 

@@ -10,6 +10,7 @@
 #include "run/runner.hpp"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace shockdem::run {
@@ -43,6 +44,9 @@ struct PolyRunResult {
     PolyMaps maps;
     std::size_t elements = 0, fillers = 0, grains = 0, boundary_elements = 0;
     double impact_speed_m_s = 0.0;
+    // A run the kinetics or the stepper could not continue (SolverError) ends early: the snapshots taken so far
+    // are kept and analysed, `failure` says why and when (empty: the run reached end_time).
+    std::string failure;
 };
 
 PolyRunResult run_polycrystal(const io::Deck& deck, const PolyOptions& opt = {});
