@@ -21,6 +21,7 @@ def main():
         boundary = f["/particles/boundary"][()]
         L = f["/model"].attrs["length_m"] * 1e6
         W = f["/model"].attrs["width_m"] * 1e6
+        ngrains = len(f["/grains/angle_deg"][()])
     rng = np.random.default_rng(1)
     palette = plt.get_cmap("tab20")(np.arange(20))[:, :3]
     colours = palette[rng.permutation(grain.max() + 1) % 20]
@@ -35,7 +36,8 @@ def main():
     ax.set_aspect("equal")
     ax.set_xlabel("x (um)")
     ax.set_ylabel("y (um)")
-    ax.set_title(f"{grain.max() + 1} grains, {len(r)} elements ({int(boundary.sum())} grain-boundary elements, dark)")
+    layer = " + the wall layer" if grain.max() >= ngrains else ""
+    ax.set_title(f"{ngrains} grains{layer}, {len(r)} elements ({int(boundary.sum())} grain-boundary elements, dark)")
     fig.tight_layout()
     fig.savefig(png, dpi=150)
 

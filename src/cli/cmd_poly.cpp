@@ -138,11 +138,11 @@ void write_summary(const std::filesystem::path& out, const run::PolyStudy& st, c
     md << fmt::format("Command: `{}`\n\n", command_line);
     const auto& c0 = st.cases.front().result;
     md << fmt::format("Model: {:.0f} um x {:.0f} um, {} grains, {} elements ({} fillers, {} grain-boundary elements, "
-                      "{:.1f} %). Runs: {} ({} seeds x {} orders); each {:.1f} s wall, {:.3g} M particle-steps/s, "
-                      "kinetics {:.0f} % of the wall time (first run).\n\n",
+                      "{:.1f} %). Runs: {} ({} seeds x {} orders); first run: {:.1f} s wall, {:.3g} M particle-steps/s, "
+                      "kinetics {:.0f} % of the wall time (0: the run ended early, see below).\n\n",
                       st.length_m * 1e6, st.width_m * 1e6, c0.grains, c0.elements, c0.fillers, c0.boundary_elements,
                       100.0 * static_cast<double>(c0.boundary_elements) / static_cast<double>(c0.elements), st.cases.size(),
-                      st.cases.size() / st.orders.size(), st.orders.size(), c0.run.wall_s, c0.run.particle_steps_per_s * 1e-6,
+                      st.cases.size() / st.orders.size(), st.orders.size(), c0.wall_s, c0.run.particle_steps_per_s * 1e-6,
                       100.0 * c0.run.coupling_timings.kinetics_s / std::max(1e-12, c0.run.wall_s));
     md << "Values are mean ± sample standard deviation over the seeds.\n\n";
     for (const auto& c : st.cases)

@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "run/build_simulation.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -77,12 +78,14 @@ PolyRunResult run_polycrystal(const io::Deck& deck, const PolyOptions& o) {
         }
         res.snapshots.push_back(std::move(s));
     };
+    const auto t0 = std::chrono::steady_clock::now();
     try {
         res.run = run_deck(deck, ro);
     } catch (const SolverError& e) {
         res.failure = fmt::format("stopped after t = {:.4g} ns: {}", res.snapshots.empty() ? 0.0 : res.snapshots.back().time_s * 1e9,
                                   e.what());
     }
+    res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return res;
 }
 

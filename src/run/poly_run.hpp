@@ -47,6 +47,7 @@ struct PolyRunResult {
     // A run the kinetics or the stepper could not continue (SolverError) ends early: the snapshots taken so far
     // are kept and analysed, `failure` says why and when (empty: the run reached end_time).
     std::string failure;
+    double wall_s = 0.0;  // wall time of the run (also when it ended early)
 };
 
 PolyRunResult run_polycrystal(const io::Deck& deck, const PolyOptions& opt = {});

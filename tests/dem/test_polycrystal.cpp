@@ -26,14 +26,18 @@ dem::PolycrystalParams small_model() {
     p.impact_speed = 700.0;
     return p;
 }
+// A perfect periodic lattice (rows along y) of `columns` x `rows` element diameters, from the wall-impact builder.
+dem::Configuration perfect_lattice(double columns, double rows) {
+    dem::WallImpactParams w;
+    w.length = columns * d;
+    w.width = rows * d;
+    w.density = 7870.0;
+    return dem::build_wall_impact(w);
+}
 } // namespace
 
 TEST_CASE("power cells of a perfect periodic lattice are the hexagon (sqrt3/2) d^2", "[dem][polycrystal]") {
-    dem::WallImpactParams w;
-    w.length = 20 * d;
-    w.width = 6 * d;
-    w.density = 7870.0;
-    const auto c = dem::build_wall_impact(w);
+    const auto c = perfect_lattice(20, 6);
     const auto& p = c.particles;
     double xmin = 1e9, xmax = -1e9;
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -48,11 +52,7 @@ TEST_CASE("power cells of a perfect periodic lattice are the hexagon (sqrt3/2) d
 
 TEST_CASE("the gap filler puts a full element back into a vacancy", "[dem][polycrystal]") {
     // A vacancy of a perfect lattice: its largest clearance is d/2 at the missing site, touching six neighbours.
-    dem::WallImpactParams w;
-    w.length = 12 * d;
-    w.width = 6 * d;
-    w.density = 7870.0;
-    const auto c = dem::build_wall_impact(w);
+    const auto c = perfect_lattice(12, 6);
     const auto& p = c.particles;
     const std::size_t gone = p.size() / 2 + 1;
     std::vector<dem::Disc> discs;
@@ -60,7 +60,7 @@ TEST_CASE("the gap filler puts a full element back into a vacancy", "[dem][polyc
         if (i != gone) discs.push_back({p.x[i], p.y[i], p.radius[i]});
     double xmax = 0;
     for (double x : p.x) xmax = std::max(xmax, x);
-    const auto r = dem::fill_gaps(discs, xmax + 0.5 * d, w.width, 0.25 * d, 0.5 * d);
+    const auto r = dem::fill_gaps(discs, xmax + 0.5 * d, c.box.Ly(), 0.25 * d, 0.5 * d);
     REQUIRE(r.fillers.size() == 1);
     // Position to ~1e-7 d (the compass search's end step, Newton's tolerance is finer).
     CHECK(r.fillers[0].x == Approx(p.x[gone]).margin(1e-6 * d));
