@@ -158,3 +158,35 @@ TEST_CASE("boundary and set-up combinations are checked", "[deck][errors]") {
     CHECK(piston.boundary.piston_speed_m_s == Approx(250.0).epsilon(1e-12));
     expect_error(deck_text(), "missing key 'boundary.piston_speed'", {"boundary.left=piston"});
 }
+
+TEST_CASE("the shipped polycrystal decks are the study's models 1 and 2", "[deck][grains]") {
+    const io::Deck c = io::load_deck(kCases / "poly_coarse.toml");
+    const io::Deck f = io::load_deck(kCases / "poly_fine.toml");
+    CHECK(c.geometry.setup == io::SetupKind::Polycrystal);
+    CHECK(c.boundary.left == io::LeftBoundary::Wall);  // the polycrystal set-up defaults to the wall
+    CHECK(c.grains.count == 94);   // Table 2: 94 grains of 136 um in 3240 um x 540 um
+    CHECK(f.grains.count == 384);  // 384 grains of 67.5 um
+    CHECK(c.grains.seed == 1);
+    CHECK(c.grains.wall_layer_columns == 3);
+}
+
+TEST_CASE("the [grains] keys are strict and belong to the polycrystal set-up", "[deck][grains][errors]") {
+    expect_error(deck_text() + "[grains]\ncount = 3\n", "applies to geometry.setup = \"polycrystal\" only");
+    const auto d = (kCases / "poly_coarse.toml").string();
+    for (const auto& [set, fragment] : std::vector<std::pair<std::string, std::string>>{
+             {"grains.count=5", "exactly one of 'count' and 'mean_size'"},
+             {"grains.mean_size=10um", "below two element diameters"},
+             {"grains.filler_ratio=0.15", "filler diameter ratio"},
+             {"grains.gap_tolerance=0", "gap tolerance"},
+             {"grains.angle_deg=60", "[0, 60)"},
+             {"grains.wall_layer_columns=-1", "wall layer columns"},
+             {"grains.colour=1", "unknown key 'grains.colour'"}}) {
+        INFO(set);
+        try {
+            io::load_deck(d, {set});
+            FAIL("no InputError");
+        } catch (const InputError& e) {
+            CHECK_THAT(e.what(), Catch::Contains(fragment));
+        }
+    }
+}
