@@ -9,30 +9,38 @@ namespace shockdem::dem {
 
 void VolumeRatioCalculator::compute(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J) {
     const std::size_t n = p.size();
-    // The reference sums B = sum dX dX^T depend on the bond list only: summed when it changes (bonds only ever
-    // break, which shortens the list; a rebuilt list is a new allocation), kept as 1 / det B (0: the bonds do not
-    // span 2D, J = 1).
+    // The reference sums B = sum dX dX^T, the bond counts and the reference lengths depend on the bond list only:
+    // taken when it changes (bonds only ever break, which shortens the list; a rebuilt list is a new allocation).
     if (n != ref_elements_ || bonds.size() != ref_bonds_ || bonds.ref_dx.data() != ref_data_) {
-        std::vector<double> b11(n, 0.0), b12(n, 0.0), b22(n, 0.0);
+        // Per element: B11, B12, B22 and the bond count, summed in a (reused) Sums array.
+        a_.assign(n, Sums{});
+        inv_ref_length2_.resize(bonds.size());
         for (std::size_t b = 0; b < bonds.size(); ++b) {
             const double dX = bonds.ref_dx[b], dY = bonds.ref_dy[b];
+            inv_ref_length2_[b] = 1.0 / (dX * dX + dY * dY);
             for (const std::uint32_t k : {bonds.i[b], bonds.j[b]}) {
-                b11[k] += dX * dX;
-                b12[k] += dX * dY;
-                b22[k] += dY * dY;
+                Sums& r = a_[k];
+                r.a11 += dX * dX;
+                r.a12 += dX * dY;
+                r.a22 += dY * dY;
+                r.s2 += 1.0;
             }
         }
         inv_detB_.resize(n);
+        inv_count_.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
-            const double detB = b11[i] * b22[i] - b12[i] * b12[i], tr = b11[i] + b22[i];
+            const Sums& r = a_[i];
+            const double detB = r.a11 * r.a22 - r.a12 * r.a12, tr = r.a11 + r.a22;
+            // Bonds that do not span 2D give no deformation gradient: J = 1.
             inv_detB_[i] = detB > 1e-8 * tr * tr ? 1.0 / detB : 0.0;
+            inv_count_[i] = r.s2 > 0.0 ? 1.0 / r.s2 : 0.0;
         }
         ref_elements_ = n;
         ref_bonds_ = bonds.size();
         ref_data_ = bonds.ref_dx.data();
     }
-    // A = sum dx dX^T, one element's four sums adjacent (one cache line per bond end). A bond seen from either end
-    // gives the same product, so each bond adds to both.
+    // A = sum dx dX^T and sum s^2, one element's sums adjacent (one cache line per bond end). A bond seen from either
+    // end gives the same products, so each bond adds to both.
     a_.assign(n, Sums{});
     const double* x = p.x.data();
     const double* y = p.y.data();
@@ -41,18 +49,25 @@ void VolumeRatioCalculator::compute(const Particles& p, const Box& box, const Bo
         const double dx = x[j] - x[i], dy = box.min_image_dy(y[j] - y[i]);
         const double dX = bonds.ref_dx[b], dY = bonds.ref_dy[b];
         const double q11 = dx * dX, q12 = dx * dY, q21 = dy * dX, q22 = dy * dY;
+        const double s2 = (dx * dx + dy * dy) * inv_ref_length2_[b];
         for (const std::uint32_t k : {i, j}) {
             Sums& a = a_[k];
             a.a11 += q11;
             a.a12 += q12;
             a.a21 += q21;
             a.a22 += q22;
+            a.s2 += s2;
         }
     }
     J.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         const Sums& a = a_[i];
         J[i] = inv_detB_[i] != 0.0 ? (a.a11 * a.a22 - a.a12 * a.a21) * inv_detB_[i] : 1.0;
+        // Non-affine neighbourhood (see diagnostics.hpp): the bonds kept their lengths but rotated.
+        if (inv_count_[i] != 0.0) {
+            const double iso = a.s2 * inv_count_[i];
+            if (J[i] < kNonAffineLow * iso || J[i] * kNonAffineHigh > iso) J[i] = iso;
+        }
     }
 }
 
