@@ -26,6 +26,7 @@ add_library(shockdem_io STATIC
   io/table.cpp
   io/verification_report.cpp
   io/deck.cpp
+  io/input_ranges.cpp
   io/pressure_history.cpp
 )
 target_link_libraries(shockdem_io PUBLIC shockdem_thermo shockdem_verify tomlplusplus::tomlplusplus
@@ -74,6 +75,7 @@ add_library(shockdem_dem STATIC
   dem/diagnostics.cpp
   dem/lattice_response.cpp
   dem/simulation.cpp
+  dem/watchdog.cpp
 )
 target_include_directories(shockdem_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shockdem_dem PUBLIC shockdem_thermo Eigen3::Eigen GSL::gsl PRIVATE shockdem_warnings)
@@ -96,6 +98,9 @@ add_library(shockdem_run STATIC
   run/parallel_runs.cpp
   run/progress.cpp
   run/convergence.cpp
+  run/restart_checks.cpp
+  run/memory_estimate.cpp
+  run/interrupt.cpp
 )
 target_include_directories(shockdem_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shockdem_run PUBLIC shockdem_dem shockdem_coupling shockdem_io shockdem_output shockdem_analysis Threads::Threads PRIVATE shockdem_warnings)
@@ -107,6 +112,7 @@ add_executable(shockdem
   cli/cmd_converge.cpp
   cli/main.cpp
   cli/common_options.cpp
+  cli/subprocess.cpp
   cli/cmd_thermo.cpp
   cli/cmd_verify.cpp
   cli/bench_command.cpp

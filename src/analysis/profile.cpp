@@ -1,5 +1,9 @@
 #include "analysis/profile.hpp"
 
+#include "core/error.hpp"
+
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -23,6 +27,14 @@ Profile bin_along_x(const ElementColumns& e, double bin_m, double time_s, std::s
             hi = std::max(hi, e.x[i]);
         }
     if (!(hi >= lo)) return p;
+    // A non-finite position (a diverged or corrupted state) would make the bin index below wrap around and write
+    // out of bounds; too many bins would exhaust memory. Both are failures of the run, not of the binning.
+    for (std::size_t i = 0; i < n; ++i)
+        if (used(i) && !std::isfinite(e.x[i]))
+            throw SolverError(fmt::format("profile: element {} has x = {} (the state diverged)", i, e.x[i]));
+    if ((hi - lo) / bin_m > 1.0e8)
+        throw SolverError(fmt::format("profile: {:.3g} bins of {:g} m over [{:g}, {:g}] m; at most 1e8", (hi - lo) / bin_m,
+                                      bin_m, lo, hi));
     const long long first = static_cast<long long>(std::floor(lo / bin_m));
     const long long last = static_cast<long long>(std::floor(hi / bin_m));
     const std::size_t nb = static_cast<std::size_t>(last - first + 1);

@@ -286,12 +286,12 @@ void add_bench_kinetics_command(CLI::App& app, CliState& /*state*/) {
     auto args = std::make_shared<BenchKineticsArgs>();
     auto* c = bench_command(app).add_subcommand(
         "kinetics", "cost (ns per element-step: skip path, active path) and accuracy of the per-element kinetics engine");
-    c->add_option("--rest-elements", args->rest_elements, "elements for the skip-path timing (default 100000)");
-    c->add_option("--active-elements", args->active_elements, "elements for the active-path timing (default 2000)");
-    c->add_option("--steps", args->steps, "timed mechanical steps (default 60)");
+    c->add_option("--rest-elements", args->rest_elements, "elements for the skip-path timing (default 100000)")->check(integer_in(1, 10'000'000));
+    c->add_option("--active-elements", args->active_elements, "elements for the active-path timing (default 2000)")->check(integer_in(1, 1'000'000));
+    c->add_option("--steps", args->steps, "timed mechanical steps (default 60)")->check(integer_in(1, 1'000'000));
     c->add_option("--dt", args->dt_ns, "mechanical step [ns] (default 0.3, a 9 um element's Courant step)");
-    c->add_option("--accuracy-elements", args->accuracy_elements, "elements in the accuracy study (default 100)");
-    c->add_option("--repeats", args->repeats, "timings are the best of this many runs (default 3)");
+    c->add_option("--accuracy-elements", args->accuracy_elements, "elements in the accuracy study (default 100)")->check(integer_in(1, 100'000));
+    c->add_option("--repeats", args->repeats, "timings are the best of this many runs (default 3)")->check(integer_in(1, 1000));
     c->add_flag("--quick", args->quick, "small sizes (smoke test)");
     c->add_flag("--design-only", args->design_only, "only the skip path and the active path of the design and the previous design (size scans)");
     args->material.add_to(*c);

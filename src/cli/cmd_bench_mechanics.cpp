@@ -7,6 +7,7 @@
 #include "cli/common_options.hpp"
 #include "core/error.hpp"
 #include "dem/simulation.hpp"
+#include "run/memory_estimate.hpp"
 #include "io/table.hpp"
 
 #include <chrono>
@@ -46,6 +47,7 @@ void lattice_size(long n, long& nx, long& ny) {
 void run(const BenchMechanicsArgs& a) {
     if (a.n < 100 || a.n > 50'000'000) throw InputError(fmt::format("--n: {} must lie in [100, 5e7]", a.n));
     if (a.steps < 0) throw InputError("--steps: must be >= 0");
+    run::check_memory(run::estimate_bench_memory(static_cast<double>(a.n)), 1.0, "--n");
     if (!(a.speed_m_s > 0) || !std::isfinite(a.speed_m_s)) throw InputError("--speed: must be a positive number of m/s");
     const auto mf = a.material.load();
     const auto& m = mf.material;
@@ -92,8 +94,11 @@ void add_bench_mechanics_command(CLI::App& app, CliState& /*state*/) {
         "mechanics", "DEM stepper throughput on the flyer-plate workload (particle-steps per second, one thread).\n"
                      "Columns: N,nx,ny,steps,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,"
                      "rel_energy_error");
-    c->add_option("--n", args->n, "number of particles (5000, 25200, 250000, 1000000 match the LAMMPS deck)");
-    c->add_option("--steps", args->steps, "steps to time (default: about 2e8 particle-steps)");
+    add_max_memory_option(*c);
+    c->add_option("--n", args->n, "number of particles (5000, 25200, 250000, 1000000 match the LAMMPS deck)")
+        ->check(integer_in(100, 50'000'000));
+    c->add_option("--steps", args->steps, "steps to time (default: about 2e8 particle-steps)")
+        ->check(integer_in(0, 1'000'000'000));
     c->add_option("--speed", args->speed_m_s, "flyer speed [m/s]");
     c->add_option("--damping", args->damping, "central damping as a fraction of critical (default 0)");
     c->add_option("--law", args->law, "bond law: uniaxial_tabulated (default) or murnaghan_hydrostatic");

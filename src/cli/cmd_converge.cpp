@@ -245,6 +245,7 @@ void add_converge_command(CLI::App& app, CliState& state) {
         ->check(CLI::IsMember({"human", "csv"}));
     c->add_option("--set", a->sets, "override a deck key for every run (repeatable, one key=value each)")
         ->allow_extra_args(false);
+    add_max_memory_option(*c);
     c->add_option("--jobs", a->jobs, "runs in parallel (default: the number of hardware threads)")->check(CLI::Range(1u, 1024u));
     c->add_flag("--quick", a->quick, "CI sizes: 1500 + 2500 um plates, end_time 0.45 us, snapshots every 25 ns");
     c->add_flag("--quiet", a->quiet, "no progress lines on stderr");

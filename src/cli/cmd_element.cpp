@@ -49,11 +49,8 @@ void draw_plot(const kinetics::ElementHistoryResult& r, const std::string& png, 
             out << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", s.t_s * 1e9, s.p_Pa / GPa, s.T_K,
                                s.dG_J_kg / J_per_g, s.lambda, kinetics::branch_name(s.branch));
     }
-    const std::string cmd =
-        python_script_command("plot_hysteresis.py", {csv.string(), png, "--order", std::to_string(order)});
-    if (std::system(cmd.c_str()) != 0)
-        throw std::runtime_error(fmt::format("--plot: '{}' failed (needs python3-matplotlib); the data are in {}", cmd,
-                                             csv.string()));
+    run_python_script("--plot", "plot_hysteresis.py", {csv.string(), png, "--order", std::to_string(order)},
+                      fmt::format("needs python3-matplotlib; the data are in {}", csv.string()));
 }
 
 void run_element(const ElementArgs& a) {

@@ -51,8 +51,12 @@ UnitSystem unit_system(const std::string& u) {
 void run(const ExportArgs& a) {
     if (a.out.empty()) throw InputError("--out: give the table file to write");
     const UnitSystem us = unit_system(a.units);
-    if (!(a.diameter_um > 0)) throw InputError("--diameter: must be a positive number of micrometres");
-    if (a.thickness_um < 0) throw InputError("--thickness: must be positive (or 0 for h = d)");
+    // The deck's ranges (docs/deck.md): 1 nm to 10 cm; beyond them the table's numbers overflow.
+    if (!(a.diameter_um >= 1e-3 && a.diameter_um <= 1e5))
+        throw InputError(fmt::format("--diameter: must be in [0.001, 1e5] micrometres, got {}", a.diameter_um));
+    if (!(a.thickness_um == 0 || (a.thickness_um >= 1e-3 && a.thickness_um <= 1e6)))
+        throw InputError(fmt::format("--thickness: must be in [0.001, 1e6] micrometres (or 0 for h = d), got {}",
+                                     a.thickness_um));
     if (a.points < 10 || a.points > 10'000'000) throw InputError("--points: must lie in [10, 1e7]");
     if (!(a.r_min_over_d > 0.3 && a.r_min_over_d < 1.0)) throw InputError("--rmin: must lie in (0.3, 1) (in units of d)");
     if (!(a.r_max_over_d > 1.0 && a.r_max_over_d < std::sqrt(3.0)))

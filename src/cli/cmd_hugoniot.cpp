@@ -11,6 +11,7 @@
 #include "io/hdf5_file.hpp"
 #include "io/table.hpp"
 #include "numerics/brent_root.hpp"
+#include "run/memory_estimate.hpp"
 #include "run/parallel_runs.hpp"
 #include "run/runner.hpp"
 
@@ -48,6 +49,9 @@ struct HugoniotArgs {
 double parse_speed(const std::string& s) {
     const double v = parse_finite_number("--speeds", s, " (speeds are in m/s)");
     if (v <= 0) throw InputError(fmt::format("--speeds: impact speed must be positive, got {} m/s", v));
+    if (v > io::kMaxImpactSpeed_m_s)
+        throw InputError(fmt::format("--speeds: impact speed {} m/s is beyond the model's range (at most {} km/s)", v,
+                                     io::kMaxImpactSpeed_m_s * 1e-3));
     return v;
 }
 
@@ -196,11 +200,9 @@ void draw_plots(const std::filesystem::path& out) {
                                              "SHOCKDEM_PYTHON); the tables are in {}",
                                              python_interpreter(), out.string()));
     const std::string data = std::string(SHOCKDEM_SOURCE_DIR) + "/data/iron_hugoniot_experiments.csv";
-    for (const std::string& cmd :
-         {python_script_command("plot_hugoniot.py", {(out / "hugoniot.csv").string(), out.string(), "--experiments", data}),
-          python_script_command("plot_profiles.py", {(out / "hugoniot.h5").string(), out.string()})})
-        if (std::system(cmd.c_str()) != 0)
-            throw std::runtime_error(fmt::format("--plot: '{}' failed; the tables are in {}", cmd, out.string()));
+    const std::string kept = fmt::format("the tables are in {}", out.string());
+    run_python_script("--plot", "plot_hugoniot.py", {(out / "hugoniot.csv").string(), out.string(), "--experiments", data}, kept);
+    run_python_script("--plot", "plot_profiles.py", {(out / "hugoniot.h5").string(), out.string()}, kept);
 }
 
 void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
@@ -215,6 +217,9 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
         sets.push_back(fmt::format("geometry.impact_speed={} m/s", v));
         decks.push_back(io::load_deck(a.deck, sets));
     }
+    // Before any run: `jobs` runs are in memory at once, and the output directory must be creatable.
+    run::check_memory(run::estimate_memory(decks.front()), jobs, decks.front().where("geometry.element_diameter"));
+    if (!a.out.empty()) run::create_output_dir(a.out);
     // GSL's error handler is one process-wide pointer. Code that saves and restores it around a call
     // (dem::CubicTable) is only safe from several threads if every saved value is already "off": switch it
     // off once, here, before any worker starts, and never back on.
@@ -251,7 +256,6 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
     const io::Table t = make_table(results, max_waves);
     if (!a.out.empty()) {
         const std::filesystem::path out = a.out;
-        std::filesystem::create_directories(out);
         {
             std::ofstream csv(out / "hugoniot.csv");
             t.print(csv, io::TableFormat::Csv);
@@ -277,6 +281,7 @@ void add_hugoniot_command(CLI::App& app, CliState& state) {
         ->allow_extra_args(false);
     c->add_flag("--quiet", a->quiet, "no progress lines on stderr");
     c->add_option("--out", a->out, "directory for hugoniot.csv and hugoniot.h5 (table + every snapshot's profiles)");
+    add_max_memory_option(*c);
     c->add_option("--jobs", a->jobs, "speeds run in parallel threads (default: one per hardware thread)");
     c->add_flag("--plot", a->plot, "with --out: draw the Hugoniot (Fig. 4-like) and wave-profile PNGs there "
                                    "(needs python3-matplotlib)");

@@ -2,6 +2,7 @@
 // checkpoints (src/run/runner.hpp); --restart continues a run bit-identically from its checkpoint.
 #include "analysis/hugoniot.hpp"
 #include "cli/commands.hpp"
+#include "cli/common_options.hpp"
 #include "io/deck.hpp"
 #include "run/runner.hpp"
 
@@ -26,6 +27,7 @@ void run_command(const RunArgs& a) {
     opt.out_dir = a.out.empty() ? std::filesystem::path("out") / std::filesystem::path(a.deck).stem() : std::filesystem::path(a.out);
     if (!a.restart.empty()) opt.restart_from = a.restart;
     opt.quiet = a.quiet;
+    opt.handle_signals = true;
     const run::RunResult r = run::run_deck(deck, opt);
     const double e0 = r.initial.energy(), e1 = r.final.energy();
     std::cout << fmt::format("run {}: {} elements, dt = {:.4g} ns (c_L = {:.4g} km/s), {} steps to t = {:.4g} us, "
@@ -66,6 +68,7 @@ void add_run_command(CLI::App& app, CliState& state) {
         ->allow_extra_args(false);
     c->add_option("--restart", a->restart, "continue from this checkpoint (checkpoint.h5 of an earlier run of the deck)");
     c->add_flag("--quiet", a->quiet, "no progress line on stderr");
+    add_max_memory_option(*c);
     c->callback([a, &state] {
         run_command(*a);
         state.exit_code = 0;

@@ -16,13 +16,22 @@ using io::format_number;
 using units::GPa;
 using units::J_per_g;
 
+constexpr double kMaxPressure_GPa = 1000.0;
+constexpr double kMaxTemperature_K = 1.0e5;
+
 void require_temperature(double T, const char* option) {
     if (!std::isfinite(T) || T <= 0)
         throw InputError(fmt::format("{}: temperature must be a positive number of kelvin (got {})", option, T));
+    if (T > kMaxTemperature_K)
+        throw InputError(fmt::format("{}: temperature must be at most {:g} K (got {})", option, kMaxTemperature_K, T));
 }
 
 void require_pressure(const thermo::TwoPhaseMaterial& m, double p_GPa, const char* option) {
     if (!std::isfinite(p_GPa)) throw InputError(fmt::format("{}: pressure must be a finite number of GPa", option));
+    // Above 1 TPa the Murnaghan volumes and energies leave the double range for some materials (1e308 GPa
+    // printed NaN); no shock this code models comes near it.
+    if (p_GPa > kMaxPressure_GPa)
+        throw InputError(fmt::format("{}: pressure must be at most {:g} GPa (got {} GPa)", option, kMaxPressure_GPa, p_GPa));
     if (p_GPa * GPa <= m.min_pressure())
         throw InputError(fmt::format("{}: pressure must exceed {:.4g} GPa (-B0 of the softer phase, where the Murnaghan "
                                      "EOS has no volume); got {} GPa",

@@ -56,11 +56,10 @@ void run_verify(const VerifyArgs& a, CliState& state) {
     if (!a.report_dir.empty()) {
         const auto figures = io::write_verification_report(a.report_dir, run);
         if (!figures.empty()) {
-            const std::string cmd = python_script_command("plot_report.py", {a.report_dir});
-            if (std::system(cmd.c_str()) != 0)
-                throw std::runtime_error(fmt::format("--report: {} failed; the CSV, JSON and markdown report is in {} but the "
-                                                     "figures were not drawn (needs python3-matplotlib)",
-                                                     cmd, a.report_dir));
+            run_python_script("--report", "plot_report.py", {a.report_dir},
+                              fmt::format("the CSV, JSON and markdown report is in {} but the figures were not drawn "
+                                          "(needs python3-matplotlib)",
+                                          a.report_dir));
         }
         summary << fmt::format("report written to {}/report.md\n", a.report_dir);
     }

@@ -1,6 +1,8 @@
 #include "cli/common_options.hpp"
 
+#include "cli/subprocess.hpp"
 #include "core/error.hpp"
+#include "run/memory_estimate.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -40,15 +42,37 @@ std::string python_interpreter() {
     return "python3";
 }
 
-bool python_has_matplotlib() {
-    const std::string cmd = "'" + python_interpreter() + "' -c 'import matplotlib' >/dev/null 2>&1";
-    return std::system(cmd.c_str()) == 0;
+bool python_has_matplotlib() { return run_program({python_interpreter(), "-c", "import matplotlib"}, true) == 0; }
+
+void run_python_script(const std::string& option, const std::string& script, const std::vector<std::string>& args,
+                       const std::string& what_is_kept) {
+    std::vector<std::string> argv{python_interpreter(), std::string(SHOCKDEM_SOURCE_DIR) + "/scripts/" + script};
+    argv.insert(argv.end(), args.begin(), args.end());
+    if (const int rc = run_program(argv); rc != 0)
+        throw std::runtime_error(fmt::format("{}: plotting script {} failed (exit {}{}); {}", option, script, rc,
+                                             rc == 127 ? ": " + python_interpreter() + " not found" : "", what_is_kept));
 }
 
-std::string python_script_command(const std::string& script, const std::vector<std::string>& args) {
-    std::string cmd = "'" + python_interpreter() + "' '" + std::string(SHOCKDEM_SOURCE_DIR) + "/scripts/" + script + "'";
-    for (const auto& a : args) cmd += " '" + a + "'";
-    return cmd;
+CLI::Validator integer_in(long long lo, long long hi) {
+    return CLI::Validator(
+        [lo, hi](std::string& text) -> std::string {
+            long long v = 0;
+            const char* b = text.data();
+            const char* e = b + text.size();
+            if (b != e && *b == '+') ++b;
+            const auto r = std::from_chars(b, e, v);
+            if (r.ec == std::errc() && r.ptr == e && v >= lo && v <= hi) return {};
+            return fmt::format("must be an integer in [{}, {}], got '{}'", lo, hi, text);
+        },
+        fmt::format("INT in [{}, {}]", lo, hi));
+}
+
+void add_max_memory_option(CLI::App& cmd) {
+    cmd.add_option_function<std::string>(
+        "--max-memory",
+        [](const std::string& v) { run::set_memory_limit(run::parse_memory_size("--max-memory", v)); },
+        "memory the run may use, e.g. 8GiB (default: the machine's available memory); a deck whose estimate exceeds "
+        "it stops before allocating (exit 2)");
 }
 
 std::vector<std::string> split_fields(const std::string& text, char sep) {

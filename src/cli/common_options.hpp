@@ -28,14 +28,25 @@ struct FormatOption {
     std::ostream& notes_stream() const;
 };
 
-// Shell command that runs scripts/<script> (a matplotlib plotting script) with `args`, each quoted. The
-// interpreter is $SHOCKDEM_PYTHON, else Debian's /usr/bin/python3 (which has python3-matplotlib; a user's PATH
-// may put another python3 first), else python3.
-std::string python_script_command(const std::string& script, const std::vector<std::string>& args);
+// Runs scripts/<script> (a matplotlib plotting script) with `args` as an argument vector (no shell: any path is
+// passed verbatim). The interpreter is $SHOCKDEM_PYTHON, else Debian's /usr/bin/python3 (which has
+// python3-matplotlib; a user's PATH may put another python3 first), else python3. A failed script is an error:
+// std::runtime_error "<option>: plotting script <script> failed (exit N); <what_is_kept>" (exit code 1).
+void run_python_script(const std::string& option, const std::string& script, const std::vector<std::string>& args,
+                       const std::string& what_is_kept);
 // That interpreter, and whether it can import matplotlib (checked quietly, so a missing module is one line of
 // ours rather than a Python traceback).
 std::string python_interpreter();
 bool python_has_matplotlib();
+
+// Validator for an integer option, applied to the text before CLI11 converts it (its conversion saturates
+// silently: --n 99999999999999999999 became LONG_MAX): an exact decimal integer in [lo, hi], else exit 2 with
+// "<option>: must be an integer in [lo, hi], got '<text>'".
+CLI::Validator integer_in(long long lo, long long hi);
+
+// --max-memory on the commands that allocate a simulation (run, hugoniot, converge, bench mechanics): the limit
+// the memory estimate is checked against (default: the machine's available memory); run/memory_estimate.hpp.
+void add_max_memory_option(CLI::App& cmd);
 
 // Command-line number lists ("200,400", "100:600:100"): the fields of `text` between `sep`, and one field as a
 // finite number, else InputError "<option>: '<text>' is not a number<unit_note>".

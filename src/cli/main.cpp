@@ -71,6 +71,9 @@ int main(int argc, char** argv) {
         // context; keep them to one line.
         std::cerr << "shockdem: " << e.what() << " (see --help)\n";
         return 2;
+    } catch (const shockdem::Interrupted& e) {
+        std::cerr << "shockdem: " << e.what() << '\n';
+        return 128 + e.signal_number;
     } catch (const shockdem::InputError& e) {
         std::cerr << "shockdem: " << e.what() << '\n';
         return 2;

@@ -20,4 +20,11 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// A run stopped by SIGTERM/SIGINT after writing its checkpoint: the CLI prints the line and exits 128 + signal.
+class Interrupted : public std::runtime_error {
+public:
+    Interrupted(int signal_number, const std::string& what) : std::runtime_error(what), signal_number(signal_number) {}
+    int signal_number;
+};
+
 } // namespace shockdem

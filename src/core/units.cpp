@@ -136,7 +136,14 @@ double parse_quantity(std::string_view text, Dimension d, std::string_view where
     if (n.empty())
         throw InputError(fmt::format("{}: '{}' has no unit; a {} needs one of: {}", where, text, dimension_name(d),
                                      accepted_units(d)));
-    if (const auto f = si_factor(n, d)) return value * *f;
+    if (const auto f = si_factor(n, d)) {
+        // A value that overflows (or underflows to zero or a subnormal) in SI is not the number the user wrote.
+        const double si = value * *f;
+        if (!std::isfinite(si) || (value != 0.0 && !std::isnormal(si)))
+            throw InputError(fmt::format("{}: '{}' is not representable in SI units ({:g} {} = {:g})", where, text, value,
+                                         unit, si));
+        return si;
+    }
     // Name the dimension the unit does have, if any: "J/g is a specific energy, not a pressure".
     for (const auto& u : kUnits)
         if (normalise(u.symbol) == n)

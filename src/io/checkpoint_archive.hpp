@@ -27,12 +27,19 @@ public:
     void operator()(const std::string& name, std::int64_t& v) {
         file_.write<std::int64_t>("/" + name, std::span<const std::int64_t>(&v, 1));
     }
-    void operator()(const std::string& name, std::string& v) { file_.set_attribute("/", name, v); }
+    // Text as a dataset of bytes (an attribute is limited to 64 KiB in HDF5's compact storage: a large deck
+    // failed the end-of-run checkpoint); a terminating 0 keeps an empty text a non-empty dataset.
+    void operator()(const std::string& name, std::string& v);
     void commit();
+    // Removes the temporary file unless commit() ran (a failed write leaves no checkpoint.h5.tmp behind).
+    ~CheckpointWriter();
+    CheckpointWriter(const CheckpointWriter&) = delete;
+    CheckpointWriter& operator=(const CheckpointWriter&) = delete;
 
 private:
     std::filesystem::path final_;
     h5::File file_;
+    bool committed_ = false;
 };
 
 class CheckpointReader {
@@ -45,7 +52,7 @@ public:
     }
     void operator()(const std::string& name, double& v) { v = scalar<double>(name); }
     void operator()(const std::string& name, std::int64_t& v) { v = scalar<std::int64_t>(name); }
-    void operator()(const std::string& name, std::string& v) { v = file_.attribute_string("/", name); }
+    void operator()(const std::string& name, std::string& v);
     const std::string& file_name() const { return file_.name(); }
 
 private:

@@ -1,6 +1,7 @@
 #include "io/deck.hpp"
 
 #include "core/error.hpp"
+#include "io/input_ranges.hpp"
 #include "io/toml_reader.hpp"
 
 #include <cmath>
@@ -13,6 +14,17 @@ namespace shockdem::io {
 namespace {
 
 using units::Dimension;
+
+// Physical ranges of the deck's lengths and times (docs/deck.md). DEM elements are mesoscale: below 1 nm they
+// would be atoms, and a length over 10 m or an element count over kMaxElements is a typing error or an
+// overflow (1e300 um converts to a size_t that wraps and silently drops a body).
+constexpr Range kDiameter{1.0e-9, 0.1, Bound::Closed, Bound::Closed, 1.0e-6, "um"};
+constexpr Range kThickness{1.0e-9, 1.0, Bound::Closed, Bound::Closed, 1.0e-6, "um"};
+constexpr Range kExtent{0.0, 10.0, Bound::Open, Bound::Closed, 1.0e-6, "um"};
+constexpr Range kEndTime{0.0, 1.0, Bound::Open, Bound::Closed, 1.0e-6, "us"};
+constexpr double kMaxElements = 1.0e9;   // the bond and contact lists index elements with uint32 (2^31 / 2 pairs)
+constexpr double kMaxSnapshots = 1.0e6;  // each snapshot is a file and a profile kept in memory
+constexpr long long kMaxStepCount = 1000000000000LL;  // cadences in steps: 1e12 (no overflow in step arithmetic)
 
 // One of a fixed set of spellings; the message lists them.
 template <class E>
@@ -122,8 +134,12 @@ void read_geometry(const TomlTable& root, GeometryDeck& g) {
     (void)t.string("setup");  // required: missing -> "missing key 'geometry.setup'"
     g.setup = choice<SetupKind>(t, "setup", {{"flyer_plate", SetupKind::FlyerPlate}, {"rigid_wall", SetupKind::RigidWall}},
                                 SetupKind::FlyerPlate);
-    g.element_diameter_m = required_positive(t, "element_diameter", Dimension::Length, "element diameter");
-    g.thickness_m = optional_positive(t, "thickness", Dimension::Length, "thickness h").value_or(g.element_diameter_m);
+    g.element_diameter_m = in_range(t, "element_diameter", required_positive(t, "element_diameter", Dimension::Length,
+                                                                             "element diameter"),
+                                    kDiameter, "element diameter");
+    g.thickness_m = in_range(t, "thickness",
+                             optional_positive(t, "thickness", Dimension::Length, "thickness h").value_or(g.element_diameter_m),
+                             kThickness, "thickness h");
     if (auto a = t.optional_quantity("lattice_angle_deg", Dimension::Dimensionless)) {
         if (!std::isfinite(*a) || *a < 0.0 || *a >= 60.0)
             throw InputError(fmt::format("{}: lattice angle must be in [0, 60) degrees (the triangular lattice repeats "
@@ -131,7 +147,8 @@ void read_geometry(const TomlTable& root, GeometryDeck& g) {
                                          t.where("lattice_angle_deg"), *a));
         g.lattice_angle_deg = *a;
     }
-    g.width_m = required_positive(t, "width", Dimension::Length, "width (periodic in y)");
+    g.width_m = in_range(t, "width", required_positive(t, "width", Dimension::Length, "width (periodic in y)"), kExtent,
+                         "width");
     if (g.width_m < g.element_diameter_m)
         throw InputError(fmt::format("{}: width {} um is less than one element diameter ({} um)", t.where("width"),
                                      g.width_m * 1e6, g.element_diameter_m * 1e6));
@@ -144,17 +161,35 @@ void read_geometry(const TomlTable& root, GeometryDeck& g) {
         throw InputError(fmt::format("{}: impact speed {} m/s is beyond the model's range (at most {} km/s)",
                                      t.where("impact_speed"), g.impact_speed_m_s, kMaxImpactSpeed_m_s * 1e-3));
     if (g.setup == SetupKind::FlyerPlate) {
-        g.flyer_length_m = required_positive(t, "flyer_length", Dimension::Length, "flyer length");
-        g.target_length_m = required_positive(t, "target_length", Dimension::Length, "target length");
+        g.flyer_length_m = in_range(t, "flyer_length", required_positive(t, "flyer_length", Dimension::Length, "flyer length"),
+                                    kExtent, "flyer length");
+        g.target_length_m = in_range(t, "target_length",
+                                     required_positive(t, "target_length", Dimension::Length, "target length"), kExtent,
+                                     "target length");
         for (auto [key, len] : {std::pair{"flyer_length", g.flyer_length_m}, std::pair{"target_length", g.target_length_m}})
             if (len < 2.0 * g.element_diameter_m)
                 throw InputError(fmt::format("{}: {} um is shorter than two element diameters", t.where(key), len * 1e6));
     } else {
-        g.body_length_m = required_positive(t, "body_length", Dimension::Length, "body length");
+        g.body_length_m = in_range(t, "body_length", required_positive(t, "body_length", Dimension::Length, "body length"),
+                                   kExtent, "body length");
         if (g.body_length_m < 2.0 * g.element_diameter_m)
             throw InputError(fmt::format("{}: {} um is shorter than two element diameters", t.where("body_length"),
                                          g.body_length_m * 1e6));
     }
+}
+
+// The number of elements the geometry builds, from the areas (the lattice cell of diameter d is sqrt(3)/2 d^2).
+double element_estimate(const GeometryDeck& g) {
+    const double len = g.setup == SetupKind::FlyerPlate ? g.flyer_length_m + g.target_length_m : g.body_length_m;
+    return len * g.width_m / (0.8660254037844386 * g.element_diameter_m * g.element_diameter_m);
+}
+
+void check_element_count(const TomlTable& root, const GeometryDeck& g) {
+    const double n = element_estimate(g);
+    if (n > kMaxElements)
+        throw InputError(fmt::format("{}: the geometry builds about {:.3g} elements of d = {:g} um; at most {:g}",
+                                     root.require_table("geometry").where("element_diameter"), n,
+                                     g.element_diameter_m * 1e6, kMaxElements));
 }
 
 void read_bond_law(const TomlTable& root, BondLawDeck& b) {
@@ -205,7 +240,8 @@ void read_boundary(const TomlTable& root, const GeometryDeck& g, BoundaryDeck& b
 
 void read_run(const TomlTable& root, const GeometryDeck& g, RunDeck& r) {
     const auto t = root.require_table("run");
-    r.end_time_s = required_positive(t, "end_time", Dimension::Time, "end time");
+    r.end_time_s = in_range(t, "end_time", required_positive(t, "end_time", Dimension::Time, "end time"), kEndTime,
+                            "end time");
     if (auto c = t.optional_quantity("courant", Dimension::Dimensionless)) {
         if (!(*c > 0.0) || *c >= kCourantVerletLimit)
             throw InputError(fmt::format("{}: Courant number c_L dt/d must be in (0, {:.3f}) (velocity-Verlet limit of the "
@@ -216,16 +252,24 @@ void read_run(const TomlTable& root, const GeometryDeck& g, RunDeck& r) {
     r.snapshot_interval_s = required_positive(t, "snapshot_interval", Dimension::Time, "snapshot interval");
     if (r.snapshot_interval_s > r.end_time_s)
         throw InputError(fmt::format("{}: snapshot interval is longer than end_time", t.where("snapshot_interval")));
+    if (r.end_time_s / r.snapshot_interval_s > kMaxSnapshots)
+        throw InputError(fmt::format("{}: end_time / snapshot_interval = {:.3g} snapshots; at most {:g}",
+                                     t.where("snapshot_interval"), r.end_time_s / r.snapshot_interval_s, kMaxSnapshots));
     auto count = [&](std::string_view key, long long fallback, long long min) {
         const auto v = t.optional_integer(key);
         if (!v) return fallback;
-        if (*v < min) throw InputError(fmt::format("{}: must be an integer >= {}, got {}", t.where(key), min, *v));
+        if (*v < min || *v > kMaxStepCount)
+            throw InputError(fmt::format("{}: must be an integer in [{}, {}], got {}", t.where(key), min, kMaxStepCount, *v));
         return *v;
     };
     r.timeseries_every_steps = count("timeseries_every", r.timeseries_every_steps, 1);
     r.checkpoint_every_steps = count("checkpoint_every", r.checkpoint_every_steps, 0);
     r.progress_every_s = count("progress_every_seconds", r.progress_every_s, 1);
     r.profile_bin_m = optional_positive(t, "profile_bin", Dimension::Length, "profile bin width").value_or(3.0 * g.element_diameter_m);
+    // Bins narrower than a tenth of an element hold no element (and 1e-300 m overflows the bin count).
+    in_range(t, "profile_bin", r.profile_bin_m,
+             Range{0.1 * g.element_diameter_m, kExtent.hi, Bound::Closed, Bound::Closed, 1.0e-6, "um"},
+             "profile bin width (at least d/10)");
 }
 
 std::string read_text(const std::filesystem::path& file) {
@@ -240,6 +284,14 @@ std::string read_text(const std::filesystem::path& file) {
 }
 
 } // namespace
+
+std::string Deck::where(const std::string& dotted) const {
+    if (auto it = locations.find(dotted); it != locations.end()) return it->second;
+    return fmt::format("{}: key '{}'", file, dotted);
+}
+
+const std::set<std::string> kRestartMayChange = {"title", "run.end_time", "run.snapshot_interval", "run.timeseries_every",
+                                                  "run.checkpoint_every", "run.progress_every_seconds"};
 
 std::string_view setup_name(SetupKind k) { return k == SetupKind::FlyerPlate ? "flyer_plate" : "rigid_wall"; }
 std::string_view bond_law_name(BondLawKind k) {
@@ -264,10 +316,19 @@ Deck load_deck_string(std::string_view text, const std::string& display_name, co
     read_material(root, base_dir, d.material);
     read_transition(root, d.material, d.transition);
     read_geometry(root, d.geometry);
+    check_element_count(root, d.geometry);
     read_bond_law(root, d.bond_law);
     read_boundary(root, d.geometry, d.boundary);
     read_run(root, d.geometry, d.run);
     doc.reject_unknown_keys();
+    // Locations of the keys that checks after loading (runner, memory estimate, restart) name.
+    for (const char* key : {"run.end_time", "run.snapshot_interval", "run.courant", "geometry.element_diameter",
+                            "geometry.width", "geometry.impact_speed", "boundary.piston_speed", "geometry.flyer_length",
+                            "geometry.target_length", "geometry.body_length", "geometry.lattice_angle_deg",
+                            "geometry.thickness", "bond_law.model"})
+        d.locations[key] = doc.where(key);
+    d.fingerprint_lines = doc.normalised_lines(kRestartMayChange);
+    for (const auto& line : d.material.data.normalised) d.fingerprint_lines.push_back("material.file:" + line);
     return d;
 }
 

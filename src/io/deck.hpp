@@ -9,6 +9,8 @@
 #include "io/material_file.hpp"
 
 #include <filesystem>
+#include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -94,7 +96,18 @@ struct Deck {
     BondLawDeck bond_law;
     BoundaryDeck boundary;
     RunDeck run;
+    // "file:line:col: key 'a.b'" (or the --set argument) of keys that checks after loading name; where() falls
+    // back to "file: key 'a.b'" for a key the file does not have (a default).
+    std::map<std::string, std::string> locations;
+    std::string where(const std::string& dotted) const;
+    // The normalised deck ("a.b.key = <TOML value>", sorted; the material file's lines as "material.file:<key> =
+    // ..."), without the keys a restart may change (kRestartMayChange): a checkpoint stores it and its hash, and
+    // a restart under another deck names the first differing key.
+    std::vector<std::string> fingerprint_lines;
 };
+
+// Keys a restart may change (run length and output cadence; not the physics).
+extern const std::set<std::string> kRestartMayChange;
 
 // Verlet stability limit of the linear triangular lattice as a Courant number c_L dt / d:
 // dt_crit = 2/omega_max, omega_max = sqrt(6 k/m), c_L = (3/(2 sqrt 2)) d sqrt(k/m) -> 3/sqrt(12).

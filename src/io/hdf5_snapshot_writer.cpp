@@ -42,6 +42,14 @@ std::vector<XdmfAttribute> decode(const std::string& s, const std::string& file)
 
 SnapshotSeries::SnapshotSeries(std::filesystem::path dir, std::string stem) : dir_(std::move(dir)), stem_(std::move(stem)) {
     std::filesystem::create_directories(dir_);
+    // A run killed (SIGKILL) inside a write leaves its temporary file; nothing refers to it, remove it.
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir_, ec)) {
+        const std::string name = e.path().filename().string();
+        if (name.rfind(stem_ + "_", 0) == 0 && name.size() > 7 && name.substr(name.size() - 7) == ".h5.tmp")
+            std::filesystem::remove(e.path(), ec);
+    }
+    std::filesystem::remove(xdmf_path().string() + ".tmp", ec);
 }
 
 std::filesystem::path SnapshotSeries::file_of(std::size_t k) const { return dir_ / fmt::format("{}_{:06d}.h5", stem_, k); }
@@ -60,8 +68,11 @@ std::filesystem::path SnapshotSeries::write(const SnapshotData& s) {
     entry.step = s.step;
     entry.h5_file = path.filename().string();
     entry.points = n;
-    {
-        h5::File f = h5::File::create(path);
+    // Written under a temporary name and renamed when complete: a kill never leaves a half-written snapshot
+    // under the name the index uses (a rename within a directory is atomic).
+    const std::filesystem::path tmp = path.string() + ".tmp";
+    try {
+        h5::File f = h5::File::create(tmp);
         std::vector<double> xy(2 * n), vel(3 * n, 0.0);
         for (std::size_t i = 0; i < n; ++i) {
             xy[2 * i] = s.x[i];
@@ -92,6 +103,12 @@ std::filesystem::path SnapshotSeries::write(const SnapshotData& s) {
         f.set_attribute("/", "points", static_cast<std::int64_t>(n));
         f.set_attribute("/", "xdmf_attributes", encode(entry.attributes));
         f.flush();
+        f.close();
+        std::filesystem::rename(tmp, path);
+    } catch (...) {
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        throw;
     }
     index_.push_back(std::move(entry));
     write_xdmf(xdmf_path(), index_);

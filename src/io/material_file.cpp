@@ -1,6 +1,7 @@
 #include "io/material_file.hpp"
 
 #include "core/error.hpp"
+#include "io/input_ranges.hpp"
 #include "io/toml_reader.hpp"
 #include "thermo/phase_boundary.hpp"
 
@@ -16,6 +17,22 @@ namespace {
 
 using units::Dimension;
 
+// Physical ranges of the material keys (docs/material-file.md): wide enough for any solid, narrow enough that
+// the Murnaghan and Gibbs arithmetic stays finite (a typing error such as "1e300 GPa" is rejected here with the
+// key, instead of failing later in a solver that cannot name it).
+constexpr Range kTemperature{0.0, 1.0e4, Bound::Open, Bound::Closed, 1.0, "K"};
+constexpr Range kDensity{0.0, 1.0e5, Bound::Open, Bound::Closed, 1.0, "kg/m3"};
+constexpr Range kGamma0{0.0, 10.0};
+constexpr Range kHeatCapacity{0.0, 1.0e5, Bound::Open, Bound::Closed, 1.0, "J/(kg*K)"};
+// Third law: the entropy of a solid is not negative.
+constexpr Range kEntropy{0.0, 1.0e5, Bound::Closed, Bound::Closed, 1.0, "J/(kg*K)"};
+constexpr Range kBulkModulus{0.0, 1.0e13, Bound::Open, Bound::Closed, 1.0e9, "GPa"};
+constexpr Range kBeta{1.0, 100.0, Bound::Open, Bound::Closed};
+constexpr Range kEnthalpy{-1.0e9, 1.0e9, Bound::Closed, Bound::Closed, 1.0e3, "J/g"};
+constexpr Range kThreshold{-1.0e8, 1.0e8, Bound::Closed, Bound::Closed, 1.0e3, "J/g"};
+constexpr Range kPressure{-1.0e13, 1.0e12, Bound::Closed, Bound::Closed, 1.0e9, "GPa"};
+constexpr Range kSpeed{0.0, 1.0e5, Bound::Open, Bound::Closed, 1.0, "m/s"};
+
 void require(bool ok, const TomlTable& t, std::string_view key, std::string_view why) {
     if (!ok) throw InputError(fmt::format("{}: {}", t.where(key), why));
 }
@@ -28,18 +45,17 @@ void note_source(MaterialFile& out, const TomlTable& t, std::string_view key) {
 thermo::PhaseData read_phase(const TomlTable& t, const std::string& name, MaterialFile& out) {
     thermo::PhaseData p;
     p.name = name;
-    p.rho0_kg_m3 = t.quantity("density", Dimension::Density);
-    require(p.rho0_kg_m3 > 0, t, "density", "must be positive");
-    p.gamma0 = t.quantity("gruneisen_gamma0", Dimension::Dimensionless);
-    require(p.gamma0 >= 0, t, "gruneisen_gamma0", "must not be negative");
-    p.cv_J_kgK = t.quantity("heat_capacity_cv", Dimension::SpecificHeat);
-    require(p.cv_J_kgK > 0, t, "heat_capacity_cv", "must be positive");
-    p.S0_J_kgK = t.quantity("entropy_S0", Dimension::SpecificHeat);
-    p.KT_Pa = t.quantity("bulk_modulus_KT", Dimension::Pressure);
-    require(p.KT_Pa > 0, t, "bulk_modulus_KT", "must be positive");
-    p.beta = t.quantity("murnaghan_beta", Dimension::Dimensionless);
+    p.rho0_kg_m3 = in_range(t, "density", t.quantity("density", Dimension::Density), kDensity, "density");
+    p.gamma0 = in_range(t, "gruneisen_gamma0", t.quantity("gruneisen_gamma0", Dimension::Dimensionless), kGamma0,
+                        "Gruneisen gamma0");
+    p.cv_J_kgK = in_range(t, "heat_capacity_cv", t.quantity("heat_capacity_cv", Dimension::SpecificHeat), kHeatCapacity,
+                          "heat capacity");
+    p.S0_J_kgK = in_range(t, "entropy_S0", t.quantity("entropy_S0", Dimension::SpecificHeat), kEntropy, "entropy S0");
+    p.KT_Pa = in_range(t, "bulk_modulus_KT", t.quantity("bulk_modulus_KT", Dimension::Pressure), kBulkModulus,
+                       "bulk modulus");
     // Eq. 9 divides by (beta - 1); a Murnaghan solid has beta > 1 in any case.
-    require(p.beta > 1, t, "murnaghan_beta", "must be greater than 1 (Eq. 9 divides by beta - 1)");
+    p.beta = in_range(t, "murnaghan_beta", t.quantity("murnaghan_beta", Dimension::Dimensionless), kBeta,
+                      "Murnaghan beta (Eq. 9 divides by beta - 1)");
     for (const char* key : {"density", "gruneisen_gamma0", "heat_capacity_cv", "entropy_S0", "bulk_modulus_KT", "murnaghan_beta"})
         note_source(out, t, key);
     return p;
@@ -53,8 +69,8 @@ MaterialFile load(TomlDocument doc) {
 
     const TomlTable mat = root.require_table("material");
     m.name = mat.string("name");
-    m.T0_K = mat.quantity("reference_temperature", Dimension::Temperature);
-    require(m.T0_K > 0, mat, "reference_temperature", "must be positive (kelvin)");
+    m.T0_K = in_range(mat, "reference_temperature", mat.quantity("reference_temperature", Dimension::Temperature),
+                      kTemperature, "reference temperature");
     note_source(out, mat, "reference_temperature");
     const std::string parent_name = mat.string("parent_phase");
     const std::string product_name = mat.string("product_phase");
@@ -71,7 +87,8 @@ MaterialFile load(TomlDocument doc) {
     thermo::PhaseData product = read_phase(tq, product_name, out);
 
     // The parent's H0 must be given; the product's may instead be derived from a known equilibrium point.
-    parent.H0_J_kg = tp.quantity("enthalpy_H0", Dimension::SpecificEnergy);
+    parent.H0_J_kg = in_range(tp, "enthalpy_H0", tp.quantity("enthalpy_H0", Dimension::SpecificEnergy), kEnthalpy,
+                              "enthalpy H0");
     note_source(out, tp, "enthalpy_H0");
     m.parent = thermo::Phase(parent, m.T0_K);
     const auto H0_given = tq.optional_quantity("enthalpy_H0", Dimension::SpecificEnergy);
@@ -80,14 +97,21 @@ MaterialFile load(TomlDocument doc) {
         throw InputError(fmt::format("{}: give either enthalpy_H0 or [{}.enthalpy_H0_from_equilibrium], not both",
                                      tq.where("enthalpy_H0"), tq.path()));
     if (H0_given) {
-        product.H0_J_kg = *H0_given;
+        product.H0_J_kg = in_range(tq, "enthalpy_H0", *H0_given, kEnthalpy, "enthalpy H0");
         note_source(out, tq, "enthalpy_H0");
     } else if (eq) {
-        const double p = eq->quantity("pressure", Dimension::Pressure);
-        const double T = eq->quantity("temperature", Dimension::Temperature);
-        require(T > 0, *eq, "temperature", "must be positive (kelvin)");
+        const double p = in_range(*eq, "pressure", eq->quantity("pressure", Dimension::Pressure), kPressure, "pressure");
+        const double T = in_range(*eq, "temperature", eq->quantity("temperature", Dimension::Temperature), kTemperature,
+                                  "temperature");
         if (auto s = eq->optional_string("source")) out.sources[eq->path()] = *s;
-        product.H0_J_kg = thermo::reference_enthalpy_for_equilibrium(m.parent, product, m.T0_K, p, T);
+        try {
+            product.H0_J_kg = thermo::reference_enthalpy_for_equilibrium(m.parent, product, m.T0_K, p, T);
+        } catch (const SolverError& e) {
+            // The solver cannot know which key made the point impossible; the equilibrium point is the culprit.
+            throw InputError(fmt::format("{}: no equilibrium at this point with these phases ({})", eq->where("pressure"),
+                                         e.what()));
+        }
+        in_range(*eq, "pressure", product.H0_J_kg, kEnthalpy, "the derived enthalpy H0");
         out.derivations.push_back(fmt::format("H0({}) = {:.4f} J/g, derived so that G_{} = G_{} at {} GPa, {} K", product_name,
                                               product.H0_J_kg / units::J_per_g, parent_name, product_name,
                                               p / units::GPa, T));
@@ -107,19 +131,33 @@ MaterialFile load(TomlDocument doc) {
                                      tr.where(tr.has("forward_critical_pressure") ? "forward_critical_pressure"
                                                                                   : "reverse_critical_pressure")));
     if (by_pressure) {
-        const double pf = tr.quantity("forward_critical_pressure", Dimension::Pressure);
-        const double pb = tr.quantity("reverse_critical_pressure", Dimension::Pressure);
-        const double Tc = tr.quantity("critical_temperature", Dimension::Temperature);
-        require(Tc > 0, tr, "critical_temperature", "must be positive (kelvin)");
-        m.thresholds.dG_forward_J_kg = thermo::threshold_energy(m, pf, Tc);
-        m.thresholds.dG_reverse_J_kg = thermo::threshold_energy(m, pb, Tc);
+        const double pf = in_range(tr, "forward_critical_pressure", tr.quantity("forward_critical_pressure", Dimension::Pressure),
+                                   kPressure, "critical pressure");
+        const double pb = in_range(tr, "reverse_critical_pressure", tr.quantity("reverse_critical_pressure", Dimension::Pressure),
+                                   kPressure, "critical pressure");
+        const double Tc = in_range(tr, "critical_temperature", tr.quantity("critical_temperature", Dimension::Temperature),
+                                   kTemperature, "critical temperature");
+        auto energy_at = [&](const char* key, double p) {
+            require(p > m.min_pressure(), tr, key, fmt::format("must exceed {:g} GPa (-B0 of the softer phase)", m.min_pressure() / 1e9));
+            try {
+                return in_range(tr, key, thermo::threshold_energy(m, p, Tc), kThreshold, "the threshold energy there");
+            } catch (const SolverError& e) {
+                throw InputError(fmt::format("{}: no threshold energy at this pressure ({})", tr.where(key), e.what()));
+            }
+        };
+        m.thresholds.dG_forward_J_kg = energy_at("forward_critical_pressure", pf);
+        m.thresholds.dG_reverse_J_kg = energy_at("reverse_critical_pressure", pb);
         out.derivations.push_back(fmt::format("dG_forward = {:.4f} J/g from the critical pressure {} GPa at {} K",
                                               m.thresholds.dG_forward_J_kg / units::J_per_g, pf / units::GPa, Tc));
         out.derivations.push_back(fmt::format("dG_reverse = {:.4f} J/g from the critical pressure {} GPa at {} K",
                                               m.thresholds.dG_reverse_J_kg / units::J_per_g, pb / units::GPa, Tc));
     } else {
-        m.thresholds.dG_forward_J_kg = tr.quantity("forward_threshold_dG", Dimension::SpecificEnergy);
-        m.thresholds.dG_reverse_J_kg = tr.quantity("reverse_threshold_dG", Dimension::SpecificEnergy);
+        m.thresholds.dG_forward_J_kg = in_range(tr, "forward_threshold_dG",
+                                                tr.quantity("forward_threshold_dG", Dimension::SpecificEnergy), kThreshold,
+                                                "threshold energy");
+        m.thresholds.dG_reverse_J_kg = in_range(tr, "reverse_threshold_dG",
+                                                tr.quantity("reverse_threshold_dG", Dimension::SpecificEnergy), kThreshold,
+                                                "threshold energy");
         note_source(out, tr, "forward_threshold_dG");
         note_source(out, tr, "reverse_threshold_dG");
     }
@@ -127,8 +165,8 @@ MaterialFile load(TomlDocument doc) {
         throw InputError(fmt::format("{}: the forward threshold must exceed the reverse threshold (got {} <= {} J/g)",
                                      out.file, m.thresholds.dG_forward_J_kg / units::J_per_g,
                                      m.thresholds.dG_reverse_J_kg / units::J_per_g));
-    m.transformation_speed_m_s = tr.quantity("transformation_speed", Dimension::Velocity);
-    require(m.transformation_speed_m_s > 0, tr, "transformation_speed", "must be positive");
+    m.transformation_speed_m_s = in_range(tr, "transformation_speed", tr.quantity("transformation_speed", Dimension::Velocity),
+                                          kSpeed, "transformation speed");
     note_source(out, tr, "transformation_speed");
     const long long order = tr.integer("kinetics_order");
     require(order == 1 || order == 2, tr, "kinetics_order", "must be 1 (first order) or 2 (second order)");
@@ -141,6 +179,7 @@ MaterialFile load(TomlDocument doc) {
     }
 
     doc.reject_unknown_keys();
+    out.normalised = doc.normalised_lines({});
     return out;
 }
 

@@ -19,6 +19,7 @@ struct MaterialFile {
     thermo::TwoPhaseMaterial material;
     std::vector<std::string> derivations;           // one line each, e.g. "H0(epsilon) = 168.995 J/g derived from ..."
     std::map<std::string, std::string> sources;     // dotted key -> the source the file gives for that number
+    std::vector<std::string> normalised;            // "key = value" lines, sorted (checkpoint fingerprints)
 };
 
 MaterialFile load_material_file(const std::filesystem::path& file);

@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
 #include <ostream>
 
@@ -14,8 +15,27 @@ TableFormat parse_table_format(const std::string& name) {
     throw InputError(fmt::format("--format: unknown format '{}' (use human or csv)", name));
 }
 
+namespace {
+
+bool non_finite_text(const std::string& c) {
+    std::string s = c;
+    if (!s.empty() && (s[0] == '-' || s[0] == '+')) s.erase(0, 1);
+    return s == "nan" || s == "inf" || s == "NaN" || s == "Inf" || s == "infinity";
+}
+
+} // namespace
+
+double require_finite(double v, const std::string& what) {
+    if (!std::isfinite(v)) throw SolverError(fmt::format("{} is {}: the computation diverged", what, v));
+    return v;
+}
+
 void Table::add_row(std::vector<std::string> cells) {
     cells.resize(columns_.size());
+    for (std::size_t k = 0; k < cells.size(); ++k)
+        if (non_finite_text(cells[k]))
+            throw SolverError(fmt::format("column {} of row {} is {}: the computation diverged (outside the model's range?)",
+                                          columns_[k], rows_.size() + 1, cells[k]));
     rows_.push_back(std::move(cells));
 }
 

@@ -24,8 +24,11 @@ private:
     std::vector<std::vector<std::string>> rows_;
 };
 
-// Round-trippable but short: %.*g with `digits` significant digits.
+// Round-trippable but short: %.*g with `digits` significant digits. A non-finite value formats as "nan"/"inf",
+// which Table::add_row refuses (SolverError naming the column): no command prints NaN with exit 0.
 std::string format_number(double v, int digits = 6);
+// v if finite, else SolverError "<what> is <v>: the computation diverged" (numbers printed outside a Table).
+double require_finite(double v, const std::string& what);
 // CSV cell with RFC 4180 quoting where needed.
 std::string csv_escape(const std::string& cell);
 

@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 
+#include <cmath>
 #include <fmt/format.h>
 #include <sstream>
 #include <stdexcept>
@@ -55,7 +56,13 @@ void TimeSeriesWriter::append(const std::vector<double>& row) {
     if (row.size() != columns_.size())
         throw std::logic_error(fmt::format("time series row has {} values for {} columns", row.size(), columns_.size()));
     std::string line;
-    for (std::size_t k = 0; k < row.size(); ++k) line += fmt::format("{}{:.17g}", k ? "," : "", row[k]);
+    for (std::size_t k = 0; k < row.size(); ++k) {
+        // Never a NaN row: a non-finite value means the run diverged, which is an error of the run.
+        if (!std::isfinite(row[k]))
+            throw SolverError(fmt::format("{}: column {} is {} at row step {:.17g}: the run diverged", file_.string(),
+                                          columns_[k], row[k], row[0]));
+        line += fmt::format("{}{:.17g}", k ? "," : "", row[k]);
+    }
     out_ << line << '\n';
     out_.flush();
     if (!out_) throw std::runtime_error(fmt::format("{}: write failed (disk full?)", file_.string()));

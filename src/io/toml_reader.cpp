@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <utility>
 #include <toml++/toml.h>
 
 namespace shockdem::io {
@@ -58,6 +59,9 @@ TomlDocument TomlDocument::parse_string(std::string_view text, std::string displ
 }
 
 TomlDocument TomlDocument::parse_file(const std::filesystem::path& file) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec))
+        throw InputError(fmt::format("{}: is a directory, not a TOML file", file.string()));
     std::ifstream in(file, std::ios::binary);
     if (!in) throw InputError(fmt::format("{}: cannot open file for reading", file.string()));
     std::ostringstream ss;
@@ -126,6 +130,36 @@ void TomlDocument::set_override(std::string_view dotted_key, std::string_view va
     }
     parsed.get("v")->visit([&](auto&& v) { cur->insert_or_assign(parts.back(), std::move(v)); });
     overrides_[std::string(dotted_key)] = origin;
+}
+
+std::string TomlDocument::where(std::string_view dotted_key) const {
+    if (auto it = overrides_.find(std::string(dotted_key)); it != overrides_.end())
+        return fmt::format("{}: key '{}'", it->second, dotted_key);
+    const toml::node_view<const toml::node> n = std::as_const(*root_).at_path(dotted_key);
+    if (!n) return fmt::format("{}: key '{}'", name_, dotted_key);
+    const auto& b = n.node()->source().begin;
+    return fmt::format("{}:{}:{}: key '{}'", name_, b.line, b.column, dotted_key);
+}
+
+std::vector<std::string> TomlDocument::normalised_lines(const std::set<std::string>& exclude) const {
+    std::vector<std::string> out;
+    std::function<void(const toml::table&, const std::string&, bool)> walk = [&](const toml::table& t,
+                                                                                 const std::string& prefix, bool quantity) {
+        for (const auto& [k, v] : t) {
+            const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+            if (exclude.count(key) || (quantity && k.str() == "source")) continue;
+            if (const auto* sub = v.as_table()) {
+                walk(*sub, key, sub->contains("value"));
+                continue;
+            }
+            std::ostringstream os;
+            v.visit([&](const auto& x) { os << x; });
+            out.push_back(key + " = " + os.str());
+        }
+    };
+    walk(*root_, "", false);
+    std::sort(out.begin(), out.end());
+    return out;
 }
 
 // ---- TomlTable ------------------------------------------------------------------------------------------
@@ -201,7 +235,10 @@ std::optional<double> TomlTable::optional_quantity(std::string_view key, units::
     }
     if (const auto* s = value->as_string()) return units::parse_quantity(s->get(), d, loc);
     if (value->is_number()) {
-        const double x = value->value<double>().value();
+        // An integer beyond 2^53 has no exact double (toml++ then gives no value<double>()): take the nearest one;
+        // the key's range check decides whether it is acceptable.
+        const double x = value->is_integer() ? static_cast<double>(value->as_integer()->get())
+                                             : value->as_floating_point()->get();
         if (d == units::Dimension::Dimensionless) return x;
         throw InputError(fmt::format("{}: {} has no unit; write it as a string with one of: {} (e.g. \"{} {}\")", loc, x,
                                      units::accepted_units(d), x,

@@ -82,6 +82,12 @@ public:
     // `--set geometry.element_diameter=9um` works without shell quoting. Messages about that key then name
     // `origin` (e.g. "--set geometry.element_diameter=9um") instead of file:line:col.
     void set_override(std::string_view dotted_key, std::string_view value, const std::string& origin);
+    // "file:line:col: key 'a.b'" for a dotted key (its --set origin if overridden; "file: key 'a.b'" if absent).
+    std::string where(std::string_view dotted_key) const;
+    // Every leaf value as "a.b.key = <TOML value>", sorted, skipping keys in `exclude` and the `source` member
+    // of {value, source} quantities (provenance, not a value): the document's content independent of layout,
+    // comments and key order.
+    std::vector<std::string> normalised_lines(const std::set<std::string>& exclude) const;
 
 private:
     friend class TomlTable;

@@ -1,6 +1,26 @@
 #include "run/build_simulation.hpp"
 
+#include "core/error.hpp"
+
+#include <fmt/format.h>
+
 namespace shockdem::run {
+namespace {
+
+// The lattice builders and the simulation check their own parameters but know no deck: name the deck key their
+// message is about, so the user sees which line to change.
+[[noreturn]] void rethrow_with_key(const io::Deck& d, const InputError& e) {
+    const std::string what = e.what();
+    std::string key = "geometry.element_diameter";
+    if (what.find("period") != std::string::npos || what.find("width") != std::string::npos) key = "geometry.width";
+    else if (what.find("flyer length") != std::string::npos) key = "geometry.flyer_length";
+    else if (what.find("angle") != std::string::npos) key = "geometry.lattice_angle_deg";
+    else if (what.find("bond law") != std::string::npos || what.find("bond table") != std::string::npos) key = "bond_law.model";
+    else if (what.find("thickness") != std::string::npos) key = "geometry.thickness";
+    throw InputError(fmt::format("{}: {}", d.where(key), what));
+}
+
+} // namespace
 
 dem::SimulationParams simulation_params(const io::Deck& d) {
     dem::SimulationParams p;
@@ -59,7 +79,11 @@ BuiltSimulation build_simulation(const io::Deck& d) {
         fp.thickness = d.geometry.thickness_m;
         fp.density = b.rho0_kg_m3;
         fp.temperature_K = T0;
-        config = dem::build_flyer_plate(fp);
+        try {
+            config = dem::build_flyer_plate(fp);
+        } catch (const InputError& e) {
+            rethrow_with_key(d, e);
+        }
         b.analysed_body = 1;
     } else {
         dem::WallImpactParams wp;
@@ -71,13 +95,21 @@ BuiltSimulation build_simulation(const io::Deck& d) {
         wp.thickness = d.geometry.thickness_m;
         wp.density = b.rho0_kg_m3;
         wp.temperature_K = T0;
-        config = dem::build_wall_impact(wp);
+        try {
+            config = dem::build_wall_impact(wp);
+        } catch (const InputError& e) {
+            rethrow_with_key(d, e);
+        }
         b.analysed_body = 0;
     }
     dem::BondLawMaterial m;
     m.parent = phase.eos();  // transition off: the bodies stay in their initial phase
     if (d.material.transition) m.product = d.material.data.material.product.eos();
-    b.sim = std::make_unique<dem::Simulation>(std::move(config), m, simulation_params(d));
+    try {
+        b.sim = std::make_unique<dem::Simulation>(std::move(config), m, simulation_params(d));
+    } catch (const InputError& e) {
+        rethrow_with_key(d, e);
+    }
     if (d.material.transition) {
         b.coupling = std::make_unique<coupling::TransitionCoupling>(d.material.data.material, transition_params(d),
                                                                     b.sim->particles());

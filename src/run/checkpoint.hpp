@@ -5,6 +5,7 @@
 // reference positions, step, time, dt, accumulated energies) and the run's own counters. There is no RNG
 // in the mechanics yet; a stochastic model would add its generator state here.
 #include "coupling/transition_coupling.hpp"
+#include "core/error.hpp"
 #include "dem/simulation.hpp"
 
 #include <cstdint>
@@ -12,20 +13,31 @@
 
 namespace shockdem::run {
 
-inline constexpr std::int64_t kCheckpointFormat = 2;  // 2: heat_power, model_work, the transition coupling
+// 2: heat_power, model_work, the transition coupling; 3: texts as datasets, the deck fingerprint
+inline constexpr std::int64_t kCheckpointFormat = 3;
 
 struct RunCounters {
     std::int64_t format = kCheckpointFormat;
     std::int64_t snapshots_written = 0;  // snapshot files 0..snapshots_written-1 exist
     std::string deck_text;               // the deck the run started from (for the record)
+    // The normalised deck and material (io::Deck::fingerprint_lines, one per line) and its 64-bit FNV-1a hash:
+    // a restart under another deck is refused naming the first differing key (run/restart_checks.hpp).
+    std::string fingerprint_text;
+    std::int64_t fingerprint_hash = 0;
 };
 
 // `coupling` (may be null): the transition's state (kinetics engine, coupling bookkeeping).
 template <class Archive>
 void serialize(Archive& ar, dem::Simulation& sim, RunCounters& c, coupling::TransitionCoupling* coupling = nullptr) {
     ar("run/format", c.format);
+    if constexpr (Archive::reading)
+        if (c.format != kCheckpointFormat)
+            throw InputError("checkpoint format " + std::to_string(c.format) + " (this shockdem reads format " +
+                             std::to_string(kCheckpointFormat) + ")");
     ar("run/snapshots_written", c.snapshots_written);
     ar("deck_text", c.deck_text);
+    ar("run/fingerprint_text", c.fingerprint_text);
+    ar("run/fingerprint", c.fingerprint_hash);
     sim.visit_state([&](const char* name, auto& value) { ar(name, value); });
     if (coupling) coupling->visit_state([&](const char* name, auto& value) { ar(name, value); });
 }

@@ -5,8 +5,12 @@
 #include "io/hdf5_snapshot_writer.hpp"
 #include "io/timeseries_writer.hpp"
 #include "run/build_simulation.hpp"
+#include "dem/watchdog.hpp"
 #include "run/checkpoint.hpp"
+#include "run/interrupt.hpp"
+#include "run/memory_estimate.hpp"
 #include "run/progress.hpp"
+#include "run/restart_checks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +18,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace shockdem::run {
 namespace {
@@ -27,8 +32,11 @@ const std::vector<std::string> kSeriesColumns = {
     "piston_work_J",  "model_work_J", "total_energy_J",   "px_kg_m_s",        "py_kg_m_s",
     "broken_bonds",   "transformed_fraction", "transformation_enthalpy_J", "heat_conducted_J", "heating_J"};
 
-std::vector<double> series_row(const dem::Simulation& sim, const coupling::TransitionCoupling* c) {
-    const dem::Totals t = sim.totals();
+// Longest run in steps: far beyond any useful run (1e11 steps of 1e4 elements is ~1e8 core-seconds) and far
+// below the 2^63 where the step arithmetic of the schedule would overflow.
+constexpr double kMaxSteps = 1.0e11;
+
+std::vector<double> series_row(const dem::Simulation& sim, const coupling::TransitionCoupling* c, const dem::Totals& t) {
     const coupling::TransitionLedger L = c ? c->ledger() : coupling::TransitionLedger{};
     return {static_cast<double>(sim.step_index()), sim.time(), t.kinetic, t.potential, t.dissipated, t.piston_work,
             t.model_work, t.energy(), t.px, t.py, static_cast<double>(sim.broken_bonds()),
@@ -111,21 +119,44 @@ void write_deck_copy(const io::Deck& deck, const std::filesystem::path& out) {
     f << "# deck " << deck.file << " as run";
     for (const auto& o : deck.overrides) f << "\n# --set " << o << " (applied on top of the text below)";
     f << "\n" << deck.text;
+    f.flush();
+    if (!f) throw InputError(fmt::format("output directory {}: cannot write files there (--out)", out.string()));
 }
+
+} // namespace
+
+void create_output_dir(const std::filesystem::path& dir) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !std::filesystem::is_directory(dir))
+        throw InputError(fmt::format("output directory {}: cannot create it ({}) (--out)", dir.string(),
+                                     ec ? ec.message() : "a file of that name exists"));
+}
+
+namespace {
 
 } // namespace
 
 std::int64_t total_steps(const io::Deck& deck, double dt) {
     // The run ends at the step nearest end_time, the same rounding as the snapshot schedule, so a run to a
     // snapshot time ends exactly on that snapshot (and a restart from its checkpoint continues the schedule).
-    return std::max<std::int64_t>(1, std::llround(deck.run.end_time_s / dt));
+    const double n = deck.run.end_time_s / dt;
+    if (!(n <= kMaxSteps))
+        throw InputError(fmt::format("{}: end_time / dt = {:.3g} steps (dt = {:.4g} ns); at most {:g}",
+                                     deck.where("run.end_time"), n, dt * 1e9, kMaxSteps));
+    return std::max<std::int64_t>(1, std::llround(n));
 }
 
 std::vector<std::int64_t> snapshot_steps(const io::Deck& deck, double dt) {
     const std::int64_t n = total_steps(deck, dt);
     std::vector<std::int64_t> s;
+    // The deck bounds end_time / snapshot_interval (1e6) and total_steps() the step count, so k and step stay
+    // far from overflow and the loop ends.
+    const double per_snapshot = deck.run.snapshot_interval_s / dt;
     for (std::int64_t k = 0;; ++k) {
-        const std::int64_t step = std::llround(static_cast<double>(k) * deck.run.snapshot_interval_s / dt);
+        const double at = static_cast<double>(k) * per_snapshot;
+        if (at >= static_cast<double>(n)) break;
+        const std::int64_t step = std::llround(at);
         if (step >= n) break;
         if (s.empty() || step > s.back()) s.push_back(step);
     }
@@ -134,23 +165,33 @@ std::vector<std::int64_t> snapshot_steps(const io::Deck& deck, double dt) {
 }
 
 RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
+    check_memory(estimate_memory(deck), 1.0, deck.where("geometry.element_diameter"));
     BuiltSimulation built = build_simulation(deck);
     dem::Simulation& sim = *built.sim;
     RunCounters counters;
-    counters.deck_text = deck.text;
     const std::size_t n_particles = sim.particles().size();
+    const double deck_dt = sim.dt();
     if (opt.restart_from) {
         io::CheckpointReader r(*opt.restart_from);
-        serialize(r, sim, counters, built.coupling.get());
-        if (counters.format != kCheckpointFormat)
-            throw InputError(fmt::format("{}: checkpoint format {} (this shockdem reads format {})", r.file_name(),
-                                         counters.format, kCheckpointFormat));
-        if (sim.particles().size() != n_particles)
-            throw InputError(fmt::format("{}: checkpoint has {} elements but the deck builds {}: not this deck's run",
-                                         r.file_name(), sim.particles().size(), n_particles));
-        sim.state_restored();
-        if (built.coupling) built.coupling->state_restored(sim.particles());
+        try {
+            serialize(r, sim, counters, built.coupling.get());
+            check_same_deck(deck, counters, r.file_name());
+            if (sim.particles().size() != n_particles)
+                throw InputError(fmt::format("checkpoint has {} elements but the deck builds {}: not this deck's run",
+                                             sim.particles().size(), n_particles));
+            check_restored_state(sim, built.coupling.get(), deck_dt, r.file_name());
+            sim.state_restored();
+            if (built.coupling) built.coupling->state_restored(sim.particles());
+        } catch (const InputError& e) {
+            // Name the file in every message about it (the state's own checks do not know it).
+            const std::string what = e.what();
+            if (what.rfind(r.file_name(), 0) == 0) throw;
+            throw InputError(fmt::format("{}: {}", r.file_name(), what));
+        }
     }
+    // The record of the deck this run uses (a restart continues under the current deck's text).
+    counters.deck_text = deck.text;
+    stamp_fingerprint(deck, counters);
     const double dt = sim.dt();
     const std::int64_t n_total = total_steps(deck, dt);
     const std::vector<std::int64_t> snaps = snapshot_steps(deck, dt);
@@ -169,7 +210,7 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     std::unique_ptr<io::TimeSeriesWriter> ts;
     const std::filesystem::path ckpt = opt.out_dir / "checkpoint.h5";
     if (files) {
-        std::filesystem::create_directories(opt.out_dir);
+        create_output_dir(opt.out_dir);
         write_deck_copy(deck, opt.out_dir);
         series = std::make_unique<io::SnapshotSeries>(opt.out_dir, "particles");
         const auto ts_file = opt.out_dir / "timeseries.csv";
@@ -205,10 +246,13 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         ++next_snapshot;
         ++taken;
     };
+    const dem::StabilityWatchdog watchdog(sim, deck.run.end_time_s);
     if (!opt.restart_from) {
-        if (ts) ts->append(series_row(sim, built.coupling.get()));
+        if (ts) ts->append(series_row(sim, built.coupling.get(), sim.totals()));
         take_snapshot();
     }
+    std::optional<SignalGuard> signals;
+    if (opt.handle_signals) signals.emplace();
 
     ProgressReporter progress(sim.step_index(), n_total, n_particles, static_cast<double>(deck.run.progress_every_s),
                               opt.quiet, opt.progress ? *opt.progress : std::cerr);
@@ -230,12 +274,33 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         sim.advance(next - s);
         const std::int64_t now = sim.step_index();
         checkpoint_current = false;
-        if (ts && (now % ts_every == 0 || now == n_total)) ts->append(series_row(sim, built.coupling.get()));
-        if (next_snapshot < snaps.size() && now == snaps[next_snapshot]) take_snapshot();
-        if (files && ck_every > 0 && now % ck_every == 0) {
+        // The watchdog looks before anything of this step is written: output stays free of a diverged state.
+        watchdog.check_state(sim);
+        const bool row_due = now % ts_every == 0 || now == n_total;
+        if (row_due) {
+            const dem::Totals t = sim.totals();
+            watchdog.check_energy(sim, t);
+            if (ts) ts->append(series_row(sim, built.coupling.get(), t));
+        }
+        const bool snapshot_now = next_snapshot < snaps.size() && now == snaps[next_snapshot];
+        if (snapshot_now) take_snapshot();
+        const int sig = signals ? SignalGuard::pending() : 0;
+        if (files && (sig != 0 || (ck_every > 0 && now % ck_every == 0))) {
+            if (sig != 0 && !snapshot_now) {
+                // The last state, as a row and a snapshot (a restart drops both as off its schedule).
+                if (ts && !row_due) ts->append(series_row(sim, built.coupling.get(), sim.totals()));
+                take_snapshot();
+            }
             write_checkpoint(ckpt, sim, counters, built.coupling.get());
             checkpoint_current = true;
         }
+        if (sig != 0)
+            throw Interrupted(sig, fmt::format("interrupted by signal {} at step {} of {} (t = {:.6g} us){}", sig, now, n_total,
+                                               sim.time() * 1e6,
+                                               files ? fmt::format("; checkpoint and last snapshot written in {} (continue "
+                                                                   "with --restart {})",
+                                                                   opt.out_dir.string(), ckpt.string())
+                                                     : std::string()));
         progress.update(now, sim.time());
     }
     if (files && !checkpoint_current) write_checkpoint(ckpt, sim, counters, built.coupling.get());

@@ -26,6 +26,9 @@ struct RunOptions {
     std::optional<std::filesystem::path> restart_from;
     bool quiet = false;
     std::ostream* progress = nullptr;              // default std::cerr
+    // SIGTERM/SIGINT: finish the current stretch of steps, write a checkpoint and the last snapshot, throw
+    // shockdem::Interrupted (run/interrupt.hpp). Only for the process's one run (`shockdem run`).
+    bool handle_signals = false;
 };
 
 struct RunResult {
@@ -49,6 +52,8 @@ struct RunResult {
 };
 
 RunResult run_deck(const io::Deck& deck, const RunOptions& opt);
+// Creates an output directory (and its parents); one that cannot be created is bad input (InputError, exit 2).
+void create_output_dir(const std::filesystem::path& dir);
 
 // The CI-sized flyer plates of `verify --quick` and `converge --quick`: a 1.5 mm flyer into a 2.5 mm target to
 // 0.45 us, a snapshot every 25 ns (the `--set` overrides of the study's 6.4 mm decks).
