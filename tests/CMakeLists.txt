@@ -66,3 +66,7 @@ add_dependencies(test_cli_element shockdem)
 shockdem_add_tests(test_convergence SOURCES run/test_convergence.cpp LIBS shockdem_run)
 shockdem_add_tests(test_cli_converge SOURCES cli/test_cli_converge.cpp LIBS fmt::fmt)
 add_dependencies(test_cli_converge shockdem)
+# Hardening (issue 10): the failure classes of bad input through the binary (checkpoints, signals, plotting,
+# divergence), the bad-input corpus table and the seeded mutation fuzz of the deck and material readers.
+shockdem_add_tests(test_cli_hardening SOURCES cli/test_cli_hardening.cpp LIBS shockdem_run)
+add_dependencies(test_cli_hardening shockdem)

@@ -2,12 +2,15 @@
 // Cell-list pair search: every pair i < j closer than r_i + r_j + extra (minimum image in a periodic y), in
 // O(N). Cells are at least as large as the largest cutoff; with fewer than three cells across the y period
 // every y cell is visited once (so no pair is found twice through two images).
+#include "core/error.hpp"
 #include "dem/box.hpp"
 #include "dem/particles.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <fmt/format.h>
+#include <limits>
 #include <vector>
 
 namespace shockdem::dem {
@@ -23,9 +26,18 @@ void for_each_close_pair(const Particles& p, const Box& box, double extra, Visit
         ymin = std::min(ymin, p.y[i]);
         ymax = std::max(ymax, p.y[i]);
         rmax = std::max(rmax, p.radius[i]);
+        if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i])) xmax = std::numeric_limits<double>::infinity();
     }
     const double cut = 2.0 * rmax + extra;
-    const long ncx = std::max(1L, static_cast<long>(std::floor((xmax - xmin) / cut)) + 1);
+    // A diverged state (NaN, or elements flung across kilometres within one step) would make the cell grid
+    // below undefined or exhaust memory before the run's watchdog sees it: stop here, as the run's failure.
+    const double cells_x = (xmax - xmin) / cut, cells_y = (ymax - ymin) / cut;
+    if (!std::isfinite(cells_x) || !std::isfinite(cells_y) || !(cut > 0.0) ||
+        cells_x * std::max(1.0, box.periodic_y ? 1.0 : cells_y) > 16.0 * static_cast<double>(n) + 1.0e6)
+        throw SolverError(fmt::format("contact search: the elements spread over x in [{:g}, {:g}] m, y in [{:g}, {:g}] m "
+                                      "({} elements): the run diverged",
+                                      xmin, xmax, ymin, ymax, n));
+    const long ncx = std::max(1L, static_cast<long>(std::floor(cells_x)) + 1);
     const bool per = box.periodic_y;
     const double y0 = per ? box.y_lo : ymin;
     const double Ly = per ? box.Ly() : (ymax - ymin);

@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 #include "io/table.hpp"
 
+#include <cmath>
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -25,12 +26,17 @@ std::vector<std::string> verification_columns(bool machine) {
     return {"id", "quantity", "measured", "reference", "tolerance", "unit", "verdict", "basis"};
 }
 
+// A FAIL row may carry a non-finite measured value (a NaN fails every comparison); it is shown in words, since
+// the table refuses numbers that are not finite.
+std::string cell_number(double v, int digits) { return std::isfinite(v) ? format_number(v, digits) : "not-finite"; }
+std::string cell_exact(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "not-finite"; }
+
 std::vector<std::string> verification_cells(const verify::CheckRow& r, bool machine) {
     if (!machine)
-        return {r.id, r.quantity, format_number(r.measured, 7), format_number(r.reference, 7), verify::format_tolerance(r),
+        return {r.id, r.quantity, cell_number(r.measured, 7), cell_number(r.reference, 7), verify::format_tolerance(r),
                 r.unit, verify::verdict_name(r.verdict), verify::basis_name(r.basis)};
     const bool report = r.verdict == verify::Verdict::Report;
-    return {r.id, r.quantity, fmt::format("{}", r.measured), fmt::format("{}", r.reference),
+    return {r.id, r.quantity, cell_exact(r.measured), cell_exact(r.reference),
             report ? "" : fmt::format("{}", r.tolerance.value), report ? "" : (r.tolerance.relative ? "relative" : "absolute"),
             r.unit, verify::verdict_name(r.verdict), verify::basis_name(r.basis)};
 }

@@ -77,17 +77,22 @@ void check_same_deck(const io::Deck& deck, const RunCounters& c, const std::stri
 
 void check_restored_state(dem::Simulation& sim, coupling::TransitionCoupling* coupling, double deck_dt,
                           const std::string& file) {
+    // The mechanics holds only finite numbers; the kinetics state uses +-inf for "no bound" (rest bands), so
+    // there only NaN is refused.
+    bool allow_inf = false;
+    auto ok = [&](double v) { return allow_inf ? !std::isnan(v) : std::isfinite(v); };
     auto finite = [&](const auto& name, auto& value) {
         using T = std::decay_t<decltype(value)>;
         if constexpr (std::is_same_v<T, double>) {
-            if (!std::isfinite(value)) throw InputError(fmt::format("{}: checkpoint dataset /{} is {}", file, name, value));
+            if (!ok(value)) throw InputError(fmt::format("{}: checkpoint dataset /{} is {}", file, name, value));
         } else if constexpr (std::is_same_v<T, std::vector<double>>) {
             for (std::size_t i = 0; i < value.size(); ++i)
-                if (!std::isfinite(value[i]))
+                if (!ok(value[i]))
                     throw InputError(fmt::format("{}: checkpoint dataset /{} has {} at index {}", file, name, value[i], i));
         }
     };
     sim.visit_state(finite);
+    allow_inf = true;
     if (coupling) coupling->visit_state(finite);
     const std::int64_t step = sim.step_index();
     const double dt = sim.dt(), t = sim.time();

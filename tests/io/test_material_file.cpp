@@ -67,7 +67,7 @@ TEST_CASE("material file errors name file, line and key", "[io][material]") {
     }
     SECTION("non-physical value") {
         const auto msg = error_of(replace(base, "\"7.87 g/cm^3\"", "\"-7.87 g/cm^3\""));
-        CHECK_THAT(msg, Catch::Contains("key 'phase.alpha.density': must be positive"));
+        CHECK_THAT(msg, Catch::Contains("key 'phase.alpha.density': density must be in (0, 100000] kg/m3, got -7870"));
     }
     SECTION("missing key") {
         const auto msg = error_of(replace(base, "kinetics_order = 1", ""));
