@@ -77,10 +77,11 @@ void check_same_deck(const io::Deck& deck, const RunCounters& c, const std::stri
 
 void check_restored_state(dem::Simulation& sim, coupling::TransitionCoupling* coupling, double deck_dt,
                           const std::string& file) {
-    // The mechanics holds only finite numbers; the kinetics state uses +-inf for "no bound" (rest bands), so
-    // there only NaN is refused.
-    bool allow_inf = false;
-    auto ok = [&](double v) { return allow_inf ? !std::isnan(v) : std::isfinite(v); };
+    // The mechanics holds only finite numbers. The transition's state is not visited again here: its visit
+    // re-encodes the engine's I/O buffers from the not yet restored arrays; the engine's own state_restored()
+    // checks its values (and uses +-inf for "no bound").
+    (void)coupling;
+    auto ok = [](double v) { return std::isfinite(v); };
     auto finite = [&](const auto& name, auto& value) {
         using T = std::decay_t<decltype(value)>;
         if constexpr (std::is_same_v<T, double>) {
@@ -92,8 +93,6 @@ void check_restored_state(dem::Simulation& sim, coupling::TransitionCoupling* co
         }
     };
     sim.visit_state(finite);
-    allow_inf = true;
-    if (coupling) coupling->visit_state(finite);
     const std::int64_t step = sim.step_index();
     const double dt = sim.dt(), t = sim.time();
     if (step < 0 || step > 1000000000000LL)
