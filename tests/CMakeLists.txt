@@ -70,3 +70,7 @@ add_dependencies(test_cli_converge shockdem)
 # divergence), the bad-input corpus table and the seeded mutation fuzz of the deck and material readers.
 shockdem_add_tests(test_cli_hardening SOURCES cli/test_cli_hardening.cpp LIBS shockdem_run)
 add_dependencies(test_cli_hardening shockdem)
+shockdem_add_tests(test_bad_input_corpus SOURCES cli/test_bad_input_corpus.cpp LIBS fmt::fmt)
+add_dependencies(test_bad_input_corpus shockdem)
+shockdem_add_tests(test_input_fuzz SOURCES cli/test_input_fuzz.cpp LIBS fmt::fmt)
+add_dependencies(test_input_fuzz shockdem)

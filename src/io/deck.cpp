@@ -243,8 +243,10 @@ void read_run(const TomlTable& root, const GeometryDeck& g, RunDeck& r) {
     r.end_time_s = in_range(t, "end_time", required_positive(t, "end_time", Dimension::Time, "end time"), kEndTime,
                             "end time");
     if (auto c = t.optional_quantity("courant", Dimension::Dimensionless)) {
-        if (!(*c > 0.0) || *c >= kCourantVerletLimit)
-            throw InputError(fmt::format("{}: Courant number c_L dt/d must be in (0, {:.3f}) (velocity-Verlet limit of the "
+        // Below 1e-4 a run takes 1e3x the steps of the default for no accuracy gain (and 1e-300 overflows the
+        // step count).
+        if (!(*c >= 1.0e-4) || *c >= kCourantVerletLimit)
+            throw InputError(fmt::format("{}: Courant number c_L dt/d must be in [1e-4, {:.3f}) (velocity-Verlet limit of the "
                                          "linear lattice; compression stiffens bonds, 0.1-0.3 is safe), got {}",
                                          t.where("courant"), kCourantVerletLimit, *c));
         r.courant = *c;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <cctype>
 #include <cstdlib>
 #include <cstdio>
 #include <cstdlib>
@@ -27,12 +28,12 @@ inline std::string slurp(const std::string& path) {
     return ss.str();
 }
 
-inline CliResult run_shockdem(const std::string& args) {
+inline CliResult run_shockdem_prefixed(const std::string& prefix, const std::string& args) {
     char out_name[] = "/tmp/shockdem_cli_out_XXXXXX";
     char err_name[] = "/tmp/shockdem_cli_err_XXXXXX";
     close(mkstemp(out_name));
     close(mkstemp(err_name));
-    const std::string cmd = std::string("'") + SHOCKDEM_BINARY + "' " + args + " >" + out_name + " 2>" + err_name;
+    const std::string cmd = prefix + "'" + SHOCKDEM_BINARY + "' " + args + " >" + out_name + " 2>" + err_name;
     const int status = std::system(cmd.c_str());
     CliResult r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -41,6 +42,28 @@ inline CliResult run_shockdem(const std::string& args) {
     std::remove(out_name);
     std::remove(err_name);
     return r;
+}
+
+inline CliResult run_shockdem(const std::string& args) { return run_shockdem_prefixed("", args); }
+
+// Whether `text` holds a printed non-finite number: nan, inf or infinity as a word (any case, any sign).
+inline bool has_non_finite_word(const std::string& text) {
+    auto word_char = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+    std::string low(text);
+    for (char& c : low) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (const std::string w : {"nan", "inf", "infinity"}) {
+        for (auto pos = low.find(w); pos != std::string::npos; pos = low.find(w, pos + 1)) {
+            const bool left = pos == 0 || !word_char(low[pos - 1]);
+            const bool right = pos + w.size() >= low.size() || !word_char(low[pos + w.size()]);
+            if (left && right) return true;
+        }
+    }
+    return false;
+}
+
+// run_shockdem under `timeout -s KILL <seconds>`: a hang shows as exit code 137 instead of a stuck test.
+inline CliResult run_shockdem_within(const std::string& args, int seconds) {
+    return run_shockdem_prefixed("timeout -s KILL " + std::to_string(seconds) + " ", args);
 }
 
 inline int count_lines(const std::string& s) {
