@@ -4,6 +4,7 @@
 #   bash scripts/dev.sh run [shockdem verify options]   install what is missing, build (Release), run `shockdem verify`
 #   bash scripts/dev.sh test [ctest options]            install what is missing, build (Release), run the test suite
 #   bash scripts/dev.sh build                           install what is missing and build only
+#   bash scripts/dev.sh sanitize [ctest options]        ASan + UBSan build in build-san/, run the test suite there
 #
 # Idempotent: packages already installed are not reinstalled, and the build is incremental.
 set -euo pipefail
@@ -59,8 +60,22 @@ case "$cmd" in
     install_missing
     build_release
     ;;
+  sanitize)
+    # AddressSanitizer (out-of-bounds, use-after-free, leaks) and UndefinedBehaviorSanitizer (overflow, bad
+    # casts, misaligned access) over the whole suite; any report fails the test that triggered it.
+    install_missing
+    san=${SHOCKDEM_SAN_BUILD_DIR:-$repo/build-san}
+    flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+    cmake -S "$repo" -B "$san" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
+      -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
+    cmake --build "$san" -j "$jobs"
+    export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
+    export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+    # The ParaView check runs pvpython, not shockdem code; the reference table is Python. Both are left out.
+    exec ctest --test-dir "$san" --output-on-failure -j "$jobs" -LE "long|paraview|reference" --timeout 1500 "$@"
+    ;;
   *)
-    echo "usage: bash scripts/dev.sh run|test|build [options]" >&2
+    echo "usage: bash scripts/dev.sh run|test|build|sanitize [options]" >&2
     exit 2
     ;;
 esac

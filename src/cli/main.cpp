@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 
 #include <iostream>
+#include <new>
 
 namespace {
 
@@ -77,6 +78,9 @@ int main(int argc, char** argv) {
     } catch (const shockdem::InputError& e) {
         std::cerr << "shockdem: " << e.what() << '\n';
         return 2;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "shockdem: error: out of memory (the run is larger than this machine; see --max-memory)\n";
+        return 1;
     } catch (const std::exception& e) {
         std::cerr << "shockdem: error: " << e.what() << '\n';
         return 1;

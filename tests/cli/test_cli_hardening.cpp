@@ -1,5 +1,6 @@
 // Issue 10: the failure classes a careless or hostile user found, each through the binary. Every case here failed
 // before the hardening (a crash, exit 0 with a wrong or NaN result, a shell command run, a checkpoint lost).
+#include "dem/watchdog.hpp"
 #include "io/checkpoint_archive.hpp"
 #include "io/deck.hpp"
 #include "io/hdf5_file.hpp"
@@ -161,6 +162,39 @@ TEST_CASE("SIGTERM mid-run writes a checkpoint that restarts bit-identically", "
     }
     CHECK(slurp(a + "/timeseries.csv") == slurp(b + "/timeseries.csv"));
     CHECK(slurp(a + "/particles.xdmf") == slurp(b + "/particles.xdmf"));
+    // Snapshots and index are renamed into place: no temporary is left in either directory.
+    for (const auto& d : {a, b})
+        for (const auto& e : fs::directory_iterator(d)) CHECK(e.path().extension() != ".tmp");
+}
+
+TEST_CASE("the stability watchdog names the element: non-finite, out of the box, runaway energy", "[hardening][watchdog]") {
+    const io::Deck deck = io::load_deck(kFlyer, kSmallSets);
+    auto fresh = [&] { return run::build_simulation(deck); };
+    {
+        auto b = fresh();
+        const dem::StabilityWatchdog w(*b.sim, deck.run.end_time_s);
+        CHECK_NOTHROW(w.check_state(*b.sim));
+        CHECK_NOTHROW(w.check_energy(*b.sim, b.sim->totals()));
+        b.sim->particles().vx[11] = std::numeric_limits<double>::quiet_NaN();
+        CHECK_THROWS_WITH(w.check_state(*b.sim), Catch::Contains("element id " + std::to_string(b.sim->particles().id[11])) &&
+                                                     Catch::Contains("non-finite"));
+    }
+    {
+        auto b = fresh();
+        const dem::StabilityWatchdog w(*b.sim, deck.run.end_time_s);
+        // The bodies span 600 um; the margin is that plus c_L * 20 ns (~0.1 mm): 1 m is far outside.
+        b.sim->particles().x[5] = 1.0;
+        CHECK_THROWS_WITH(w.check_state(*b.sim), Catch::Contains("left the box"));
+    }
+    {
+        auto b = fresh();
+        const dem::StabilityWatchdog w(*b.sim, deck.run.end_time_s);
+        // One element at 1000x the impact speed: 1e6 / N (N ~ 230) times the impact's kinetic energy.
+        b.sim->particles().vx[3] = 5.0e5;
+        CHECK_THROWS_WITH(w.check_energy(*b.sim, b.sim->totals()),
+                          Catch::Contains("element id " + std::to_string(b.sim->particles().id[3])) &&
+                              Catch::Contains("conserved energy drifted"));
+    }
 }
 
 TEST_CASE("plot paths reach the script verbatim: no shell, a failed script is exit 1", "[cli][hardening][plot]") {
