@@ -5,6 +5,7 @@
 // and the element mass to use.
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
+#include "io/table.hpp"
 #include "core/error.hpp"
 #include "dem/bond_law.hpp"
 
@@ -97,7 +98,9 @@ void run(const ExportArgs& a) {
         const double s = r / d;
         const double U = h * d * d * dem::bond_energy(law, s, 0.0);
         const double F = h * d * dem::bond_value(law, s, 0.0).phi;
-        f << fmt::format("{} {:.12g} {:.12g} {:.12g}\n", k + 1, r / us.length, U / us.energy, F / (us.energy / us.length));
+        f << fmt::format("{} {:.12g} {:.12g} {:.12g}\n", k + 1, r / us.length,
+                         io::require_finite(U / us.energy, fmt::format("bond energy at r = {:g} d", s)),
+                         io::require_finite(F / (us.energy / us.length), fmt::format("bond force at r = {:g} d", s)));
     }
     if (!f) throw InputError(fmt::format("--out: writing '{}' failed", a.out));
     std::cerr << fmt::format("wrote {} ({} points, keyword {}, units {})\n", a.out, a.points, key, us.name);
