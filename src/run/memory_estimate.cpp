@@ -70,11 +70,11 @@ void check_memory(const MemoryEstimate& e, double copies, const std::string& whe
     const double need = e.bytes * copies;
     if (need <= limit) return;
     const bool explicit_limit = g_limit.load() >= 0.0;
-    throw InputError(fmt::format("{}: estimated memory {}{} exceeds the limit {} ({}; raise it with --max-memory)", where,
-                                 copies > 1 ? fmt::format("{} x {} runs in parallel = {}", e.describe(), copies,
-                                                          format_bytes(need))
-                                            : e.describe(),
-                                 "", format_bytes(limit), explicit_limit ? "--max-memory" : "the machine's available memory"));
+    const std::string estimate =
+        copies > 1 ? fmt::format("{} x {} runs in parallel = {}", e.describe(), copies, format_bytes(need)) : e.describe();
+    throw InputError(fmt::format("{}: estimated memory {} exceeds the limit {} ({}; change it with --max-memory)", where,
+                                 estimate, format_bytes(limit),
+                                 explicit_limit ? "given by --max-memory" : "the machine's available memory"));
 }
 
 double parse_memory_size(const std::string& option, const std::string& text) {
