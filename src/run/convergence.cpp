@@ -1,5 +1,7 @@
 #include "run/convergence.hpp"
 
+#include "run/memory_estimate.hpp"
+
 #include "core/error.hpp"
 #include "numerics/brent_root.hpp"
 #include "run/parallel_runs.hpp"
@@ -202,6 +204,15 @@ ConvergenceStudy convergence_study(const std::filesystem::path& deck_file, const
     std::size_t done = 0;
     std::mutex lock;
     const unsigned jobs = opt.jobs ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
+    // Up to `jobs` runs are in memory at once: check the largest that many times before any starts.
+    if (!decks.empty()) {
+        std::size_t largest = 0;
+        for (std::size_t i = 1; i < decks.size(); ++i)
+            if (estimate_memory(decks[i]).bytes > estimate_memory(decks[largest]).bytes) largest = i;
+        check_memory(estimate_memory(decks[largest]),
+                     static_cast<double>(std::min<std::size_t>(jobs, decks.size())),
+                     decks[largest].where("geometry.element_diameter"));
+    }
     // The first failed run in run order is rethrown (run::for_each_in_parallel).
     for_each_in_parallel(decks.size(), jobs, [&](std::size_t i) {
         Outcome& o = out[i];
