@@ -4,6 +4,7 @@
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "io/deck.hpp"
+#include "io/table.hpp"
 #include "run/runner.hpp"
 
 #include <cmath>
@@ -29,7 +30,9 @@ void run_command(const RunArgs& a) {
     opt.quiet = a.quiet;
     opt.handle_signals = true;
     const run::RunResult r = run::run_deck(deck, opt);
-    const double e0 = r.initial.energy(), e1 = r.final.energy();
+    const double e0 = io::require_finite(r.initial.energy(), "the initial energy");
+    const double e1 = io::require_finite(r.final.energy(), "the final energy");
+    io::require_finite(r.final.px, "the final momentum");
     std::cout << fmt::format("run {}: {} elements, dt = {:.4g} ns (c_L = {:.4g} km/s), {} steps to t = {:.4g} us, "
                              "{} snapshots\n",
                              deck.file, r.particles, r.dt_s * 1e9, r.wave_speed_m_s * 1e-3, r.steps, r.final_time_s * 1e6,
@@ -47,8 +50,10 @@ void run_command(const RunArgs& a) {
     for (std::size_t k = 0; k < m.waves.size(); ++k)
         std::cout << fmt::format("  wave {}: Us = {:.4g} km/s, up = {:.4g} km/s, sigma_xx = {:.4g} GPa, V/V0 = {:.5f} "
                                  "({} snapshots from {:.3g} to {:.3g} us)\n",
-                                 k + 1, m.waves[k].us_m_s * 1e-3, m.waves[k].up_m_s * 1e-3, m.waves[k].sigma_xx_Pa * 1e-9,
-                                 m.waves[k].v_over_v0, m.snapshots_used, m.t_first_s * 1e6, m.t_last_s * 1e6);
+                                 k + 1, io::require_finite(m.waves[k].us_m_s * 1e-3, "the wave speed Us"),
+                                 io::require_finite(m.waves[k].up_m_s * 1e-3, "the particle velocity up"),
+                                 io::require_finite(m.waves[k].sigma_xx_Pa * 1e-9, "sigma_xx behind the wave"),
+                                 io::require_finite(m.waves[k].v_over_v0, "V/V0 behind the wave"), m.snapshots_used, m.t_first_s * 1e6, m.t_last_s * 1e6);
     if (m.waves.empty()) std::cout << "  no shock front found: " << m.note << '\n';
     std::cout << fmt::format("  {:.3g} M particle-steps/s, {:.2f} s; output in {}/ (particles.xdmf, timeseries.csv, "
                              "checkpoint.h5)\n",
