@@ -553,8 +553,12 @@ TEST_CASE("pool grows on demand: capacity 1, 100 active elements, same results a
     // one adds a live solver: 5.5 KB measured by bench kinetics over 2000 solvers (docs/model.md §4). The range
     // allows for another glibc or SUNDIALS build moving it by a factor ~2, not for a unit error (x8, /1000).
     CHECK(small.bytes_per_element() == 4 * sizeof(double) + 1 + 16 + 4);
+#if !defined(__SANITIZE_ADDRESS__)
+    // glibc's mallinfo2 does the measuring; under AddressSanitizer (scripts/dev.sh sanitize) malloc is ASan's own
+    // and the count is not the solver's size.
     CHECK(small.bytes_per_transforming_element() > 2500);
     CHECK(small.bytes_per_transforming_element() < 12000);
+#endif
 }
 
 TEST_CASE("failure messages name the element's stable id, p, T, lambda, branch and time", "[kinetics][engine][errors]") {
