@@ -165,6 +165,9 @@ std::vector<std::int64_t> snapshot_steps(const io::Deck& deck, double dt) {
 }
 
 RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
+    // Installed first: a signal while the simulation is built is acted on after the first stretch of steps.
+    std::optional<SignalGuard> signals;
+    if (opt.handle_signals) signals.emplace();
     check_memory(estimate_memory(deck), 1.0, deck.where("geometry.element_diameter"));
     BuiltSimulation built = build_simulation(deck);
     dem::Simulation& sim = *built.sim;
@@ -251,8 +254,6 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         if (ts) ts->append(series_row(sim, built.coupling.get(), sim.totals()));
         take_snapshot();
     }
-    std::optional<SignalGuard> signals;
-    if (opt.handle_signals) signals.emplace();
 
     ProgressReporter progress(sim.step_index(), n_total, n_particles, static_cast<double>(deck.run.progress_every_s),
                               opt.quiet, opt.progress ? *opt.progress : std::cerr);

@@ -130,8 +130,9 @@ TEST_CASE("a deck over 64 KiB checkpoints and restarts", "[cli][hardening][resta
 
 TEST_CASE("SIGTERM mid-run writes a checkpoint that restarts bit-identically", "[cli][hardening][signal]") {
     const auto dir = scratch("sigterm");
-    // The shipped deck at full size: ~1-3 s of stepping, so the signal at 0.6 s lands mid-run.
-    const std::string deck = kFlyer + " --quiet --set run.checkpoint_every=0";
+    // The shipped deck at full size to 3 us: ~3 s of stepping on one core here, so the signal at 0.6 s lands
+    // mid-run (a signal that arrives while the deck is still being built is acted on after the first steps).
+    const std::string deck = kFlyer + " --quiet --set run.checkpoint_every=0 --set run.end_time=3us";
     const std::string a = (dir / "continuous").string(), b = (dir / "killed").string();
     const std::string kill_cmd = "timeout --preserve-status -s TERM 0.6 '" + std::string(SHOCKDEM_BINARY) + "' run " + deck +
                                  " --out " + b + " >/dev/null 2>" + (dir / "err.txt").string();
