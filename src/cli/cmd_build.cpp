@@ -78,8 +78,7 @@ void build_command(const BuildArgs& a, const std::string& command_line) {
     std::filesystem::path png = out;
     png.replace_extension(".png");
     if (!a.no_png) {
-        const std::string cmd = python_script_command("plot_grains.py", {out.string(), png.string()});
-        if (std::system(cmd.c_str()) != 0) throw std::runtime_error(fmt::format("'{}' failed; the model is in {}", cmd, out.string()));
+        run_python_script("--out", "plot_grains.py", {out.string(), png.string()}, fmt::format("the model is in {}", out.string()));
     }
     std::cout << fmt::format("  wrote {}, {}{}\n", out.string(), std::filesystem::path(out).replace_extension(".xdmf").string(),
                              a.no_png ? "" : ", " + png.string());

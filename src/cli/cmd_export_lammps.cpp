@@ -5,6 +5,7 @@
 // and the element mass to use.
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
+#include "io/table.hpp"
 #include "core/error.hpp"
 #include "dem/bond_law.hpp"
 
@@ -51,8 +52,12 @@ UnitSystem unit_system(const std::string& u) {
 void run(const ExportArgs& a) {
     if (a.out.empty()) throw InputError("--out: give the table file to write");
     const UnitSystem us = unit_system(a.units);
-    if (!(a.diameter_um > 0)) throw InputError("--diameter: must be a positive number of micrometres");
-    if (a.thickness_um < 0) throw InputError("--thickness: must be positive (or 0 for h = d)");
+    // The deck's ranges (docs/deck.md): 1 nm to 10 cm; beyond them the table's numbers overflow.
+    if (!(a.diameter_um >= 1e-3 && a.diameter_um <= 1e5))
+        throw InputError(fmt::format("--diameter: must be in [0.001, 1e5] micrometres, got {}", a.diameter_um));
+    if (!(a.thickness_um == 0 || (a.thickness_um >= 1e-3 && a.thickness_um <= 1e6)))
+        throw InputError(fmt::format("--thickness: must be in [0.001, 1e6] micrometres (or 0 for h = d), got {}",
+                                     a.thickness_um));
     if (a.points < 10 || a.points > 10'000'000) throw InputError("--points: must lie in [10, 1e7]");
     if (!(a.r_min_over_d > 0.3 && a.r_min_over_d < 1.0)) throw InputError("--rmin: must lie in (0.3, 1) (in units of d)");
     if (!(a.r_max_over_d > 1.0 && a.r_max_over_d < std::sqrt(3.0)))
@@ -93,7 +98,9 @@ void run(const ExportArgs& a) {
         const double s = r / d;
         const double U = h * d * d * dem::bond_energy(law, s, 0.0);
         const double F = h * d * dem::bond_value(law, s, 0.0).phi;
-        f << fmt::format("{} {:.12g} {:.12g} {:.12g}\n", k + 1, r / us.length, U / us.energy, F / (us.energy / us.length));
+        f << fmt::format("{} {:.12g} {:.12g} {:.12g}\n", k + 1, r / us.length,
+                         io::require_finite(U / us.energy, fmt::format("bond energy at r = {:g} d", s)),
+                         io::require_finite(F / (us.energy / us.length), fmt::format("bond force at r = {:g} d", s)));
     }
     if (!f) throw InputError(fmt::format("--out: writing '{}' failed", a.out));
     std::cerr << fmt::format("wrote {} ({} points, keyword {}, units {})\n", a.out, a.points, key, us.name);

@@ -202,8 +202,7 @@ void poly_command(const PolyArgs& a, const std::string& command_line) {
     write_csvs(out, st);
     write_h5(out / "poly.h5", st, command_line);
     if (!a.no_png) {
-        const std::string cmd = python_script_command("plot_poly.py", {out.string()});
-        if (std::system(cmd.c_str()) != 0) throw std::runtime_error(fmt::format("'{}' failed; the tables are in {}", cmd, out.string()));
+        run_python_script("--out", "plot_poly.py", {out.string()}, fmt::format("the tables are in {}", out.string()));
     }
     write_summary(out, st, command_line, !a.no_png);
     for (const auto& s : st.orders)

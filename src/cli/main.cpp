@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 
 #include <iostream>
+#include <new>
 
 namespace {
 
@@ -73,9 +74,15 @@ int main(int argc, char** argv) {
         // context; keep them to one line.
         std::cerr << "shockdem: " << e.what() << " (see --help)\n";
         return 2;
+    } catch (const shockdem::Interrupted& e) {
+        std::cerr << "shockdem: " << e.what() << '\n';
+        return 128 + e.signal_number;
     } catch (const shockdem::InputError& e) {
         std::cerr << "shockdem: " << e.what() << '\n';
         return 2;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "shockdem: error: out of memory (the run is larger than this machine; see --max-memory)\n";
+        return 1;
     } catch (const std::exception& e) {
         std::cerr << "shockdem: error: " << e.what() << '\n';
         return 1;
