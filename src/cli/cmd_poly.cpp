@@ -45,7 +45,8 @@ void write_csvs(const std::filesystem::path& out, const run::PolyStudy& st) {
     irr << "order,seed,time_s,midline_um,irregularity_um,bins_found\n";
     gb << "order,seed,time_s,transformed,boundary_share_all,boundary_share_shocked,boundary_share_transformed,"
           "transformed_fraction_boundary,transformed_fraction_interior,mean_distance_transformed_um,"
-          "mean_distance_shocked_um,epsilon_mass_fraction\n";
+          "mean_distance_shocked_um,epsilon_mass_fraction,transformation_midline_um,band_boundary,"
+          "band_boundary_transformed,band_interior,band_interior_transformed\n";
     pl << "order,seed,time_s,x_um,pressure_GPa,lambda\n";
     fl << "order,seed,time_s,y_um,x_front_um\n";
     for (const auto& c : st.cases) {
@@ -53,11 +54,13 @@ void write_csvs(const std::filesystem::path& out, const run::PolyStudy& st) {
             irr << fmt::format("{},{},{:.6g},{:.6g},{:.6g},{}\n", c.order, c.seed, s.time_s, s.front.midline_m * 1e6,
                                s.front.irregularity_m * 1e6, s.front.bins_found);
             const auto& g = s.gb;
-            gb << fmt::format("{},{},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", c.order, c.seed,
-                              s.time_s, g.transformed, g.boundary_share_all, g.boundary_share_shocked,
+            gb << fmt::format("{},{},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{}\n", c.order,
+                              c.seed, s.time_s, g.transformed, g.boundary_share_all, g.boundary_share_shocked,
                               g.boundary_share_transformed, g.transformed_fraction_boundary,
                               g.transformed_fraction_interior, g.mean_distance_transformed_m * 1e6,
-                              g.mean_distance_shocked_m * 1e6, s.transformed_fraction);
+                              g.mean_distance_shocked_m * 1e6, s.transformed_fraction, s.transformation_midline_m * 1e6,
+                              g.band_boundary,
+                              g.band_boundary_transformed, g.band_interior, g.band_interior_transformed);
             for (std::size_t k = 0; k < s.front.y_m.size(); ++k)
                 fl << fmt::format("{},{},{:.6g},{:.6g},{:.6g}\n", c.order, c.seed, s.time_s, s.front.y_m[k] * 1e6,
                                   s.front.x_m[k] * 1e6);
@@ -151,23 +154,29 @@ void write_summary(const std::filesystem::path& out, const run::PolyStudy& st, c
     md << "\n";
     md << "| order | irregularity growth d(sigma)/d(x_m) | final irregularity (um) | final midline (um) | GB share of "
           "transformed, early | GB share of shocked, early | GB share of transformed, late | GB share of shocked, late "
-          "| mean distance to GB: transformed / shocked, early (um) | critical pressure, per seed (GPa) | critical "
-          "pressure, pooled (GPa) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "| mean distance to GB: transformed / shocked, early (um) | GB preference at the front | critical pressure, per "
+          "seed (GPa) | critical pressure, pooled (GPa) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& o : st.orders) {
         std::vector<double> mid;
         for (const auto& c : st.cases)
             if (c.order == o.order) mid.push_back(c.final_midline_m);
-        md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {:.3g} |\n", o.order, ms(o.slope, 1.0),
+        md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {} | {:.3g} |\n", o.order, ms(o.slope, 1.0),
                           ms(o.final_irregularity_m, 1e6), ms(analysis::mean_spread(mid), 1e6),
                           ms(o.gb_share_transformed_early, 1.0), ms(o.gb_share_shocked_early, 1.0),
                           ms(o.gb_share_transformed_late, 1.0), ms(o.gb_share_shocked_late, 1.0),
                           ms(o.distance_transformed_early_m, 1e6), ms(o.distance_shocked_early_m, 1e6),
-                          ms(o.critical_pressure_Pa, 1e-9), o.pooled_curve.critical_pressure_Pa * 1e-9);
+                          ms(o.gb_front_preference, 1.0), ms(o.critical_pressure_Pa, 1e-9), o.pooled_curve.critical_pressure_Pa * 1e-9);
     }
-    md << "\nDefinitions: the front is where u - u0 = 0.5 x impact speed in each 18 um y bin (9 um x bins); x_m its "
+    md << fmt::format("\nDefinitions: the front is where u - u0 = 0.5 x impact speed in each 18 um y bin (9 um x bins); x_m its "
           "mean (the equal-area midline); irregularity the standard deviation about x_m. 'Early': the first snapshot "
-          "with >= 20 transformed (lambda > 0.5) elements; 'shocked': elements behind the midline. Critical pressure: "
-          "lower edge of the first 0.5 GPa bin of the 27 um windows' mean pressure whose mean lambda exceeds 0.01.\n\n";
+          "with >= 20 transformed (lambda > 0.5) elements; 'shocked': elements behind the midline. The grain-boundary "
+          "statistics leave out the wall layer and the first mean grain size behind it (its interface is a boundary the "
+          "shock meets first; counted from x = {:.0f} um). GB preference at the front: in the band |x - x_t| < 27 um around the "
+          "midline x_t of the transformation front (the lambda = 0.5 line), "
+          "the transformed fraction of boundary elements over that of interior elements, pooled over the snapshots "
+          "(1: no preference). Critical pressure: "
+          "lower edge of the first 0.5 GPa bin of the 27 um windows' mean pressure whose mean lambda exceeds 0.01.\n\n",
+          c0.counted_from_x_m * 1e6);
     md << "Files: irregularity.csv, irregularity_binned.csv, front_lines.csv, gb_statistics.csv, pressure_lambda.csv, "
           "pressure_lambda_curve.csv, poly.h5.\n\n";
     if (figures)
@@ -207,9 +216,9 @@ void poly_command(const PolyArgs& a, const std::string& command_line) {
     write_summary(out, st, command_line, !a.no_png);
     for (const auto& s : st.orders)
         std::cout << fmt::format("order {}: irregularity growth {} (um/um), final irregularity {} um, GB share of transformed "
-                                 "(early) {} vs of shocked {}, critical pressure {} GPa (pooled {:.3g})\n",
+                                 "(early) {} vs of shocked {}, GB preference at the front {}, critical pressure {} GPa (pooled {:.3g})\n",
                                  s.order, ms(s.slope, 1.0), ms(s.final_irregularity_m, 1e6), ms(s.gb_share_transformed_early, 1.0),
-                                 ms(s.gb_share_shocked_early, 1.0), ms(s.critical_pressure_Pa, 1e-9),
+                                 ms(s.gb_share_shocked_early, 1.0), ms(s.gb_front_preference, 1.0), ms(s.critical_pressure_Pa, 1e-9),
                                  s.pooled_curve.critical_pressure_Pa * 1e-9);
     for (const auto& c : st.cases)
         if (!c.result.failure.empty()) std::cout << fmt::format("order {}, seed {}: {}\n", c.order, c.seed, c.result.failure);

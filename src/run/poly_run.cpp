@@ -4,9 +4,11 @@
 #include "core/error.hpp"
 #include "run/build_simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <stdexcept>
 
 namespace shockdem::run {
 
@@ -22,6 +24,7 @@ PolyRunResult run_polycrystal(const io::Deck& deck, const PolyOptions& o) {
     res.impact_speed_m_s = v;
     const double L = deck.geometry.body_length_m, W = deck.geometry.width_m;
     double best_map = 1e300;
+    std::vector<std::uint8_t> counted_by_id;  // grain-boundary statistics: 1 = counted (wall exclusion), by id
     RunOptions ro;
     ro.quiet = true;
     ro.on_snapshot = [&](const BuiltSimulation& b) {
@@ -34,13 +37,25 @@ PolyRunResult run_polycrystal(const io::Deck& deck, const PolyOptions& o) {
             res.fillers = pm.fillers;
             res.grains = pm.grains.size();
             for (auto f : pm.boundary) res.boundary_elements += f;
+            // The wall exclusion from the initial positions (the first snapshot is the initial state): everything
+            // up to the wall layer's far edge plus wall_exclusion_grains mean grain sizes.
+            if (sim.time() != 0.0) throw std::logic_error("run_polycrystal: the first snapshot is not the initial state");
+            const auto wall_grain = static_cast<std::int32_t>(pm.grains.size());
+            double edge = 0.0;
+            for (std::size_t i = 0; i < n; ++i)
+                if (p.grain[i] == wall_grain) edge = std::max(edge, p.x[i] + p.radius[i]);
+            res.counted_from_x_m = edge + o.wall_exclusion_grains * dem::mean_grain_size(L, W, pm.grains.size());
+            counted_by_id.assign(n, 0);
+            for (std::size_t i = 0; i < n; ++i)
+                counted_by_id[static_cast<std::size_t>(p.id[i])] = p.x[i] >= res.counted_from_x_m;
         }
         // Element order = id order: the stepper never reorders (checked, the flags are indexed by id).
-        std::vector<std::uint8_t> gb(n);
+        std::vector<std::uint8_t> gb(n), counted(n);
         std::vector<double> dist(n), u(n);
         for (std::size_t i = 0; i < n; ++i) {
             const auto id = static_cast<std::size_t>(p.id[i]);
             gb[i] = pm.boundary[id];
+            counted[i] = counted_by_id[id];
             dist[i] = pm.boundary_distance[id];
             u[i] = p.vx[i] + v;  // relative to the initial motion (-v): shocked material at rest has u = v
         }
@@ -48,7 +63,18 @@ PolyRunResult run_polycrystal(const io::Deck& deck, const PolyOptions& o) {
         s.time_s = sim.time();
         s.front = analysis::front_line(p.x, p.y, u, W, o.front_y_bin_m, o.front_x_bin_m, o.front_level * v);
         const double shocked_below = std::isnan(s.front.midline_m) ? 0.0 : s.front.midline_m;
-        s.gb = analysis::boundary_statistics(p.x, p.lambda, gb, dist, shocked_below, o.lambda_transformed);
+        analysis::BoundaryStatisticsRegion region{shocked_below, 0.0, 0.0, o.lambda_transformed};
+        // The front band is centred on the transformation front (the lambda = 0.5 line, same bins as the velocity
+        // front): with second-order kinetics the velocity front runs ahead of any transformed element. Only once
+        // the band lies wholly in the counted region (clear of the wall layer's interface).
+        s.transformation_midline_m =
+            analysis::front_line(p.x, p.y, p.lambda, W, o.front_y_bin_m, o.front_x_bin_m, o.lambda_transformed).midline_m;
+        const double xt = s.transformation_midline_m;
+        if (std::isfinite(xt) && xt - o.front_band_half_width_m >= res.counted_from_x_m) {
+            region.band_lo = xt - o.front_band_half_width_m;
+            region.band_hi = xt + o.front_band_half_width_m;
+        }
+        s.gb = analysis::boundary_statistics(p.x, p.lambda, gb, dist, counted, region);
         double mlam = 0.0, mtot = 0.0;
         for (std::size_t i = 0; i < n; ++i) {
             mlam += p.mass[i] * p.lambda[i];

@@ -22,12 +22,18 @@ struct PolyOptions {
     double window_m = 27e-6;         // p-lambda windows along x (the study's 27 um)
     double lambda_transformed = 0.5; // "transformed" for the grain-boundary statistics
     double map_at_fraction = 0.5;    // maps at the snapshot whose front midline is nearest this fraction of the length
+    double front_band_half_width_m = 27e-6;  // grain-boundary preference: |x - x_t| < this (one window), x_t the
+                                             // midline of the transformation front (lambda = lambda_transformed)
+    // The grain-boundary statistics leave out the wall layer and the elements that start within this many mean grain
+    // sizes behind it (boundary_statistics.hpp: the wall layer's interface is a boundary the shock meets first).
+    double wall_exclusion_grains = 1.0;
 };
 
 struct PolySnapshot {
     double time_s = 0.0;
     analysis::FrontLine front;
-    analysis::BoundaryStatistics gb;
+    analysis::BoundaryStatistics gb;  // wall layer and first grain left out; band around the transformation front
+    double transformation_midline_m = 0.0;  // midline of the lambda = 0.5 line (NaN: none yet)
     double transformed_fraction = 0.0;  // mass-weighted mean lambda
 };
 
@@ -43,6 +49,7 @@ struct PolyRunResult {
     std::vector<analysis::PressureLambdaPoint> windows;  // every window of every snapshot
     PolyMaps maps;
     std::size_t elements = 0, fillers = 0, grains = 0, boundary_elements = 0;
+    double counted_from_x_m = 0.0;  // grain-boundary statistics: elements starting at x >= this (wall exclusion)
     double impact_speed_m_s = 0.0;
     // A run the kinetics or the stepper could not continue (SolverError) ends early: the snapshots taken so far
     // are kept and analysed, `failure` says why and when (empty: the run reached end_time).

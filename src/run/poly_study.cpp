@@ -30,6 +30,13 @@ void summarise_case(PolyCase& c, const PolyStudyOptions& o) {
             c.distance_shocked_early_m = s.gb.mean_distance_shocked_m;
             break;
         }
+    analysis::FrontBandPooled band;
+    for (const auto& s : snaps)
+        if (s.gb.band_boundary + s.gb.band_interior > 0) {
+            band.add(s.gb);
+            ++c.gb_front_snapshots;
+        }
+    c.gb_front_preference = band.preference();
     c.gb_share_transformed_late = snaps.empty() ? nan : snaps.back().gb.boundary_share_transformed;
     c.gb_share_shocked_late = snaps.empty() ? nan : snaps.back().gb.boundary_share_shocked;
 }
@@ -74,7 +81,7 @@ PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& o
     for (int order : orders) {
         PolyOrderSummary s;
         s.order = order;
-        std::vector<double> slope, fin, pc, gte, gse, gtl, gsl, dte, dse;
+        std::vector<double> slope, fin, pc, gte, gse, gtl, gsl, dte, dse, gfp;
         std::vector<analysis::Curve> curves;
         std::vector<analysis::PressureLambdaPoint> pooled;
         for (const auto& c : st.cases) {
@@ -88,6 +95,7 @@ PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& o
             gsl.push_back(c.gb_share_shocked_late);
             dte.push_back(c.distance_transformed_early_m);
             dse.push_back(c.distance_shocked_early_m);
+            gfp.push_back(c.gb_front_preference);
             curves.push_back(c.irregularity);
             pooled.insert(pooled.end(), c.result.windows.begin(), c.result.windows.end());
         }
@@ -100,6 +108,7 @@ PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& o
         s.gb_share_shocked_late = analysis::mean_spread(gsl);
         s.distance_transformed_early_m = analysis::mean_spread(dte);
         s.distance_shocked_early_m = analysis::mean_spread(dse);
+        s.gb_front_preference = analysis::mean_spread(gfp);
         s.irregularity_vs_distance = analysis::bin_curves(curves, 0.0, st.length_m, o.distance_bins);
         s.pooled_curve = analysis::pressure_lambda_curve(pooled, o.pressure_bin_Pa, o.lambda_onset);
         st.orders.push_back(std::move(s));

@@ -2,7 +2,7 @@
 // The polycrystal study of issue 9 over several seeds (and kinetics orders): one run_polycrystal per
 // (order, seed), in parallel, and the seed-to-seed statistics of what the study states: irregularity vs
 // propagation distance and its growth; the grain-boundary share of the transformed elements early and late
-// against their share of the shocked elements; the p-lambda curve and its critical pressure.
+// against their share of the shocked elements, and the boundary preference in the band at the front; the p-lambda curve and its critical pressure.
 #include "analysis/poly/seed_spread.hpp"
 #include "run/poly_run.hpp"
 
@@ -38,13 +38,17 @@ struct PolyCase {
     double gb_share_transformed_early = 0.0, gb_share_shocked_early = 0.0;
     double gb_share_transformed_late = 0.0, gb_share_shocked_late = 0.0;
     double distance_transformed_early_m = 0.0, distance_shocked_early_m = 0.0;
+    // Boundary preference at the front (boundary_statistics.hpp), pooled over the snapshots with a front band:
+    // transformed fraction of the band's boundary elements / that of its interior elements (1: no preference).
+    double gb_front_preference = 0.0;
+    std::size_t gb_front_snapshots = 0;  // snapshots that contributed
 };
 
 struct PolyOrderSummary {
     int order = 1;
     analysis::MeanSpread slope, final_irregularity_m, critical_pressure_Pa;
     analysis::MeanSpread gb_share_transformed_early, gb_share_shocked_early, gb_share_transformed_late,
-        gb_share_shocked_late, distance_transformed_early_m, distance_shocked_early_m;
+        gb_share_shocked_late, distance_transformed_early_m, distance_shocked_early_m, gb_front_preference;
     analysis::BinnedCurves irregularity_vs_distance;
     analysis::PressureLambdaCurve pooled_curve;  // all seeds' windows
 };

@@ -54,7 +54,7 @@ TEST_CASE("grain-boundary statistics count the shocked and transformed elements"
         gb.push_back(i == 0 || i == 1 || i == 7);
         dist.push_back(i);
     }
-    const auto s = boundary_statistics(x, lam, gb, dist, 5.5);
+    const auto s = boundary_statistics(x, lam, gb, dist, {}, {5.5, 0.0, 0.0, 0.5});
     CHECK(s.transformed == 3);
     CHECK(s.boundary_share_all == Approx(0.3));
     CHECK(s.boundary_share_shocked == Approx(2.0 / 6.0));
@@ -63,6 +63,41 @@ TEST_CASE("grain-boundary statistics count the shocked and transformed elements"
     CHECK(s.transformed_fraction_interior == Approx(0.25));
     CHECK(s.mean_distance_transformed_m == Approx(1.0));
     CHECK(s.mean_distance_shocked_m == Approx(2.5));
+    CHECK(s.band_boundary + s.band_interior == 0);  // no band given
+}
+
+TEST_CASE("grain-boundary statistics leave out uncounted elements and count the front band", "[analysis][poly]") {
+    // Same 10 elements; elements 0 and 1 (boundary, transformed: the wall layer's interface) are not counted;
+    // band [1.5, 7.5): elements 2..7, boundary 7 (untransformed), interior 2 (transformed) .. 6.
+    std::vector<double> x, lam, dist;
+    std::vector<std::uint8_t> gb, counted;
+    for (int i = 0; i < 10; ++i) {
+        x.push_back(i);
+        lam.push_back(i < 3 ? 1.0 : 0.0);
+        gb.push_back(i == 0 || i == 1 || i == 7);
+        dist.push_back(i);
+        counted.push_back(i >= 2);
+    }
+    const auto s = boundary_statistics(x, lam, gb, dist, counted, {5.5, 1.5, 7.5, 0.5});
+    CHECK(s.transformed == 1);
+    CHECK(s.boundary_share_all == Approx(1.0 / 8.0));
+    CHECK(s.boundary_share_shocked == Approx(0.0));  // shocked and counted: 2..5, none boundary
+    CHECK(s.boundary_share_transformed == Approx(0.0));
+    CHECK(s.band_boundary == 1);
+    CHECK(s.band_boundary_transformed == 0);
+    CHECK(s.band_interior == 5);
+    CHECK(s.band_interior_transformed == 1);
+    FrontBandPooled pooled;
+    pooled.add(s);
+    CHECK(pooled.preference() == Approx(0.0));  // (0/1) / (1/5)
+    // A second snapshot where the band's boundary element has transformed and no interior one: pooled 1/2 / 1/10.
+    BoundaryStatistics t;
+    t.band_boundary = 1;
+    t.band_boundary_transformed = 1;
+    t.band_interior = 5;
+    pooled.add(t);
+    CHECK(pooled.preference() == Approx((1.0 / 2.0) / (1.0 / 10.0)));
+    CHECK(std::isnan(FrontBandPooled{}.preference()));
 }
 
 TEST_CASE("the critical pressure is the first bin whose mean lambda exceeds the onset", "[analysis][poly]") {

@@ -65,6 +65,18 @@ void run(verify::CaseContext& ctx) {
                                ms(pair->distance_transformed_early_m, 1e6, " um"), ms(pair->distance_shocked_early_m, 1e6, " um"),
                                verdict(r, sr, 1.0)));
     }
+    for (const auto* pair : {&c1, &c2, &f1}) {
+        const std::string name = pair == &f1 ? "fine" : "coarse";
+        const int order = pair == &c2 ? 2 : 1;
+        const auto& g = pair->gb_front_preference;
+        ctx.report(fmt::format("{}_order{}_gb_front", name, order),
+                   fmt::format("{}, order {}: transformed fraction of boundary / interior elements at the transformation front (|x - x_t| < 27 um)",
+                               name, order),
+                   g.mean, 1.0, "",
+                   fmt::format("study Fig. 9: transformation starts at grain boundaries (> 1). {}; wall layer and first "
+                               "grain left out; {}",
+                               ms(g, 1.0, ""), verdict(g.mean, g.spread, 1.0)));
+    }
     ctx.report("critical_pressure_first", "coarse: critical pressure of the 27 um windows (lambda > 0.01), first order",
                c1.critical_pressure_Pa.mean * 1e-9, 8.0, "GPa",
                fmt::format("study Fig. 10: ~8 GPa. Per seed {}; pooled {:.3g} GPa", ms(c1.critical_pressure_Pa, 1e-9, " GPa"),
