@@ -28,12 +28,16 @@ def rows(path):
 
 def main():
     out = sys.argv[1]
-    irr = rows(os.path.join(out, "irregularity.csv"))
+    # Snapshots after the leading wave reached the free end are left out (the release overtakes the fronts).
+    irr_all = rows(os.path.join(out, "irregularity.csv"))
+    irr = [r for r in irr_all if r.get("free_end_reached", "0") == "0"]
+    valid = {(r["order"], r["seed"], r["time_s"]) for r in irr}
     cases = sorted({(int(r["order"]), int(r["seed"])) for r in irr})
     first = cases[0]
 
     # Front lines of the first case at up to 6 times.
-    fl = [r for r in rows(os.path.join(out, "front_lines.csv")) if (int(r["order"]), int(r["seed"])) == first]
+    fl = [r for r in rows(os.path.join(out, "front_lines.csv"))
+          if (int(r["order"]), int(r["seed"])) == first and (r["order"], r["seed"], r["time_s"]) in valid]
     by_t = defaultdict(list)
     for r in fl:
         by_t[float(r["time_s"])].append((float(r["y_um"]), float(r["x_front_um"])))
@@ -107,7 +111,7 @@ def main():
     plt.close(fig)
 
     # Grain-boundary share vs time.
-    gb = rows(os.path.join(out, "gb_statistics.csv"))
+    gb = [q for q in rows(os.path.join(out, "gb_statistics.csv")) if (q["order"], q["seed"], q["time_s"]) in valid]
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for k, (o, s) in enumerate(cases):
         r = [q for q in gb if (int(q["order"]), int(q["seed"])) == (o, s) and int(q["transformed"]) > 0]

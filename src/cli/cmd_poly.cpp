@@ -42,7 +42,8 @@ std::string ms(const analysis::MeanSpread& m, double scale, int digits = 3) {
 void write_csvs(const std::filesystem::path& out, const run::PolyStudy& st) {
     std::ofstream irr(out / "irregularity.csv"), gb(out / "gb_statistics.csv"), pl(out / "pressure_lambda.csv"),
         fl(out / "front_lines.csv"), bin(out / "irregularity_binned.csv"), cur(out / "pressure_lambda_curve.csv");
-    irr << "order,seed,time_s,midline_um,irregularity_um,bins_found\n";
+    // free_end_reached = 1: after the leading wave reached the free end; left out of every statistic (poly_run.hpp).
+    irr << "order,seed,time_s,midline_um,irregularity_um,bins_found,free_end_reached\n";
     gb << "order,seed,time_s,transformed,boundary_share_all,boundary_share_shocked,boundary_share_transformed,"
           "transformed_fraction_boundary,transformed_fraction_interior,mean_distance_transformed_um,"
           "mean_distance_shocked_um,epsilon_mass_fraction,transformation_midline_um,band_boundary,"
@@ -51,8 +52,8 @@ void write_csvs(const std::filesystem::path& out, const run::PolyStudy& st) {
     fl << "order,seed,time_s,y_um,x_front_um\n";
     for (const auto& c : st.cases) {
         for (const auto& s : c.result.snapshots) {
-            irr << fmt::format("{},{},{:.6g},{:.6g},{:.6g},{}\n", c.order, c.seed, s.time_s, s.front.midline_m * 1e6,
-                               s.front.irregularity_m * 1e6, s.front.bins_found);
+            irr << fmt::format("{},{},{:.6g},{:.6g},{:.6g},{},{}\n", c.order, c.seed, s.time_s, s.front.midline_m * 1e6,
+                               s.front.irregularity_m * 1e6, s.front.bins_found, s.free_end_reached ? 1 : 0);
             const auto& g = s.gb;
             gb << fmt::format("{},{},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{}\n", c.order,
                               c.seed, s.time_s, g.transformed, g.boundary_share_all, g.boundary_share_shocked,
@@ -148,9 +149,19 @@ void write_summary(const std::filesystem::path& out, const run::PolyStudy& st, c
                       st.cases.size() / st.orders.size(), st.orders.size(), c0.wall_s, c0.run.particle_steps_per_s * 1e-6,
                       100.0 * c0.run.coupling_timings.kinetics_s / std::max(1e-12, c0.run.wall_s));
     md << "Values are mean ± sample standard deviation over the seeds.\n\n";
-    for (const auto& c : st.cases)
+    for (const auto& c : st.cases) {
+        if (std::isfinite(c.result.free_end_time_s))
+            md << fmt::format("- order {}, seed {}: the leading wave reached the free end by t = {:.4g} ns; that snapshot "
+                              "and later ones are left out of the statistics (the release from there overtakes the "
+                              "fronts); last analysed front midline {:.0f} um\n",
+                              c.order, c.seed, c.result.free_end_time_s * 1e9, c.final_midline_m * 1e6);
         if (!c.result.failure.empty())
             md << fmt::format("- order {}, seed {}: {} (its snapshots up to then are analysed)\n", c.order, c.seed, c.result.failure);
+        if (const long n = c.result.run.kinetics_totals.sliding; n > 0)
+            md << fmt::format("- order {}, seed {}: {} element-steps ended at rest after chattering at a threshold (the "
+                              "sliding rule, docs/model.md §4)\n",
+                              c.order, c.seed, n);
+    }
     md << "\n";
     md << "| order | irregularity growth d(sigma)/d(x_m) | final irregularity (um) | final midline (um) | GB share of "
           "transformed, early | GB share of shocked, early | GB share of transformed, late | GB share of shocked, late "

@@ -27,8 +27,15 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kBandRelTol = 1.0e-12;
 constexpr double kBandMarginRel = 1.0e-9;
 constexpr double kBandMarginAbs_Pa = 1.0;
-// More switches than this inside one mechanical step means the branch logic is chattering: an error.
-constexpr int kMaxRootsPerStep = 64;
+// Sliding at a threshold. Where a branch's own evolution carries dG back across the threshold it was entered at
+// (the forward branch raises dG through T_r(p, lambda) while the heating of the frozen branch lowers it again; seen
+// in elements held in deep tension, p ~ -30 GPa, where dG(p, T) is not monotone), the exact solution is a sliding
+// motion along the threshold (Filippov): lambda moves only as fast as keeps dG on it, and the switching logic
+// alternates ever faster between the two branches. After this many switches in one mechanical step the element
+// finishes the step at rest (lambda held, dT_irr heated) and the next step resumes the switching logic: lambda
+// follows the sliding motion with a lag of at most one step, an error that vanishes with dt. Ordinary steps
+// switch at most a few times (activation, completion, a reverse switch in a release).
+constexpr int kSlidingAfterSwitches = 8;
 constexpr std::size_t kCacheLine = 64;
 
 struct ThresholdFunction {
@@ -410,10 +417,11 @@ void KineticsEngine::closed_form_events_step(std::size_t i, double t0, double t1
         return std::min(model_.dG_forward() - dG, dG - model_.dG_reverse());
     };
     for (int roots = 0;; ++roots) {
-        if (roots > kMaxRootsPerStep)
-            fail_state(i, t, p_at(t), lam, dT, br,
-                       fmt::format("switched branch more than {} times in one step (chattering at a threshold)",
-                                   kMaxRootsPerStep));
+        if (roots >= kSlidingAfterSwitches) {
+            finish_step_at_rest(i, t, t1, p1, lam, dT, q, st);
+            ++st.exact_events;
+            return;
+        }
         // The bound the moving branch drives to: its time from Eq. 11 (first order: within completion of it).
         double t_end = t1;
         bool bound = false;
@@ -496,6 +504,25 @@ void KineticsEngine::closed_form_events_step(std::size_t i, double t0, double t1
     ++st.exact_events;
 }
 
+void KineticsEngine::finish_step_at_rest(std::size_t i, double t, double t1, double p1, double lambda, double dT,
+                                         double q, KineticsStats& st) {
+    const double dT1 = dT + q * (t1 - t) / model_.cv(lambda);
+    double T1 = 0.0;
+    const double dG1 = model_.driving_force(p1, lambda, dT1, T1);
+    if (!std::isfinite(dG1))
+        fail_state(i, t1, p1, lambda, dT1, Branch::Frozen,
+                   fmt::format("dG is not finite at p = {:.6g} GPa (outside the EOS domain p > {:.6g} GPa?)", p1 / 1e9,
+                               model_.material().min_pressure() / 1e9));
+    lambda_[i] = lambda;
+    dT_irr_[i] = dT1;
+    // The branch dG says at t1 (it may lie past a threshold): the next step starts on it, as after a pressure jump.
+    branch_[i] = model_.classify(dG1);
+    dG_end_[i] = dG1;
+    T_end_[i] = T1;
+    release_solver(i);
+    ++st.sliding;
+}
+
 std::int32_t KineticsEngine::grow_pool(KineticsStats& st) {
     // One more solver: the pool's size is an initial size, never a limit. free_ keeps room for every solver, so
     // release_solver() never reallocates; it grows geometrically, like solvers_ and hot_.
@@ -550,10 +577,13 @@ void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, d
     for (int roots = 0;; ++roots) {
         const int flag = sol.advance(t1, t_stop, t);
         if (flag == CV_ROOT_RETURN) {
-            if (roots >= kMaxRootsPerStep)
-                fail_state(i, t, ode.pressure(t), sol.lambda(), sol.dT_irr(), ode.branch,
-                           fmt::format("switched branch more than {} times in one step (chattering at a threshold)",
-                                       kMaxRootsPerStep));
+            if (roots >= kSlidingAfterSwitches && t < t1) {
+                // Sliding (see kSlidingAfterSwitches): the rest of the step at rest, as on the closed-form path.
+                const double lam = sol.lambda(), dT = sol.dT_irr();
+                sol.harvest(st);
+                finish_step_at_rest(i, t, t1, p1, lam, dT, q, st);
+                return;
+            }
             ++st.root_events;
             const auto dirs = sol.roots_found();
             const Branch from = ode.branch;

@@ -185,6 +185,11 @@ private:
     double solve_threshold(double lambda, double dT, double dG_target, double lo, double hi, bool& found);
     void release_solver(std::size_t i);
     void release_all_solvers();
+    // Ends element i's step at rest from (t, lambda, dT) to t1 (lambda constant, dT_irr linear in the heating), on
+    // the branch dG gives at t1: the sliding rule after chattering at a threshold (kinetics_engine.cpp,
+    // kSlidingAfterSwitches).
+    void finish_step_at_rest(std::size_t i, double t, double t1, double p1, double lambda, double dT, double q,
+                             KineticsStats& st);
     std::int32_t grow_pool(KineticsStats& st);
     // lambda set exactly to the bound branch b drives to when within completion of it (first order), else lambda.
     double snap_to_bound(Branch b, double lambda) const;

@@ -65,6 +65,7 @@ struct KineticsStats {
     long exact = 0;                // element-steps on a moving branch solved in closed form (exact_branch_steps)
     long exact_events = 0;         // element-steps with a switch or bound, located in closed form (exact_branch_steps)
     long pool_growths = 0;         // CVODE solvers created because the pool had no free one
+    long sliding = 0;              // element-steps ended at rest after chattering at a threshold (kinetics_engine.cpp)
 
     KineticsStats& operator+=(const KineticsStats& o) {
         element_steps += o.element_steps;
@@ -83,6 +84,7 @@ struct KineticsStats {
         exact += o.exact;
         exact_events += o.exact_events;
         pool_growths += o.pool_growths;
+        sliding += o.sliding;
         return *this;
     }
 };

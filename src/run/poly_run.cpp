@@ -20,6 +20,7 @@ PolyRunResult run_polycrystal(const io::Deck& deck, const PolyOptions& o) {
     if (deck.geometry.setup != io::SetupKind::Polycrystal)
         throw InputError(fmt::format("{}: the polycrystal analysis needs geometry.setup = \"polycrystal\"", deck.file));
     PolyRunResult res;
+    res.free_end_time_s = std::nan("");
     const double v = deck.geometry.impact_speed_m_s;
     res.impact_speed_m_s = v;
     const double L = deck.geometry.body_length_m, W = deck.geometry.width_m;
@@ -61,6 +62,21 @@ PolyRunResult run_polycrystal(const io::Deck& deck, const PolyOptions& o) {
         }
         PolySnapshot s;
         s.time_s = sim.time();
+        // Free end: the elements within 2 d of the rightmost centre.
+        {
+            double x_end = -1e300;
+            for (std::size_t i = 0; i < n; ++i) x_end = std::max(x_end, p.x[i]);
+            double su = 0.0;
+            std::size_t k = 0;
+            for (std::size_t i = 0; i < n; ++i)
+                if (p.x[i] > x_end - 2.0 * sim.diameter()) {
+                    su += u[i];
+                    ++k;
+                }
+            s.free_end_reached = !res.snapshots.empty() && (res.snapshots.back().free_end_reached ||
+                                                            su / static_cast<double>(std::max<std::size_t>(k, 1)) > o.free_end_level * v);
+            if (s.free_end_reached && std::isnan(res.free_end_time_s)) res.free_end_time_s = s.time_s;
+        }
         s.front = analysis::front_line(p.x, p.y, u, W, o.front_y_bin_m, o.front_x_bin_m, o.front_level * v);
         const double shocked_below = std::isnan(s.front.midline_m) ? 0.0 : s.front.midline_m;
         analysis::BoundaryStatisticsRegion region{shocked_below, 0.0, 0.0, o.lambda_transformed};
@@ -86,9 +102,9 @@ PolyRunResult run_polycrystal(const io::Deck& deck, const PolyOptions& o) {
         for (std::size_t i = 0; i < n; ++i) density[i] = p.mass[i] / (p.cell_area[i] * diag.J[i] * sim.thickness());
         const analysis::ElementColumns cols{p.x, p.vx, p.mass, diag.sxx, density, diag.pressure, p.lambda, p.temperature};
         const analysis::Profile w = analysis::bin_along_x(cols, o.window_m, sim.time());
-        for (std::size_t k = 0; k < w.size(); ++k)
+        for (std::size_t k = 0; k < w.size() && !s.free_end_reached; ++k)
             if (w.count[k] > 0) res.windows.push_back({sim.time(), w.x_m[k], w.pressure_Pa[k], w.lambda[k]});
-        const double miss = std::isnan(s.front.midline_m) ? 1e300 : std::abs(s.front.midline_m - o.map_at_fraction * L);
+        const double miss = std::isnan(s.front.midline_m) || s.free_end_reached ? 1e300 : std::abs(s.front.midline_m - o.map_at_fraction * L);
         if (miss < best_map) {
             best_map = miss;
             PolyMaps& m = res.maps;

@@ -27,6 +27,7 @@ struct PolyOptions {
     // The grain-boundary statistics leave out the wall layer and the elements that start within this many mean grain
     // sizes behind it (boundary_statistics.hpp: the wall layer's interface is a boundary the shock meets first).
     double wall_exclusion_grains = 1.0;
+    double free_end_level = 0.05;    // free end disturbed: mean u - u0 of its last 2 d above this x impact speed
 };
 
 struct PolySnapshot {
@@ -34,6 +35,10 @@ struct PolySnapshot {
     analysis::FrontLine front;
     analysis::BoundaryStatistics gb;  // wall layer and first grain left out; band around the transformation front
     double transformation_midline_m = 0.0;  // midline of the lambda = 0.5 line (NaN: none yet)
+    // The leading wave has reached the free end (its elements move at more than free_end_level x v relative to the
+    // initial motion): the release from there then overtakes the fronts, so this snapshot and all later ones are
+    // left out of every statistic (kept in the tables, flagged).
+    bool free_end_reached = false;
     double transformed_fraction = 0.0;  // mass-weighted mean lambda
 };
 
@@ -46,10 +51,11 @@ struct PolyMaps {
 struct PolyRunResult {
     RunResult run;
     std::vector<PolySnapshot> snapshots;
-    std::vector<analysis::PressureLambdaPoint> windows;  // every window of every snapshot
+    std::vector<analysis::PressureLambdaPoint> windows;  // every window of every snapshot before the free end is reached
     PolyMaps maps;
     std::size_t elements = 0, fillers = 0, grains = 0, boundary_elements = 0;
     double counted_from_x_m = 0.0;  // grain-boundary statistics: elements starting at x >= this (wall exclusion)
+    double free_end_time_s = 0.0;   // first snapshot with the free end disturbed (NaN: never)
     double impact_speed_m_s = 0.0;
     // A run the kinetics or the stepper could not continue (SolverError) ends early: the snapshots taken so far
     // are kept and analysed, `failure` says why and when (empty: the run reached end_time).

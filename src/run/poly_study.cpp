@@ -10,7 +10,10 @@ namespace shockdem::run {
 namespace {
 
 void summarise_case(PolyCase& c, const PolyStudyOptions& o) {
-    const auto& snaps = c.result.snapshots;
+    // Only the snapshots before the leading wave reaches the free end (poly_run.hpp).
+    std::vector<PolySnapshot> snaps;
+    for (const auto& s : c.result.snapshots)
+        if (!s.free_end_reached) snaps.push_back(s);
     for (const auto& s : snaps)
         if (std::isfinite(s.front.midline_m) && s.front.bins_found > 0 && s.time_s > 0.0) {
             c.irregularity.x.push_back(s.front.midline_m);
