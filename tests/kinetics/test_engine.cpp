@@ -765,3 +765,40 @@ TEST_CASE("restart-point accuracy cost", "[.restart_accuracy]") {
         }
     }
 }
+
+TEST_CASE("sliding at a threshold: chattering ends the step at rest and lambda converges to the sliding motion",
+          "[kinetics][engine][branch]") {
+    // The state of a polycrystal boundary element that used to stop runs ("switched branch more than 64 times in
+    // one step"): p = -29.14 GPa, dT_irr = 357 K, heated. There the forward branch lowers dG (through T_r(p, lambda))
+    // and the heating raises it, so from lambda = 0.3 the element transforms until dG reaches dG_f and then slides
+    // along the threshold. Reference (Filippov): at each time lambda* solves dG(p, lambda*, dT_irr) = dG_f, by Brent
+    // on the thermodynamics alone (dT_irr from the engine: on the sliding motion d dT_irr/dt = q / c_v(lambda) still
+    // holds, and dG's dependence on it is weak next to lambda's). The rule lags the motion by at most one step, so
+    // the error in lambda must fall about linearly with dt.
+    const double d[1] = {d9};
+    const auto m = model();
+    const double p = -29.1374 * GPa, q = 1e10, t_end = 39.2 * ns;
+    std::vector<double> err;
+    for (int refine : {1, 2, 4}) {
+        for (const bool exact : {true, false}) {
+            kinetics::KineticsSettings s = exact ? kinetics::KineticsSettings{} : cvode_only();
+            kinetics::KineticsEngine e(m, d, s, 1);
+            e.set_state(0, 0.3, 356.767);
+            const double dt = 0.196 * ns / refine;
+            REQUIRE_NOTHROW(hold(e, p, dt, static_cast<int>(std::lround(t_end / dt)), q));
+            CHECK(e.totals().sliding > 0);  // the rule was exercised (it is what keeps the run going)
+            const double dT = e.dT_irr()[0];
+            const auto star = numerics::brent_root([&](double l) { return m.driving_force(p, l, dT) - m.dG_forward(); }, 0.3,
+                                                   0.99, {});
+            REQUIRE(star.has_value());
+            if (exact) err.push_back(std::abs(e.lambda()[0] - *star));
+            // Both integrators follow the motion within their lag (measured 5.8e-5 at the decks' dt, both alike to 1e-9).
+            CHECK(e.lambda()[0] == Approx(*star).margin(2e-4 / refine));
+        }
+    }
+    // First order in dt: halving dt must shrink the error (ratio ~2; > 1.5 allows for the round-off of the switch
+    // times), and it is small already at the polycrystal decks' dt.
+    CHECK(err[0] < 2e-4);
+    CHECK(err[0] / err[1] > 1.5);
+    CHECK(err[1] / err[2] > 1.5);
+}
