@@ -112,8 +112,15 @@ def main():
 
     # Grain-boundary share vs time.
     gb = [q for q in rows(os.path.join(out, "gb_statistics.csv")) if (q["order"], q["seed"], q["time_s"]) in valid]
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(12, 4.5))
     for k, (o, s) in enumerate(cases):
+        # Right: the boundary preference in the band at the transformation front, per snapshot.
+        band = [q for q in gb if (int(q["order"]), int(q["seed"])) == (o, s) and "band_boundary" in q
+                and int(q["band_boundary"]) > 0 and int(q["band_interior"]) > 0 and int(q["band_interior_transformed"]) > 0]
+        ax2.plot([float(q["time_s"]) * 1e9 for q in band],
+                 [(int(q["band_boundary_transformed"]) / int(q["band_boundary"]))
+                  / (int(q["band_interior_transformed"]) / int(q["band_interior"])) for q in band],
+                 "-", color=f"C{o - 1}", lw=1, label=f"order {o}" if s == cases[0][1] else None)
         r = [q for q in gb if (int(q["order"]), int(q["seed"])) == (o, s) and int(q["transformed"]) > 0]
         t = [float(q["time_s"]) * 1e9 for q in r]
         ax.plot(t, [float(q["boundary_share_transformed"]) for q in r], "-", color=f"C{o - 1}", lw=1,
@@ -122,8 +129,16 @@ def main():
                 label=f"shocked (reference), order {o}" if k == 0 or s == cases[0][1] else None)
     ax.set_xlabel("t (ns)")
     ax.set_ylabel("grain-boundary share")
+    ax.set_title("GB share of the transformed vs of the shocked elements", fontsize=9)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
+    ax2.axhline(1.0, color="k", lw=0.8, ls=":")
+    ax2.set_xlabel("t (ns)")
+    ax2.set_ylabel("transformed fraction, boundary / interior elements")
+    ax2.set_title("At the transformation front (|x - x_t| < 27 um); 1: no preference", fontsize=9)
+    ax2.set_yscale("log")
+    ax2.legend(fontsize=8)
+    ax2.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "gb_first.png"), dpi=130)
     plt.close(fig)
