@@ -11,6 +11,7 @@ add_library(shockdem_verification STATIC
   dem/wave_speed.cpp
   dem/static_response.cpp
   dem/mixture_pressure.cpp
+  impact_runs.cpp
   shock/shock_runs.cpp
   shock/rankine_hugoniot.cpp
   shock/validation.cpp
