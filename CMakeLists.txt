@@ -16,6 +16,7 @@ find_package(SUNDIALS 6 REQUIRED CONFIG)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(GSL REQUIRED)
 find_package(Threads REQUIRED)  # shockdem hugoniot --jobs
+find_package(OpenMP REQUIRED)  # the mechanics' (and coupling's) loops; --threads
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus 3 REQUIRED CONFIG)
 find_package(CLI11 2 REQUIRED CONFIG)

@@ -84,10 +84,12 @@ add_library(shockdem_dem STATIC
   dem/diagnostics.cpp
   dem/lattice_response.cpp
   dem/simulation.cpp
+  dem/threads.cpp
   dem/watchdog.cpp
 )
 target_include_directories(shockdem_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shockdem_dem PUBLIC shockdem_thermo Eigen3::Eigen GSL::gsl PRIVATE shockdem_warnings)
+target_link_libraries(shockdem_dem PUBLIC OpenMP::OpenMP_CXX)
 target_compile_options(shockdem_dem PRIVATE -fno-math-errno)
 if(SHOCKDEM_NATIVE_ARCH)
   target_compile_options(shockdem_dem PRIVATE -march=native)

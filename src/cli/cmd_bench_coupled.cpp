@@ -28,6 +28,7 @@ struct BenchCoupledArgs {
     std::string deck = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/flyer_plate.toml";
     double speed_m_s = 1000.0;
     std::vector<std::string> sets;
+    ThreadsOption threads;
 };
 
 run::RunResult run_variant(const io::Deck& base, bool transition, bool conduction) {
@@ -87,7 +88,11 @@ void add_bench_coupled_command(CLI::App& app, CliState& /*state*/) {
     c->add_option("--speed", args->speed_m_s, "impact speed [m/s] (default 1000)");
     c->add_option("--set", args->sets, "override a deck key (repeatable)")->allow_extra_args(false);
     args->format.add_to(*c);
-    c->callback([args] { run(*args); });
+    args->threads.add_to(*c);
+    c->callback([args] {
+        args->threads.apply();
+        run(*args);
+    });
 }
 
 } // namespace shockdem::cli

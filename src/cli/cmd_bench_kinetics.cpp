@@ -43,6 +43,7 @@ struct BenchKineticsArgs {
     int repeats = 3;
     bool quick = false;
     bool design_only = false;  // only the skip and active-path rows of the design and previous design (size scans)
+    ThreadsOption threads;
 };
 
 // CPU time of this thread, not wall time: on a shared 2-core machine other processes' time slices would
@@ -296,7 +297,11 @@ void add_bench_kinetics_command(CLI::App& app, CliState& /*state*/) {
     c->add_flag("--design-only", args->design_only, "only the skip path and the active path of the design and the previous design (size scans)");
     args->material.add_to(*c);
     args->format.add_to(*c);
-    c->callback([args] { run(*args); });
+    args->threads.add_to(*c);
+    c->callback([args] {
+        args->threads.apply();
+        run(*args);
+    });
 }
 
 } // namespace shockdem::cli

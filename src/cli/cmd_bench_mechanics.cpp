@@ -7,6 +7,7 @@
 #include "cli/common_options.hpp"
 #include "core/error.hpp"
 #include "dem/simulation.hpp"
+#include "dem/threads.hpp"
 #include "run/memory_estimate.hpp"
 #include "io/table.hpp"
 
@@ -28,6 +29,7 @@ struct BenchMechanicsArgs {
     double speed_m_s = 500.0;
     double damping = 0.0;
     std::string law = "uniaxial_tabulated";
+    ThreadsOption threads;
 };
 
 // The reference deck's sizes (nx, ny) for its four particle counts; other N get ny ~ sqrt(N / 20.6) (the
@@ -76,12 +78,13 @@ void run(const BenchMechanicsArgs& a) {
     const double loop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto tot = sim.totals();
     const double rate = static_cast<double>(N) * static_cast<double>(steps) / loop_s;
-    io::Table t({"N", "nx", "ny", "steps", "setup_s", "loop_s", "particle_steps_per_s", "ns_per_particle_step",
+    io::Table t({"N", "nx", "ny", "steps", "threads", "setup_s", "loop_s", "particle_steps_per_s", "ns_per_particle_step",
                  "contact_builds", "rel_energy_error"});
-    t.add_row({std::to_string(N), std::to_string(nx), std::to_string(ny), std::to_string(steps), io::format_number(setup_s, 4),
+    t.add_row({std::to_string(N), std::to_string(nx), std::to_string(ny), std::to_string(steps),
+               std::to_string(dem::threads()), io::format_number(setup_s, 4),
                io::format_number(loop_s, 5), io::format_number(rate, 5), io::format_number(1e9 / rate, 4),
                std::to_string(sim.contacts().builds), io::format_number((tot.energy() - e0) / e0, 3)});
-    a.format.notes_stream() << fmt::format("# flyer impact at {} m/s, {} bonds, dt = {:.4g} s (Courant {}), law {}, one thread\n",
+    a.format.notes_stream() << fmt::format("# flyer impact at {} m/s, {} bonds, dt = {:.4g} s (Courant {}), law {}\n",
                                            a.speed_m_s, sim.bonds().size(), sim.dt(), sp.courant, a.law);
     t.print(std::cout, a.format.format());
 }
@@ -91,8 +94,8 @@ void run(const BenchMechanicsArgs& a) {
 void add_bench_mechanics_command(CLI::App& app, CliState& /*state*/) {
     auto args = std::make_shared<BenchMechanicsArgs>();
     auto* c = bench_command(app).add_subcommand(
-        "mechanics", "DEM stepper throughput on the flyer-plate workload (particle-steps per second, one thread).\n"
-                     "Columns: N,nx,ny,steps,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,"
+        "mechanics", "DEM stepper throughput on the flyer-plate workload (particle-steps per second; --threads).\n"
+                     "Columns: N,nx,ny,steps,threads,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,"
                      "rel_energy_error");
     add_max_memory_option(*c);
     c->add_option("--n", args->n, "number of particles (5000, 25200, 250000, 1000000 match the LAMMPS deck)")
@@ -104,7 +107,11 @@ void add_bench_mechanics_command(CLI::App& app, CliState& /*state*/) {
     c->add_option("--law", args->law, "bond law: uniaxial_tabulated (default) or murnaghan_hydrostatic");
     args->material.add_to(*c);
     args->format.add_to(*c);
-    c->callback([args] { run(*args); });
+    args->threads.add_to(*c);
+    c->callback([args] {
+        args->threads.apply();
+        run(*args);
+    });
 }
 
 } // namespace shockdem::cli

@@ -21,6 +21,7 @@ struct BenchThermoArgs {
     FormatOption format;
     long calls = 2'000'000;
     int repeats = 5;
+    ThreadsOption threads;
 };
 
 template <class F>
@@ -102,7 +103,11 @@ void add_bench_thermo_command(CLI::App& app, CliState& /*state*/) {
     c->add_option("--repeats", args->repeats, "repeats; the fastest is reported (default 5)")->check(integer_in(1, 1000));
     args->material.add_to(*c);
     args->format.add_to(*c);
-    c->callback([args] { run(*args); });
+    args->threads.add_to(*c);
+    c->callback([args] {
+        args->threads.apply();
+        run(*args);
+    });
 }
 
 } // namespace shockdem::cli

@@ -13,6 +13,7 @@
 #include <charconv>
 #include <cmath>
 #include <fmt/format.h>
+#include <thread>
 #include <iostream>
 #include <memory>
 
@@ -27,7 +28,8 @@ struct ConvergeArgs {
     std::string tau = "both";
     std::string format = "human";
     std::vector<std::string> sets;
-    unsigned jobs = 0;
+    std::string jobs;  // empty: one run per hardware thread
+    ThreadsOption threads;
     bool quick = false, quiet = false, tau_given = false;
 };
 
@@ -134,7 +136,8 @@ void converge_command(const ConvergeArgs& a) {
     }
     opt.tau_scaled = a.tau != "fixed";
     opt.tau_fixed = a.tau != "scaled";
-    opt.jobs = a.jobs;
+    opt.jobs = parse_thread_count("--jobs", a.jobs);
+    a.threads.apply(opt.jobs ? opt.jobs : std::max(1u, std::thread::hardware_concurrency()));
     if (a.quick) opt.overrides = run::quick_plate_overrides();
     opt.overrides.insert(opt.overrides.end(), a.sets.begin(), a.sets.end());
     const io::TableFormat format = io::parse_table_format(a.format);
@@ -246,7 +249,8 @@ void add_converge_command(CLI::App& app, CliState& state) {
     c->add_option("--set", a->sets, "override a deck key for every run (repeatable, one key=value each)")
         ->allow_extra_args(false);
     add_max_memory_option(*c);
-    c->add_option("--jobs", a->jobs, "runs in parallel (default: the number of hardware threads)")->check(CLI::Range(1u, 1024u));
+    c->add_option("--jobs", a->jobs, "runs in parallel (default: the number of hardware threads)");
+    a->threads.add_to(*c);
     c->add_flag("--quick", a->quick, "CI sizes: 1500 + 2500 um plates, end_time 0.45 us, snapshots every 25 ns");
     c->add_flag("--quiet", a->quiet, "no progress lines on stderr");
     c->callback([a, tau, &state] {

@@ -43,6 +43,7 @@ struct HugoniotArgs {
     bool quiet = false;
     std::string out;   // --out: hugoniot.csv + hugoniot.h5
     std::string jobs;  // --jobs: parsed by parse_jobs (empty: one per hardware thread)
+    ThreadsOption threads;
     bool plot = false;
 };
 
@@ -72,16 +73,10 @@ std::vector<double> parse_speed_list(const std::string& text) {
     return out;
 }
 
-// --jobs: a positive integer (CLI11 would accept "2.5" or "-1" as an int conversion failure with a generic
-// message; parsing here names the option and the rule).
+// --jobs: empty means one per hardware thread.
 unsigned parse_jobs(const std::string& text) {
-    if (text.empty()) return std::max(1u, std::thread::hardware_concurrency());
-    long long v = 0;
-    const auto* end = text.data() + text.size();
-    const auto r = std::from_chars(text.data(), end, v);
-    if (r.ec != std::errc() || r.ptr != end || v < 1 || v > 1024)
-        throw InputError(fmt::format("--jobs: '{}' is not a number of threads (a whole number from 1 to 1024)", text));
-    return static_cast<unsigned>(v);
+    const unsigned n = parse_thread_count("--jobs", text);
+    return n > 0 ? n : std::max(1u, std::thread::hardware_concurrency());
 }
 
 struct SpeedResult {
@@ -209,6 +204,7 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
     const auto speeds = parse_speed_list(a.speeds);
     const io::TableFormat format = io::parse_table_format(a.format);
     const unsigned jobs = std::min<unsigned>(parse_jobs(a.jobs), static_cast<unsigned>(speeds.size()));
+    a.threads.apply(jobs);
     if (a.plot && a.out.empty()) throw InputError("--plot needs --out <dir> (the figures are drawn from its files)");
     // Decks are read here, before any run: a bad --set fails at once, and the workers share no parser state.
     std::vector<io::Deck> decks;
@@ -283,6 +279,7 @@ void add_hugoniot_command(CLI::App& app, CliState& state) {
     c->add_option("--out", a->out, "directory for hugoniot.csv and hugoniot.h5 (table + every snapshot's profiles)");
     add_max_memory_option(*c);
     c->add_option("--jobs", a->jobs, "speeds run in parallel threads (default: one per hardware thread)");
+    a->threads.add_to(*c);
     c->add_flag("--plot", a->plot, "with --out: draw the Hugoniot (Fig. 4-like) and wave-profile PNGs there "
                                    "(needs python3-matplotlib)");
     c->callback([a, &state] {

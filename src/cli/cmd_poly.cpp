@@ -19,7 +19,9 @@ struct PolyArgs {
     std::string deck, out, orders;
     std::vector<std::string> sets;
     double speed = -1.0;
-    unsigned seeds = 1, jobs = 1;
+    unsigned seeds = 1;
+    std::string jobs;  // empty: 1
+    ThreadsOption threads;
     bool quick = false, no_png = false;
 };
 
@@ -182,7 +184,8 @@ void write_summary(const std::filesystem::path& out, const run::PolyStudy& st, c
 
 void poly_command(const PolyArgs& a, const std::string& command_line) {
     if (a.seeds < 1) throw InputError("--seeds: must be at least 1");
-    if (a.jobs < 1) throw InputError("--jobs: must be at least 1");
+    const unsigned jobs = std::max(1u, parse_thread_count("--jobs", a.jobs));
+    a.threads.apply(jobs);
     if (a.speed != -1.0 && !(a.speed >= 0.0 && a.speed <= 10000.0))
         throw InputError(fmt::format("--speed: {} m/s must be in [0, 10000]", a.speed));
     if (!a.no_png && !python_has_matplotlib())
@@ -194,7 +197,7 @@ void poly_command(const PolyArgs& a, const std::string& command_line) {
     o.speed_m_s = a.speed;
     o.seeds = a.seeds;
     o.orders = parse_orders(a.orders);
-    o.jobs = a.jobs;
+    o.jobs = jobs;
     o.quick = a.quick;
     const run::PolyStudy st = run::run_poly_study(a.deck, o);
     const std::filesystem::path out(a.out);
@@ -227,6 +230,7 @@ void add_poly_command(CLI::App& app, CliState& state) {
     c->add_option("--seeds", a->seeds, "number of grain seeds: the deck's seed, +1, ... (default 1)");
     c->add_option("--orders", a->orders, "kinetics orders to run, e.g. 1,2 (default: the deck's)");
     c->add_option("--jobs", a->jobs, "runs in parallel threads (default 1)");
+    a->threads.add_to(*c);
     c->add_option("--out", a->out, "output directory")->required();
     c->add_option("--set", a->sets, "override a deck key before validation (repeatable)")->allow_extra_args(false);
     c->add_flag("--quick", a->quick, "CI size: 810 um x 135 um to 0.12 us (grain size kept)");

@@ -20,9 +20,11 @@ struct RunArgs {
     std::vector<std::string> sets;
     std::string restart;
     bool quiet = false;
+    ThreadsOption threads;
 };
 
 void run_command(const RunArgs& a) {
+    a.threads.apply();
     const io::Deck deck = io::load_deck(a.deck, a.sets);
     run::RunOptions opt;
     opt.out_dir = a.out.empty() ? std::filesystem::path("out") / std::filesystem::path(a.deck).stem() : std::filesystem::path(a.out);
@@ -74,6 +76,7 @@ void add_run_command(CLI::App& app, CliState& state) {
     c->add_option("--restart", a->restart, "continue from this checkpoint (checkpoint.h5 of an earlier run of the deck)");
     c->add_flag("--quiet", a->quiet, "no progress line on stderr");
     add_max_memory_option(*c);
+    a->threads.add_to(*c);
     c->callback([a, &state] {
         run_command(*a);
         state.exit_code = 0;

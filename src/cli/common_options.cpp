@@ -2,6 +2,7 @@
 
 #include "cli/subprocess.hpp"
 #include "core/error.hpp"
+#include "dem/threads.hpp"
 #include "run/memory_estimate.hpp"
 
 #include <charconv>
@@ -73,6 +74,27 @@ void add_max_memory_option(CLI::App& cmd) {
         [](const std::string& v) { run::set_memory_limit(run::parse_memory_size("--max-memory", v)); },
         "memory the run may use, e.g. 8GiB (default: the machine's available memory); a deck whose estimate exceeds "
         "it stops before allocating (exit 2)");
+}
+
+unsigned parse_thread_count(const std::string& option, const std::string& text) {
+    if (text.empty()) return 0;
+    long long v = 0;
+    const auto* end = text.data() + text.size();
+    const auto r = std::from_chars(text.data(), end, v);
+    if (r.ec != std::errc() || r.ptr != end || v < 1 || v > 1024)
+        throw InputError(fmt::format("{}: '{}' is not a number of threads (a whole number from 1 to 1024)", option, text));
+    return static_cast<unsigned>(v);
+}
+
+void ThreadsOption::add_to(CLI::App& cmd) {
+    cmd.add_option("--threads", text, "threads per run (default: all cores, divided among --jobs runs); results do not "
+                                      "depend on it");
+}
+
+unsigned ThreadsOption::apply(unsigned jobs) const {
+    const int n = dem::default_threads(static_cast<int>(parse_thread_count("--threads", text)), static_cast<int>(jobs));
+    dem::set_threads(n);
+    return static_cast<unsigned>(n);
 }
 
 std::vector<std::string> split_fields(const std::string& text, char sep) {

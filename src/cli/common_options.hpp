@@ -48,6 +48,21 @@ CLI::Validator integer_in(long long lo, long long hi);
 // the memory estimate is checked against (default: the machine's available memory); run/memory_estimate.hpp.
 void add_max_memory_option(CLI::App& cmd);
 
+// --jobs and --threads: a whole number from 1 to 1024, else InputError "<option>: '<text>' is not a number of
+// threads (a whole number from 1 to 1024)" (exit 2; CLI11's own integer conversion would take "2.5" or "-1"
+// with a generic message). Empty text: 0, the caller's default.
+unsigned parse_thread_count(const std::string& option, const std::string& text);
+
+// --threads on the commands that run simulations (run, hugoniot, converge, poly, bench ...): OpenMP threads per
+// run. Results do not depend on it (docs/performance.md).
+struct ThreadsOption {
+    std::string text;  // empty: all cores, shared among the command's concurrent runs
+    void add_to(CLI::App& cmd);
+    // Parses the value and sets it for this process (dem::set_threads); without --threads each of `jobs`
+    // concurrent runs gets max(1, cores / jobs). Returns the threads per run.
+    unsigned apply(unsigned jobs = 1) const;
+};
+
 // Command-line number lists ("200,400", "100:600:100"): the fields of `text` between `sep`, and one field as a
 // finite number, else InputError "<option>: '<text>' is not a number<unit_note>".
 std::vector<std::string> split_fields(const std::string& text, char sep);

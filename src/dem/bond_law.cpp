@@ -127,29 +127,27 @@ void ForceTable::build(double q_min, double q_max, const std::vector<double>& ps
     n_ = static_cast<double>(n);
     const double dq = (q_max - q_min) / n_;
     inv_dq_ = 1.0 / dq;
-    c_.resize(4 * n);
+    c_.assign(4 * (n + 2), 0.0);
     for (std::size_t k = 0; k < n; ++k) {
         // S(b) = y0 + b (y1 - y0) + H [m0 (-2b + 3b^2 - b^3) + m1 (b^3 - b)], H = dq^2 / 6: Horner coefficients.
         // y and m from the spline's value and second derivative (exact for a cubic: m from two evaluations).
-        const double qk = q_min + dq * static_cast<double>(k);
         const double y0 = psi[k], y1 = psi[k + 1];
         const double m0 = spline.second_derivative_at_node(k), m1 = spline.second_derivative_at_node(k + 1);
         const double H = dq * dq / 6.0;
-        (void)qk;
-        c_[4 * k + 0] = y0;
-        c_[4 * k + 1] = (y1 - y0) + H * (-2.0 * m0 - m1);
-        c_[4 * k + 2] = 3.0 * H * m0;
-        c_[4 * k + 3] = H * (m1 - m0);
+        double* c = &c_[4 * (k + 1)];
+        c[0] = y0;
+        c[1] = (y1 - y0) + H * (-2.0 * m0 - m1);
+        c[2] = 3.0 * H * m0;
+        c[3] = H * (m1 - m0);
     }
-    const BondValue lo = spline.eval(q_min), hi = spline.eval(q_max);
-    lo_value_ = lo.phi;
-    lo_slope_ = spline.eval(q_min).dphi_ds;
-    hi_value_ = hi.phi;
-    hi_slope_ = spline.eval(q_max - 1e-12 * (q_max - q_min)).dphi_ds;
-}
-
-double ForceTable::extrapolate(double q) const {
-    return q < q_min_ ? lo_value_ + lo_slope_ * (q - q_min_) : hi_value_ + hi_slope_ * (q - q_max_);
+    // The linear continuations with the end slopes (per unit q), in the local coordinate b of their rows:
+    // below, b = t + 1 measured from q_min - dq; above, b = t - n measured from q_max.
+    const double lo_value = spline.eval(q_min).phi, lo_slope = spline.eval(q_min).dphi_ds;
+    const double hi_value = spline.eval(q_max).phi, hi_slope = spline.eval(q_max - 1e-12 * (q_max - q_min)).dphi_ds;
+    c_[0] = lo_value - lo_slope * dq;
+    c_[1] = lo_slope * dq;
+    c_[4 * (n + 1) + 0] = hi_value;
+    c_[4 * (n + 1) + 1] = hi_slope * dq;
 }
 
 // ---------------------------------------------------------------- Option A

@@ -39,6 +39,7 @@
 //    (ForceTable), which avoids the square root and the division by l per pair.
 #include "thermo/murnaghan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -156,6 +157,10 @@ private:
 // F / l = h psi(l^2 / l0^2) with no square root or per-pair division by l (spec-free optimisation; same physics).
 // A GSL natural cubic spline on a uniform grid in q, stored as per-interval polynomial coefficients in the
 // local coordinate (Horner form); continued linearly outside the grid. Agrees with phi(s)/s to ~1e-10.
+// Layout for the lookup: n + 2 intervals of 4 coefficients, the first and the last being the linear
+// continuations below q_min and above q_max (c2 = c3 = 0), so psi() is one clamped index, one 32-byte load and
+// Horner with no branch: the pair pass compiles to straight-line code the vectoriser can take, and an
+// extrapolated q costs the same as a tabulated one. NaN maps to the low interval and stays NaN.
 class ForceTable {
 public:
     ForceTable() = default;
@@ -163,19 +168,19 @@ public:
     ForceTable(double q_min, double q_max, std::size_t intervals, Phi&& phi_of_s);
     double psi(double q) const {
         const double t = (q - q_min_) * inv_dq_;
-        if (!(t >= 0.0 && t < n_)) return extrapolate(q);
-        const std::size_t k = static_cast<std::size_t>(t);
+        // Interval k of the grid is coefficient row k + 1; t < 0 takes row 0, t >= n row n + 1. std::max(-1, t)
+        // turns NaN into -1 (a valid row), so no input reads outside the table.
+        const double tc = std::min(n_, std::max(-1.0, t));
+        const long k = tc < 0.0 ? -1L : static_cast<long>(tc);
         const double b = t - static_cast<double>(k);
-        const double* c = &c_[4 * k];
+        const double* c = &c_[4 * static_cast<std::size_t>(k + 1)];
         return c[0] + b * (c[1] + b * (c[2] + b * c[3]));
     }
     std::size_t bytes() const { return sizeof(double) * c_.size(); }
 
 private:
     void build(double q_min, double q_max, const std::vector<double>& psi);
-    double extrapolate(double q) const;
     double q_min_ = 0, q_max_ = 0, inv_dq_ = 0, n_ = 0;
-    double lo_value_ = 0, lo_slope_ = 0, hi_value_ = 0, hi_slope_ = 0;  // per unit q
     std::vector<double> c_;
 };
 
@@ -284,6 +289,7 @@ public:
     double calibration_angle_deg() const { return angle_deg_; }
     BondLawKind kind() const { return BondLawKind::UniaxialTabulated; }
     const CubicTable& parent_table() const { return parent_; }
+    const ForceTable& parent_force() const { return parent_force_; }  // psi(q, 0): the force pass's unmixed case
     std::size_t lambda_intervals() const { return n_lam_; }
     std::size_t mixture_stack_bytes() const;
 

@@ -2,6 +2,8 @@
 
 #include "core/error.hpp"
 #include "dem/cell_list.hpp"
+#include "dem/block_sum.hpp"
+#include "dem/force_pass.hpp"
 #include "dem/pair_kernel.hpp"
 
 #include <fmt/format.h>
@@ -24,97 +26,44 @@ struct VirialSums {
     double energy = 0.0;
 };
 
-// The neighbour/force loop, written once. Pairs are stored sorted by i with CSR offsets (start[i] ..
-// start[i+1] are i's pairs), so i's position, velocity and force stay in registers over its pairs and only j is
-// scattered. Template flags choose, at compile time, contacts (compression only) vs bonds, damping on/off,
-// lambda mixing on/off and the diagnostics pass (virial + energy, forces not written). Bonds read their stored
-// damping coefficient; contacts compute it from the same formula.
-// Heat: the conduction sub-model (heat_conduction.hpp), from the temperatures into heat_power.
-template <bool CompressionOnly, bool Damped, bool Mixed, bool Diag, class Law, bool Heat = false>
-void pair_loop(const Law& law, const std::uint32_t* start, const std::uint32_t* Jn, const double* damping,
-               double contact_damping_factor, double h, const Box& box, Particles& p, VirialSums* diag,
-               double uniform_radius = 0.0, FourierConduction conduction = {}) {
-    // uniform_radius > 0: every element has this radius, so l0 and 1/l0^2 are constants (no load, no division).
-    const bool uniform = uniform_radius > 0.0;
-    const double l0_u = 2.0 * uniform_radius, inv_l0sq_u = uniform ? 1.0 / (l0_u * l0_u) : 0.0;
+// The diagnostics pass over one pair list (totals(), element_diagnostics(); not the force path, which is
+// force_pass.hpp): per-element virial sums and the potential energy. Serial: it runs at output times only, and a
+// serial pass gives one summation order for any thread count. Pairs are sorted by i with CSR offsets (start[i] ..
+// start[i+1] are i's pairs). Contacts (CompressionOnly) count while they touch; bonds read their stored damping
+// coefficient, contacts compute it from the same formula.
+template <bool CompressionOnly, bool Damped, class Law>
+void diag_loop(const Law& law, const std::uint32_t* start, const std::uint32_t* Jn, const double* damping,
+               double contact_damping_factor, double h, const Box& box, const Particles& p, VirialSums* diag) {
     const std::size_t n = p.size();
-    const double* x = p.x.data();
-    const double* y = p.y.data();
-    const double* vx = p.vx.data();
-    const double* vy = p.vy.data();
-    const double* rad = p.radius.data();
-    const double* lam = p.lambda.data();
-    const double* m = p.mass.data();
-    double* fx = p.fx.data();
-    double* fy = p.fy.data();
-    double* pw = p.dissipated_power.data();
-    const double* T = p.temperature.data();
-    double* hq = p.heat_power.data();
-    const bool per = box.periodic_y;
-    const double L = box.Ly(), halfL = 0.5 * L;
     for (std::size_t i = 0; i < n; ++i) {
-        const std::uint32_t b0 = start[i], b1 = start[i + 1];
-        if (b0 == b1) continue;
-        const double xi = x[i], yi = y[i], vxi = vx[i], vyi = vy[i], ri = rad[i];
-        const double lami = Mixed ? lam[i] : 0.0;
-        const double Ti = Heat ? T[i] : 0.0;
-        double fxi = 0.0, fyi = 0.0, pwi = 0.0, hqi = 0.0;
-        for (std::uint32_t b = b0; b < b1; ++b) {
+        for (std::uint32_t b = start[i]; b < start[i + 1]; ++b) {
             const std::uint32_t j = Jn[b];
-            const double dx = x[j] - xi;
-            double dy = y[j] - yi;
-            if (per) {
-                if (dy > halfL) dy -= L;
-                else if (dy < -halfL) dy += L;
-            }
-            const double l0 = uniform ? l0_u : ri + rad[j];
-            const double lm = Mixed ? 0.5 * (lami + lam[j]) : 0.0;
+            const double dx = p.x[j] - p.x[i];
+            const double dy = box.min_image_dy(p.y[j] - p.y[i]);
             double c = 0.0;
             if constexpr (Damped) {
                 if constexpr (CompressionOnly) {
-                    c = contact_damping_factor * std::sqrt(m[i] * m[j] / (m[i] + m[j]));
+                    c = contact_damping_factor * std::sqrt(p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]));
                 } else {
                     c = damping[b];
                 }
             }
-            const auto r = pair_interaction<CompressionOnly, Damped, Diag>(law, h, dx, dy, vx[j] - vxi, vy[j] - vyi, l0,
-                                                                            lm, c, inv_l0sq_u);
+            const auto r = pair_interaction<CompressionOnly, Damped, true>(law, h, dx, dy, p.vx[j] - p.vx[i],
+                                                                          p.vy[j] - p.vy[i], p.radius[i] + p.radius[j],
+                                                                          0.5 * (p.lambda[i] + p.lambda[j]), c);
             if constexpr (CompressionOnly) {
                 if (!r.active) continue;
             }
-            if constexpr (Diag) {
-                // 1/2 F l n n for each element of the pair
-                const double wxx = 0.5 * r.f_over_r * dx * dx, wyy = 0.5 * r.f_over_r * dy * dy,
-                             wxy = 0.5 * r.f_over_r * dx * dy;
-                (*diag->wxx)[i] += wxx;
-                (*diag->wxx)[j] += wxx;
-                (*diag->wyy)[i] += wyy;
-                (*diag->wyy)[j] += wyy;
-                (*diag->wxy)[i] += wxy;
-                (*diag->wxy)[j] += wxy;
-                diag->energy += r.energy;
-            } else {
-                const double gx = r.f_over_r * dx, gy = r.f_over_r * dy;
-                fx[j] += gx;
-                fy[j] += gy;
-                fxi -= gx;
-                fyi -= gy;
-                if constexpr (Damped) {
-                    pwi += 0.5 * r.power;
-                    pw[j] += 0.5 * r.power;
-                }
-                if constexpr (Heat) {
-                    const double q = conduction.heat_flow(Ti, T[j]);
-                    hqi += q;
-                    hq[j] -= q;
-                }
-            }
-        }
-        if constexpr (!Diag) {
-            fx[i] += fxi;
-            fy[i] += fyi;
-            if constexpr (Damped) pw[i] += pwi;
-            if constexpr (Heat) hq[i] += hqi;
+            // 1/2 F l n n for each element of the pair
+            const double wxx = 0.5 * r.f_over_r * dx * dx, wyy = 0.5 * r.f_over_r * dy * dy,
+                         wxy = 0.5 * r.f_over_r * dx * dy;
+            (*diag->wxx)[i] += wxx;
+            (*diag->wxx)[j] += wxx;
+            (*diag->wyy)[i] += wyy;
+            (*diag->wyy)[j] += wyy;
+            (*diag->wxy)[i] += wxy;
+            (*diag->wxy)[j] += wxy;
+            diag->energy += r.energy;
         }
     }
 }
@@ -235,11 +184,13 @@ void Simulation::derive_caches() {
         partner_[fill[bonds_.j[b]]++] = bonds_.i[b];
     }
     csr(bonds_.i, n, bond_start_);
+    bond_second_.build(bonds_.j, n);
     uniform_radius_ = 0.0;
     if (model_ == nullptr && n > 0 &&
         std::all_of(p_.radius.begin(), p_.radius.end(), [&](double r) { return r == p_.radius[0]; }))
         uniform_radius_ = p_.radius[0];  // a model may change radii: then always the general path
     csr(contacts_.i, n, contact_start_);
+    contact_second_.build(contacts_.j, n);
     mixed_ = material_.product.has_value() &&
              (model_ != nullptr || std::any_of(p_.lambda.begin(), p_.lambda.end(), [](double l) { return l != 0.0; }));
     // Model work is counted from the values the pair energies hold now (after construction, a restore or an
@@ -333,20 +284,47 @@ void Simulation::rebuild_contacts() {
         for (double r : p_.radius) rmax = std::max(rmax, r);
         range = std::max(skin, std::min(range, 0.5 * box_.Ly() - 2.0 * rmax));
     }
+    // Each element's neighbours are searched on their own (CellGrid), in fixed blocks of elements, each block
+    // collecting its candidate pairs (i < j) in search order; the blocks are joined in order, so the list is the
+    // same as a serial search's for any thread count. gap[i] is written only by i's block: the pair's gap is
+    // evaluated in one canonical form (from the lower index), so both ends see the same value.
     std::vector<double> gap(n, range);  // smallest gap to a non-candidate, non-bonded element
-    for_each_close_pair(p_, box_, range, [&](std::uint32_t i, std::uint32_t j, double dx, double dy) {
-        for (std::uint32_t q = partner_start_[i]; q < partner_start_[i + 1]; ++q)
-            if (partner_[q] == j) return;
-        const double g = std::sqrt(dx * dx + dy * dy) - p_.radius[i] - p_.radius[j];
-        if (g < skin) {
-            contacts_.i.push_back(i);
-            contacts_.j.push_back(j);
-        } else {
-            gap[i] = std::min(gap[i], g);
-            gap[j] = std::min(gap[j], g);
-        }
-    });
     contacts_.reach.resize(n);
+    if (n >= 2) {
+        const CellGrid grid(p_, box_, range);
+        const std::size_t nblocks = (n + kBlock - 1) / kBlock;
+        std::vector<std::vector<std::uint32_t>> found(nblocks);  // (i, j) interleaved, per block
+        const long nbl = static_cast<long>(nblocks);
+        const double* r = p_.radius.data();
+#pragma omp parallel for schedule(static) if (nblocks > 1)
+        for (long blk = 0; blk < nbl; ++blk) {
+            std::vector<std::uint32_t>& out = found[static_cast<std::size_t>(blk)];
+            const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
+            for (std::size_t i = lo; i < hi; ++i) {
+                double gi = range;
+                grid.for_each_neighbour(i, [&](std::uint32_t j, double dx, double dy) {
+                    for (std::uint32_t q = partner_start_[i]; q < partner_start_[i + 1]; ++q)
+                        if (partner_[q] == j) return;
+                    const std::size_t a = std::min<std::size_t>(i, j), b = std::max<std::size_t>(i, j);
+                    const double g = std::sqrt(dx * dx + dy * dy) - r[a] - r[b];
+                    if (g < skin) {
+                        if (j > i) {
+                            out.push_back(static_cast<std::uint32_t>(i));
+                            out.push_back(j);
+                        }
+                    } else {
+                        gi = std::min(gi, g);
+                    }
+                });
+                gap[i] = gi;
+            }
+        }
+        for (const auto& f : found)
+            for (std::size_t k = 0; k < f.size(); k += 2) {
+                contacts_.i.push_back(f[k]);
+                contacts_.j.push_back(f[k + 1]);
+            }
+    }
     for (std::size_t i = 0; i < n; ++i) contacts_.reach[i] = 0.5 * gap[i];
     if (params_.wall.kind == WallKind::Mirror) {
         for (std::size_t i = 0; i < n; ++i) {
@@ -357,6 +335,7 @@ void Simulation::rebuild_contacts() {
     }
     contacts_.min_reach = *std::min_element(contacts_.reach.begin(), contacts_.reach.end());
     csr(contacts_.i, n, contact_start_);
+    contact_second_.build(contacts_.j, n);
     contacts_.radius_ref = p_.radius;
     contacts_.x_ref = p_.x;
     contacts_.y_ref = p_.y;
@@ -369,32 +348,40 @@ void Simulation::rebuild_contacts() {
 bool Simulation::contacts_stale() {
     if (!std::isfinite(contacts_.travel)) return true;  // forced (a bond broke)
     const std::size_t n = p_.size();
+    const long nl = static_cast<long>(n);
+    const bool par = n >= 4096;
+    // Every reduction here is a max / min / or: exact, so the same for any thread count.
+    const double* rad = p_.radius.data();
+    const double* rr = contacts_.radius_ref.data();
     double growth = 0.0;
     if (model_) {
-        for (std::size_t i = 0; i < n; ++i) growth = std::max(growth, p_.radius[i] - contacts_.radius_ref[i]);
+#pragma omp parallel for schedule(static) reduction(max : growth) if (par)
+        for (long i = 0; i < nl; ++i) growth = std::max(growth, rad[i] - rr[i]);
     }
     // Gate: since the last check no element moved more than `travel`, so nothing can have reached its margin
     // while travel + growth stays below the smallest slack left at that check.
     if (contacts_.travel + growth < contacts_.slack) return false;
     const double cx = contacts_.shift_x, cy = contacts_.shift_y;
     // Exact per-element check; also the displacements' bounding box for the next shift.
-    bool stale = false;
-    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+    const bool grows = model_ != nullptr;
     const double* x = p_.x.data();
     const double* y = p_.y.data();
     const double* xr = contacts_.x_ref.data();
     const double* yr = contacts_.y_ref.data();
     const double* reach = contacts_.reach.data();
-    const double* rr = contacts_.radius_ref.data();
-    for (std::size_t i = 0; i < n; ++i) {
-        const double Dx = x[i] - xr[i], Dy = box_.min_image_dy(y[i] - yr[i]);
+    const Box box = box_;
+    int stale = 0;
+    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+#pragma omp parallel for schedule(static) reduction(max : hi_x, hi_y, stale) reduction(min : lo_x, lo_y) if (par)
+    for (long i = 0; i < nl; ++i) {
+        const double Dx = x[i] - xr[i], Dy = box.min_image_dy(y[i] - yr[i]);
         lo_x = std::min(lo_x, Dx);
         hi_x = std::max(hi_x, Dx);
         lo_y = std::min(lo_y, Dy);
         hi_y = std::max(hi_y, Dy);
         const double ex = Dx - cx, ey = Dy - cy;
-        const double g = model_ ? std::max(0.0, p_.radius[i] - rr[i]) : 0.0;
-        stale = stale || std::sqrt(ex * ex + ey * ey) + g >= reach[i];
+        const double g = grows ? std::max(0.0, rad[i] - rr[i]) : 0.0;
+        stale = std::max(stale, static_cast<int>(std::sqrt(ex * ex + ey * ey) + g >= reach[i]));
     }
     if (stale) return true;
     // Still valid: move the shift to the centre of the displacements and record the slack left with it.
@@ -402,10 +389,12 @@ bool Simulation::contacts_stale() {
         contacts_.shift_x = 0.5 * (lo_x + hi_x);
         contacts_.shift_y = 0.5 * (lo_y + hi_y);
     }
+    const double sx = contacts_.shift_x, sy = contacts_.shift_y;
     double slack = 1e300;
-    for (std::size_t i = 0; i < n; ++i) {
-        const double ex = x[i] - xr[i] - contacts_.shift_x, ey = box_.min_image_dy(y[i] - yr[i]) - contacts_.shift_y;
-        const double g = model_ ? std::max(0.0, p_.radius[i] - rr[i]) : 0.0;
+#pragma omp parallel for schedule(static) reduction(min : slack) if (par)
+    for (long i = 0; i < nl; ++i) {
+        const double ex = x[i] - xr[i] - sx, ey = box.min_image_dy(y[i] - yr[i]) - sy;
+        const double g = grows ? std::max(0.0, rad[i] - rr[i]) : 0.0;
         slack = std::min(slack, reach[i] - std::sqrt(ex * ex + ey * ey) - g);
     }
     contacts_.slack = slack;
@@ -413,38 +402,67 @@ bool Simulation::contacts_stale() {
     return false;
 }
 
-void Simulation::compute_forces(bool zero) {
-    if (zero) {
-        std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
-        std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
-    }
+void Simulation::compute_forces() {
+    const std::size_t n = p_.size(), nb = bonds_.size(), nc = contacts_.size();
     const bool damped = params_.damping_fraction > 0.0;
     const bool heat = conduction_.enabled();
-    if (damped) std::fill(p_.dissipated_power.begin(), p_.dissipated_power.end(), 0.0);
-    if (heat) std::fill(p_.heat_power.begin(), p_.heat_power.end(), 0.0);
+    bond_g_.resize(2 * nb);
+    contact_g_.resize(2 * nc);
+    bond_pw_.resize(damped ? nb : 0);
+    contact_pw_.resize(damped ? nc : 0);
+    bond_hq_.resize(heat ? nb : 0);
+    contact_hq_.resize(heat ? nc : 0);
     // Contacts and the wall: c = fraction * 2 sqrt(k0 m_ij) = factor * sqrt(m_ij).
     const double cfac = params_.damping_fraction * 2.0 * std::sqrt(k0_);
     const double h = thickness_;
-    // Each runtime switch picks a compile-time instantiation of the loops.
+    const detail::PairPassState st{p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), p_.radius.data(),
+                                   p_.lambda.data(), p_.mass.data(), p_.temperature.data(),
+                                   box_.periodic_y ? box_.Ly() : 0.0,
+                                   box_.periodic_y ? 0.5 * box_.Ly() : std::numeric_limits<double>::infinity(), h};
+    const detail::PairSet bset{bond_start_.data(), &bond_second_, {bond_g_.data(), bond_pw_.data(), bond_hq_.data()}, nb};
+    const detail::PairSet cset{contact_start_.data(), &contact_second_,
+                               {contact_g_.data(), contact_pw_.data(), contact_hq_.data()}, nc};
+    const detail::GatherOut gout{p_.fx.data(), p_.fy.data(), p_.dissipated_power.data(), p_.heat_power.data()};
+    const double l0_u = 2.0 * uniform_radius_, inv_l0sq_u = uniform_radius_ > 0.0 ? 1.0 / (l0_u * l0_u) : 0.0;
+    const double G = conduction_.conductance_W_K;
+    const double* lam = p_.lambda.data();
+    // Threads pay off above a few thousand pairs; below, one thread runs the same passes (same result).
+    const bool par = nb + nc + n >= 4096;
+    // Each runtime switch picks a compile-time instantiation of the passes; the law is resolved here, once, into
+    // the psi functor the pair pass inlines (the default law's unmixed case is one ForceTable lookup).
     const auto tag = [](bool on, auto&& f) { on ? f(std::true_type{}) : f(std::false_type{}); };
+    const auto run = [&](const auto& psi, auto damped_tag, auto heat_tag) {
+        constexpr bool D = decltype(damped_tag)::value, H = decltype(heat_tag)::value;
+#pragma omp parallel if (par)
+        {
+            detail::pair_pass<false, D, H>(nb, bonds_.i.data(), bonds_.j.data(), bonds_.damping.data(), cfac, l0_u,
+                                           inv_l0sq_u, G, psi, st, bset.r);
+            detail::pair_pass<true, D, H>(nc, contacts_.i.data(), contacts_.j.data(), nullptr, cfac, 0.0, 0.0, G, psi,
+                                          st, cset.r);
+            detail::gather<D, H>(n, bset, cset, gout);
+        }
+    };
     std::visit(
         [&](const auto& law) {
-            using LawT = std::decay_t<decltype(law)>;
             tag(damped, [&](auto damped_tag) {
-                tag(mixed_, [&](auto mixed_tag) {
-                    tag(heat, [&](auto heat_tag) {
-                        constexpr bool D = decltype(damped_tag)::value, M = decltype(mixed_tag)::value,
-                                       H = decltype(heat_tag)::value;
-                        pair_loop<false, D, M, false, LawT, H>(law, bond_start_.data(), bonds_.j.data(),
-                                                               bonds_.damping.data(), cfac, h, box_, p_, nullptr,
-                                                               uniform_radius_, conduction_);
-                        pair_loop<true, D, M, false, LawT, H>(law, contact_start_.data(), contacts_.j.data(), nullptr,
-                                                              cfac, h, box_, p_, nullptr, 0.0, conduction_);
-                        if (params_.wall.kind == WallKind::Mirror)
-                            wall_loop<D, false>(law, contacts_.wall, params_.wall.x, h, cfac, p_, nullptr);
-                    });
+                tag(heat, [&](auto heat_tag) {
+                    using LawT = std::decay_t<decltype(law)>;
+                    if (mixed_) {
+                        run([&](double q, std::uint32_t i, std::uint32_t j) { return law.psi(q, 0.5 * (lam[i] + lam[j])); },
+                            damped_tag, heat_tag);
+                    } else if constexpr (std::is_same_v<LawT, UniaxialTabulatedBond>) {
+                        const ForceTable& t = law.parent_force();
+                        run([&t](double q, std::uint32_t, std::uint32_t) { return t.psi(q); }, damped_tag, heat_tag);
+                    } else {
+                        run([&](double q, std::uint32_t, std::uint32_t) { return law.psi(q, 0.0); }, damped_tag, heat_tag);
+                    }
                 });
             });
+            if (params_.wall.kind == WallKind::Mirror) {
+                // After the gather: one entry per element, so its force adds to the gathered sum in a fixed order.
+                if (damped) wall_loop<true, false>(law, contacts_.wall, params_.wall.x, h, cfac, p_, nullptr);
+                else wall_loop<false, false>(law, contacts_.wall, params_.wall.x, h, cfac, p_, nullptr);
+            }
         },
         law_);
 }
@@ -555,19 +573,24 @@ void Simulation::advance(std::int64_t n_steps) {
     const double ylo = box_.y_lo, yhi = box_.y_hi, L = box_.Ly();
     const bool damped = params_.damping_fraction > 0.0;
     const bool piston = params_.piston.enabled;
+    const long nl = static_cast<long>(n);
+    const bool par = n >= 4096;  // below, thread start-up costs more than the loop (same result either way)
     auto piston_power = [&]() {  // power the piston delivers against the current forces: -sum f . v_p
-        double s = 0.0;
-        for (std::size_t i = 0; i < n; ++i)
-            if (p_.body[i] == params_.piston.body) s -= fx[i] * params_.piston.vx + fy[i] * params_.piston.vy;
-        return s;
+        const std::int32_t pb = params_.piston.body;
+        const double pvx = params_.piston.vx, pvy = params_.piston.vy;
+        return -block_sum(n, [&](std::size_t i) { return p_.body[i] == pb ? fx[i] * pvx + fy[i] * pvy : 0.0; });
     };
     for (std::int64_t k = 0; k < n_steps; ++k) {
         // 1 + 2: half kick with f(t), drift, and (after the first step of this call) the previous step's closing
         // half kick fused in front of it. Written as (v + hdt a) + hdt a, exactly what separate loops compute,
-        // so a run split at any step boundary is bit-identical to an unsplit one. Forces are zeroed on the way.
+        // so a run split at any step boundary is bit-identical to an unsplit one. The y wrap is two selects
+        // (positions move much less than Ly per step). The largest speed is a max reduction: exact, so the same
+        // for any thread count.
         const bool fused = k > 0;
         double vmax2 = 0.0;
-        for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static) reduction(max : vmax2) if (par)
+        for (long il = 0; il < nl; ++il) {
+            const std::size_t i = static_cast<std::size_t>(il);
             const double ax = fx[i] * im[i], ay = fy[i] * im[i];
             double ux = vx[i], uy = vy[i];
             if (fused) {
@@ -578,24 +601,26 @@ void Simulation::advance(std::int64_t n_steps) {
             uy = uy + hdt * ay;
             vx[i] = ux;
             vy[i] = uy;
-            fx[i] = 0.0;
-            fy[i] = 0.0;
             vmax2 = std::max(vmax2, ux * ux + uy * uy);
             x[i] += dt * ux;
             double yy = y[i] + dt * uy;
             if (per) {
-                if (yy >= yhi) yy -= L;
-                else if (yy < ylo) yy += L;
+                yy -= yy >= yhi ? L : 0.0;
+                yy += yy < ylo ? L : 0.0;
             }
             y[i] = yy;
         }
         if (params_.wall.kind == WallKind::Reflecting) {
             const double xw = params_.wall.x;
-            for (std::size_t i = 0; i < n; ++i)
-                if (x[i] - p_.radius[i] < xw && vx[i] < 0.0) {
-                    x[i] = 2.0 * (xw + p_.radius[i]) - x[i];
+            const double* r = p_.radius.data();
+#pragma omp parallel for schedule(static) if (par)
+            for (long il = 0; il < nl; ++il) {
+                const std::size_t i = static_cast<std::size_t>(il);
+                if (x[i] - r[i] < xw && vx[i] < 0.0) {
+                    x[i] = 2.0 * (xw + r[i]) - x[i];
                     vx[i] = -vx[i];
                 }
+            }
         }
         // A reflection moves an element by up to 2 |v| dt on top of its drift.
         contacts_.travel += (params_.wall.kind == WallKind::Reflecting ? 3.0 : 1.0) * std::sqrt(vmax2) * dt;
@@ -605,17 +630,15 @@ void Simulation::advance(std::int64_t n_steps) {
             model_->advance(ctx, p_);
             account_model_work();
         }
-        // 4 + 5: contacts and forces at t + dt (forces already zeroed above)
+        // 4 + 5: contacts and forces at t + dt (the gather overwrites every force)
         if (contacts_stale()) rebuild_contacts();
-        compute_forces(false);
+        compute_forces();
         if (damped) {
-            double total = 0.0;
-            for (std::size_t i = 0; i < n; ++i) {
-                const double e = p_.dissipated_power[i] * dt;
-                p_.dissipated_energy[i] += e;
-                total += e;
-            }
-            dissipated_total_ += total;
+            double* pw = p_.dissipated_power.data();
+            double* de = p_.dissipated_energy.data();
+#pragma omp parallel for schedule(static) if (par)
+            for (long il = 0; il < nl; ++il) de[il] += pw[il] * dt;
+            dissipated_total_ += block_sum(n, [&](std::size_t i) { return pw[i] * dt; });
         }
         // The piston's work over the step: trapezoid of its power at t and t + dt.
         if (piston) {
@@ -628,7 +651,9 @@ void Simulation::advance(std::int64_t n_steps) {
         time_ += dt_;
     }
     // 6: the closing half kick with f(t + dt) of the last step.
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static) if (par)
+    for (long il = 0; il < nl; ++il) {
+        const std::size_t i = static_cast<std::size_t>(il);
         vx[i] = vx[i] + hdt * (fx[i] * im[i]);
         vy[i] = vy[i] + hdt * (fy[i] * im[i]);
     }
@@ -650,9 +675,8 @@ Totals Simulation::totals() const {
     const double h = thickness_;
     std::visit(
         [&](const auto& law) {
-            pair_loop<false, false, true, true>(law, bond_start_.data(), bonds_.j.data(), nullptr, 0.0, h, box_, pm, &vs);
-            pair_loop<true, false, true, true>(law, contact_start_.data(), contacts_.j.data(), nullptr, 0.0, h, box_, pm,
-                                               &vs);
+            diag_loop<false, false>(law, bond_start_.data(), bonds_.j.data(), nullptr, 0.0, h, box_, p_, &vs);
+            diag_loop<true, false>(law, contact_start_.data(), contacts_.j.data(), nullptr, 0.0, h, box_, p_, &vs);
             if (params_.wall.kind == WallKind::Mirror) wall_loop<false, true>(law, contacts_.wall, params_.wall.x, h, 0.0, pm, &vs);
         },
         law_);
@@ -678,9 +702,8 @@ ElementDiagnostics Simulation::element_diagnostics() const {
         [&](const auto& law) {
             auto run = [&](auto damped_tag) {
                 constexpr bool D = decltype(damped_tag)::value;
-                pair_loop<false, D, true, true>(law, bond_start_.data(), bonds_.j.data(), bonds_.damping.data(), cfac, h, box_,
-                                                pm, &vs);
-                pair_loop<true, D, true, true>(law, contact_start_.data(), contacts_.j.data(), nullptr, cfac, h, box_, pm, &vs);
+                diag_loop<false, D>(law, bond_start_.data(), bonds_.j.data(), bonds_.damping.data(), cfac, h, box_, p_, &vs);
+                diag_loop<true, D>(law, contact_start_.data(), contacts_.j.data(), nullptr, cfac, h, box_, p_, &vs);
                 if (params_.wall.kind == WallKind::Mirror)
                     wall_loop<D, true>(law, contacts_.wall, params_.wall.x, h, cfac, pm, &vs);
             };

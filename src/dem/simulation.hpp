@@ -34,6 +34,7 @@
 #include "dem/element_model.hpp"
 #include "dem/geometry/lattice.hpp"
 #include "dem/heat_conduction.hpp"
+#include "dem/incidence.hpp"
 
 #include <cstdint>
 #include <string>
@@ -133,7 +134,7 @@ public:
     void state_restored();
 
 private:
-    void compute_forces(bool zero = true);
+    void compute_forces();  // writes every force (and damping power / heat inflow when enabled)
     void rebuild_contacts();
     bool contacts_stale();
     void break_bonds();
@@ -161,6 +162,10 @@ private:
     std::vector<double> inv_mass_;
     std::vector<std::uint32_t> partner_start_, partner_;  // CSR of bonded partners
     std::vector<std::uint32_t> bond_start_, contact_start_;  // CSR offsets of bonds / contacts by i
+    Incidence bond_second_, contact_second_;                 // bonds / contacts by j (force_pass.hpp's gather)
+    // Per-pair results of the last force evaluation (force_pass.hpp): forces (gx, gy interleaved), damping power
+    // and heat flow; not state (recomputed by every evaluation).
+    std::vector<double> bond_g_, bond_pw_, bond_hq_, contact_g_, contact_pw_, contact_hq_;
     double uniform_radius_ = 0.0;  // > 0: all elements share this radius and no model can change it
     bool mixed_ = false;  // evaluate the product phase (a model is set or some lambda != 0)
     FourierConduction conduction_;  // pair heat conduction; conductance 0: off

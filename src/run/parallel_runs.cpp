@@ -1,5 +1,7 @@
 #include "run/parallel_runs.hpp"
 
+#include "dem/threads.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -13,6 +15,7 @@ void for_each_in_parallel(std::size_t n, unsigned jobs, const std::function<void
     std::atomic<std::size_t> next{0};
     std::atomic<bool> stop{false};
     auto worker = [&] {
+        dem::adopt_threads();  // this thread's OpenMP loops use the process's --threads setting
         for (;;) {
             if (stop) return;
             const std::size_t i = next++;

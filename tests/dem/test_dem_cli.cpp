@@ -56,12 +56,13 @@ TEST_CASE("bench mechanics prints one row whose numbers add up and whose energy 
     std::string header, row;
     std::getline(out, header);
     std::getline(out, row);
-    CHECK(header == "N,nx,ny,steps,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,rel_energy_error");
+    CHECK(header == "N,nx,ny,steps,threads,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,rel_energy_error");
     std::vector<double> v;
     std::istringstream cells(row);
     for (std::string c; std::getline(cells, c, ',');) v.push_back(std::stod(c));
-    REQUIRE(v.size() == 10);
-    const double N = v[0], steps = v[3], loop_s = v[5], rate = v[6], ns_per = v[7], rel_energy = v[9];
+    REQUIRE(v.size() == 11);
+    const double N = v[0], steps = v[3], threads = v[4], loop_s = v[6], rate = v[7], ns_per = v[8], rel_energy = v[10];
+    CHECK(threads >= 1);
     // The lattice is whole columns and rows, so N is the nearest fit to --n: within one column (3 % here).
     CHECK(N == Approx(1000).epsilon(0.03));
     CHECK(steps == 20);

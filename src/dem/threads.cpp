@@ -1,0 +1,32 @@
+#include "dem/threads.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+
+namespace shockdem::dem {
+namespace {
+std::atomic<int> g_threads{0};  // 0: not set
+} // namespace
+
+int available_cores() { return std::max(1, omp_get_num_procs()); }
+
+int default_threads(int requested, int jobs) {
+    if (requested > 0) return requested;
+    return std::max(1, available_cores() / std::max(1, jobs));
+}
+
+void set_threads(int n) {
+    g_threads = std::max(1, n);
+    omp_set_num_threads(g_threads);
+}
+
+void adopt_threads() { omp_set_num_threads(threads()); }
+
+int threads() {
+    const int n = g_threads;
+    return n > 0 ? n : available_cores();
+}
+
+} // namespace shockdem::dem

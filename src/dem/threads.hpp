@@ -1,0 +1,20 @@
+#pragma once
+// The thread count of the OpenMP loops (mechanics here, the coupling's per-element loops elsewhere), set in one
+// place. OpenMP keeps the count per calling thread: the process's main thread gets it from set_threads(); a
+// thread that runs a simulation of its own (hugoniot / converge / poly --jobs workers) calls adopt_threads()
+// first, so its loops use the same setting. Results never depend on the count (every parallel loop is either
+// per element / per pair, or a reduction over fixed blocks: block_sum.hpp).
+namespace shockdem::dem {
+
+// Processors available to this process (at least 1).
+int available_cores();
+// Threads per run: `requested` if > 0, else all cores shared among `jobs` concurrent runs, max(1, cores / jobs).
+int default_threads(int requested, int jobs);
+// Records n (>= 1) as the process's setting and applies it to the calling thread.
+void set_threads(int n);
+// Applies the recorded setting to the calling thread (a worker thread's first call).
+void adopt_threads();
+// The recorded setting (available_cores() until set_threads is called).
+int threads();
+
+} // namespace shockdem::dem
