@@ -20,9 +20,10 @@ class CellGrid {
 public:
     CellGrid(const Particles& p, const Box& box, double extra) : p_(p), box_(box), extra_(extra) { build(); }
 
-    // visit(j, dx, dy) for every j != i closer than r_i + r_j + extra, dx, dy = x_j - x_i (minimum image), in a
-    // fixed order (cells x-major, then y, each cell in index order). Read-only: safe to call concurrently.
-    template <class Visit>
+    // visit(j, dx, dy) for every j != i (UpperOnly: every j > i) closer than r_i + r_j + extra, dx, dy = x_j - x_i
+    // (minimum image), in a fixed order (cells x-major, then y, each cell in index order). Read-only: safe to call
+    // concurrently.
+    template <bool UpperOnly = false, class Visit>
     void for_each_neighbour(std::size_t i, Visit&& visit) const {
         const long cx = static_cast<long>(cell_of_[i]) / ncy_, cy = static_cast<long>(cell_of_[i]) % ncy_;
         long ys[3];
@@ -44,7 +45,7 @@ public:
                 const std::size_t c = static_cast<std::size_t>(ex * ncy_ + ey);
                 for (std::uint32_t s = start_[c]; s < start_[c + 1]; ++s) {
                     const std::uint32_t j = order_[s];
-                    if (j == i) continue;
+                    if (UpperOnly ? j <= i : j == i) continue;
                     const double dx = p_.x[j] - xi;
                     const double dy = box_.min_image_dy(p_.y[j] - yi);
                     const double rc = ri + p_.radius[j] + extra_;
@@ -112,8 +113,8 @@ void for_each_close_pair(const Particles& p, const Box& box, double extra, Visit
     if (n < 2) return;
     const CellGrid grid(p, box, extra);
     for (std::size_t i = 0; i < n; ++i)
-        grid.for_each_neighbour(i, [&](std::uint32_t j, double dx, double dy) {
-            if (j > i) visit(static_cast<std::uint32_t>(i), j, dx, dy);
+        grid.for_each_neighbour<true>(i, [&](std::uint32_t j, double dx, double dy) {
+            visit(static_cast<std::uint32_t>(i), j, dx, dy);
         });
 }
 

@@ -35,8 +35,10 @@ struct PairPassOut {  // per-pair results; power / heat only with damping / cond
 // damping: per-pair coefficients (bonds); nullptr: c = cfac sqrt(m_ij) from the masses (contacts).
 template <bool CompressionOnly, bool Damped, bool Heat, class Psi>
 void pair_pass(std::size_t npairs, const std::uint32_t* I, const std::uint32_t* J, const double* damping, double cfac,
-               double l0_u, double inv_l0sq_u, double conductance, const Psi& psi, const PairPassState& s,
+               double l0_u, double inv_l0sq_u, double conductance, const Psi& psi, const PairPassState& state,
                PairPassOut out) {
+    // Local copies: the stores into out.g cannot alias them, so they stay in registers across the loop.
+    const PairPassState s = state;
     const bool uniform = l0_u > 0.0;
     const long np = static_cast<long>(npairs);
 #pragma omp for schedule(static)
@@ -101,19 +103,26 @@ struct GatherSet {
           power(ps.r.power), heat(ps.r.heat) {}
 };
 
+// (fx, fy) as one SSE2 register: a pair's force is one 16-byte load and one packed add or subtract, lane by
+// lane the same IEEE operations as two scalar ones (so the same bits). GCC / Clang vector extension.
+typedef double Vec2 __attribute__((vector_size(16)));
+inline Vec2 load2(const double* p) {
+    Vec2 v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+}
+
 // Sums one particle's pairs of one set, i side then j side (fixed order).
 template <bool Damped, bool Heat>
-inline void gather_set(std::size_t p, const GatherSet& s, double& fx, double& fy, double& pw, double& hq) {
+inline void gather_set(std::size_t p, const GatherSet& s, Vec2& f, double& pw, double& hq) {
     for (std::uint32_t e = s.first[p], end = s.first[p + 1]; e < end; ++e) {
-        fx -= s.g[2 * e];
-        fy -= s.g[2 * e + 1];
+        f -= load2(s.g + 2 * e);
         if constexpr (Damped) pw += 0.5 * s.power[e];
         if constexpr (Heat) hq += s.heat[e];
     }
     for (std::uint32_t k = s.second_start[p], end = s.second_start[p + 1]; k < end; ++k) {
         const std::uint32_t e = s.second[k];
-        fx += s.g[2 * e];
-        fy += s.g[2 * e + 1];
+        f += load2(s.g + 2 * e);
         if constexpr (Damped) pw += 0.5 * s.power[e];
         if constexpr (Heat) hq -= s.heat[e];
     }
@@ -126,11 +135,12 @@ void gather_loop(std::size_t n, const GatherSet& b, const GatherSet& c, GatherOu
 #pragma omp for schedule(static)
     for (long pi = 0; pi < nn; ++pi) {
         const std::size_t p = static_cast<std::size_t>(pi);
-        double fx = 0.0, fy = 0.0, pw = 0.0, hq = 0.0;
-        gather_set<Damped, Heat>(p, b, fx, fy, pw, hq);
-        if constexpr (Contacts) gather_set<Damped, Heat>(p, c, fx, fy, pw, hq);
-        out.fx[p] = fx;
-        out.fy[p] = fy;
+        Vec2 f = {0.0, 0.0};
+        double pw = 0.0, hq = 0.0;
+        gather_set<Damped, Heat>(p, b, f, pw, hq);
+        if constexpr (Contacts) gather_set<Damped, Heat>(p, c, f, pw, hq);
+        out.fx[p] = f[0];
+        out.fy[p] = f[1];
         if constexpr (Damped) out.power[p] = pw;
         if constexpr (Heat) out.heat[p] = hq;
     }

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -88,6 +89,40 @@ void wall_loop(const Law& law, const std::vector<std::uint32_t>& list, double xw
             if constexpr (Damped) p.dissipated_power[i] += 0.5 * r.power;
         }
     }
+}
+
+// 1 + 2 of a step over elements [lo, hi): half kick with f(t), drift, and (Fused: every step of an advance()
+// call after its first) the previous step's closing half kick in front of it. Written as (v + hdt a) + hdt a,
+// exactly what separate loops compute, so a run split at any step boundary is bit-identical to an unsplit one.
+// The y wrap is two selects (L = 0 when y is not periodic; positions move much less than Ly per step).
+// __restrict: the arrays are distinct, which lets the compiler vectorise the loop. Returns the largest |v|^2.
+struct KickDrift {
+    double hdt, dt, L, ylo, yhi;
+};
+template <bool Fused>
+double kick_drift(const KickDrift& k, std::size_t lo, std::size_t hi, const double* __restrict fx,
+                  const double* __restrict fy, const double* __restrict im, double* __restrict vx, double* __restrict vy,
+                  double* __restrict x, double* __restrict y) {
+    double vmax2 = 0.0;
+    for (std::size_t i = lo; i < hi; ++i) {
+        const double ax = fx[i] * im[i], ay = fy[i] * im[i];
+        double ux = vx[i], uy = vy[i];
+        if constexpr (Fused) {
+            ux = ux + k.hdt * ax;
+            uy = uy + k.hdt * ay;
+        }
+        ux = ux + k.hdt * ax;
+        uy = uy + k.hdt * ay;
+        vx[i] = ux;
+        vy[i] = uy;
+        vmax2 = std::max(vmax2, ux * ux + uy * uy);
+        x[i] += k.dt * ux;
+        double yy = y[i] + k.dt * uy;
+        yy -= yy >= k.yhi ? k.L : 0.0;
+        yy += yy < k.ylo ? k.L : 0.0;
+        y[i] = yy;
+    }
+    return vmax2;
 }
 
 } // namespace
@@ -284,10 +319,10 @@ void Simulation::rebuild_contacts() {
         for (double r : p_.radius) rmax = std::max(rmax, r);
         range = std::max(skin, std::min(range, 0.5 * box_.Ly() - 2.0 * rmax));
     }
-    // Each element's neighbours are searched on their own (CellGrid), in fixed blocks of elements, each block
-    // collecting its candidate pairs (i < j) in search order; the blocks are joined in order, so the list is the
-    // same as a serial search's for any thread count. gap[i] is written only by i's block: the pair's gap is
-    // evaluated in one canonical form (from the lower index), so both ends see the same value.
+    // The half search (pairs i < j) runs in fixed blocks of i, each block collecting its candidate pairs in search
+    // order; the blocks are joined in order, so the list is a serial search's for any thread count. A gap lowers
+    // both elements' gap entries, which other blocks may also lower: an atomic min, whose result (the smallest
+    // value) does not depend on the order of the updates.
     std::vector<double> gap(n, range);  // smallest gap to a non-candidate, non-bonded element
     contacts_.reach.resize(n);
     if (n >= 2) {
@@ -296,27 +331,29 @@ void Simulation::rebuild_contacts() {
         std::vector<std::vector<std::uint32_t>> found(nblocks);  // (i, j) interleaved, per block
         const long nbl = static_cast<long>(nblocks);
         const double* r = p_.radius.data();
+        const auto lower = [](double& target, double v) {
+            std::atomic_ref<double> a(target);
+            double cur = a.load(std::memory_order_relaxed);
+            while (v < cur && !a.compare_exchange_weak(cur, v, std::memory_order_relaxed)) {
+            }
+        };
 #pragma omp parallel for schedule(static) if (nblocks > 1)
         for (long blk = 0; blk < nbl; ++blk) {
             std::vector<std::uint32_t>& out = found[static_cast<std::size_t>(blk)];
             const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
             for (std::size_t i = lo; i < hi; ++i) {
-                double gi = range;
-                grid.for_each_neighbour(i, [&](std::uint32_t j, double dx, double dy) {
+                grid.for_each_neighbour<true>(i, [&](std::uint32_t j, double dx, double dy) {
                     for (std::uint32_t q = partner_start_[i]; q < partner_start_[i + 1]; ++q)
                         if (partner_[q] == j) return;
-                    const std::size_t a = std::min<std::size_t>(i, j), b = std::max<std::size_t>(i, j);
-                    const double g = std::sqrt(dx * dx + dy * dy) - r[a] - r[b];
+                    const double g = std::sqrt(dx * dx + dy * dy) - r[i] - r[j];
                     if (g < skin) {
-                        if (j > i) {
-                            out.push_back(static_cast<std::uint32_t>(i));
-                            out.push_back(j);
-                        }
+                        out.push_back(static_cast<std::uint32_t>(i));
+                        out.push_back(j);
                     } else {
-                        gi = std::min(gi, g);
+                        lower(gap[i], g);
+                        lower(gap[j], g);
                     }
                 });
-                gap[i] = gi;
             }
         }
         for (const auto& f : found)
@@ -581,34 +618,17 @@ void Simulation::advance(std::int64_t n_steps) {
         return -block_sum(n, [&](std::size_t i) { return p_.body[i] == pb ? fx[i] * pvx + fy[i] * pvy : 0.0; });
     };
     for (std::int64_t k = 0; k < n_steps; ++k) {
-        // 1 + 2: half kick with f(t), drift, and (after the first step of this call) the previous step's closing
-        // half kick fused in front of it. Written as (v + hdt a) + hdt a, exactly what separate loops compute,
-        // so a run split at any step boundary is bit-identical to an unsplit one. The y wrap is two selects
-        // (positions move much less than Ly per step). The largest speed is a max reduction: exact, so the same
-        // for any thread count.
-        const bool fused = k > 0;
+        // 1 + 2: kick and drift (kick_drift), over fixed blocks of elements. The largest speed is a max
+        // reduction: exact, so the same for any thread count.
         double vmax2 = 0.0;
+        const long nblk = static_cast<long>((n + kBlock - 1) / kBlock);
+        const KickDrift kd{hdt, dt, per ? L : 0.0, ylo, yhi};
 #pragma omp parallel for schedule(static) reduction(max : vmax2) if (par)
-        for (long il = 0; il < nl; ++il) {
-            const std::size_t i = static_cast<std::size_t>(il);
-            const double ax = fx[i] * im[i], ay = fy[i] * im[i];
-            double ux = vx[i], uy = vy[i];
-            if (fused) {
-                ux = ux + hdt * ax;
-                uy = uy + hdt * ay;
-            }
-            ux = ux + hdt * ax;
-            uy = uy + hdt * ay;
-            vx[i] = ux;
-            vy[i] = uy;
-            vmax2 = std::max(vmax2, ux * ux + uy * uy);
-            x[i] += dt * ux;
-            double yy = y[i] + dt * uy;
-            if (per) {
-                yy -= yy >= yhi ? L : 0.0;
-                yy += yy < ylo ? L : 0.0;
-            }
-            y[i] = yy;
+        for (long blk = 0; blk < nblk; ++blk) {
+            const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
+            const double v2 = k > 0 ? kick_drift<true>(kd, lo, hi, fx, fy, im, vx, vy, x, y)
+                                    : kick_drift<false>(kd, lo, hi, fx, fy, im, vx, vy, x, y);
+            vmax2 = std::max(vmax2, v2);
         }
         if (params_.wall.kind == WallKind::Reflecting) {
             const double xw = params_.wall.x;
