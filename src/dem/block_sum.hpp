@@ -4,6 +4,8 @@
 // index range is cut into fixed blocks of kBlock terms, each block is summed in index order (by whichever
 // thread owns it), and the block sums are added in block order. Max/min reductions need none of this (they are
 // exact, so any order gives the same value).
+#include "dem/threads.hpp"
+
 #include <algorithm>
 #include <cstddef>
 #include <vector>
@@ -23,7 +25,7 @@ double block_sum(std::size_t n, Term&& term) {
     }
     std::vector<double> part(nblocks, 0.0);
     const long nb = static_cast<long>(nblocks);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelElements)
     for (long blk = 0; blk < nb; ++blk) {
         const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
         double s = 0.0;

@@ -5,6 +5,7 @@
 #include "dem/block_sum.hpp"
 #include "dem/force_pass.hpp"
 #include "dem/pair_kernel.hpp"
+#include "dem/threads.hpp"
 
 #include <fmt/format.h>
 
@@ -337,7 +338,7 @@ void Simulation::rebuild_contacts() {
             while (v < cur && !a.compare_exchange_weak(cur, v, std::memory_order_relaxed)) {
             }
         };
-#pragma omp parallel for schedule(static) if (nblocks > 1)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelElements)
         for (long blk = 0; blk < nbl; ++blk) {
             std::vector<std::uint32_t>& out = found[static_cast<std::size_t>(blk)];
             const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
@@ -386,7 +387,7 @@ bool Simulation::contacts_stale() {
     if (!std::isfinite(contacts_.travel)) return true;  // forced (a bond broke)
     const std::size_t n = p_.size();
     const long nl = static_cast<long>(n);
-    const bool par = n >= 4096;
+    const bool par = n >= kMinParallelElements;
     // Every reduction here is a max / min / or: exact, so the same for any thread count.
     const double* rad = p_.radius.data();
     const double* rr = contacts_.radius_ref.data();
@@ -463,8 +464,7 @@ void Simulation::compute_forces() {
     const double l0_u = 2.0 * uniform_radius_, inv_l0sq_u = uniform_radius_ > 0.0 ? 1.0 / (l0_u * l0_u) : 0.0;
     const double G = conduction_.conductance_W_K;
     const double* lam = p_.lambda.data();
-    // Threads pay off above a few thousand pairs; below, one thread runs the same passes (same result).
-    const bool par = nb + nc + n >= 4096;
+    const bool par = n >= kMinParallelElements;  // below, one thread runs the same passes (same result)
     // Each runtime switch picks a compile-time instantiation of the passes; the law is resolved here, once, into
     // the psi functor the pair pass inlines (the default law's unmixed case is one ForceTable lookup).
     const auto tag = [](bool on, auto&& f) { on ? f(std::true_type{}) : f(std::false_type{}); };
@@ -611,7 +611,7 @@ void Simulation::advance(std::int64_t n_steps) {
     const bool damped = params_.damping_fraction > 0.0;
     const bool piston = params_.piston.enabled;
     const long nl = static_cast<long>(n);
-    const bool par = n >= 4096;  // below, thread start-up costs more than the loop (same result either way)
+    const bool par = n >= kMinParallelElements;  // below, one thread (same result either way)
     auto piston_power = [&]() {  // power the piston delivers against the current forces: -sum f . v_p
         const std::int32_t pb = params_.piston.body;
         const double pvx = params_.piston.vx, pvy = params_.piston.vy;

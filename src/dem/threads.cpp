@@ -22,7 +22,10 @@ void set_threads(int n) {
     omp_set_num_threads(g_threads);
 }
 
-void adopt_threads() { omp_set_num_threads(threads()); }
+void adopt_threads(int jobs) {
+    const int n = g_threads;
+    omp_set_num_threads(n > 0 ? n : default_threads(0, jobs));
+}
 
 int threads() {
     const int n = g_threads;

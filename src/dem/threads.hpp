@@ -4,7 +4,15 @@
 // thread that runs a simulation of its own (hugoniot / converge / poly --jobs workers) calls adopt_threads()
 // first, so its loops use the same setting. Results never depend on the count (every parallel loop is either
 // per element / per pair, or a reduction over fixed blocks: block_sum.hpp).
+#include <cstddef>
+
 namespace shockdem::dem {
+
+// Elements below which the mechanics' loops run on one thread (same result either way). A parallel region costs
+// a few microseconds on idle cores, but up to a scheduler time slice when the cores are shared with other work
+// (each pass ends in a barrier that waits for the slowest thread): 16384 elements are ~0.5 ms of work per step,
+// enough to carry that. The study's 4926-element flyer plate therefore runs serially at any --threads.
+inline constexpr std::size_t kMinParallelElements = 16384;
 
 // Processors available to this process (at least 1).
 int available_cores();
@@ -12,8 +20,9 @@ int available_cores();
 int default_threads(int requested, int jobs);
 // Records n (>= 1) as the process's setting and applies it to the calling thread.
 void set_threads(int n);
-// Applies the recorded setting to the calling thread (a worker thread's first call).
-void adopt_threads();
+// Applies the recorded setting to the calling thread (the first call of a worker, one of `jobs` concurrent runs);
+// without a recorded setting (a command without --threads, e.g. verify) the default share max(1, cores / jobs).
+void adopt_threads(int jobs = 1);
 // The recorded setting (available_cores() until set_threads is called).
 int threads();
 

@@ -14,8 +14,9 @@ void for_each_in_parallel(std::size_t n, unsigned jobs, const std::function<void
     std::vector<std::exception_ptr> errors(n);
     std::atomic<std::size_t> next{0};
     std::atomic<bool> stop{false};
+    jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, n));
     auto worker = [&] {
-        dem::adopt_threads();  // this thread's OpenMP loops use the process's --threads setting
+        dem::adopt_threads(static_cast<int>(jobs));  // this thread's OpenMP loops: the process's --threads setting
         for (;;) {
             if (stop) return;
             const std::size_t i = next++;
@@ -28,7 +29,6 @@ void for_each_in_parallel(std::size_t n, unsigned jobs, const std::function<void
             }
         }
     };
-    jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, n));
     if (jobs <= 1) {
         worker();
     } else {

@@ -18,9 +18,11 @@ namespace {
 const std::string kSource = SHOCKDEM_SOURCE_DIR;
 const std::string kDeck = kSource + "/cases/flyer_plate.toml";       // transition on
 const std::string kAlpha = kSource + "/cases/flyer_alpha.toml";      // the same plates, transition off
-// Full size (4926 elements: above the size where the passes go parallel), 60 ns (~300 steps) so the impact,
-// contact rebuilds and the first transformed elements are in the window.
-const std::string kShort = " --set run.snapshot_interval=20ns --set run.checkpoint_every=0 --quiet";
+// The study's plates four times as wide (12 rows, 19704 elements: above dem::kMinParallelElements, so the loops
+// do run on 2 threads), 60 ns (~300 steps) so the impact, contact rebuilds and the first transformed elements
+// are in the window.
+const std::string kShort =
+    " --set geometry.width=108um --set run.snapshot_interval=20ns --set run.checkpoint_every=0 --quiet";
 
 std::filesystem::path scratch(const std::string& name) { return shockdem::test::scratch_dir("test_cli_threads", name); }
 
