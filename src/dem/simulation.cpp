@@ -1,8 +1,8 @@
 #include "dem/simulation.hpp"
 
 #include "core/error.hpp"
-#include "dem/cell_list.hpp"
 #include "dem/block_sum.hpp"
+#include "dem/cell_list.hpp"
 #include "dem/force_pass.hpp"
 #include "dem/pair_kernel.hpp"
 #include "dem/threads.hpp"

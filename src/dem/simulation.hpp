@@ -15,6 +15,10 @@
 //                  conduction per touching pair from the temperatures (heat_conduction.hpp), if enabled
 //   6. half kick   v += (dt/2) f / m; optional bond breaking; t += dt
 //
+// Threads (OpenMP, dem/threads.hpp): steps 1-2, 4 and 5 run in parallel from dem::kMinParallelElements elements,
+// with results bit-identical for any thread count: forces in two passes (per-pair values, then each element
+// sums its own pairs in a fixed order, force_pass.hpp) and sums over fixed blocks (block_sum.hpp).
+//
 // Time step: dt = courant * d / c_L (c_L the lattice's small-strain longitudinal speed, bond_law.hpp).
 // The linear lattice is stable up to dt = 2/omega_max = (sqrt3/2) d/c_L (courant 0.866); compression
 // stiffens bonds (K(p) = K_T + beta p: about 4.5x at V/V0 = 0.7, omega 2.1x), so the default 0.1 keeps a
