@@ -15,6 +15,10 @@
 //                  conduction per touching pair from the temperatures (heat_conduction.hpp), if enabled
 //   6. half kick   v += (dt/2) f / m; optional bond breaking; t += dt
 //
+// Threads (OpenMP, dem/threads.hpp): steps 1-2, 4 and 5 run in parallel from dem::kMinParallelElements elements,
+// with results bit-identical for any thread count: forces in two passes (per-pair values, then each element
+// sums its own pairs in a fixed order, force_pass.hpp) and sums over fixed blocks (block_sum.hpp).
+//
 // Time step: dt = courant * d / c_L (c_L the lattice's small-strain longitudinal speed, bond_law.hpp).
 // The linear lattice is stable up to dt = 2/omega_max = (sqrt3/2) d/c_L (courant 0.866); compression
 // stiffens bonds (K(p) = K_T + beta p: about 4.5x at V/V0 = 0.7, omega 2.1x), so the default 0.1 keeps a
@@ -34,6 +38,7 @@
 #include "dem/element_model.hpp"
 #include "dem/geometry/lattice.hpp"
 #include "dem/heat_conduction.hpp"
+#include "dem/incidence.hpp"
 
 #include <cstdint>
 #include <string>
@@ -133,7 +138,7 @@ public:
     void state_restored();
 
 private:
-    void compute_forces(bool zero = true);
+    void compute_forces();  // writes every force (and damping power / heat inflow when enabled)
     void rebuild_contacts();
     bool contacts_stale();
     void break_bonds();
@@ -161,6 +166,10 @@ private:
     std::vector<double> inv_mass_;
     std::vector<std::uint32_t> partner_start_, partner_;  // CSR of bonded partners
     std::vector<std::uint32_t> bond_start_, contact_start_;  // CSR offsets of bonds / contacts by i
+    Incidence bond_second_, contact_second_;                 // bonds / contacts by j (force_pass.hpp's gather)
+    // Per-pair results of the last force evaluation (force_pass.hpp): forces (gx, gy interleaved), damping power
+    // and heat flow; not state (recomputed by every evaluation).
+    std::vector<double> bond_g_, bond_pw_, bond_hq_, contact_g_, contact_pw_, contact_hq_;
     double uniform_radius_ = 0.0;  // > 0: all elements share this radius and no model can change it
     bool mixed_ = false;  // evaluate the product phase (a model is set or some lambda != 0)
     FourierConduction conduction_;  // pair heat conduction; conductance 0: off
