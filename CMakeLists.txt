@@ -21,6 +21,7 @@ find_package(tomlplusplus 3 REQUIRED CONFIG)
 find_package(CLI11 2 REQUIRED CONFIG)
 find_package(fmt 9 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(OpenMP REQUIRED)  # threads inside one simulation (kinetics engine, coupling, mechanics)
 find_package(Threads REQUIRED)
 
 # One warnings target every shockdem target links to.

@@ -69,6 +69,7 @@ add_library(shockdem_kinetics STATIC
 target_include_directories(shockdem_kinetics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shockdem_kinetics PUBLIC shockdem_thermo SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                       SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared PRIVATE shockdem_warnings)
+target_link_libraries(shockdem_kinetics PUBLIC OpenMP::OpenMP_CXX)
 
 # DEM mechanics: particles, lattice builders, bond laws, contacts, velocity-Verlet stepper, diagnostics.
 # Knows no iron, files or CLI. -fno-math-errno lets sqrt inline in the pair loop (portable; no -march).
@@ -88,6 +89,7 @@ add_library(shockdem_dem STATIC
 )
 target_include_directories(shockdem_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shockdem_dem PUBLIC shockdem_thermo Eigen3::Eigen GSL::gsl PRIVATE shockdem_warnings)
+target_link_libraries(shockdem_dem PUBLIC OpenMP::OpenMP_CXX)
 target_compile_options(shockdem_dem PRIVATE -fno-math-errno)
 if(SHOCKDEM_NATIVE_ARCH)
   target_compile_options(shockdem_dem PRIVATE -march=native)
@@ -99,6 +101,7 @@ add_library(shockdem_coupling STATIC
 )
 target_include_directories(shockdem_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shockdem_coupling PUBLIC shockdem_dem shockdem_kinetics PRIVATE shockdem_warnings)
+target_link_libraries(shockdem_coupling PUBLIC OpenMP::OpenMP_CXX)
 
 # The run pipeline: deck -> simulation -> snapshots, profiles, time series, checkpoints (shockdem run, hugoniot).
 add_library(shockdem_run STATIC

@@ -59,9 +59,13 @@ shockdem_add_tests(test_dem
           dem/test_polycrystal.cpp
   LIBS shockdem_dem fmt::fmt)
 add_dependencies(test_dem shockdem)
+# The energy ledger's pair-energy table against the bond laws (issue 11).
+shockdem_add_tests(test_pair_energy_table SOURCES dem/test_pair_energy_table.cpp LIBS shockdem_dem)
 # Per-element kinetics and temperature (issue 3).
 shockdem_add_tests(test_kinetics SOURCES kinetics/test_element_model.cpp kinetics/test_engine.cpp kinetics/test_branch_solution.cpp LIBS shockdem_kinetics)
 shockdem_add_tests(test_coupling SOURCES coupling/test_transition_coupling.cpp LIBS shockdem_coupling)
+# Bit-identity of the coupled step and the kinetics engine for 1 and 2 OpenMP threads (issue 11).
+shockdem_add_tests(test_coupling_threads SOURCES coupling/test_coupling_threads.cpp LIBS shockdem_run)
 shockdem_add_tests(test_cli_element SOURCES cli/test_cli_element.cpp LIBS fmt::fmt)
 add_dependencies(test_cli_element shockdem)
 # Resolution study (shockdem converge): observed orders, resolution -> deck mapping, the command.

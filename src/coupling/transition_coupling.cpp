@@ -118,16 +118,70 @@ void TransitionCoupling::fail(std::size_t i, const dem::Particles& p, double t, 
 }
 
 void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p) {
-    const std::size_t n = p.size();
-    const double t1 = ctx.t + ctx.dt;
     if (params_.restart_every_steps > 0 && ctx.step > 0 && ctx.step % params_.restart_every_steps == 0)
         engine_->restart_point();
 
-    // 1-3: J, the pressure at the step end with lambda of the step start, the heating power per mass.
+    // 1: J of every element (before the blocks: it gathers over bonds).
     auto t0 = clock::now();
     jcalc_.compute(p, ctx.box, ctx.bonds, J_);
+    timings_.pressure_s += seconds_since(t0);
+
+    // 2-5, block by block and in parallel; an exception must not leave the parallel region.
+    t0 = clock::now();
+    const auto plan = engine_->begin_step(ctx.dt, kinetics::StepInputs{p_start_, p_end_, q_});
+    const std::size_t nb = engine_->block_count();
+    block_out_.resize(nb);
+#pragma omp parallel for schedule(static, 1) if (nb > 1)
+    for (std::size_t b = 0; b < nb; ++b) {
+        BlockOutput& out = block_out_[b];
+        out = BlockOutput{};
+        try {
+            advance_block(b, ctx, plan, p, out);
+        } catch (...) {
+            out.error = std::current_exception();
+        }
+    }
+    const double wall = seconds_since(t0);
+    for (const BlockOutput& out : block_out_)
+        if (out.error) std::rethrow_exception(out.error);
+    kinetics::KineticsStats stats;
+    TransitionLedger d;
+    double busy_p = 0.0, busy_k = 0.0, busy_u = 0.0;
+    for (const BlockOutput& out : block_out_) {
+        stats += out.stats;
+        d.transformation_enthalpy_J += out.ledger.transformation_enthalpy_J;
+        d.heat_conducted_J += out.ledger.heat_conducted_J;
+        d.heat_conducted_net_J += out.ledger.heat_conducted_net_J;
+        d.heating_J += out.ledger.heating_J;
+        busy_p += out.pressure_s;
+        busy_k += out.kinetics_s;
+        busy_u += out.update_s;
+    }
+    engine_->end_step(plan, stats);
+    ledger_.transformation_enthalpy_J += d.transformation_enthalpy_J;
+    ledger_.heat_conducted_J += d.heat_conducted_J;
+    ledger_.heat_conducted_net_J += d.heat_conducted_net_J;
+    ledger_.heating_J += d.heating_J;
+    const double busy = busy_p + busy_k + busy_u;
+    if (busy > 0.0) {
+        timings_.pressure_s += wall * busy_p / busy;
+        timings_.kinetics_s += wall * busy_k / busy;
+        timings_.update_s += wall * busy_u / busy;
+    }
+    // The next step starts from exactly the pressure the engine was given at this step's end.
+    p_start_.swap(p_end_);
+}
+
+void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ctx,
+                                       const kinetics::KineticsEngine::StepPlan& plan, dem::Particles& p,
+                                       BlockOutput& out) {
+    const auto [lo, hi] = engine_->block_range(b);
+    const double t1 = ctx.t + ctx.dt;
     const double V0 = parent_.V0_m3_kg;
-    for (std::size_t i = 0; i < n; ++i) {
+
+    // 2-3: the pressure at the step end with lambda of the step start, the heating power per mass.
+    auto t0 = clock::now();
+    for (std::size_t i = lo; i < hi; ++i) {
         const double J = J_[i];
         q_[i] = (p.dissipated_power[i] + p.heat_power[i]) / p.mass[i];
         // A pure phase's pressure is a function of J alone (closed form), so an element whose J has not changed by
@@ -152,22 +206,24 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
         J_last_[i] = J;
         p_J_last_[i] = pe;
     }
-    timings_.pressure_s += seconds_since(t0);
+    auto t = clock::now();
+    out.pressure_s = std::chrono::duration<double>(t - t0).count();
 
-    // 4: kinetics over [t, t + dt].
-    t0 = clock::now();
-    engine_->advance(ctx.dt, kinetics::StepInputs{p_start_, p_end_, q_});
-    timings_.kinetics_s += seconds_since(t0);
+    // 4: kinetics of this block over [t, t + dt].
+    t0 = t;
+    engine_->advance_block(b, plan, kinetics::StepInputs{p_start_, p_end_, q_}, out.stats);
+    t = clock::now();
+    out.kinetics_s = std::chrono::duration<double>(t - t0).count();
 
     // 5: radius, pressure and temperature at the new lambda; the ledger.
-    t0 = clock::now();
+    t0 = t;
     const dem::BondLawMaterial bm{parent_, product_};
     const auto lam = engine_->lambda();
     const auto dT = engine_->dT_irr();
     const auto T_end = engine_->temperature_at_end();
     const kinetics::ElementModel& model = engine_->model();
     double enthalpy = 0.0, conducted = 0.0, conducted_net = 0.0, heating = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = lo; i < hi; ++i) {
         double pi = p_end_[i];
         const double li = lam[i];
         const bool moved = li != p.lambda[i];
@@ -194,13 +250,8 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
         conducted_net += hq;
         heating += q_[i] * p.mass[i] * ctx.dt;
     }
-    ledger_.transformation_enthalpy_J += enthalpy;
-    ledger_.heat_conducted_J += conducted;
-    ledger_.heat_conducted_net_J += conducted_net;
-    ledger_.heating_J += heating;
-    // The next step starts from exactly the pressure the engine was given at this step's end.
-    p_start_.swap(p_end_);
-    timings_.update_s += seconds_since(t0);
+    out.ledger = {enthalpy, conducted, conducted_net, heating};
+    out.update_s = seconds_since(t0);
 }
 
 } // namespace shockdem::coupling

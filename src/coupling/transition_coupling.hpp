@@ -20,6 +20,13 @@
 // The pressure the kinetics sees at the end of a step is computed with lambda of the step's start (first-order
 // split; converges with dt): giving the engine the same value as the next step's start keeps CVODE's history.
 //
+// Threads (OpenMP): steps 2-5 run as one pass over the kinetics engine's element blocks (KineticsEngine::
+// kBlockElements consecutive elements): per block the pressures and heating, the engine's step of that block, then
+// the update, so a block's data stays in cache between the three, and blocks run on all threads. Each element
+// reads and writes only its own entries; the ledger sums, statistics and timings are kept per block and added in
+// block order afterwards, so results are bit-identical for any thread count. A failure stops its block and is
+// rethrown after the loop, the lowest failing block's first (the same message for any thread count).
+//
 // Restart points: every `restart_every_steps` steps (the checkpoint cadence) every element's CVODE history is
 // dropped, in a continuous run as in a restarted one, so a run restored from a checkpoint taken at such a step
 // continues bit-identically (the cost in accuracy is measured in docs/model.md §4).
@@ -31,6 +38,7 @@
 #include "thermo/two_phase.hpp"
 
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -53,7 +61,8 @@ struct TransitionLedger {
     double heating_J = 0.0;                  // sum m q dt: damping + conduction heat given to the kinetics
 };
 
-// Wall-clock seconds spent in each part of advance() (for `bench coupled`).
+// Wall-clock seconds spent in each part of advance() (for `bench coupled`). Steps 2-5 run fused and in parallel:
+// their wall time is split in proportion to the thread time each part took.
 struct TransitionTimings {
     double pressure_s = 0.0;  // J and the mixture pressure
     double kinetics_s = 0.0;  // the kinetics engine
@@ -102,6 +111,16 @@ public:
 private:
     [[noreturn]] void fail(std::size_t i, const dem::Particles& particles, double t, double p_Pa,
                            const char* what) const;
+    // What one element block contributes to a step (advance()), summed in block order.
+    struct BlockOutput {
+        TransitionLedger ledger;             // this step's increments
+        double pressure_s = 0.0, kinetics_s = 0.0, update_s = 0.0;  // thread time
+        kinetics::KineticsStats stats;
+        std::exception_ptr error;
+    };
+    // Steps 2-5 for the elements of engine block b.
+    void advance_block(std::size_t b, const dem::StepContext& ctx, const kinetics::KineticsEngine::StepPlan& plan,
+                       dem::Particles& particles, BlockOutput& out);
 
     thermo::TwoPhaseMaterial material_;
     TransitionParams params_;
@@ -115,6 +134,7 @@ private:
     std::vector<double> J_, p_start_, p_end_, q_;
     // Per-element caches of advance() (see there); NaN entries mean "none". Reset on restore.
     std::vector<double> J_last_, p_J_last_, dT_last_;
+    std::vector<BlockOutput> block_out_;
     TransitionLedger ledger_;
     TransitionTimings timings_;
 };

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -489,43 +490,74 @@ void Simulation::account_model_work() {
     // the second is what the closing half kick of this step gives the kinetic energy because it uses the new force
     // instead of the old one. Velocity Verlet conserves K + U to O(dt^2) only for a fixed potential; with this
     // term the ledger K + U + D - W closes to the Verlet error (the term is O(dt) and vanishes as dt -> 0).
-    // Evaluated with the force loop's kernel (energy form), over the pairs with a changed element only.
+    // Over the pairs with a changed element only; the force is the force loop's (law.psi), the energy the law's
+    // through PairEnergyTable (no square root, one cache line per lambda node).
+    if (model_energy_.empty())
+        std::visit([&](const auto& law) { model_energy_ = PairEnergyTable(law, params_.bond_law.s_min, params_.bond_law.s_max); },
+                   law_);
     const double h = thickness_;
     const double* x = p_.x.data();
     const double* y = p_.y.data();
     const double* vx = p_.vx.data();
     const double* vy = p_.vy.data();
     const double hdt = 0.5 * dt_;
+    const PairEnergyTable& table = model_energy_;
     double dU = 0.0;
     std::visit(
         [&](const auto& law) {
-            auto pair_change = [&](auto compression_only, std::uint32_t i, std::uint32_t j) {
-                constexpr bool C = decltype(compression_only)::value;
+            // h l0^2 Phi and F / l of one pair at squared length r2, as pair_interaction gives them (a contact out of
+            // touch has neither).
+            auto energy_force = [&](bool compression_only, double r2, double l0, double lam, double& e, double& f) {
+                const double l0sq = l0 * l0;
+                if (compression_only && r2 >= l0sq) {
+                    e = f = 0.0;
+                    return;
+                }
+                const double q = r2 / l0sq;
+                f = h * law.psi(q, lam);
+                e = h * l0sq * table.energy(law, q, lam);
+            };
+            auto pair_change = [&](bool compression_only, std::uint32_t i, std::uint32_t j) {
                 const double dx = x[j] - x[i], dy = box_.min_image_dy(y[j] - y[i]);
-                const auto now = pair_interaction<C, false, true>(law, h, dx, dy, 0.0, 0.0, p_.radius[i] + p_.radius[j],
-                                                                  0.5 * (p_.lambda[i] + p_.lambda[j]), 0.0);
-                const auto was = pair_interaction<C, false, true>(law, h, dx, dy, 0.0, 0.0, radius_seen_[i] + radius_seen_[j],
-                                                                  0.5 * (lambda_seen_[i] + lambda_seen_[j]), 0.0);
+                const double r2 = dx * dx + dy * dy;
+                double e1, f1, e0, f0;
+                energy_force(compression_only, r2, p_.radius[i] + p_.radius[j], 0.5 * (p_.lambda[i] + p_.lambda[j]), e1, f1);
+                energy_force(compression_only, r2, radius_seen_[i] + radius_seen_[j],
+                             0.5 * (lambda_seen_[i] + lambda_seen_[j]), e0, f0);
                 // force on j = f_over_r (dx, dy), on i the opposite: the kick term is (dt/2) df (d . (v_j - v_i))
                 const double dvd = dx * (vx[j] - vx[i]) + dy * (vy[j] - vy[i]);
-                return now.energy - was.energy + hdt * (now.f_over_r - was.f_over_r) * dvd;
+                return e1 - e0 + hdt * (f1 - f0) * dvd;
             };
-            for (std::size_t b = 0; b < bonds_.size(); ++b)
-                if (changed_[bonds_.i[b]] || changed_[bonds_.j[b]]) dU += pair_change(std::false_type{}, bonds_.i[b], bonds_.j[b]);
-            for (std::size_t c = 0; c < contacts_.size(); ++c)
-                if (changed_[contacts_.i[c]] || changed_[contacts_.j[c]])
-                    dU += pair_change(std::true_type{}, contacts_.i[c], contacts_.j[c]);
+            // Fixed chunks of each pair list summed in chunk order: the same bits for any thread count.
+            auto sum_pairs = [&](bool compression_only, const std::vector<std::uint32_t>& pi,
+                                 const std::vector<std::uint32_t>& pj) {
+                constexpr std::size_t kChunks = 64;
+                std::array<double, kChunks> part{};
+                const std::size_t np = pi.size(), per = (np + kChunks - 1) / kChunks;
+#pragma omp parallel for schedule(static) if (np > 16384)
+                for (std::size_t c = 0; c < kChunks; ++c) {
+                    double s = 0.0;
+                    const std::size_t e = std::min(np, (c + 1) * per);
+                    for (std::size_t b = c * per; b < e; ++b)
+                        if (changed_[pi[b]] || changed_[pj[b]]) s += pair_change(compression_only, pi[b], pj[b]);
+                    part[c] = s;
+                }
+                double total = 0.0;
+                for (const double v : part) total += v;
+                return total;
+            };
+            dU += sum_pairs(false, bonds_.i, bonds_.j);
+            dU += sum_pairs(true, contacts_.i, contacts_.j);
             if (params_.wall.kind == WallKind::Mirror) {
                 for (const std::uint32_t i : contacts_.wall) {
                     if (!changed_[i]) continue;
                     const double dx = -2.0 * (x[i] - params_.wall.x);
                     if (!(dx < 0.0)) continue;
-                    const auto now = pair_interaction<true, false, true>(law, h, dx, 0.0, 0.0, 0.0, 2.0 * p_.radius[i],
-                                                                         p_.lambda[i], 0.0);
-                    const auto was = pair_interaction<true, false, true>(law, h, dx, 0.0, 0.0, 0.0, 2.0 * radius_seen_[i],
-                                                                         lambda_seen_[i], 0.0);
+                    double e1, f1, e0, f0;
+                    energy_force(true, dx * dx, 2.0 * p_.radius[i], p_.lambda[i], e1, f1);
+                    energy_force(true, dx * dx, 2.0 * radius_seen_[i], lambda_seen_[i], e0, f0);
                     // the image holds half the energy; element i takes the whole force (fx_i = -f_over_r dx)
-                    dU += 0.5 * (now.energy - was.energy) - hdt * (now.f_over_r - was.f_over_r) * dx * vx[i];
+                    dU += 0.5 * (e1 - e0) - hdt * (f1 - f0) * dx * vx[i];
                 }
             }
         },

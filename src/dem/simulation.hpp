@@ -34,6 +34,7 @@
 #include "dem/element_model.hpp"
 #include "dem/geometry/lattice.hpp"
 #include "dem/heat_conduction.hpp"
+#include "dem/pair_energy_table.hpp"
 
 #include <cstdint>
 #include <string>
@@ -168,6 +169,7 @@ private:
     // element whose values the model changed in this step.
     std::vector<double> lambda_seen_, radius_seen_;
     std::vector<std::uint8_t> changed_;
+    PairEnergyTable model_energy_;  // account_model_work()'s energies, built on first use (a cache, not state)
 };
 
 } // namespace shockdem::dem

@@ -45,16 +45,22 @@ double threshold_residual(double p, void* data) {
 // The first time in [a, b] where g (> 0 at a, < 0 at b) changes sign, to 1e-13 relative in t (CVODE's root finding
 // reaches ~1e-13 too); the end of the final bracket on the negative side.
 template <class G>
-double KineticsEngine::crossing_time(G&& g, double a, double b) {
+double KineticsEngine::crossing_time(gsl_root_fsolver* brent, G&& g, double a, double b) {
     using Fn = std::remove_reference_t<G>;
     gsl_function F{[](double t, void* c) { return (*static_cast<Fn*>(c))(t); }, const_cast<void*>(static_cast<const void*>(&g))};
-    if (gsl_root_fsolver_set(brent_, &F, a, b) != GSL_SUCCESS) return b;
+    if (gsl_root_fsolver_set(brent, &F, a, b) != GSL_SUCCESS) return b;
     for (int it = 0; it < 200; ++it) {
-        if (gsl_root_fsolver_iterate(brent_) != GSL_SUCCESS) break;
-        const double lo = gsl_root_fsolver_x_lower(brent_), hi = gsl_root_fsolver_x_upper(brent_);
+        if (gsl_root_fsolver_iterate(brent) != GSL_SUCCESS) break;
+        const double lo = gsl_root_fsolver_x_lower(brent), hi = gsl_root_fsolver_x_upper(brent);
         if (gsl_root_test_interval(lo, hi, 0.0, 1.0e-13) == GSL_SUCCESS) return g(lo) < 0.0 ? lo : hi;
     }
-    return gsl_root_fsolver_x_upper(brent_);
+    return gsl_root_fsolver_x_upper(brent);
+}
+
+KineticsEngine::Block::~Block() {
+    solvers.clear();  // before the context they were created in
+    ctx.reset();
+    if (brent) gsl_root_fsolver_free(brent);
 }
 
 KineticsEngine::KineticsEngine(ElementModel model, std::span<const double> diameters_m, KineticsSettings settings,
@@ -88,22 +94,42 @@ KineticsEngine::KineticsEngine(ElementModel model, std::span<const double> diame
     branch_.assign(n, Branch::Frozen);
     band_.assign(n, Band{kInf, -kInf});
     solver_of_.assign(n, kNoSolver);
-    const std::size_t cap = pool_capacity ? pool_capacity : std::min<std::size_t>(n, 1024);
-    solvers_.reserve(cap);
-    hot_.reserve(cap);
-    free_.reserve(cap);
-    for (std::size_t s = 0; s < cap; ++s) {
-        solvers_.push_back(std::make_unique<CvodeElementSolver>(ctx_.get(), settings_));
-        hot_.push_back(solvers_.back()->hot_span());
-        free_.push_back(static_cast<std::int32_t>(cap - 1 - s));  // reverse: solver 0 is handed out first
-    }
     numerics::disable_gsl_abort();  // GSL failures come back as return codes, checked below
-    brent_ = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-    if (!brent_) throw SolverError("kinetics: GSL could not allocate a Brent solver");
+    const std::size_t nb = (n + kBlockElements - 1) / kBlockElements;
+    blocks_.resize(nb);
+    block_stats_.resize(nb);
+    block_error_.resize(nb);
+    // The initial pool is shared out over the blocks, block b taking cap (b+1)/nb - cap b/nb solvers.
+    const std::size_t cap = pool_capacity ? pool_capacity : std::min<std::size_t>(n, 1024);
+    for (std::size_t b = 0; b < nb; ++b) {
+        Block& blk = blocks_[b];
+        blk.brent = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+        if (!blk.brent) throw SolverError("kinetics: GSL could not allocate a Brent solver");
+        const std::size_t c = cap * (b + 1) / nb - cap * b / nb;
+        blk.solvers.reserve(c);
+        blk.hot.reserve(c);
+        blk.free.reserve(c);
+        if (c > 0) blk.ctx = std::make_unique<SundialsContext>();
+        for (std::size_t s = 0; s < c; ++s) {
+            blk.solvers.push_back(std::make_unique<CvodeElementSolver>(blk.ctx->get(), settings_));
+            blk.hot.push_back(blk.solvers.back()->hot_span());
+            blk.free.push_back(static_cast<std::int32_t>(c - 1 - s));  // reverse: solver 0 is handed out first
+        }
+    }
 }
 
-KineticsEngine::~KineticsEngine() {
-    if (brent_) gsl_root_fsolver_free(brent_);
+KineticsEngine::~KineticsEngine() = default;
+
+std::size_t KineticsEngine::pool_capacity() const {
+    std::size_t c = 0;
+    for (const Block& b : blocks_) c += b.solvers.size();
+    return c;
+}
+
+std::size_t KineticsEngine::live_solvers() const {
+    std::size_t c = 0;
+    for (const Block& b : blocks_) c += b.solvers.size() - b.free.size();
+    return c;
 }
 
 std::size_t KineticsEngine::bytes_per_element() const {
@@ -205,33 +231,73 @@ void KineticsEngine::set_state(std::size_t i, double lambda, double dT_irr_K) {
 
 void KineticsEngine::release_solver(std::size_t i) {
     if (solver_of_[i] == kNoSolver) return;
-    free_.push_back(solver_of_[i]);  // capacity reserved for the whole pool: never reallocates
+    block_of(i).free.push_back(solver_of_[i]);  // capacity reserved for the whole pool: never reallocates
     solver_of_[i] = kNoSolver;
 }
 
-KineticsStats KineticsEngine::advance(double dt_s, const StepInputs& in, BranchEventSink* events) {
+KineticsEngine::StepPlan KineticsEngine::begin_step(double dt_s, const StepInputs& in) const {
     const std::size_t n = size();
     if (!(dt_s > 0.0) || !std::isfinite(dt_s))
         throw SolverError(fmt::format("kinetics: mechanical step must be positive and finite (got {} s)", dt_s));
     if (in.p_start_Pa.size() != n || in.p_end_Pa.size() != n || in.heating_W_kg.size() != n)
         throw SolverError(fmt::format("kinetics: step inputs have {}, {}, {} entries for {} elements", in.p_start_Pa.size(),
                                       in.p_end_Pa.size(), in.heating_W_kg.size(), n));
-    const double t0 = time_, t1 = time_ + dt_s;
+    // Heating too small to matter is no heating: it would change dT_irr by at most 1e-9 atol_dT over the step
+    // (1e-15 K by default; a million steps of it stay three orders below the integrator's own tolerance). The
+    // heating of a body at rest is round-off of that size (velocities of ~1e-15 m/s from the forces of an
+    // unstrained lattice, conduction between temperatures one ulp apart), and without this floor every such element
+    // would take the heated closed-form path (~80 ns) instead of the skip path (~1.5 ns).
+    return {time_, time_ + dt_s, kNegligibleHeatingFraction * settings_.atol_dT_K * min_cv_ / dt_s};
+}
+
+void KineticsEngine::end_step(const StepPlan& plan, const KineticsStats& st) {
+    time_ = plan.t1_s;
+    totals_ += st;
+}
+
+KineticsStats KineticsEngine::advance(double dt_s, const StepInputs& in, BranchEventSink* events) {
+    const StepPlan plan = begin_step(dt_s, in);
+    const std::size_t nb = block_count();
+    if (events) {
+        // Events arrive in element order, from this thread.
+        for (std::size_t b = 0; b < nb; ++b) {
+            block_stats_[b] = KineticsStats{};
+            advance_block(b, plan, in, block_stats_[b], events);
+        }
+    } else {
+        // An exception must not leave the parallel region: each block keeps its own, rethrown below in block order.
+#pragma omp parallel for schedule(static, 1) if (nb > 1)
+        for (std::size_t b = 0; b < nb; ++b) {
+            block_stats_[b] = KineticsStats{};
+            block_error_[b] = nullptr;
+            try {
+                advance_block(b, plan, in, block_stats_[b]);
+            } catch (...) {
+                block_error_[b] = std::current_exception();
+            }
+        }
+        for (std::size_t b = 0; b < nb; ++b)
+            if (block_error_[b]) std::rethrow_exception(block_error_[b]);
+    }
     KineticsStats st;
-    st.element_steps = static_cast<long>(n);
+    for (std::size_t b = 0; b < nb; ++b) st += block_stats_[b];
+    end_step(plan, st);
+    return st;
+}
+
+void KineticsEngine::advance_block(std::size_t b, const StepPlan& plan, const StepInputs& in, KineticsStats& st,
+                                   BranchEventSink* events) {
+    const auto [lo, hi] = block_range(b);
+    const Block& blk = blocks_[b];
+    const double t0 = plan.t0_s, t1 = plan.t1_s, q_floor = plan.q_floor_W_kg;
+    st.element_steps += static_cast<long>(hi - lo);
     const double* P0 = in.p_start_Pa.data();
     const double* P1 = in.p_end_Pa.data();
     const double* Q = in.heating_W_kg.data();
     const Band* B = band_.data();
     long skipped = 0;
     const bool prefetch = settings_.compact_solvers;
-    // Heating too small to matter is no heating: it would change dT_irr by at most 1e-9 atol_dT over the step
-    // (1e-15 K by default; a million steps of it stay three orders below the integrator's own tolerance). The
-    // heating of a body at rest is round-off of that size (velocities of ~1e-15 m/s from the forces of an
-    // unstrained lattice, conduction between temperatures one ulp apart), and without this floor every such element
-    // would take the heated closed-form path (~80 ns) instead of the skip path (~1.5 ns).
-    const double q_floor = kNegligibleHeatingFraction * settings_.atol_dT_K * min_cv_ / dt_s;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = lo; i < hi; ++i) {
         // Skip path: no heat and a valid rest band containing p at both ends of the step.
         const double p0 = P0[i], p1 = P1[i];
         const double q = std::abs(Q[i]) <= q_floor ? 0.0 : Q[i];
@@ -242,17 +308,14 @@ KineticsStats KineticsEngine::advance(double dt_s, const StepInputs& in, BranchE
         }
         // Warm the cache with the live solver (if any) of the element two ahead while this one integrates:
         // one element's integration (~0.7 us) is about the time that solver's ~100 cache lines take to arrive.
-        if (prefetch && i + 2 < n && solver_of_[i + 2] != kNoSolver) {
-            const auto& h = hot_[static_cast<std::size_t>(solver_of_[i + 2])];
+        if (prefetch && i + 2 < hi && solver_of_[i + 2] != kNoSolver) {
+            const auto& h = blk.hot[static_cast<std::size_t>(solver_of_[i + 2])];
             for (std::size_t o = 0; o < h.bytes; o += kCacheLine)
                 __builtin_prefetch(reinterpret_cast<const void*>(h.lo + o));
         }
         step_element(i, t0, t1, p0, p1, q, st, events);
     }
     st.skipped += skipped;
-    time_ = t1;
-    totals_ += st;
-    return st;
 }
 
 void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0, double p1, double q,
@@ -293,7 +356,7 @@ void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0
             if (quiet_steps_[i] < kQuietStepsBeforeBand) ++quiet_steps_[i];
             Band& b = band_[i];
             if (quiet_steps_[i] >= kQuietStepsBeforeBand && !(b.lo_Pa <= b.hi_Pa)) {
-                b = rest_band(br, lam, dT_irr_[i], p0);
+                b = rest_band(block_of(i).brent, br, lam, dT_irr_[i], p0);
                 ++st.band_solves;
                 release_solver(i);
             }
@@ -476,7 +539,7 @@ void KineticsEngine::closed_form_events_step(std::size_t i, double t0, double t1
             const BranchState s = state_at(ta);
             return inside(model_.driving_force(p_at(ta), s.lambda, s.dT_irr_K));
         };
-        const double t_r = crossing_time(g, t, t_out);
+        const double t_r = crossing_time(block_of(i).brent, g, t, t_out);
         const BranchState r = state_at(t_r);
         const double f_r = model_.driving_force(p_at(t_r), r.lambda, r.dT_irr_K);
         // The threshold crossed decides the new branch (a frozen element leaves through the one dG is past at t_out).
@@ -496,30 +559,32 @@ void KineticsEngine::closed_form_events_step(std::size_t i, double t0, double t1
     ++st.exact_events;
 }
 
-std::int32_t KineticsEngine::grow_pool(KineticsStats& st) {
-    // One more solver: the pool's size is an initial size, never a limit. free_ keeps room for every solver, so
-    // release_solver() never reallocates; it grows geometrically, like solvers_ and hot_.
-    solvers_.push_back(std::make_unique<CvodeElementSolver>(ctx_.get(), settings_));
-    hot_.push_back(solvers_.back()->hot_span());
-    if (free_.capacity() < solvers_.size()) free_.reserve(2 * solvers_.size());
+std::int32_t KineticsEngine::grow_pool(Block& blk, KineticsStats& st) {
+    // One more solver: the pool's size is an initial size, never a limit. free keeps room for every solver, so
+    // release_solver() never reallocates; it grows geometrically, like solvers and hot.
+    if (!blk.ctx) blk.ctx = std::make_unique<SundialsContext>();
+    blk.solvers.push_back(std::make_unique<CvodeElementSolver>(blk.ctx->get(), settings_));
+    blk.hot.push_back(blk.solvers.back()->hot_span());
+    if (blk.free.capacity() < blk.solvers.size()) blk.free.reserve(2 * blk.solvers.size());
     ++st.pool_growths;
-    return static_cast<std::int32_t>(solvers_.size() - 1);
+    return static_cast<std::int32_t>(blk.solvers.size() - 1);
 }
 
 void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, double p1, double q, bool restart,
                                KineticsStats& st, BranchEventSink* events) {
+    Block& blk = block_of(i);
     std::int32_t s = solver_of_[i];
     if (s == kNoSolver) {
-        if (free_.empty()) {
-            s = grow_pool(st);
+        if (blk.free.empty()) {
+            s = grow_pool(blk, st);
         } else {
-            s = free_.back();
-            free_.pop_back();
+            s = blk.free.back();
+            blk.free.pop_back();
         }
         solver_of_[i] = s;
         restart = true;
     }
-    CvodeElementSolver& sol = *solvers_[static_cast<std::size_t>(s)];
+    CvodeElementSolver& sol = *blk.solvers[static_cast<std::size_t>(s)];
     ElementOde& ode = sol.ode();
     // Step past the step end? On one branch the right-hand side depends on q only (not on p), so while q stays
     // the same CVODE may take steps longer than the mechanical step and interpolate at its end; a later step
@@ -587,7 +652,8 @@ void KineticsEngine::integrate(std::size_t i, double t0, double t1, double p0, d
     sol.harvest(st);
 }
 
-double KineticsEngine::solve_threshold(double lambda, double dT, double dG_target, double lo, double hi, bool& found) {
+double KineticsEngine::solve_threshold(gsl_root_fsolver* brent, double lambda, double dT, double dG_target, double lo,
+                                       double hi, bool& found) {
     ThresholdFunction f{&model_, lambda, dT, dG_target};
     found = false;
     const double flo = threshold_residual(lo, &f), fhi = threshold_residual(hi, &f);
@@ -597,13 +663,13 @@ double KineticsEngine::solve_threshold(double lambda, double dT, double dG_targe
         return flo == 0.0 ? lo : hi;
     }
     gsl_function F{&threshold_residual, &f};
-    if (gsl_root_fsolver_set(brent_, &F, lo, hi) != GSL_SUCCESS) return 0.0;
+    if (gsl_root_fsolver_set(brent, &F, lo, hi) != GSL_SUCCESS) return 0.0;
     for (int it = 0; it < 200; ++it) {
-        if (gsl_root_fsolver_iterate(brent_) != GSL_SUCCESS) return 0.0;
-        const double a = gsl_root_fsolver_x_lower(brent_), b = gsl_root_fsolver_x_upper(brent_);
+        if (gsl_root_fsolver_iterate(brent) != GSL_SUCCESS) return 0.0;
+        const double a = gsl_root_fsolver_x_lower(brent), b = gsl_root_fsolver_x_upper(brent);
         if (gsl_root_test_interval(a, b, kBandMarginAbs_Pa * 1e-3, kBandRelTol) == GSL_SUCCESS) {
             found = true;
-            return gsl_root_fsolver_root(brent_);
+            return gsl_root_fsolver_root(brent);
         }
     }
     return 0.0;
@@ -613,7 +679,8 @@ double KineticsEngine::solve_threshold(double lambda, double dT, double dG_targe
 // dG(p, T_r(p, lambda) + dT) increases with p between kRestBandFloor_Pa and the bracket top (tested in
 // tests/kinetics), so each threshold is crossed at one pressure. A threshold that cannot be bracketed leaves that side open up to the
 // bracket end; outside the bracket the element takes the slow path, which checks the EOS domain.
-KineticsEngine::Band KineticsEngine::rest_band(Branch b, double lambda, double dT, double p_inside) {
+KineticsEngine::Band KineticsEngine::rest_band(gsl_root_fsolver* brent, Branch b, double lambda, double dT,
+                                               double p_inside) {
     const auto inward = [](double p_edge, bool lower) {
         const double m = kBandMarginRel * std::abs(p_edge) + kBandMarginAbs_Pa;
         return lower ? p_edge + m : p_edge - m;
@@ -624,12 +691,12 @@ KineticsEngine::Band KineticsEngine::rest_band(Branch b, double lambda, double d
     if (b == Branch::Frozen || b == Branch::Reverse) {
         // Upper edge: where the element would leave its branch with rising p.
         const double target = b == Branch::Frozen ? model_.dG_forward() : model_.dG_reverse();
-        const double p = solve_threshold(lambda, dT, target, p_inside, p_search_hi_, found);
+        const double p = solve_threshold(brent, lambda, dT, target, p_inside, p_search_hi_, found);
         if (found) band.hi_Pa = inward(p, false);
     }
     if (b == Branch::Frozen || b == Branch::Forward) {
         const double target = b == Branch::Frozen ? model_.dG_reverse() : model_.dG_forward();
-        const double p = solve_threshold(lambda, dT, target, p_search_lo_, p_inside, found);
+        const double p = solve_threshold(brent, lambda, dT, target, p_search_lo_, p_inside, found);
         if (found) band.lo_Pa = inward(p, true);
     }
     return band;

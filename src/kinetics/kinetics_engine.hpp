@@ -31,14 +31,26 @@
 //     is free (creation ~3 us, counted in KineticsStats::pool_growths); it never shrinks.
 //   * Restart points (restart_point(), state_restored()): every element's solver history is dropped, so a run
 //     continued from a checkpoint written there is bit-identical to the run that only passed the point.
+//   * Threads (OpenMP). Elements are stepped in fixed blocks of kBlockElements consecutive elements, and every
+//     piece of mutable scratch belongs to a block, not to a thread: its CVODE solver pool with its own SUNContext
+//     (SUNDIALS 6 contexts must not be used by two threads at once), its GSL Brent workspace and its statistics.
+//     An element's step reads and writes only its own entries, so which thread steps a block, and how many
+//     threads there are, cannot change a bit of the result; per-block statistics are summed in block order.
+//     advance() steps the blocks in parallel (serially when an event sink is given: the events then arrive in
+//     element order); callers that fuse their own per-element work around the engine's use begin_step(),
+//     advance_block() and end_step().
 // Failure: a CVODE failure on one element throws SolverError naming the element (its stable id once
 // set_element_ids was called, else its slot), time and state (lambda, dT_irr, p, T, dG, branch) and the CVODE
-// message; the engine state is then undefined for that step.
+// message; the engine state is then undefined for that step. With threads, the failure of the lowest failing
+// block is thrown after the parallel loop (within a block the first failing element stops the block), so the
+// message is the same for any thread count.
 #include "kinetics/cvode_element_solver.hpp"
 #include "kinetics/element_model.hpp"
 #include "kinetics/kinetics_settings.hpp"
 
+#include <algorithm>
 #include <cstdint>
+#include <exception>
 #include <gsl/gsl_roots.h>
 #include <memory>
 #include <span>
@@ -148,10 +160,31 @@ public:
     // Advance all elements by dt. Returns this call's statistics (also added to totals()).
     KineticsStats advance(double dt_s, const StepInputs& in, BranchEventSink* events = nullptr);
 
+    // The same step in parts, for a caller that runs its own per-element work block by block around the engine's
+    // (the coupling): begin_step() checks the inputs, advance_block(b) steps the elements of block b (blocks may
+    // run concurrently; one block never on two threads at once), end_step() moves the clock and adds the summed
+    // statistics to totals(). Every block must be advanced exactly once between begin_step() and end_step().
+    static constexpr std::size_t kBlockElements = 256;
+    struct StepPlan {
+        double t0_s = 0.0, t1_s = 0.0;
+        double q_floor_W_kg = 0.0;  // heating at or below this is none (advance())
+    };
+    struct BlockRange {
+        std::size_t begin = 0, end = 0;
+    };
+    std::size_t block_count() const { return blocks_.size(); }
+    BlockRange block_range(std::size_t b) const {
+        return {b * kBlockElements, std::min(size(), (b + 1) * kBlockElements)};
+    }
+    StepPlan begin_step(double dt_s, const StepInputs& in) const;
+    void advance_block(std::size_t b, const StepPlan& plan, const StepInputs& in, KineticsStats& st,
+                       BranchEventSink* events = nullptr);
+    void end_step(const StepPlan& plan, const KineticsStats& st);
+
     const KineticsStats& totals() const { return totals_; }
     // Solvers in the pool now (the constructor's pool_capacity plus those grown on demand).
-    std::size_t pool_capacity() const { return solvers_.size(); }
-    std::size_t live_solvers() const { return solvers_.size() - free_.size(); }
+    std::size_t pool_capacity() const;
+    std::size_t live_solvers() const;
     // Heap bytes of per-element arrays (not counting solvers), for the memory report.
     std::size_t bytes_per_element() const;
     // Heap bytes one live CVODE solver adds, i.e. the extra memory of an element off the skip and closed-form
@@ -167,6 +200,22 @@ private:
         double lo_Pa, hi_Pa;  // invalid band: lo = +inf, hi = -inf (fails every containment test)
     };
     static constexpr std::int32_t kNoSolver = -1;
+    // The mutable scratch of one block of elements (see "Threads" above). solver_of_ holds indices into the
+    // pool of the element's own block.
+    struct Block {
+        Block() = default;
+        Block(const Block&) = delete;
+        Block& operator=(const Block&) = delete;
+        Block(Block&&) = default;
+        ~Block();
+        std::unique_ptr<SundialsContext> ctx;  // created with the block's first solver
+        std::vector<std::unique_ptr<CvodeElementSolver>> solvers;
+        std::vector<std::int32_t> free;
+        // Each solver's hot byte range, by solver index, in one array: reading it does not touch the solver.
+        std::vector<CvodeElementSolver::HotSpan> hot;
+        gsl_root_fsolver* brent = nullptr;
+    };
+    Block& block_of(std::size_t i) { return blocks_[i / kBlockElements]; }
 
     void step_element(std::size_t i, double t0, double t1, double p0, double p1, double q, KineticsStats& st,
                       BranchEventSink* events);
@@ -178,14 +227,15 @@ private:
     void closed_form_events_step(std::size_t i, double t0, double t1, double p0, double p1, double q, double dG_start,
                                  KineticsStats& st, BranchEventSink* events);
     template <class G>
-    double crossing_time(G&& g, double a, double b);
+    static double crossing_time(gsl_root_fsolver* brent, G&& g, double a, double b);
     void integrate(std::size_t i, double t0, double t1, double p0, double p1, double q, bool restart,
                    KineticsStats& st, BranchEventSink* events);
-    Band rest_band(Branch b, double lambda, double dT, double p_inside);
-    double solve_threshold(double lambda, double dT, double dG_target, double lo, double hi, bool& found);
+    Band rest_band(gsl_root_fsolver* brent, Branch b, double lambda, double dT, double p_inside);
+    double solve_threshold(gsl_root_fsolver* brent, double lambda, double dT, double dG_target, double lo, double hi,
+                           bool& found);
     void release_solver(std::size_t i);
     void release_all_solvers();
-    std::int32_t grow_pool(KineticsStats& st);
+    std::int32_t grow_pool(Block& blk, KineticsStats& st);
     // lambda set exactly to the bound branch b drives to when within completion of it (first order), else lambda.
     double snap_to_bound(Branch b, double lambda) const;
     std::string element_label(std::size_t i) const;
@@ -210,12 +260,11 @@ private:
     std::vector<Band> band_;
     std::vector<std::int32_t> solver_of_;
 
-    SundialsContext ctx_;
-    std::vector<std::unique_ptr<CvodeElementSolver>> solvers_;
-    std::vector<std::int32_t> free_;
-    // Each solver's hot byte range, by solver index, in one array: reading it does not touch the solver.
-    std::vector<CvodeElementSolver::HotSpan> hot_;
-    gsl_root_fsolver* brent_ = nullptr;
+    SundialsContext ctx_;  // for bytes_per_transforming_element()'s probe only
+    std::vector<Block> blocks_;
+    // advance()'s per-block statistics and failures, summed / rethrown in block order after the parallel loop.
+    std::vector<KineticsStats> block_stats_;
+    std::vector<std::exception_ptr> block_error_;
     mutable std::size_t bytes_per_solver_ = 0;  // bytes_per_transforming_element()'s cache
     std::vector<std::int64_t> ids_;  // stable element ids for messages (empty: slots)
     double min_cv_ = 0.0;            // smallest c_v(lambda) [J/(kg K)], for the negligible-heating floor
