@@ -1,15 +1,21 @@
 #pragma once
-// The pair energy of a bond law as a function of q = (l / l0)^2, for the energy ledger of the element model
-// (Simulation::account_model_work): each pair whose radius or lambda changed in a step needs its energy at the new
-// and the old (l0, lambda) at fixed positions, and the law's own energy(s, lam) costs a square root, a division
-// and, per lambda node, the spline primitive from three arrays. This table holds, per node of the law's lambda
-// stack, Phi(q) = energy(sqrt q, lam_k) as cubic Hermite polynomials (four coefficients per interval, one cache
-// line per lookup) through the law's energy and its exact derivative dPhi/dq = -phi(s) / (2 s); between nodes it
-// interpolates linearly in lambda, the stack's own rule (bond_law.hpp), so it is the law's energy to the Hermite
-// error. On 2048 intervals of q in [s_min^2, s_max^2] that error is h^4 max|d4Phi/dq4| / 384: ~0.3 Pa at the
-// ~30 GPa shock states (q ~ 0.85) and ~3 Pa at s = 0.8, against Phi of 1e9-1e10 Pa: 1e-10 to 3e-10 relative,
-// the size of the mismatch the force table already has with phi(s)/s (tested in tests/dem/test_bond_law.cpp).
-// Outside the grid the law's own energy is used.
+// The pair energy and force of a bond law as functions of q = (l / l0)^2, for the energy ledger of the element
+// model (Simulation::account_model_work): each pair whose radius or lambda changed in a step needs its energy and
+// force at the new and the old (l0, lambda) at fixed positions, and the law's own energy(s, lam) costs a square
+// root, a division and, per lambda node, the spline primitive from three arrays, its psi(q, lam) a second lookup.
+// This table holds, per node of the law's lambda stack and per interval of one uniform grid in q, both as cubics
+// in the local coordinate (eight coefficients: one cache line per node and lookup); between nodes it interpolates
+// linearly in lambda, the stack's own rule (bond_law.hpp). The grid spans s = 0.7-1.25 (q = 0.49-1.5625; beyond
+// V/V0 ~ 0.5 and beyond bond breaking the law itself answers) on 2048 intervals (h = 5.2e-4), 4.3 MB for the
+// 33 nodes of the default stack, built on first use:
+//  - Energy Phi(q) = energy(sqrt q, lam_k): cubic Hermite through the law's energy and its exact derivative
+//    dPhi/dq = -phi(s) / (2 s). Error h^4 max|Phi^(4)| / 384: ~0.03 Pa at the ~30 GPa shock states (q ~ 0.85),
+//    ~0.3 Pa at s = 0.8, against Phi of 1e8-1e10 Pa.
+//  - Force psi(q): the cubic through the law's psi at four points per interval. The law's psi is itself a cubic
+//    spline on a finer or coarser grid; the interpolation error is h^4 max|psi^(4)| / 384 ~ 0.1 Pa plus, where a
+//    knot of the law's grid falls inside an interval, ~h^3 h_law |psi^(4)| / 100 ~ 0.02 Pa, against psi of
+//    1e9-1e11 Pa: ~1e-11 relative, a tenth of the 1e-10 by which the law's force table differs from phi(s)/s.
+// Tested against both laws in tests/dem/test_pair_energy_table.cpp.
 #include "dem/bond_law.hpp"
 
 #include <cmath>
@@ -21,63 +27,84 @@ namespace shockdem::dem {
 class PairEnergyTable {
 public:
     static constexpr std::size_t kIntervals = 2048;
+    static constexpr double kSMin = 0.7, kSMax = 1.25;
     PairEnergyTable() = default;
     template <class Law>
-    PairEnergyTable(const Law& law, double s_min, double s_max);
+    explicit PairEnergyTable(const Law& law);
     bool empty() const { return c_.empty(); }
 
-    // Phi(q, lam) [Pa]: the pair energy is h l0^2 Phi. `law` is the law the table was built from (off the grid).
+    // Phi(q, lam) [Pa] (the pair energy is h l0^2 Phi) and psi(q, lam) [Pa] (F / l = h psi). `law` is the law the
+    // table was built from (answers off the grid).
     template <class Law>
-    double energy(const Law& law, double q, double lam) const {
+    void evaluate(const Law& law, double q, double lam, double& phi_energy, double& psi) const {
         const double t = (q - q_min_) * inv_dq_;
-        if (!(t >= 0.0 && t < n_)) return law.energy(std::sqrt(q), lam);
+        if (!(t >= 0.0 && t < n_)) {
+            phi_energy = law.energy(std::sqrt(q), lam);
+            psi = law.psi(q, lam);
+            return;
+        }
         const std::size_t k = static_cast<std::size_t>(t);
         const double b = t - static_cast<double>(k);
-        if (lam == 0.0 || nodes_ == 1) return node(0, k, b);
-        if (!(lam < 1.0)) return node(nodes_ - 1, k, b);
+        if (lam == 0.0 || nodes_ == 1) return node(0, k, b, phi_energy, psi);
+        if (!(lam < 1.0)) return node(nodes_ - 1, k, b, phi_energy, psi);
         const LambdaBracket br = bracket_lambda(lam, nodes_ - 1);
-        const double lo = node(br.k, k, b);
-        return br.w == 0.0 ? lo : lerp_lambda(lo, node(br.k + 1, k, b), br.w);
+        node(br.k, k, b, phi_energy, psi);
+        if (br.w == 0.0) return;
+        double e1, p1;
+        node(br.k + 1, k, b, e1, p1);
+        phi_energy = lerp_lambda(phi_energy, e1, br.w);
+        psi = lerp_lambda(psi, p1, br.w);
     }
+    std::size_t bytes() const { return sizeof(double) * c_.size(); }
 
 private:
-    double node(std::size_t m, std::size_t k, double b) const {
-        const double* c = &c_[4 * (m * kIntervals + k)];
-        return c[0] + b * (c[1] + b * (c[2] + b * c[3]));
+    void node(std::size_t m, std::size_t k, double b, double& e, double& f) const {
+        const double* c = &c_[8 * (m * kIntervals + k)];
+        e = c[0] + b * (c[1] + b * (c[2] + b * c[3]));
+        f = c[4] + b * (c[5] + b * (c[6] + b * c[7]));
     }
     double q_min_ = 0.0, inv_dq_ = 0.0, n_ = 0.0;
     std::size_t nodes_ = 0;
-    std::vector<double> c_;  // per node, per interval: Hermite coefficients in the local coordinate b in [0, 1)
+    // per node, per interval: energy and force cubics in the local coordinate b in [0, 1)
+    std::vector<double> c_;
 };
 
 template <class Law>
-PairEnergyTable::PairEnergyTable(const Law& law, double s_min, double s_max) {
+PairEnergyTable::PairEnergyTable(const Law& law) {
     const std::size_t n_lam = law.lambda_intervals();
     nodes_ = n_lam + 1;
-    q_min_ = s_min * s_min;
-    const double q_max = s_max * s_max;
+    q_min_ = kSMin * kSMin;
+    const double q_max = kSMax * kSMax;
     const double dq = (q_max - q_min_) / static_cast<double>(kIntervals);
     inv_dq_ = 1.0 / dq;
     n_ = static_cast<double>(kIntervals);
-    c_.resize(4 * nodes_ * kIntervals);
+    c_.resize(8 * nodes_ * kIntervals);
     std::vector<double> v(kIntervals + 1), d(kIntervals + 1);
     for (std::size_t m = 0; m < nodes_; ++m) {
         // Node lambdas k / N are exact in binary for the stack's power-of-two N; anything else lands within an ulp.
         const double lam = m == n_lam ? 1.0 : static_cast<double>(m) / static_cast<double>(n_lam);
+        const auto q_at = [&](std::size_t j, double b) { return q_min_ + dq * (static_cast<double>(j) + b); };
         for (std::size_t j = 0; j <= kIntervals; ++j) {
-            const double q = q_min_ + dq * static_cast<double>(j);
-            const double s = std::sqrt(q);
+            const double s = std::sqrt(q_at(j, 0.0));
             v[j] = law.energy(s, lam);
             d[j] = -law.eval(s, lam).phi / (2.0 * s) * dq;  // dPhi/db in the local coordinate
         }
         for (std::size_t k = 0; k < kIntervals; ++k) {
+            double* c = &c_[8 * (m * kIntervals + k)];
             // Cubic Hermite on [0, 1]: p(b) = v0 + d0 b + (3 dv - 2 d0 - d1) b^2 + (d0 + d1 - 2 dv) b^3.
             const double v0 = v[k], v1 = v[k + 1], d0 = d[k], d1 = d[k + 1], dv = v1 - v0;
-            double* c = &c_[4 * (m * kIntervals + k)];
             c[0] = v0;
             c[1] = d0;
             c[2] = 3.0 * dv - 2.0 * d0 - d1;
             c[3] = d0 + d1 - 2.0 * dv;
+            // The cubic through psi at b = 0, 1/3, 2/3, 1 (forward differences in u = 3 b, then powers of b).
+            const double y0 = law.psi(q_at(k, 0.0), lam), y1 = law.psi(q_at(k, 1.0 / 3.0), lam),
+                         y2 = law.psi(q_at(k, 2.0 / 3.0), lam), y3 = law.psi(q_at(k + 1, 0.0), lam);
+            const double D1 = y1 - y0, D2 = y2 - 2.0 * y1 + y0, D3 = y3 - 3.0 * y2 + 3.0 * y1 - y0;
+            c[4] = y0;
+            c[5] = 3.0 * D1 - 1.5 * D2 + D3;
+            c[6] = 4.5 * D2 - 4.5 * D3;
+            c[7] = 4.5 * D3;
         }
     }
 }

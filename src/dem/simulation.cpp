@@ -490,11 +490,10 @@ void Simulation::account_model_work() {
     // the second is what the closing half kick of this step gives the kinetic energy because it uses the new force
     // instead of the old one. Velocity Verlet conserves K + U to O(dt^2) only for a fixed potential; with this
     // term the ledger K + U + D - W closes to the Verlet error (the term is O(dt) and vanishes as dt -> 0).
-    // Over the pairs with a changed element only; the force is the force loop's (law.psi), the energy the law's
-    // through PairEnergyTable (no square root, one cache line per lambda node).
+    // Over the pairs with a changed element only; energy and force from PairEnergyTable (the law's, no square
+    // root, one cache line per lambda node).
     if (model_energy_.empty())
-        std::visit([&](const auto& law) { model_energy_ = PairEnergyTable(law, params_.bond_law.s_min, params_.bond_law.s_max); },
-                   law_);
+        std::visit([&](const auto& law) { model_energy_ = PairEnergyTable(law); }, law_);
     const double h = thickness_;
     const double* x = p_.x.data();
     const double* y = p_.y.data();
@@ -513,9 +512,10 @@ void Simulation::account_model_work() {
                     e = f = 0.0;
                     return;
                 }
-                const double q = r2 / l0sq;
-                f = h * law.psi(q, lam);
-                e = h * l0sq * table.energy(law, q, lam);
+                double phi_e = 0.0, psi = 0.0;
+                table.evaluate(law, r2 / l0sq, lam, phi_e, psi);
+                f = h * psi;
+                e = h * l0sq * phi_e;
             };
             auto pair_change = [&](bool compression_only, std::uint32_t i, std::uint32_t j) {
                 const double dx = x[j] - x[i], dy = box_.min_image_dy(y[j] - y[i]);
