@@ -77,6 +77,7 @@ option(SHOCKDEM_NATIVE_ARCH "Compile the DEM kernels with -march=native (not for
 add_library(shockdem_dem STATIC
   dem/particles.cpp
   dem/bond_law.cpp
+  dem/pair_energy_table.cpp
   dem/geometry/lattice.cpp
   dem/geometry/voronoi_grains.cpp
   dem/geometry/gap_filler.cpp

@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <variant>
 #include <vector>
 
 namespace shockdem::dem {
@@ -29,8 +30,9 @@ public:
     static constexpr std::size_t kIntervals = 2048;
     static constexpr double kSMin = 0.7, kSMax = 1.25;
     PairEnergyTable() = default;
-    template <class Law>
-    explicit PairEnergyTable(const Law& law);
+    // Built in its own translation unit (pair_energy_table.cpp): instantiated next to the force loop, the extra
+    // calls of law.psi made GCC stop inlining psi there (+25 % instructions in the loop).
+    explicit PairEnergyTable(const BondLaw& law);
     bool empty() const { return c_.empty(); }
 
     // Phi(q, lam) [Pa] (the pair energy is h l0^2 Phi) and psi(q, lam) [Pa] (F / l = h psi). `law` is the law the
@@ -58,6 +60,8 @@ public:
     std::size_t bytes() const { return sizeof(double) * c_.size(); }
 
 private:
+    template <class Law>
+    void build(const Law& law);
     void node(std::size_t m, std::size_t k, double b, double& e, double& f) const {
         const double* c = &c_[8 * (m * kIntervals + k)];
         e = c[0] + b * (c[1] + b * (c[2] + b * c[3]));
@@ -68,45 +72,5 @@ private:
     // per node, per interval: energy and force cubics in the local coordinate b in [0, 1)
     std::vector<double> c_;
 };
-
-template <class Law>
-PairEnergyTable::PairEnergyTable(const Law& law) {
-    const std::size_t n_lam = law.lambda_intervals();
-    nodes_ = n_lam + 1;
-    q_min_ = kSMin * kSMin;
-    const double q_max = kSMax * kSMax;
-    const double dq = (q_max - q_min_) / static_cast<double>(kIntervals);
-    inv_dq_ = 1.0 / dq;
-    n_ = static_cast<double>(kIntervals);
-    c_.resize(8 * nodes_ * kIntervals);
-    std::vector<double> v(kIntervals + 1), d(kIntervals + 1);
-    for (std::size_t m = 0; m < nodes_; ++m) {
-        // Node lambdas k / N are exact in binary for the stack's power-of-two N; anything else lands within an ulp.
-        const double lam = m == n_lam ? 1.0 : static_cast<double>(m) / static_cast<double>(n_lam);
-        const auto q_at = [&](std::size_t j, double b) { return q_min_ + dq * (static_cast<double>(j) + b); };
-        for (std::size_t j = 0; j <= kIntervals; ++j) {
-            const double s = std::sqrt(q_at(j, 0.0));
-            v[j] = law.energy(s, lam);
-            d[j] = -law.eval(s, lam).phi / (2.0 * s) * dq;  // dPhi/db in the local coordinate
-        }
-        for (std::size_t k = 0; k < kIntervals; ++k) {
-            double* c = &c_[8 * (m * kIntervals + k)];
-            // Cubic Hermite on [0, 1]: p(b) = v0 + d0 b + (3 dv - 2 d0 - d1) b^2 + (d0 + d1 - 2 dv) b^3.
-            const double v0 = v[k], v1 = v[k + 1], d0 = d[k], d1 = d[k + 1], dv = v1 - v0;
-            c[0] = v0;
-            c[1] = d0;
-            c[2] = 3.0 * dv - 2.0 * d0 - d1;
-            c[3] = d0 + d1 - 2.0 * dv;
-            // The cubic through psi at b = 0, 1/3, 2/3, 1 (forward differences in u = 3 b, then powers of b).
-            const double y0 = law.psi(q_at(k, 0.0), lam), y1 = law.psi(q_at(k, 1.0 / 3.0), lam),
-                         y2 = law.psi(q_at(k, 2.0 / 3.0), lam), y3 = law.psi(q_at(k + 1, 0.0), lam);
-            const double D1 = y1 - y0, D2 = y2 - 2.0 * y1 + y0, D3 = y3 - 3.0 * y2 + 3.0 * y1 - y0;
-            c[4] = y0;
-            c[5] = 3.0 * D1 - 1.5 * D2 + D3;
-            c[6] = 4.5 * D2 - 4.5 * D3;
-            c[7] = 4.5 * D3;
-        }
-    }
-}
 
 } // namespace shockdem::dem

@@ -493,7 +493,7 @@ void Simulation::account_model_work() {
     // Over the pairs with a changed element only; energy and force from PairEnergyTable (the law's, no square
     // root, one cache line per lambda node).
     if (model_energy_.empty())
-        std::visit([&](const auto& law) { model_energy_ = PairEnergyTable(law); }, law_);
+        model_energy_ = PairEnergyTable(law_);
     const double h = thickness_;
     const double* x = p_.x.data();
     const double* y = p_.y.data();

@@ -15,7 +15,7 @@ namespace {
 
 template <class Law>
 void check_law(const Law& law) {
-    const dem::PairEnergyTable table(law);
+    const dem::PairEnergyTable table(dem::BondLaw{law});
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> s_of(0.8, 1.2), lam_of(0.0, 1.0), step(-1.0, 1.0);
     double worst_e = 0.0, worst_f = 0.0, worst_diff = 0.0;
