@@ -57,11 +57,6 @@ double KineticsEngine::crossing_time(gsl_root_fsolver* brent, G&& g, double a, d
     return gsl_root_fsolver_x_upper(brent);
 }
 
-KineticsEngine::Block::~Block() {
-    solvers.clear();  // before the context they were created in
-    ctx.reset();
-    if (brent) gsl_root_fsolver_free(brent);
-}
 
 KineticsEngine::KineticsEngine(ElementModel model, std::span<const double> diameters_m, KineticsSettings settings,
                                std::size_t pool_capacity, double t_start_s)
@@ -103,7 +98,7 @@ KineticsEngine::KineticsEngine(ElementModel model, std::span<const double> diame
     const std::size_t cap = pool_capacity ? pool_capacity : std::min<std::size_t>(n, 1024);
     for (std::size_t b = 0; b < nb; ++b) {
         Block& blk = blocks_[b];
-        blk.brent = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+        blk.brent.reset(gsl_root_fsolver_alloc(gsl_root_fsolver_brent));
         if (!blk.brent) throw SolverError("kinetics: GSL could not allocate a Brent solver");
         const std::size_t c = cap * (b + 1) / nb - cap * b / nb;
         blk.solvers.reserve(c);
@@ -356,7 +351,7 @@ void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0
             if (quiet_steps_[i] < kQuietStepsBeforeBand) ++quiet_steps_[i];
             Band& b = band_[i];
             if (quiet_steps_[i] >= kQuietStepsBeforeBand && !(b.lo_Pa <= b.hi_Pa)) {
-                b = rest_band(block_of(i).brent, br, lam, dT_irr_[i], p0);
+                b = rest_band(block_of(i).brent.get(), br, lam, dT_irr_[i], p0);
                 ++st.band_solves;
                 release_solver(i);
             }
@@ -539,7 +534,7 @@ void KineticsEngine::closed_form_events_step(std::size_t i, double t0, double t1
             const BranchState s = state_at(ta);
             return inside(model_.driving_force(p_at(ta), s.lambda, s.dT_irr_K));
         };
-        const double t_r = crossing_time(block_of(i).brent, g, t, t_out);
+        const double t_r = crossing_time(block_of(i).brent.get(), g, t, t_out);
         const BranchState r = state_at(t_r);
         const double f_r = model_.driving_force(p_at(t_r), r.lambda, r.dT_irr_K);
         // The threshold crossed decides the new branch (a frozen element leaves through the one dG is past at t_out).

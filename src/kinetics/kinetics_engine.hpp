@@ -202,18 +202,17 @@ private:
     static constexpr std::int32_t kNoSolver = -1;
     // The mutable scratch of one block of elements (see "Threads" above). solver_of_ holds indices into the
     // pool of the element's own block.
+    struct BrentFree {
+        void operator()(gsl_root_fsolver* s) const { gsl_root_fsolver_free(s); }
+    };
     struct Block {
-        Block() = default;
-        Block(const Block&) = delete;
-        Block& operator=(const Block&) = delete;
-        Block(Block&&) = default;
-        ~Block();
+        // Declared first, destroyed last: the solvers were created in it.
         std::unique_ptr<SundialsContext> ctx;  // created with the block's first solver
         std::vector<std::unique_ptr<CvodeElementSolver>> solvers;
         std::vector<std::int32_t> free;
         // Each solver's hot byte range, by solver index, in one array: reading it does not touch the solver.
         std::vector<CvodeElementSolver::HotSpan> hot;
-        gsl_root_fsolver* brent = nullptr;
+        std::unique_ptr<gsl_root_fsolver, BrentFree> brent;
     };
     Block& block_of(std::size_t i) { return blocks_[i / kBlockElements]; }
 
