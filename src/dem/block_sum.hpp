@@ -6,6 +6,8 @@
 // exact, so any order gives the same value).
 #include "dem/threads.hpp"
 
+#include "core/parallel.hpp"
+
 #include <algorithm>
 #include <cstddef>
 #include <vector>
@@ -25,7 +27,7 @@ double block_sum(std::size_t n, Term&& term) {
     }
     std::vector<double> part(nblocks, 0.0);
     const long nb = static_cast<long>(nblocks);
-#pragma omp parallel for schedule(static) if (n >= kMinParallelElements)
+#pragma omp parallel for schedule(static) if (n >= min_parallel_elements())
     for (long blk = 0; blk < nb; ++blk) {
         const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
         double s = 0.0;

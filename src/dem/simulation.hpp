@@ -15,7 +15,7 @@
 //                  conduction per touching pair from the temperatures (heat_conduction.hpp), if enabled
 //   6. half kick   v += (dt/2) f / m; optional bond breaking; t += dt
 //
-// Threads (OpenMP, dem/threads.hpp): steps 1-2, 4 and 5 run in parallel from dem::kMinParallelElements elements,
+// Threads (OpenMP, dem/threads.hpp): steps 1-2, 4 and 5 run in parallel from min_parallel_elements() elements (core/parallel.hpp),
 // with results bit-identical for any thread count: forces in two passes (per-pair values, then each element
 // sums its own pairs in a fixed order, force_pass.hpp) and sums over fixed blocks (block_sum.hpp).
 //
@@ -39,6 +39,7 @@
 #include "dem/geometry/lattice.hpp"
 #include "dem/heat_conduction.hpp"
 #include "dem/incidence.hpp"
+#include "dem/pair_energy_table.hpp"
 
 #include <cstdint>
 #include <string>
@@ -177,6 +178,7 @@ private:
     // element whose values the model changed in this step.
     std::vector<double> lambda_seen_, radius_seen_;
     std::vector<std::uint8_t> changed_;
+    PairEnergyTable model_energy_;  // account_model_work()'s energies, built on first use (a cache, not state)
 };
 
 } // namespace shockdem::dem

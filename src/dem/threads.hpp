@@ -4,15 +4,14 @@
 // thread that runs a simulation of its own (hugoniot / converge / poly --jobs workers) calls adopt_threads()
 // first, so its loops use the same setting. Results never depend on the count (every parallel loop is either
 // per element / per pair, or a reduction over fixed blocks: block_sum.hpp).
+#include "core/parallel.hpp"
+
 #include <cstddef>
 
 namespace shockdem::dem {
 
-// Elements below which the mechanics' loops run on one thread (same result either way). A parallel region costs
-// a few microseconds on idle cores, but up to a scheduler time slice when the cores are shared with other work
-// (each pass ends in a barrier that waits for the slowest thread): 16384 elements are ~0.5 ms of work per step,
-// enough to carry that. The study's 4926-element flyer plate therefore runs serially at any --threads.
-inline constexpr std::size_t kMinParallelElements = 16384;
+// Elements below which the loops run on one thread: shockdem::min_parallel_elements() (core/parallel.hpp).
+using shockdem::min_parallel_elements;
 
 // Processors available to this process (at least 1).
 int available_cores();

@@ -18,7 +18,7 @@ namespace {
 const std::string kSource = SHOCKDEM_SOURCE_DIR;
 const std::string kDeck = kSource + "/cases/flyer_plate.toml";       // transition on
 const std::string kAlpha = kSource + "/cases/flyer_alpha.toml";      // the same plates, transition off
-// The study's plates four times as wide (12 rows, 19704 elements: above dem::kMinParallelElements, so the loops
+// The study's plates four times as wide (12 rows, 19704 elements: above the default min_parallel_elements(), so the loops
 // do run on 2 threads), 60 ns (~300 steps) so the impact, contact rebuilds and the first transformed elements
 // are in the window.
 const std::string kShort =
