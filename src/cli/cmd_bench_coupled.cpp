@@ -7,6 +7,7 @@
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "core/error.hpp"
+#include "dem/threads.hpp"
 #include "io/deck.hpp"
 #include "io/table.hpp"
 #include "run/runner.hpp"
@@ -70,9 +71,9 @@ void run(const BenchCoupledArgs& a) {
                std::to_string(k.skipped), std::to_string(k.band_solves), std::to_string(k.internal_steps), std::to_string(k.reinits),
                std::to_string(k.root_evals)});
     a.format.notes_stream() << fmt::format(
-        "# {} at {} m/s, in memory, one thread; shares of the coupled run's wall time (output = the snapshot analysis, "
+        "# {} at {} m/s, in memory, {} thread(s); shares of the coupled run's wall time (output = the snapshot analysis, "
         "inside mechanics); heat from a third run with conduction off ({:.4g} s)\n",
-        deck.file, a.speed_m_s, cold.wall_s);
+        deck.file, a.speed_m_s, dem::threads(), cold.wall_s);
     t.print(std::cout, a.format.format());
 }
 
