@@ -50,7 +50,11 @@ long long native_uint8() { return H5T_NATIVE_UINT8; }
 
 File File::create(const std::filesystem::path& file) {
     silence_hdf5();
-    const hid_t id = H5Fcreate(file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    // No modification times in object headers (root group included): two runs that write the same data write the
+    // same bytes, so outputs can be compared file by file (runs on any thread count, restarts).
+    Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+    H5Pset_obj_track_times(fcpl, 0);
+    const hid_t id = H5Fcreate(file.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
     if (id < 0) throw std::runtime_error(fmt::format("{}: cannot create HDF5 file", file.string()));
     return File(id, file.string());
 }
@@ -116,7 +120,9 @@ void File::ensure_group(const std::string& path) {
     if (exists(path)) return;
     Id lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
     H5Pset_create_intermediate_group(lcpl, 1);
-    Id g(H5Gcreate2(id_, path.c_str(), lcpl, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    Id gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+    H5Pset_obj_track_times(gcpl, 0);  // see create(): same data, same bytes
+    Id g(H5Gcreate2(id_, path.c_str(), lcpl, gcpl, H5P_DEFAULT), H5Gclose);
     if (!g.ok()) fail(fmt::format("cannot create group {}", path));
 }
 
@@ -124,7 +130,9 @@ void File::write_raw(const std::string& path, long long type, const void* data, 
     ensure_group(parent_of(path));
     const hsize_t dims[2] = {rows, cols};
     Id space(H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr), H5Sclose);
-    Id dset(H5Dcreate2(id_, path.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+    Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    H5Pset_obj_track_times(dcpl, 0);  // see create(): same data, same bytes
+    Id dset(H5Dcreate2(id_, path.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose);
     if (!dset.ok()) fail(fmt::format("cannot create dataset {} (exists already?)", path));
     if (rows * cols > 0 && H5Dwrite(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
         fail(fmt::format("cannot write dataset {}", path));
@@ -254,6 +262,7 @@ void File::append(const std::string& path, double value) {
         Id space(H5Screate_simple(1, dims, maxdims), H5Sclose);
         Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
         H5Pset_chunk(dcpl, 1, chunk);
+        H5Pset_obj_track_times(dcpl, 0);  // see create(): same data, same bytes
         Id d(H5Dcreate2(id_, path.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose);
         if (!d.ok()) fail(fmt::format("cannot create appendable dataset {}", path));
     }

@@ -65,6 +65,16 @@ TEST_CASE("flyer plate on 1 and 2 threads: byte-identical snapshots, transition 
         INFO(r2.err);
         REQUIRE(r2.exit_code == 0);
         require_same_output(one, two);
+        // And the files themselves (no modification times are written: io/hdf5_file.cpp): every output file of the
+        // 2-thread run is the 1-thread run's, byte for byte.
+        std::size_t files = 0;
+        for (const auto& e : std::filesystem::directory_iterator(one)) {
+            const std::string name = e.path().filename().string();
+            INFO(name);
+            CHECK(slurp(e.path().string()) == slurp(two + "/" + name));
+            ++files;
+        }
+        CHECK(files >= 6);  // 4 snapshots, the checkpoint, the XDMF index, the time series, the deck
     }
 }
 
