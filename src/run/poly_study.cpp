@@ -3,17 +3,20 @@
 #include "core/error.hpp"
 #include "run/parallel_runs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <span>
 
 namespace shockdem::run {
 namespace {
 
 void summarise_case(PolyCase& c, const PolyStudyOptions& o) {
-    // Only the snapshots before the leading wave reaches the free end (poly_run.hpp).
-    std::vector<PolySnapshot> snaps;
-    for (const auto& s : c.result.snapshots)
-        if (!s.free_end_reached) snaps.push_back(s);
+    // Only the snapshots before the leading wave reaches the free end (poly_run.hpp): once reached the flag stays
+    // set, so they are a prefix, viewed in place.
+    const auto& all = c.result.snapshots;
+    const auto valid = std::find_if(all.begin(), all.end(), [](const PolySnapshot& s) { return s.free_end_reached; });
+    const std::span<const PolySnapshot> snaps(all.data(), static_cast<std::size_t>(valid - all.begin()));
     for (const auto& s : snaps)
         if (std::isfinite(s.front.midline_m) && s.front.bins_found > 0 && s.time_s > 0.0) {
             c.irregularity.x.push_back(s.front.midline_m);
