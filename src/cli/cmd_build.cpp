@@ -8,6 +8,7 @@
 #include "io/deck.hpp"
 #include "io/model_file.hpp"
 #include "run/build_simulation.hpp"
+#include "run/runner.hpp"
 
 #include <chrono>
 #include <cstdlib>
@@ -42,7 +43,7 @@ void write_model(const std::filesystem::path& out, const io::Deck& deck, const d
                     {"bonds", static_cast<double>(m.bonds)}, {"coverage", m.disc_area / m.box_area},
                     {"cell_area_sum_m2", m.cell_area_sum}, {"box_area_m2", m.box_area}};
     f.text_attributes = {{"deck", deck.file}, {"command_line", command_line}};
-    std::filesystem::create_directories(out.has_parent_path() ? out.parent_path() : std::filesystem::path("."));
+    run::create_output_dir(out.has_parent_path() ? out.parent_path() : std::filesystem::path("."));
     io::write_model_file(out, f);
 }
 

@@ -219,9 +219,10 @@ void poly_command(const PolyArgs& a, const std::string& command_line) {
     o.orders = parse_orders(a.orders);
     o.jobs = jobs;
     o.quick = a.quick;
-    const run::PolyStudy st = run::run_poly_study(a.deck, o);
+    // The output directory before the runs (a file of that name is exit 2 now, not after the study).
     const std::filesystem::path out(a.out);
-    std::filesystem::create_directories(out);
+    run::create_output_dir(out);
+    const run::PolyStudy st = run::run_poly_study(a.deck, o);
     write_csvs(out, st);
     write_h5(out / "poly.h5", st, command_line);
     if (!a.no_png) {
