@@ -86,6 +86,7 @@ add_library(shockdem_dem STATIC
   dem/diagnostics.cpp
   dem/lattice_response.cpp
   dem/simulation.cpp
+  dem/simd_kernels.cpp
   dem/threads.cpp
   dem/watchdog.cpp
 )
@@ -93,6 +94,8 @@ target_include_directories(shockdem_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shockdem_dem PUBLIC shockdem_thermo Eigen3::Eigen GSL::gsl PRIVATE shockdem_warnings)
 target_link_libraries(shockdem_dem PUBLIC OpenMP::OpenMP_CXX)
 target_compile_options(shockdem_dem PRIVATE -fno-math-errno)
+# The SIMD kernels reproduce the scalar code's bits: no contraction of a * b + c into one FMA rounding.
+set_source_files_properties(dem/simd_kernels.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(SHOCKDEM_NATIVE_ARCH)
   target_compile_options(shockdem_dem PRIVATE -march=native)
 endif()

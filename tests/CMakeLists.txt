@@ -61,6 +61,8 @@ shockdem_add_tests(test_dem
 add_dependencies(test_dem shockdem)
 # The energy ledger's pair-energy table against the bond laws (issue 11).
 shockdem_add_tests(test_pair_energy_table SOURCES dem/test_pair_energy_table.cpp LIBS shockdem_dem)
+# The SIMD bond pass against the scalar one, bit for bit (issue 11).
+shockdem_add_tests(test_simd_kernels SOURCES dem/test_simd_kernels.cpp LIBS shockdem_dem)
 # Per-element kinetics and temperature (issue 3).
 shockdem_add_tests(test_kinetics SOURCES kinetics/test_element_model.cpp kinetics/test_engine.cpp kinetics/test_branch_solution.cpp LIBS shockdem_kinetics)
 shockdem_add_tests(test_coupling SOURCES coupling/test_transition_coupling.cpp LIBS shockdem_coupling)

@@ -7,6 +7,7 @@
 #include "cli/common_options.hpp"
 #include "core/error.hpp"
 #include "dem/simulation.hpp"
+#include "dem/simd_kernels.hpp"
 #include "dem/threads.hpp"
 #include "run/memory_estimate.hpp"
 #include "io/table.hpp"
@@ -29,6 +30,7 @@ struct BenchMechanicsArgs {
     double speed_m_s = 500.0;
     double damping = 0.0;
     std::string law = "uniaxial_tabulated";
+    std::string kernel = "auto";  // auto: the SIMD bond pass where the CPU has it; scalar: the portable pass
     ThreadsOption threads;
 };
 
@@ -51,6 +53,9 @@ void run(const BenchMechanicsArgs& a) {
     if (a.steps < 0) throw InputError("--steps: must be >= 0");
     run::check_memory(run::estimate_bench_memory(static_cast<double>(a.n)), 1.0, "--n");
     if (!(a.speed_m_s > 0) || !std::isfinite(a.speed_m_s)) throw InputError("--speed: must be a positive number of m/s");
+    if (a.kernel != "auto" && a.kernel != "scalar")
+        throw InputError(fmt::format("--kernel: '{}' is not auto or scalar", a.kernel));
+    dem::detail::set_simd_enabled(a.kernel == "auto");
     const auto mf = a.material.load();
     const auto& m = mf.material;
     long nx = 0, ny = 0;
@@ -79,11 +84,12 @@ void run(const BenchMechanicsArgs& a) {
     const auto tot = sim.totals();
     const double rate = static_cast<double>(N) * static_cast<double>(steps) / loop_s;
     io::Table t({"N", "nx", "ny", "steps", "threads", "setup_s", "loop_s", "particle_steps_per_s", "ns_per_particle_step",
-                 "contact_builds", "rel_energy_error"});
+                 "contact_builds", "rel_energy_error", "kernel"});
     t.add_row({std::to_string(N), std::to_string(nx), std::to_string(ny), std::to_string(steps),
                std::to_string(dem::threads()), io::format_number(setup_s, 4),
                io::format_number(loop_s, 5), io::format_number(rate, 5), io::format_number(1e9 / rate, 4),
-               std::to_string(sim.contacts().builds), io::format_number((tot.energy() - e0) / e0, 3)});
+               std::to_string(sim.contacts().builds), io::format_number((tot.energy() - e0) / e0, 3),
+               dem::detail::simd_kernel_name()});
     a.format.notes_stream() << fmt::format("# flyer impact at {} m/s, {} bonds, dt = {:.4g} s (Courant {}), law {}\n",
                                            a.speed_m_s, sim.bonds().size(), sim.dt(), sp.courant, a.law);
     t.print(std::cout, a.format.format());
@@ -96,7 +102,7 @@ void add_bench_mechanics_command(CLI::App& app, CliState& /*state*/) {
     auto* c = bench_command(app).add_subcommand(
         "mechanics", "DEM stepper throughput on the flyer-plate workload (particle-steps per second; --threads).\n"
                      "Columns: N,nx,ny,steps,threads,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,"
-                     "rel_energy_error");
+                     "rel_energy_error,kernel");
     add_max_memory_option(*c);
     c->add_option("--n", args->n, "number of particles (5000, 25200, 250000, 1000000 match the LAMMPS deck)")
         ->check(integer_in(100, 50'000'000));
@@ -104,6 +110,7 @@ void add_bench_mechanics_command(CLI::App& app, CliState& /*state*/) {
         ->check(integer_in(0, 1'000'000'000));
     c->add_option("--speed", args->speed_m_s, "flyer speed [m/s]");
     c->add_option("--damping", args->damping, "central damping as a fraction of critical (default 0)");
+    c->add_option("--kernel", args->kernel, "bond pass: auto (AVX-512 where the CPU has it) or scalar; same results");
     c->add_option("--law", args->law, "bond law: uniaxial_tabulated (default) or murnaghan_hydrostatic");
     args->material.add_to(*c);
     args->format.add_to(*c);

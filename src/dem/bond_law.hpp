@@ -177,6 +177,11 @@ public:
         return c[0] + b * (c[1] + b * (c[2] + b * c[3]));
     }
     std::size_t bytes() const { return sizeof(double) * c_.size(); }
+    struct View {  // what a vector kernel needs to do psi()'s lookup itself (simd_kernels.hpp)
+        const double* c;  // n + 2 rows of 4 coefficients
+        double q_min, inv_dq, n;
+    };
+    View view() const { return {c_.data(), q_min_, inv_dq_, n_}; }
 
 private:
     void build(double q_min, double q_max, const std::vector<double>& psi);

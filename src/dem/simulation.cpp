@@ -5,6 +5,7 @@
 #include "dem/cell_list.hpp"
 #include "dem/force_pass.hpp"
 #include "dem/pair_kernel.hpp"
+#include "dem/simd_kernels.hpp"
 #include "dem/threads.hpp"
 
 #include <fmt/format.h>
@@ -469,12 +470,17 @@ void Simulation::compute_forces() {
     // Each runtime switch picks a compile-time instantiation of the passes; the law is resolved here, once, into
     // the psi functor the pair pass inlines (the default law's unmixed case is one ForceTable lookup).
     const auto tag = [](bool on, auto&& f) { on ? f(std::true_type{}) : f(std::false_type{}); };
-    const auto run = [&](const auto& psi, auto damped_tag, auto heat_tag) {
+    // table: the unmixed default law's ForceTable when the AVX-512 bond pass may run it (the same bits as the
+    // scalar pass, simd_kernels.hpp); nullptr: the scalar pass.
+    const auto run = [&](const auto& psi, auto damped_tag, auto heat_tag, const ForceTable* table) {
         constexpr bool D = decltype(damped_tag)::value, H = decltype(heat_tag)::value;
+        const detail::BondPassArgs simd{nb, bonds_.i.data(), bonds_.j.data(), bonds_.damping.data(), l0_u, inv_l0sq_u,
+                                        G, table ? table->view() : ForceTable::View{}, st, bset.r};
 #pragma omp parallel if (par)
         {
-            detail::pair_pass<false, D, H>(nb, bonds_.i.data(), bonds_.j.data(), bonds_.damping.data(), cfac, l0_u,
-                                           inv_l0sq_u, G, psi, st, bset.r);
+            if (table) detail::bond_pass_avx512<D, H>(simd);
+            else detail::pair_pass<false, D, H>(nb, bonds_.i.data(), bonds_.j.data(), bonds_.damping.data(), cfac,
+                                                l0_u, inv_l0sq_u, G, psi, st, bset.r);
             detail::pair_pass<true, D, H>(nc, contacts_.i.data(), contacts_.j.data(), nullptr, cfac, 0.0, 0.0, G, psi,
                                           st, cset.r);
             detail::gather<D, H>(n, bset, cset, gout);
@@ -487,12 +493,14 @@ void Simulation::compute_forces() {
                     using LawT = std::decay_t<decltype(law)>;
                     if (mixed_) {
                         run([&](double q, std::uint32_t i, std::uint32_t j) { return law.psi(q, 0.5 * (lam[i] + lam[j])); },
-                            damped_tag, heat_tag);
+                            damped_tag, heat_tag, nullptr);
                     } else if constexpr (std::is_same_v<LawT, UniaxialTabulatedBond>) {
                         const ForceTable& t = law.parent_force();
-                        run([&t](double q, std::uint32_t, std::uint32_t) { return t.psi(q); }, damped_tag, heat_tag);
+                        run([&t](double q, std::uint32_t, std::uint32_t) { return t.psi(q); }, damped_tag, heat_tag,
+                            detail::simd_bond_pass_available() ? &t : nullptr);
                     } else {
-                        run([&](double q, std::uint32_t, std::uint32_t) { return law.psi(q, 0.0); }, damped_tag, heat_tag);
+                        run([&](double q, std::uint32_t, std::uint32_t) { return law.psi(q, 0.0); }, damped_tag, heat_tag,
+                            nullptr);
                     }
                 });
             });

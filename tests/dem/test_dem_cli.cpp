@@ -56,11 +56,14 @@ TEST_CASE("bench mechanics prints one row whose numbers add up and whose energy 
     std::string header, row;
     std::getline(out, header);
     std::getline(out, row);
-    CHECK(header == "N,nx,ny,steps,threads,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,rel_energy_error");
-    std::vector<double> v;
+    CHECK(header == "N,nx,ny,steps,threads,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,rel_energy_error,kernel");
+    std::vector<std::string> cells_text;
     std::istringstream cells(row);
-    for (std::string c; std::getline(cells, c, ',');) v.push_back(std::stod(c));
-    REQUIRE(v.size() == 11);
+    for (std::string c; std::getline(cells, c, ',');) cells_text.push_back(c);
+    REQUIRE(cells_text.size() == 12);
+    CHECK((cells_text[11] == "avx512" || cells_text[11] == "scalar"));
+    std::vector<double> v;
+    for (std::size_t k = 0; k < 11; ++k) v.push_back(std::stod(cells_text[k]));
     const double N = v[0], steps = v[3], threads = v[4], loop_s = v[6], rate = v[7], ns_per = v[8], rel_energy = v[10];
     CHECK(threads >= 1);
     // The lattice is whole columns and rows, so N is the nearest fit to --n: within one column (3 % here).
@@ -74,4 +77,7 @@ TEST_CASE("bench mechanics prints one row whose numbers add up and whose energy 
     CHECK(std::abs(rel_energy) < 1e-3);
     const auto bad = test::run_shockdem("bench mechanics --n 10");
     CHECK(bad.exit_code == 2);
+    const auto bad_kernel = test::run_shockdem("bench mechanics --n 1000 --kernel sse9");
+    CHECK(bad_kernel.exit_code == 2);
+    CHECK(bad_kernel.err.find("--kernel") != std::string::npos);
 }

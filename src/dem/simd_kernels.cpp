@@ -1,0 +1,203 @@
+// AVX-512 bond pass (simd_kernels.hpp): the scalar pair_pass<false, Damped, Heat> with the ForceTable lookup,
+// eight bonds at a time. Compiled with -ffp-contract=off (src/CMakeLists.txt): every product and sum rounds on its
+// own, as in the scalar code. Each line below names the scalar expression it reproduces.
+#include "dem/simd_kernels.hpp"
+
+#include <algorithm>
+#include <atomic>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// GCC 12's AVX-512 headers start some intrinsics from _mm512_undefined_pd(), which -Wmaybe-uninitialized reports.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#define SHOCKDEM_AVX512_KERNEL 1
+#endif
+
+namespace shockdem::dem::detail {
+
+namespace {
+std::atomic<bool> simd_enabled{true};
+
+bool cpu_has_avx512() {
+#ifdef SHOCKDEM_AVX512_KERNEL
+    static const bool has = __builtin_cpu_supports("avx512f");
+    return has;
+#else
+    return false;
+#endif
+}
+} // namespace
+
+bool simd_bond_pass_available() { return cpu_has_avx512() && simd_enabled.load(std::memory_order_relaxed); }
+void set_simd_enabled(bool on) { simd_enabled.store(on, std::memory_order_relaxed); }
+const char* simd_kernel_name() { return simd_bond_pass_available() ? "avx512" : "scalar"; }
+
+#ifdef SHOCKDEM_AVX512_KERNEL
+namespace {
+
+#define SHOCKDEM_TARGET_AVX512 __attribute__((target("avx512f")))
+
+// v[k] = base[idx[k]], k = 0..7, from scalar loads. Not vgatherdpd: on AMD Zen 4 that instruction is microcoded
+// and measured slower here than the scalar pass (8 gathers per 8 bonds: 29 vs 23 ns per particle-step).
+SHOCKDEM_TARGET_AVX512 inline __m512d gather8(const double* base, const std::uint32_t* idx) {
+    const __m128d a = _mm_loadh_pd(_mm_load_sd(base + idx[0]), base + idx[1]);
+    const __m128d b = _mm_loadh_pd(_mm_load_sd(base + idx[2]), base + idx[3]);
+    const __m128d c = _mm_loadh_pd(_mm_load_sd(base + idx[4]), base + idx[5]);
+    const __m128d d = _mm_loadh_pd(_mm_load_sd(base + idx[6]), base + idx[7]);
+    const __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(a), b, 1);
+    const __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(c), d, 1);
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+}
+
+// [row r | row s] of 4 coefficients each
+SHOCKDEM_TARGET_AVX512 inline __m512d two_rows(const double* c, int r, int s) {
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(c + 4 * r)), _mm256_loadu_pd(c + 4 * s), 1);
+}
+
+// The coefficient rows c + 4 row[k] (4 doubles each) of 8 lanes, transposed: c0[k] = c[4 row[k]], ... c3[k].
+// Eight 32-byte loads and eight shuffles instead of four gathers.
+SHOCKDEM_TARGET_AVX512 inline void rows8(const double* c, const int* row, __m512d& c0, __m512d& c1, __m512d& c2,
+                                         __m512d& c3) {
+    const __m512d ab = two_rows(c, row[0], row[1]), cd = two_rows(c, row[2], row[3]);
+    const __m512d ef = two_rows(c, row[4], row[5]), gh = two_rows(c, row[6], row[7]);
+    // per 128-bit lane: lo = (a0 c0)(a2 c2)(b0 d0)(b2 d2), hi = (a1 c1)(a3 c3)(b1 d1)(b3 d3); the same for e..h
+    const __m512d lo1 = _mm512_unpacklo_pd(ab, cd), hi1 = _mm512_unpackhi_pd(ab, cd);
+    const __m512d lo2 = _mm512_unpacklo_pd(ef, gh), hi2 = _mm512_unpackhi_pd(ef, gh);
+    const __m512i even = _mm512_setr_epi64(0, 4, 1, 5, 8, 12, 9, 13), odd = _mm512_setr_epi64(2, 6, 3, 7, 10, 14, 11, 15);
+    c0 = _mm512_permutex2var_pd(lo1, even, lo2);
+    c2 = _mm512_permutex2var_pd(lo1, odd, lo2);
+    c1 = _mm512_permutex2var_pd(hi1, even, hi2);
+    c3 = _mm512_permutex2var_pd(hi1, odd, hi2);
+}
+
+template <bool Damped, bool Heat, bool Uniform>
+SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
+    const PairPassState s = a.state;
+    const ForceTable::View tv = a.table;
+    const std::size_t np = a.npairs;
+    const __m512d L = _mm512_set1_pd(s.L), halfL = _mm512_set1_pd(s.halfL), neg_halfL = _mm512_set1_pd(-s.halfL);
+    const __m512d inv_l0sq = _mm512_set1_pd(a.inv_l0sq_u), q_min = _mm512_set1_pd(tv.q_min);
+    const __m512d inv_dq = _mm512_set1_pd(tv.inv_dq), n_max = _mm512_set1_pd(tv.n);
+    const __m512d minus1 = _mm512_set1_pd(-1.0), one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
+    const __m512d h = _mm512_set1_pd(s.h), G = _mm512_set1_pd(a.conductance);
+    // (gx, gy) of 8 pairs -> two rows of interleaved (gx_e, gy_e): lane k < 8 of gx, k >= 8 of gy
+    const __m512i lo_pairs = _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11);
+    const __m512i hi_pairs = _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15);
+    // Two stages per chunk of kChunk bonds, through buffers in L1: the geometry (loads of both elements, the
+    // table coordinate) of every block first, then the table lookups and forces. One stage per block would be a
+    // chain of ~140 cycles of latency whose waiting vector instructions fill the scheduler: measured no faster than
+    // the scalar pass. Split, each stage's blocks are independent of each other and overlap.
+    constexpr std::size_t kChunk = 256;
+    const long nchunks = static_cast<long>((np + kChunk - 1) / kChunk);
+#pragma omp for schedule(static)
+    for (long ch = 0; ch < nchunks; ++ch) {
+        const std::size_t c_begin = kChunk * static_cast<std::size_t>(ch);
+        const std::size_t c_end = std::min(np, c_begin + kChunk);
+        const std::size_t nblk = (c_end - c_begin + 7) / 8;
+        alignas(64) double buf_dx[kChunk], buf_dy[kChunk], buf_b[kChunk], buf_damp[Damped ? kChunk : 1];
+        alignas(64) int buf_row[kChunk];
+        for (std::size_t q8 = 0; q8 < nblk; ++q8) {  // stage 1: geometry
+            const std::size_t e0 = c_begin + 8 * q8, left = c_end - e0;
+            // Lanes past the end: element 0 (valid, so every load stays in bounds), results not stored.
+            const std::uint32_t *pi = a.I + e0, *pj = a.J + e0;
+            std::uint32_t tail_i[8] = {}, tail_j[8] = {};
+            if (left < 8) {
+                for (std::size_t k = 0; k < left; ++k) tail_i[k] = pi[k], tail_j[k] = pj[k];
+                pi = tail_i;
+                pj = tail_j;
+            }
+            // dx = x[j] - x[i]; dy = y[j] - y[i]
+            const __m512d dx = _mm512_sub_pd(gather8(s.x, pj), gather8(s.x, pi));
+            __m512d dy = _mm512_sub_pd(gather8(s.y, pj), gather8(s.y, pi));
+            // dy -= dy > halfL ? L : 0.0; dy += dy < -halfL ? L : 0.0   (the zero is subtracted / added too)
+            dy = _mm512_sub_pd(dy, _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(dy, halfL, _CMP_GT_OQ), L));
+            dy = _mm512_add_pd(dy, _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(dy, neg_halfL, _CMP_LT_OQ), L));
+            // r2 = dx * dx + dy * dy
+            const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+            __m512d q;
+            if constexpr (Uniform) {
+                q = _mm512_mul_pd(r2, inv_l0sq);  // q = r2 * inv_l0sq_u
+            } else {
+                // l0 = radius[i] + radius[j]; q = r2 / (l0 * l0)
+                const __m512d l0 = _mm512_add_pd(gather8(s.radius, pi), gather8(s.radius, pj));
+                q = _mm512_div_pd(r2, _mm512_mul_pd(l0, l0));
+            }
+            // ForceTable::psi: t = (q - q_min) * inv_dq; tc = std::min(n, std::max(-1.0, t)). MAXPD / MINPD return
+            // their second operand unless the first is strictly greater / smaller: std::max(-1, t), std::min(n, tc).
+            const __m512d t = _mm512_mul_pd(_mm512_sub_pd(q, q_min), inv_dq);
+            const __m512d tc = _mm512_min_pd(_mm512_max_pd(t, minus1), n_max);
+            // k = tc < 0 ? -1 : (long)tc (as a double, exact); b = t - k; row k + 1 of 4 coefficients
+            __m512d k = _mm512_cvtepi32_pd(_mm512_cvttpd_epi32(tc));
+            k = _mm512_mask_mov_pd(k, _mm512_cmp_pd_mask(tc, zero, _CMP_LT_OQ), minus1);
+            _mm512_store_pd(buf_b + 8 * q8, _mm512_sub_pd(t, k));
+            _mm256_store_si256(reinterpret_cast<__m256i*>(buf_row + 8 * q8), _mm512_cvttpd_epi32(_mm512_add_pd(k, one)));
+            _mm512_store_pd(buf_dx + 8 * q8, dx);
+            _mm512_store_pd(buf_dy + 8 * q8, dy);
+            const __mmask8 m = left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1u);
+            if constexpr (Damped) {
+                const __m512d c = _mm512_maskz_loadu_pd(m, a.damping + e0);
+                // inv_l = 1 / sqrt(r2); vn = ((vx[j] - vx[i]) dx + (vy[j] - vy[i]) dy) inv_l
+                const __m512d inv_l = _mm512_div_pd(one, _mm512_sqrt_pd(r2));
+                const __m512d dvx = _mm512_sub_pd(gather8(s.vx, pj), gather8(s.vx, pi));
+                const __m512d dvy = _mm512_sub_pd(gather8(s.vy, pj), gather8(s.vy, pi));
+                const __m512d vn = _mm512_mul_pd(_mm512_add_pd(_mm512_mul_pd(dvx, dx), _mm512_mul_pd(dvy, dy)), inv_l);
+                // the damping term c * vn * inv_l of f_over_r; power = c * vn * vn
+                const __m512d cvn = _mm512_mul_pd(c, vn);
+                _mm512_store_pd(buf_damp + 8 * q8, _mm512_mul_pd(cvn, inv_l));
+                _mm512_mask_storeu_pd(a.out.power + e0, m, _mm512_mul_pd(cvn, vn));
+            }
+            if constexpr (Heat) {
+                // heat = conductance * (T[j] - T[i])
+                const __m512d dT = _mm512_sub_pd(gather8(s.temperature, pj), gather8(s.temperature, pi));
+                _mm512_mask_storeu_pd(a.out.heat + e0, m, _mm512_mul_pd(G, dT));
+            }
+        }
+        for (std::size_t q8 = 0; q8 < nblk; ++q8) {  // stage 2: table and forces
+            const std::size_t e0 = c_begin + 8 * q8, left = c_end - e0;
+            __m512d c0, c1, c2, c3;
+            rows8(tv.c, buf_row + 8 * q8, c0, c1, c2, c3);
+            // c0 + b * (c1 + b * (c2 + b * c3)); f_over_r = h * psi
+            const __m512d b = _mm512_load_pd(buf_b + 8 * q8);
+            const __m512d psi = _mm512_add_pd(
+                c0, _mm512_mul_pd(b, _mm512_add_pd(c1, _mm512_mul_pd(b, _mm512_add_pd(c2, _mm512_mul_pd(b, c3))))));
+            __m512d f = _mm512_mul_pd(h, psi);
+            if constexpr (Damped) f = _mm512_sub_pd(f, _mm512_load_pd(buf_damp + 8 * q8));  // f_over_r -= c vn inv_l
+            // g = f_over_r * (dx, dy), interleaved per pair
+            const __m512d gx = _mm512_mul_pd(f, _mm512_load_pd(buf_dx + 8 * q8));
+            const __m512d gy = _mm512_mul_pd(f, _mm512_load_pd(buf_dy + 8 * q8));
+            double* g = a.out.g + 2 * e0;
+            if (left >= 8) {
+                _mm512_storeu_pd(g, _mm512_permutex2var_pd(gx, lo_pairs, gy));
+                _mm512_storeu_pd(g + 8, _mm512_permutex2var_pd(gx, hi_pairs, gy));
+            } else {
+                const unsigned lanes = 2u * static_cast<unsigned>(left);  // doubles to store, 2..14
+                const __mmask8 m0 = lanes >= 8 ? __mmask8(0xFF) : __mmask8((1u << lanes) - 1u);
+                const __mmask8 m1 = lanes > 8 ? __mmask8((1u << (lanes - 8)) - 1u) : __mmask8(0);
+                _mm512_mask_storeu_pd(g, m0, _mm512_permutex2var_pd(gx, lo_pairs, gy));
+                _mm512_mask_storeu_pd(g + 8, m1, _mm512_permutex2var_pd(gx, hi_pairs, gy));
+            }
+        }
+    }
+}
+
+} // namespace
+
+template <bool Damped, bool Heat>
+void bond_pass_avx512(const BondPassArgs& a) {
+    if (a.l0_u > 0.0) bond_pass_avx512_impl<Damped, Heat, true>(a);
+    else bond_pass_avx512_impl<Damped, Heat, false>(a);
+}
+
+#else
+
+template <bool Damped, bool Heat>
+void bond_pass_avx512(const BondPassArgs&) {}  // never called: simd_bond_pass_available() is false
+
+#endif
+
+template void bond_pass_avx512<false, false>(const BondPassArgs&);
+template void bond_pass_avx512<false, true>(const BondPassArgs&);
+template void bond_pass_avx512<true, false>(const BondPassArgs&);
+template void bond_pass_avx512<true, true>(const BondPassArgs&);
+
+} // namespace shockdem::dem::detail

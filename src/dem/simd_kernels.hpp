@@ -1,0 +1,46 @@
+#pragma once
+// The bond pass of the default law (a ForceTable lookup, no lambda mixing) in AVX-512: eight bonds per
+// instruction, the same IEEE operations in the same order as the scalar pair_pass (force_pass.hpp), so the
+// same bits. The rules that keep the bits (tests/dem/test_simd_kernels.cpp checks them lane by lane):
+//   - no fused multiply-add: the file is compiled with -ffp-contract=off (an FMA rounds once, not twice);
+//   - selects, not arithmetic shortcuts: the scalar `dy -= c ? L : 0.0` adds a zero where c is false, which
+//     turns -0 into +0; the kernel adds the same zero;
+//   - min / max with the operand order of std::min / std::max (NaN takes the table's low row, as in psi()).
+// Which kernel runs is decided once from the CPU (`__builtin_cpu_supports`); `set_simd_enabled(false)` forces
+// the scalar pass (benchmarks compare the two; results are the same either way).
+//
+// Why intrinsics and not xsimd: Debian 12's xsimd (8.1) has no widening load of 32-bit pair indices into 64-bit
+// gather indices nor a double -> int32 conversion, the two operations the kernel is built around.
+#include "dem/bond_law.hpp"
+#include "dem/force_pass.hpp"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace shockdem::dem::detail {
+
+// One bond list's pass, as pair_pass<false, Damped, Heat> with psi = the table: forces (and damping power /
+// heat flow when enabled) of pairs [0, npairs). l0_u > 0: one radius (q = r2 * inv_l0sq_u), else l0 = r_i + r_j.
+struct BondPassArgs {
+    std::size_t npairs;
+    const std::uint32_t *I, *J;
+    const double* damping;
+    double l0_u, inv_l0sq_u, conductance;
+    ForceTable::View table;
+    PairPassState state;
+    PairPassOut out;
+};
+
+// True when this CPU runs the AVX-512 kernel and it is enabled.
+bool simd_bond_pass_available();
+// Enables or disables the SIMD kernels for the process (default: enabled where the CPU has them).
+void set_simd_enabled(bool on);
+// The name of the kernel in use: "avx512" or "scalar" (benchmarks print it).
+const char* simd_kernel_name();
+
+// The AVX-512 bond pass as an orphaned `omp for` (shares the work inside a parallel region, serial outside).
+// Only call when simd_bond_pass_available().
+template <bool Damped, bool Heat>
+void bond_pass_avx512(const BondPassArgs& a);
+
+} // namespace shockdem::dem::detail

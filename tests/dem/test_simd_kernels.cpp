@@ -1,0 +1,143 @@
+// The AVX-512 bond pass (dem/simd_kernels.hpp) against the scalar pass it replaces (force_pass.hpp pair_pass):
+// the same bits for every pair, lane by lane, whatever the case the scalar code has a branch or a select for
+// (periodic wrap either way, a box that is not periodic, q below and above the table, one radius or many,
+// damping, heat, a list whose length is not a multiple of 8, a NaN position); then whole flyer impacts run with
+// either kernel and compared bit for bit. On a CPU without AVX-512 the kernel cannot run and the cases say so.
+#include "dem/bond_law.hpp"
+#include "dem/simd_kernels.hpp"
+#include "dem/simulation.hpp"
+#include "dem_test_material.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+using namespace shockdem;
+
+namespace {
+
+struct PairData {
+    std::vector<double> x, y, vx, vy, radius, lambda, mass, temperature, damping;
+    std::vector<std::uint32_t> I, J;
+};
+
+// n elements near a strip of height H, random pairs i < j with separations from 0.5 to 1.6 rest lengths (the
+// table's range is about 0.6-1.4 in q: both linear continuations are hit), some across the periodic boundary.
+PairData random_pairs(std::size_t n, std::size_t pairs, double d, double H, bool many_radii, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    PairData p;
+    for (std::size_t k = 0; k < n; ++k) {
+        p.x.push_back(20.0 * d * u(rng));
+        p.y.push_back(H * u(rng));
+        p.vx.push_back(500.0 * (u(rng) - 0.5));
+        p.vy.push_back(500.0 * (u(rng) - 0.5));
+        p.radius.push_back(0.5 * d * (many_radii ? 0.9 + 0.2 * u(rng) : 1.0));
+        p.lambda.push_back(0.0);
+        p.mass.push_back(1e-12);
+        p.temperature.push_back(300.0 + 50.0 * u(rng));
+    }
+    for (std::size_t e = 0; e < pairs; ++e) {
+        const std::uint32_t i = static_cast<std::uint32_t>(rng() % (n - 1));
+        const std::uint32_t j = i + 1 + static_cast<std::uint32_t>(rng() % (n - 1 - i));
+        const double l0 = p.radius[i] + p.radius[j], s = 0.5 + 1.1 * u(rng), a = 6.283185307179586 * u(rng);
+        p.x[j] = p.x[i] + s * l0 * std::cos(a);
+        double yj = p.y[i] + s * l0 * std::sin(a);
+        if (yj >= H) yj -= H;  // stored inside the box: the minimum image wraps it back
+        if (yj < 0.0) yj += H;
+        p.y[j] = yj;
+        p.I.push_back(i);
+        p.J.push_back(j);
+        p.damping.push_back(1e-3 * (0.5 + u(rng)));
+    }
+    return p;
+}
+
+template <bool Damped, bool Heat>
+void compare(const PairData& p, const dem::ForceTable& table, double d, double H, bool periodic, bool uniform) {
+    const std::size_t np = p.I.size();
+    const dem::detail::PairPassState st{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.radius.data(),
+                                        p.lambda.data(), p.mass.data(), p.temperature.data(),
+                                        periodic ? H : 0.0,
+                                        periodic ? 0.5 * H : std::numeric_limits<double>::infinity(), 1e-5};
+    const double l0_u = uniform ? d : 0.0, inv_l0sq_u = uniform ? 1.0 / (d * d) : 0.0, G = 0.37;
+    std::vector<double> g0(2 * np), pw0(np), hq0(np), g1(2 * np, -7.0), pw1(np, -7.0), hq1(np, -7.0);
+    const auto psi = [&table](double q, std::uint32_t, std::uint32_t) { return table.psi(q); };
+    dem::detail::pair_pass<false, Damped, Heat>(np, p.I.data(), p.J.data(), p.damping.data(), 0.0, l0_u, inv_l0sq_u,
+                                                G, psi, st, {g0.data(), pw0.data(), hq0.data()});
+    const dem::detail::BondPassArgs a{np, p.I.data(), p.J.data(), p.damping.data(), l0_u, inv_l0sq_u, G,
+                                      table.view(), st, {g1.data(), pw1.data(), hq1.data()}};
+    dem::detail::bond_pass_avx512<Damped, Heat>(a);
+    CHECK(std::memcmp(g0.data(), g1.data(), sizeof(double) * g0.size()) == 0);
+    if (Damped) CHECK(std::memcmp(pw0.data(), pw1.data(), sizeof(double) * np) == 0);
+    if (Heat) CHECK(std::memcmp(hq0.data(), hq1.data(), sizeof(double) * np) == 0);
+}
+
+bool kernel_runs() {
+    dem::detail::set_simd_enabled(true);
+    if (dem::detail::simd_bond_pass_available()) return true;
+    WARN("this CPU has no AVX-512: the SIMD bond pass is not used here, nothing to compare");
+    return false;
+}
+
+} // namespace
+
+TEST_CASE("simd bond pass: the same bits as the scalar pass, pair by pair", "[dem][simd]") {
+    if (!kernel_runs()) return;
+    const dem::UniaxialTabulatedBond law(test::iron_eos(), test::law_params(dem::BondLawKind::UniaxialTabulated));
+    const dem::ForceTable& table = law.parent_force();
+    const double d = 9e-6, H = 12.0 * d;
+    // Lengths 1..40 cover every tail of a block of 8 and of the kernel's chunk of 256 (600).
+    for (std::size_t np : {1u, 3u, 7u, 8u, 9u, 17u, 40u, 600u}) {
+        for (int variant = 0; variant < 4; ++variant) {
+            const bool many = variant & 1, periodic = variant & 2;
+            const PairData p = random_pairs(64, np, d, H, many, 100 + np + static_cast<std::uint64_t>(variant));
+            CAPTURE(np, many, periodic);
+            compare<false, false>(p, table, d, H, periodic, !many);
+            compare<true, false>(p, table, d, H, periodic, !many);
+            compare<false, true>(p, table, d, H, periodic, !many);
+            compare<true, true>(p, table, d, H, periodic, !many);
+        }
+    }
+    // A NaN position stays NaN in both (the table's low row, no read outside it).
+    PairData p = random_pairs(16, 11, d, H, false, 5);
+    p.x[p.J[4]] = std::numeric_limits<double>::quiet_NaN();
+    compare<true, true>(p, table, d, H, true, true);
+}
+
+TEST_CASE("simd bond pass: a flyer impact runs to the same bits with either kernel", "[dem][simd]") {
+    if (!kernel_runs()) return;
+    auto run = [](bool simd, double damping) {
+        dem::detail::set_simd_enabled(simd);
+        dem::FlyerPlateParams fp;
+        fp.density = 7870.0;
+        fp.flyer_length = 40.0 * 9e-6;
+        fp.target_length = fp.flyer_length;
+        fp.angle_deg = 0.0;  // a bond along x, as the benchmark
+        fp.width = 10.0 * 1.7320508075688772 * 9e-6;
+        fp.impact_speed = 800.0;
+        dem::SimulationParams sp;
+        sp.damping_fraction = damping;
+        dem::Simulation sim(dem::build_flyer_plate(fp), test::iron_eos(), sp);
+        sim.advance(600);  // through the impact: contacts, compression past the table's nodes
+        return sim.particles();
+    };
+    for (double damping : {0.0, 0.1}) {
+        CAPTURE(damping);
+        const dem::Particles a = run(false, damping), b = run(true, damping);
+        REQUIRE(a.size() == b.size());
+        CHECK(std::memcmp(a.x.data(), b.x.data(), sizeof(double) * a.size()) == 0);
+        CHECK(std::memcmp(a.y.data(), b.y.data(), sizeof(double) * a.size()) == 0);
+        CHECK(std::memcmp(a.vx.data(), b.vx.data(), sizeof(double) * a.size()) == 0);
+        CHECK(std::memcmp(a.fx.data(), b.fx.data(), sizeof(double) * a.size()) == 0);
+        // and the impact did happen: elements near the particle speed up ~ 400 m/s (neither 800 nor 0)
+        std::size_t shocked = 0;
+        for (std::size_t i = 0; i < a.size(); ++i) shocked += a.vx[i] > 200.0 && a.vx[i] < 600.0;
+        CHECK(shocked > a.size() / 10);
+    }
+    dem::detail::set_simd_enabled(true);
+}
