@@ -20,7 +20,7 @@ std::atomic<bool> simd_enabled{true};
 
 bool cpu_has_avx512() {
 #ifdef SHOCKDEM_AVX512_KERNEL
-    static const bool has = __builtin_cpu_supports("avx512f");
+    static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
     return has;
 #else
     return false;
@@ -35,7 +35,7 @@ const char* simd_kernel_name() { return simd_bond_pass_available() ? "avx512" : 
 #ifdef SHOCKDEM_AVX512_KERNEL
 namespace {
 
-#define SHOCKDEM_TARGET_AVX512 __attribute__((target("avx512f")))
+#define SHOCKDEM_TARGET_AVX512 __attribute__((target("avx512f,avx512dq")))
 
 // v[k] = base[idx[k]], k = 0..7, from scalar loads. Not vgatherdpd: on AMD Zen 4 that instruction is microcoded
 // and measured slower here than the scalar pass (8 gathers per 8 bonds: 29 vs 23 ns per particle-step).
@@ -50,13 +50,13 @@ SHOCKDEM_TARGET_AVX512 inline __m512d gather8(const double* base, const std::uin
 }
 
 // [row r | row s] of 4 coefficients each
-SHOCKDEM_TARGET_AVX512 inline __m512d two_rows(const double* c, int r, int s) {
+SHOCKDEM_TARGET_AVX512 inline __m512d two_rows(const double* c, std::int64_t r, std::int64_t s) {
     return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(c + 4 * r)), _mm256_loadu_pd(c + 4 * s), 1);
 }
 
 // The coefficient rows c + 4 row[k] (4 doubles each) of 8 lanes, transposed: c0[k] = c[4 row[k]], ... c3[k].
 // Eight 32-byte loads and eight shuffles instead of four gathers.
-SHOCKDEM_TARGET_AVX512 inline void rows8(const double* c, const int* row, __m512d& c0, __m512d& c1, __m512d& c2,
+SHOCKDEM_TARGET_AVX512 inline void rows8(const double* c, const std::int64_t* row, __m512d& c0, __m512d& c1, __m512d& c2,
                                          __m512d& c3) {
     const __m512d ab = two_rows(c, row[0], row[1]), cd = two_rows(c, row[2], row[3]);
     const __m512d ef = two_rows(c, row[4], row[5]), gh = two_rows(c, row[6], row[7]);
@@ -95,7 +95,7 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
         const std::size_t c_end = std::min(np, c_begin + kChunk);
         const std::size_t nblk = (c_end - c_begin + 7) / 8;
         alignas(64) double buf_dx[kChunk], buf_dy[kChunk], buf_b[kChunk], buf_damp[Damped ? kChunk : 1];
-        alignas(64) int buf_row[kChunk];
+        alignas(64) std::int64_t buf_row[kChunk];
         for (std::size_t q8 = 0; q8 < nblk; ++q8) {  // stage 1: geometry
             const std::size_t e0 = c_begin + 8 * q8, left = c_end - e0;
             // Lanes past the end: element 0 (valid, so every load stays in bounds), results not stored.
@@ -126,11 +126,13 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
             // their second operand unless the first is strictly greater / smaller: std::max(-1, t), std::min(n, tc).
             const __m512d t = _mm512_mul_pd(_mm512_sub_pd(q, q_min), inv_dq);
             const __m512d tc = _mm512_min_pd(_mm512_max_pd(t, minus1), n_max);
-            // k = tc < 0 ? -1 : (long)tc (as a double, exact); b = t - k; row k + 1 of 4 coefficients
-            __m512d k = _mm512_cvtepi32_pd(_mm512_cvttpd_epi32(tc));
+            // k = tc < 0 ? -1 : (long)tc, as a double: truncated in place (+ 0 makes a truncated -0 the +0 of
+            // (double)(long)); b = t - k; row k + 1 of 4 coefficients. (Not a round trip through int32: that
+            // narrowing conversion and its way back were a third of this stage's time on Zen 4.)
+            __m512d k = _mm512_add_pd(_mm512_roundscale_pd(tc, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), zero);
             k = _mm512_mask_mov_pd(k, _mm512_cmp_pd_mask(tc, zero, _CMP_LT_OQ), minus1);
             _mm512_store_pd(buf_b + 8 * q8, _mm512_sub_pd(t, k));
-            _mm256_store_si256(reinterpret_cast<__m256i*>(buf_row + 8 * q8), _mm512_cvttpd_epi32(_mm512_add_pd(k, one)));
+            _mm512_store_si512(buf_row + 8 * q8, _mm512_cvttpd_epi64(_mm512_add_pd(k, one)));
             _mm512_store_pd(buf_dx + 8 * q8, dx);
             _mm512_store_pd(buf_dy + 8 * q8, dy);
             const __mmask8 m = left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1u);
