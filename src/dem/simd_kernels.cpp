@@ -184,6 +184,46 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
 
 } // namespace
 
+namespace {
+template <bool Fused>
+SHOCKDEM_TARGET_AVX512 double kick_drift_avx512_impl(const KickDriftArgs& k, std::size_t lo, std::size_t hi) {
+    const __m512d hdt = _mm512_set1_pd(k.hdt), dt = _mm512_set1_pd(k.dt), L = _mm512_set1_pd(k.L);
+    const __m512d ylo = _mm512_set1_pd(k.ylo), yhi = _mm512_set1_pd(k.yhi);
+    __m512d vmax2 = _mm512_setzero_pd();
+    for (std::size_t i = lo; i < hi; i += 8) {
+        const __mmask8 m = hi - i >= 8 ? __mmask8(0xFF) : __mmask8((1u << (hi - i)) - 1u);
+        // ax = fx * im; ux = vx (+ hdt ax) + hdt ax
+        const __m512d im = _mm512_maskz_loadu_pd(m, k.inv_mass + i);
+        const __m512d ax = _mm512_mul_pd(_mm512_maskz_loadu_pd(m, k.fx + i), im);
+        const __m512d ay = _mm512_mul_pd(_mm512_maskz_loadu_pd(m, k.fy + i), im);
+        __m512d ux = _mm512_maskz_loadu_pd(m, k.vx + i), uy = _mm512_maskz_loadu_pd(m, k.vy + i);
+        if constexpr (Fused) {
+            ux = _mm512_add_pd(ux, _mm512_mul_pd(hdt, ax));
+            uy = _mm512_add_pd(uy, _mm512_mul_pd(hdt, ay));
+        }
+        ux = _mm512_add_pd(ux, _mm512_mul_pd(hdt, ax));
+        uy = _mm512_add_pd(uy, _mm512_mul_pd(hdt, ay));
+        _mm512_mask_storeu_pd(k.vx + i, m, ux);
+        _mm512_mask_storeu_pd(k.vy + i, m, uy);
+        // vmax2 = std::max(vmax2, ux ux + uy uy): MAXPD keeps its second operand unless the first is greater
+        vmax2 = _mm512_max_pd(_mm512_add_pd(_mm512_mul_pd(ux, ux), _mm512_mul_pd(uy, uy)), vmax2);
+        // x += dt ux; yy = y + dt uy; yy -= yy >= yhi ? L : 0; yy += yy < ylo ? L : 0
+        _mm512_mask_storeu_pd(k.x + i, m, _mm512_add_pd(_mm512_maskz_loadu_pd(m, k.x + i), _mm512_mul_pd(dt, ux)));
+        __m512d yy = _mm512_add_pd(_mm512_maskz_loadu_pd(m, k.y + i), _mm512_mul_pd(dt, uy));
+        yy = _mm512_sub_pd(yy, _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(yy, yhi, _CMP_GE_OQ), L));
+        yy = _mm512_add_pd(yy, _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(yy, ylo, _CMP_LT_OQ), L));
+        _mm512_mask_storeu_pd(k.y + i, m, yy);
+    }
+    // lanes past the end hold 0 (masked loads); max is exact, so the order of the lanes does not matter
+    return _mm512_reduce_max_pd(vmax2);
+}
+} // namespace
+
+template <bool Fused>
+double kick_drift_avx512(const KickDriftArgs& k, std::size_t lo, std::size_t hi) {
+    return kick_drift_avx512_impl<Fused>(k, lo, hi);
+}
+
 template <bool Damped, bool Heat>
 void bond_pass_avx512(const BondPassArgs& a) {
     if (a.l0_u > 0.0) bond_pass_avx512_impl<Damped, Heat, true>(a);
@@ -192,10 +232,16 @@ void bond_pass_avx512(const BondPassArgs& a) {
 
 #else
 
+// never called: simd_bond_pass_available() is false
 template <bool Damped, bool Heat>
-void bond_pass_avx512(const BondPassArgs&) {}  // never called: simd_bond_pass_available() is false
+void bond_pass_avx512(const BondPassArgs&) {}
+template <bool Fused>
+double kick_drift_avx512(const KickDriftArgs&, std::size_t, std::size_t) { return 0.0; }
 
 #endif
+
+template double kick_drift_avx512<false>(const KickDriftArgs&, std::size_t, std::size_t);
+template double kick_drift_avx512<true>(const KickDriftArgs&, std::size_t, std::size_t);
 
 template void bond_pass_avx512<false, false>(const BondPassArgs&);
 template void bond_pass_avx512<false, true>(const BondPassArgs&);

@@ -38,6 +38,17 @@ void set_simd_enabled(bool on);
 // The name of the kernel in use: "avx512" or "scalar" (benchmarks print it).
 const char* simd_kernel_name();
 
+// Steps 1 + 2 of velocity Verlet over elements [lo, hi) (Simulation's kick_drift, the same operations): half kick
+// with f(t) (Fused: after the previous step's closing half kick), drift, y wrap (L = 0: no wrap). Returns the
+// largest |v|^2. Only call when simd_bond_pass_available().
+struct KickDriftArgs {
+    double hdt, dt, L, ylo, yhi;
+    const double *fx, *fy, *inv_mass;
+    double *vx, *vy, *x, *y;
+};
+template <bool Fused>
+double kick_drift_avx512(const KickDriftArgs& k, std::size_t lo, std::size_t hi);
+
 // The AVX-512 bond pass as an orphaned `omp for` (shares the work inside a parallel region, serial outside).
 // Only call when simd_bond_pass_available().
 template <bool Damped, bool Heat>

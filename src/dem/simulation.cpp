@@ -657,17 +657,21 @@ void Simulation::advance(std::int64_t n_steps) {
         const double pvx = params_.piston.vx, pvy = params_.piston.vy;
         return -block_sum(n, [&](std::size_t i) { return p_.body[i] == pb ? fx[i] * pvx + fy[i] * pvy : 0.0; });
     };
+    const bool simd = detail::simd_bond_pass_available();  // the same bits either way (simd_kernels.hpp)
     for (std::int64_t k = 0; k < n_steps; ++k) {
         // 1 + 2: kick and drift (kick_drift), over fixed blocks of elements. The largest speed is a max
         // reduction: exact, so the same for any thread count.
         double vmax2 = 0.0;
         const long nblk = static_cast<long>((n + kBlock - 1) / kBlock);
         const KickDrift kd{hdt, dt, per ? L : 0.0, ylo, yhi};
+        const detail::KickDriftArgs kds{hdt, dt, per ? L : 0.0, ylo, yhi, fx, fy, im, vx, vy, x, y};
 #pragma omp parallel for schedule(static) reduction(max : vmax2) if (par)
         for (long blk = 0; blk < nblk; ++blk) {
             const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
-            const double v2 = k > 0 ? kick_drift<true>(kd, lo, hi, fx, fy, im, vx, vy, x, y)
-                                    : kick_drift<false>(kd, lo, hi, fx, fy, im, vx, vy, x, y);
+            double v2;
+            if (simd) v2 = k > 0 ? detail::kick_drift_avx512<true>(kds, lo, hi) : detail::kick_drift_avx512<false>(kds, lo, hi);
+            else v2 = k > 0 ? kick_drift<true>(kd, lo, hi, fx, fy, im, vx, vy, x, y)
+                            : kick_drift<false>(kd, lo, hi, fx, fy, im, vx, vy, x, y);
             vmax2 = std::max(vmax2, v2);
         }
         if (params_.wall.kind == WallKind::Reflecting) {
