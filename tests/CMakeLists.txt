@@ -56,7 +56,7 @@ set_tests_properties(paraview:xdmf PROPERTIES LABELS paraview TIMEOUT 300)
 # DEM mechanics (issue 4): bond laws, lattice builders, cell list, stepper.
 shockdem_add_tests(test_dem
   SOURCES dem/test_bond_law.cpp dem/test_lattice.cpp dem/test_simulation.cpp dem/test_dem_cli.cpp dem/test_heat_conduction.cpp
-          dem/test_polycrystal.cpp
+          dem/test_polycrystal.cpp dem/test_contact_search.cpp
   LIBS shockdem_dem fmt::fmt)
 add_dependencies(test_dem shockdem)
 # The energy ledger's pair-energy table against the bond laws (issue 11).

@@ -18,37 +18,72 @@ namespace shockdem::dem {
 // The grid itself: built once (serially, O(N)), then queried per element, from any number of threads.
 class CellGrid {
 public:
-    CellGrid(const Particles& p, const Box& box, double extra) : p_(p), box_(box), extra_(extra) { build(); }
+    CellGrid() = default;
+    CellGrid(const Particles& p, const Box& box, double extra) { build(p, box, extra); }
+
+    // (Re)builds the grid for these positions, reusing this grid's storage: a search repeated every few dozen
+    // steps allocates (and the kernel zeroes) nothing once the sizes have settled.
+    void build(const Particles& p, const Box& box, double extra) {
+        p_ = &p;
+        box_ = &box;
+        extra_ = extra;
+        fill_cells();
+    }
 
     // visit(j, dx, dy) for every j != i (UpperOnly: every j > i) closer than r_i + r_j + extra, dx, dy = x_j - x_i
     // (minimum image), in a fixed order (cells x-major, then y, each cell in index order). Read-only: safe to call
     // concurrently.
     template <bool UpperOnly = false, class Visit>
     void for_each_neighbour(std::size_t i, Visit&& visit) const {
-        const long cx = static_cast<long>(cell_of_[i]) / ncy_, cy = static_cast<long>(cell_of_[i]) % ncy_;
+        // No divisions here (tens of cycles each, five per element): the cell's column and row are stored, and a
+        // row off the grid wraps by one period.
+        const long cx = cell_x_[i], cy = cell_y_[i];
         long ys[3];
         int nys = 0;
         const bool all_y = per_ && ncy_ < 3;
         if (!all_y) {
             for (long d = -1; d <= 1; ++d) {
                 long k = cy + d;
-                if (per_) k = (k + ncy_) % ncy_;
+                if (per_) k = k < 0 ? k + ncy_ : (k >= ncy_ ? k - ncy_ : k);
                 else if (k < 0 || k >= ncy_) continue;
                 ys[nys++] = k;
             }
         }
-        const double xi = p_.x[i], yi = p_.y[i], ri = p_.radius[i];
-        for (long ex = std::max(0L, cx - 1); ex <= std::min(ncx_ - 1, cx + 1); ++ex) {
-            const long ny = all_y ? ncy_ : nys;
+        // Locals, not members: visit() may store through pointers the compiler cannot tell from this grid's
+        // data, which would reload every member in the innermost loop.
+        const double* x = x_.data();  // in cell order: a cell's elements are read contiguously
+        const double* y = y_.data();
+        const double* r = r_.data();
+        const std::uint32_t* start = start_.data();
+        const std::uint32_t* order = order_.data();
+        const bool periodic = box_->periodic_y;
+        const double L = box_->Ly(), half_L = 0.5 * L;  // Box::min_image_dy's, once per element
+        const double extra = extra_;
+        const long ncx = ncx_, ncy = ncy_;
+        const double xi = p_->x[i], yi = p_->y[i], ri = p_->radius[i];
+        for (long ex = std::max(0L, cx - 1); ex <= std::min(ncx - 1, cx + 1); ++ex) {
+            const long ny = all_y ? ncy : nys;
             for (long q = 0; q < ny; ++q) {
                 const long ey = all_y ? q : ys[q];
-                const std::size_t c = static_cast<std::size_t>(ex * ncy_ + ey);
-                for (std::uint32_t s = start_[c]; s < start_[c + 1]; ++s) {
-                    const std::uint32_t j = order_[s];
-                    if (UpperOnly ? j <= i : j == i) continue;
-                    const double dx = p_.x[j] - xi;
-                    const double dy = box_.min_image_dy(p_.y[j] - yi);
-                    const double rc = ri + p_.radius[j] + extra_;
+                const std::size_t c = static_cast<std::size_t>(ex * ncy + ey);
+                std::uint32_t s = start[c];
+                const std::uint32_t end = start[c + 1];
+                if constexpr (UpperOnly) {
+                    // A cell lists its elements in index order: those not above i are a leading run (often the
+                    // whole cell, or none of it), skipped without a distance each.
+                    if (s == end || order[end - 1] <= i) continue;
+                    while (order[s] <= i) ++s;
+                }
+                for (; s < end; ++s) {
+                    const std::uint32_t j = order[s];
+                    if (!UpperOnly && j == i) continue;
+                    const double dx = x[s] - xi;
+                    double dy = y[s] - yi;
+                    if (periodic) {  // Box::min_image_dy
+                        if (dy > half_L) dy -= L;
+                        else if (dy < -half_L) dy += L;
+                    }
+                    const double rc = ri + r[s] + extra;
                     if (dx * dx + dy * dy < rc * rc) visit(j, dx, dy);
                 }
             }
@@ -56,9 +91,9 @@ public:
     }
 
 private:
-    void build() {
-        const Particles& p = p_;
-        const Box& box = box_;
+    void fill_cells() {
+        const Particles& p = *p_;
+        const Box& box = *box_;
         const std::size_t n = p.size();
         double xmin = p.x[0], xmax = p.x[0], ymin = p.y[0], ymax = p.y[0], rmax = 0.0;
         for (std::size_t i = 0; i < n; ++i) {
@@ -86,25 +121,39 @@ private:
                     : std::max(1L, static_cast<long>(std::floor(Ly / cut)) + 1);
         const double csx = cut, csy = per_ ? Ly / static_cast<double>(ncy_) : cut;
         cell_of_.resize(n);
+        cell_x_.resize(n);
+        cell_y_.resize(n);
         start_.assign(static_cast<std::size_t>(ncx_ * ncy_) + 1, 0);
         order_.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
             const long cx = std::clamp(static_cast<long>((p.x[i] - xmin) / csx), 0L, ncx_ - 1);
             const long cy = std::clamp(static_cast<long>((p.y[i] - y0) / csy), 0L, ncy_ - 1);
             cell_of_[i] = static_cast<std::uint32_t>(cx * ncy_ + cy);
+            cell_x_[i] = static_cast<std::uint32_t>(cx);
+            cell_y_[i] = static_cast<std::uint32_t>(cy);
             ++start_[cell_of_[i] + 1];
         }
         for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-        std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-        for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+        fill_.assign(start_.begin(), start_.end() - 1);
+        for (std::size_t i = 0; i < n; ++i) order_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+        x_.resize(n);
+        y_.resize(n);
+        r_.resize(n);
+        for (std::size_t s = 0; s < n; ++s) {
+            x_[s] = p.x[order_[s]];
+            y_[s] = p.y[order_[s]];
+            r_[s] = p.radius[order_[s]];
+        }
     }
 
-    const Particles& p_;
-    const Box& box_;
-    double extra_;
+    const Particles* p_ = nullptr;
+    const Box* box_ = nullptr;
+    double extra_ = 0.0;
     long ncx_ = 1, ncy_ = 1;
     bool per_ = false;
-    std::vector<std::uint32_t> cell_of_, start_, order_;
+    std::vector<std::uint32_t> cell_of_, cell_x_, cell_y_, start_, order_;  // cell_of_ = cell_x_ * ncy_ + cell_y_
+    std::vector<std::uint32_t> fill_;  // build scratch
+    std::vector<double> x_, y_, r_;  // positions and radii in cell order (order_)
 };
 
 template <class Visit>  // visit(i, j, dx, dy) with dx, dy = x_j - x_i (minimum image)

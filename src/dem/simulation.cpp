@@ -209,18 +209,14 @@ void Simulation::derive_caches() {
         const bool driven = params_.piston.enabled && p_.body[i] == params_.piston.body;
         inv_mass_[i] = driven ? 0.0 : 1.0 / p_.mass[i];
     }
+    // Each bond once, under its lower element: the half search (pairs i < j) meets a pair from i only.
     partner_start_.assign(n + 1, 0);
-    for (std::size_t b = 0; b < bonds_.size(); ++b) {
-        ++partner_start_[bonds_.i[b] + 1];
-        ++partner_start_[bonds_.j[b] + 1];
-    }
+    for (std::size_t b = 0; b < bonds_.size(); ++b) ++partner_start_[std::min(bonds_.i[b], bonds_.j[b]) + 1];
     for (std::size_t i = 0; i < n; ++i) partner_start_[i + 1] += partner_start_[i];
     partner_.assign(partner_start_[n], 0);
     std::vector<std::uint32_t> fill(partner_start_.begin(), partner_start_.end() - 1);
-    for (std::size_t b = 0; b < bonds_.size(); ++b) {
-        partner_[fill[bonds_.i[b]]++] = bonds_.j[b];
-        partner_[fill[bonds_.j[b]]++] = bonds_.i[b];
-    }
+    for (std::size_t b = 0; b < bonds_.size(); ++b)
+        partner_[fill[std::min(bonds_.i[b], bonds_.j[b])]++] = std::max(bonds_.i[b], bonds_.j[b]);
     csr(bonds_.i, n, bond_start_);
     bond_second_.build(bonds_.j, n);
     uniform_radius_ = 0.0;
@@ -309,80 +305,165 @@ void Simulation::refresh() {
                 piston_power_prev_ -= p_.fx[i] * params_.piston.vx + p_.fy[i] * params_.piston.vy;
 }
 
+using detail::SearchBlock;
+
+namespace {
+// target = min(target, v) where several blocks (threads) may lower the same entry: the result, the smallest value
+// offered, does not depend on the order of the updates. A NaN never lowers.
+void lower_shared(double& target, double v) {
+    std::atomic_ref<double> a(target);
+    double cur = a.load(std::memory_order_relaxed);
+    while (v < cur && !a.compare_exchange_weak(cur, v, std::memory_order_relaxed)) {
+    }
+}
+
+// The inputs of the half search, shared read-only by every block.
+struct PairSearch {
+    const CellGrid& grid;
+    const double* radius;
+    const std::uint32_t* partner_start;  // bonded partners above each element (CSR): never candidates
+    const std::uint32_t* partner;
+    double skin;  // a pair closer than this (surface to surface) is a candidate
+};
+
+// Candidates i < j for the i of [lo, hi), in search order, and the gaps of the other pairs in range: into gap[]
+// for the block's own elements (plain loads and stores, no locked instruction: no other block writes them; i's
+// own minimum is kept in a register), into far[] for a j in a later block (shared: the atomic min).
+void search_block(const PairSearch& s, std::size_t lo, std::size_t hi, double* gap, double* far, SearchBlock& out) {
+    out.per_element.assign(hi - lo, 0);
+    out.i.clear();
+    out.j.clear();
+    out.wall.clear();
+    out.i.reserve(4 * (hi - lo));  // a compressed lattice has about three candidates per element
+    out.j.reserve(4 * (hi - lo));
+    const double* r = s.radius;
+    const double skin = s.skin;
+    for (std::size_t i = lo; i < hi; ++i) {
+        const std::uint32_t* bonded = s.partner + s.partner_start[i];
+        const std::uint32_t* bonded_end = s.partner + s.partner_start[i + 1];
+        const double ri = r[i];
+        double gi = gap[i];  // already lowered by this block's earlier elements
+        std::uint32_t found = 0;
+        s.grid.for_each_neighbour<true>(i, [&](std::uint32_t j, double dx, double dy) {
+            for (const std::uint32_t* b = bonded; b != bonded_end; ++b)  // about three: a plain scan
+                if (*b == j) return;
+            const double g = std::sqrt(dx * dx + dy * dy) - ri - r[j];
+            if (g < skin) {
+                out.i.push_back(static_cast<std::uint32_t>(i));
+                out.j.push_back(j);
+                ++found;
+            } else {
+                gi = std::min(gi, g);
+                if (j < hi) gap[j] = std::min(gap[j], g);
+                else lower_shared(far[j], g);
+            }
+        });
+        gap[i] = gi;
+        out.per_element[i - lo] = found;
+    }
+}
+} // namespace
+
+double Simulation::contact_search_range() const {
+    const double skin = params_.skin_fraction * diameter_;
+    const double range = std::max(skin, params_.margin_fraction * diameter_);
+    if (!box_.periodic_y) return range;
+    // No pair may be in range through two images: 2 (2 r_max + range) <= Ly (>= skin by the constructor check).
+    double rmax = 0.0;
+    for (double r : p_.radius) rmax = std::max(rmax, r);
+    return std::max(skin, std::min(range, 0.5 * box_.Ly() - 2.0 * rmax));
+}
+
 void Simulation::rebuild_contacts() {
     const std::size_t n = p_.size();
-    contacts_.i.clear();
-    contacts_.j.clear();
-    contacts_.wall.clear();
     const double skin = params_.skin_fraction * diameter_;
-    double range = std::max(skin, params_.margin_fraction * diameter_);
-    if (box_.periodic_y) {
-        // No pair may be in range through two images: 2 (2 r_max + range) <= Ly (>= skin by the constructor check).
-        double rmax = 0.0;
-        for (double r : p_.radius) rmax = std::max(rmax, r);
-        range = std::max(skin, std::min(range, 0.5 * box_.Ly() - 2.0 * rmax));
-    }
+    const double range = contact_search_range();
     // The half search (pairs i < j) runs in fixed blocks of i, each block collecting its candidate pairs in search
-    // order; the blocks are joined in order, so the list is a serial search's for any thread count. A gap lowers
-    // both elements' gap entries, which other blocks may also lower: an atomic min, whose result (the smallest
-    // value) does not depend on the order of the updates.
-    std::vector<double> gap(n, range);  // smallest gap to a non-candidate, non-bonded element
-    contacts_.reach.resize(n);
+    // order; the blocks are joined in order, so the list is a serial search's for any thread count. A pair that is
+    // no candidate lowers both elements' smallest gap to a non-candidate, non-bonded element: in gap[] (written
+    // only by the element's own block) or far[] (from blocks below it), reach = min(gap, far) / 2. Minima are
+    // exact in any order, so the reaches do not depend on the thread count either.
+    std::vector<double>& gap = contacts_.reach;
+    gap.assign(n, range);
+    std::vector<double>& far = far_gap_;
+    far.assign(n, range);
+    const std::size_t nblocks = (n + kBlock - 1) / kBlock;
+    const long nbl = static_cast<long>(nblocks);
+    const bool par = n >= min_parallel_elements();
+    std::vector<SearchBlock>& blocks = search_blocks_;
+    blocks.resize(nblocks);
     if (n >= 2) {
-        const CellGrid grid(p_, box_, range);
-        const std::size_t nblocks = (n + kBlock - 1) / kBlock;
-        std::vector<std::vector<std::uint32_t>> found(nblocks);  // (i, j) interleaved, per block
-        const long nbl = static_cast<long>(nblocks);
-        const double* r = p_.radius.data();
-        const auto lower = [](double& target, double v) {
-            std::atomic_ref<double> a(target);
-            double cur = a.load(std::memory_order_relaxed);
-            while (v < cur && !a.compare_exchange_weak(cur, v, std::memory_order_relaxed)) {
-            }
-        };
-#pragma omp parallel for schedule(static) if (n >= min_parallel_elements())
+        contact_grid_.build(p_, box_, range);
+        const PairSearch search{contact_grid_, p_.radius.data(), partner_start_.data(), partner_.data(), skin};
+#pragma omp parallel for schedule(static) if (par)
         for (long blk = 0; blk < nbl; ++blk) {
-            std::vector<std::uint32_t>& out = found[static_cast<std::size_t>(blk)];
             const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
-            for (std::size_t i = lo; i < hi; ++i) {
-                grid.for_each_neighbour<true>(i, [&](std::uint32_t j, double dx, double dy) {
-                    for (std::uint32_t q = partner_start_[i]; q < partner_start_[i + 1]; ++q)
-                        if (partner_[q] == j) return;
-                    const double g = std::sqrt(dx * dx + dy * dy) - r[i] - r[j];
-                    if (g < skin) {
-                        out.push_back(static_cast<std::uint32_t>(i));
-                        out.push_back(j);
-                    } else {
-                        lower(gap[i], g);
-                        lower(gap[j], g);
-                    }
-                });
-            }
+            search_block(search, lo, hi, gap.data(), far.data(), blocks[static_cast<std::size_t>(blk)]);
         }
-        for (const auto& f : found)
-            for (std::size_t k = 0; k < f.size(); k += 2) {
-                contacts_.i.push_back(f[k]);
-                contacts_.j.push_back(f[k + 1]);
-            }
-    }
-    for (std::size_t i = 0; i < n; ++i) contacts_.reach[i] = 0.5 * gap[i];
-    if (params_.wall.kind == WallKind::Mirror) {
-        for (std::size_t i = 0; i < n; ++i) {
-            const double g = p_.x[i] - params_.wall.x - p_.radius[i];
-            if (g < skin) contacts_.wall.push_back(static_cast<std::uint32_t>(i));
-            else contacts_.reach[i] = std::min(contacts_.reach[i], g);
+    } else {
+        for (SearchBlock& s : blocks) {  // no pair: at most one block, of n elements
+            s.per_element.assign(n, 0);
+            s.i.clear();
+            s.j.clear();
+            s.wall.clear();
         }
     }
-    contacts_.min_reach = *std::min_element(contacts_.reach.begin(), contacts_.reach.end());
-    csr(contacts_.i, n, contact_start_);
+    // Join the blocks in order: where each block's pairs start (serial, one number per block), then per block
+    // the pairs, CSR offsets, reaches and reference state (parallel, each block its own ranges).
+    std::vector<std::size_t> first_pair(nblocks + 1, 0);
+    for (std::size_t b = 0; b < nblocks; ++b) first_pair[b + 1] = first_pair[b] + blocks[b].i.size();
+    contacts_.i.resize(first_pair[nblocks]);
+    contacts_.j.resize(first_pair[nblocks]);
+    contact_start_.resize(n + 1);
+    contact_start_[0] = 0;
+    contacts_.radius_ref.resize(n);
+    contacts_.x_ref.resize(n);
+    contacts_.y_ref.resize(n);
+#pragma omp parallel for schedule(static) if (par)
+    for (long blk = 0; blk < nbl; ++blk) {
+        const std::size_t b = static_cast<std::size_t>(blk);
+        finish_block(b * kBlock, std::min(n, (b + 1) * kBlock), first_pair[b], skin, far, blocks[b]);
+    }
+    contacts_.wall.clear();
+    contacts_.min_reach = std::numeric_limits<double>::infinity();
+    for (const SearchBlock& s : blocks) {
+        contacts_.wall.insert(contacts_.wall.end(), s.wall.begin(), s.wall.end());
+        contacts_.min_reach = std::min(contacts_.min_reach, s.min_reach);
+    }
     contact_second_.build(contacts_.j, n);
-    contacts_.radius_ref = p_.radius;
-    contacts_.x_ref = p_.x;
-    contacts_.y_ref = p_.y;
     contacts_.shift_x = contacts_.shift_y = 0.0;
     contacts_.slack = contacts_.min_reach;
     contacts_.travel = 0.0;
     ++contacts_.builds;
+}
+
+void Simulation::finish_block(std::size_t lo, std::size_t hi, std::size_t first_pair, double skin,
+                              const std::vector<double>& far, detail::SearchBlock& s) {
+    std::copy(s.i.begin(), s.i.end(), contacts_.i.begin() + static_cast<std::ptrdiff_t>(first_pair));
+    std::copy(s.j.begin(), s.j.end(), contacts_.j.begin() + static_cast<std::ptrdiff_t>(first_pair));
+    std::size_t at = first_pair;
+    for (std::size_t i = lo; i < hi; ++i) {
+        at += s.per_element[i - lo];
+        contact_start_[i + 1] = static_cast<std::uint32_t>(at);
+    }
+    // reach: half the smallest gap to a non-candidate; a mirror wall out of the skin limits it too.
+    const bool mirror = params_.wall.kind == WallKind::Mirror;
+    double least = std::numeric_limits<double>::infinity();
+    for (std::size_t i = lo; i < hi; ++i) {
+        double reach = 0.5 * std::min(contacts_.reach[i], far[i]);
+        if (mirror) {
+            const double g = p_.x[i] - params_.wall.x - p_.radius[i];
+            if (g < skin) s.wall.push_back(static_cast<std::uint32_t>(i));
+            else reach = std::min(reach, g);
+        }
+        contacts_.reach[i] = reach;
+        least = std::min(least, reach);
+    }
+    s.min_reach = least;
+    const auto from = static_cast<std::ptrdiff_t>(lo), to = static_cast<std::ptrdiff_t>(hi);
+    std::copy(p_.radius.begin() + from, p_.radius.begin() + to, contacts_.radius_ref.begin() + from);
+    std::copy(p_.x.begin() + from, p_.x.begin() + to, contacts_.x_ref.begin() + from);
+    std::copy(p_.y.begin() + from, p_.y.begin() + to, contacts_.y_ref.begin() + from);
 }
 
 bool Simulation::contacts_stale() {

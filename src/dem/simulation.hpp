@@ -34,6 +34,7 @@
 // reading, call state_restored(). A run continued from restored state is bit-identical to an uninterrupted one.
 #include "dem/bond_law.hpp"
 #include "dem/boundaries.hpp"
+#include "dem/cell_list.hpp"
 #include "dem/diagnostics.hpp"
 #include "dem/element_model.hpp"
 #include "dem/geometry/lattice.hpp"
@@ -61,6 +62,15 @@ struct SimulationParams {
     // written to Particles::heat_power at every force evaluation [W/(m K)].
     double thermal_conductivity_W_mK = 0.0;
 };
+
+namespace detail {
+// One block of the contact search (Simulation::rebuild_contacts): its candidate pairs in search order, how many of
+// them each of its elements leads (for the CSR offsets), its wall candidates and its smallest reach.
+struct SearchBlock {
+    std::vector<std::uint32_t> i, j, per_element, wall;
+    double min_reach = 0.0;
+};
+} // namespace detail
 
 class Simulation {
 public:
@@ -141,6 +151,9 @@ public:
 private:
     void compute_forces();  // writes every force (and damping power / heat inflow when enabled)
     void rebuild_contacts();
+    double contact_search_range() const;
+    void finish_block(std::size_t lo, std::size_t hi, std::size_t first_pair, double skin, const std::vector<double>& far,
+                      detail::SearchBlock& s);
     bool contacts_stale();
     void break_bonds();
     void derive_caches();
@@ -165,9 +178,14 @@ private:
     ElementModel* model_ = nullptr;
     // caches
     std::vector<double> inv_mass_;
-    std::vector<std::uint32_t> partner_start_, partner_;  // CSR of bonded partners
+    std::vector<std::uint32_t> partner_start_, partner_;  // CSR of bonded partners j > i, by i
     std::vector<std::uint32_t> bond_start_, contact_start_;  // CSR offsets of bonds / contacts by i
     Incidence bond_second_, contact_second_;                 // bonds / contacts by j (force_pass.hpp's gather)
+    // The contact search's storage, kept between rebuilds (no large allocation per rebuild; the grid is rebuilt,
+    // and re-pointed at this simulation's particles, by every rebuild before it is read).
+    CellGrid contact_grid_;
+    std::vector<detail::SearchBlock> search_blocks_;
+    std::vector<double> far_gap_;
     // Per-pair results of the last force evaluation (force_pass.hpp): forces (gx, gy interleaved), damping power
     // and heat flow; not state (recomputed by every evaluation).
     std::vector<double> bond_g_, bond_pw_, bond_hq_, contact_g_, contact_pw_, contact_hq_;
