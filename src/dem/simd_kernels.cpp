@@ -7,8 +7,9 @@
 #include <atomic>
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-// GCC 12's AVX-512 headers start some intrinsics from _mm512_undefined_pd(), which -Wmaybe-uninitialized reports.
+// GCC 12's AVX-512 headers start some intrinsics from _mm512_undefined_pd(), which -W(maybe-)uninitialized reports.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
 #define SHOCKDEM_AVX512_KERNEL 1
 #endif
