@@ -295,6 +295,8 @@ public:
     BondLawKind kind() const { return BondLawKind::UniaxialTabulated; }
     const CubicTable& parent_table() const { return parent_; }
     const ForceTable& parent_force() const { return parent_force_; }  // psi(q, 0): the force pass's unmixed case
+    const ForceTable& product_force() const { return product_force_; }  // psi(q, 1), on parent_force's grid
+    bool has_product() const { return has_product_; }
     std::size_t lambda_intervals() const { return n_lam_; }
     std::size_t mixture_stack_bytes() const;
 

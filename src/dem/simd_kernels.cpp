@@ -51,16 +51,18 @@ SHOCKDEM_TARGET_AVX512 inline __m512d gather8(const double* base, const std::uin
 }
 
 // [row r | row s] of 4 coefficients each
-SHOCKDEM_TARGET_AVX512 inline __m512d two_rows(const double* c, std::int64_t r, std::int64_t s) {
-    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(c + 4 * r)), _mm256_loadu_pd(c + 4 * s), 1);
+SHOCKDEM_TARGET_AVX512 inline __m512d two_rows(const double* cr, const double* cs, std::int64_t r, std::int64_t s) {
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(cr + 4 * r)), _mm256_loadu_pd(cs + 4 * s), 1);
 }
 
 // The coefficient rows c + 4 row[k] (4 doubles each) of 8 lanes, transposed: c0[k] = c[4 row[k]], ... c3[k].
 // Eight 32-byte loads and eight shuffles instead of four gathers.
-SHOCKDEM_TARGET_AVX512 inline void rows8(const double* c, const std::int64_t* row, __m512d& c0, __m512d& c1, __m512d& c2,
-                                         __m512d& c3) {
-    const __m512d ab = two_rows(c, row[0], row[1]), cd = two_rows(c, row[2], row[3]);
-    const __m512d ef = two_rows(c, row[4], row[5]), gh = two_rows(c, row[6], row[7]);
+// Lane k reads table c, or c_alt where bit k of `alt` is set (tables of one grid).
+SHOCKDEM_TARGET_AVX512 inline void rows8(const double* c, const double* c_alt, unsigned alt, const std::int64_t* row,
+                                         __m512d& c0, __m512d& c1, __m512d& c2, __m512d& c3) {
+    const auto base = [=](int k) { return (alt >> k) & 1u ? c_alt : c; };
+    const __m512d ab = two_rows(base(0), base(1), row[0], row[1]), cd = two_rows(base(2), base(3), row[2], row[3]);
+    const __m512d ef = two_rows(base(4), base(5), row[4], row[5]), gh = two_rows(base(6), base(7), row[6], row[7]);
     // per 128-bit lane: lo = (a0 c0)(a2 c2)(b0 d0)(b2 d2), hi = (a1 c1)(a3 c3)(b1 d1)(b3 d3); the same for e..h
     const __m512d lo1 = _mm512_unpacklo_pd(ab, cd), hi1 = _mm512_unpackhi_pd(ab, cd);
     const __m512d lo2 = _mm512_unpacklo_pd(ef, gh), hi2 = _mm512_unpackhi_pd(ef, gh);
@@ -71,7 +73,7 @@ SHOCKDEM_TARGET_AVX512 inline void rows8(const double* c, const std::int64_t* ro
     c3 = _mm512_permutex2var_pd(hi1, odd, hi2);
 }
 
-template <bool Damped, bool Heat, bool Uniform>
+template <bool Damped, bool Heat, bool Uniform, bool Mixed>
 SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
     const PairPassState s = a.state;
     const ForceTable::View tv = a.table;
@@ -80,7 +82,7 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
     const __m512d inv_l0sq = _mm512_set1_pd(a.inv_l0sq_u), q_min = _mm512_set1_pd(tv.q_min);
     const __m512d inv_dq = _mm512_set1_pd(tv.inv_dq), n_max = _mm512_set1_pd(tv.n);
     const __m512d minus1 = _mm512_set1_pd(-1.0), one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
-    const __m512d h = _mm512_set1_pd(s.h), G = _mm512_set1_pd(a.conductance);
+    const __m512d h = _mm512_set1_pd(s.h), G = _mm512_set1_pd(a.conductance), half = _mm512_set1_pd(0.5);
     // (gx, gy) of 8 pairs -> two rows of interleaved (gx_e, gy_e): lane k < 8 of gx, k >= 8 of gy
     const __m512i lo_pairs = _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11);
     const __m512i hi_pairs = _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15);
@@ -97,6 +99,9 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
         const std::size_t nblk = (c_end - c_begin + 7) / 8;
         alignas(64) double buf_dx[kChunk], buf_dy[kChunk], buf_b[kChunk], buf_damp[Damped ? kChunk : 1];
         alignas(64) std::int64_t buf_row[kChunk];
+        // Mixed: per block the lanes on the product's table and the lanes between the phases, with their q, lam
+        alignas(64) double buf_q[Mixed ? kChunk : 1], buf_lam[Mixed ? kChunk : 1];
+        unsigned char buf_product[Mixed ? kChunk / 8 : 1], buf_between[Mixed ? kChunk / 8 : 1];
         for (std::size_t q8 = 0; q8 < nblk; ++q8) {  // stage 1: geometry
             const std::size_t e0 = c_begin + 8 * q8, left = c_end - e0;
             // Lanes past the end: element 0 (valid, so every load stays in bounds), results not stored.
@@ -122,6 +127,18 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
                 // l0 = radius[i] + radius[j]; q = r2 / (l0 * l0)
                 const __m512d l0 = _mm512_add_pd(gather8(s.radius, pi), gather8(s.radius, pj));
                 q = _mm512_div_pd(r2, _mm512_mul_pd(l0, l0));
+            }
+            if constexpr (Mixed) {
+                // lam = 0.5 * (lam[i] + lam[j]); psi(q, lam): lam == 0 parent, !(lam < 1) product, else between
+                const __m512d lam = _mm512_mul_pd(half, _mm512_add_pd(gather8(s.lambda, pi), gather8(s.lambda, pj)));
+                const __mmask8 parent = _mm512_cmp_pd_mask(lam, zero, _CMP_EQ_OQ);
+                const __mmask8 between = __mmask8(~parent & _mm512_cmp_pd_mask(lam, one, _CMP_LT_OQ));
+                buf_product[q8] = static_cast<unsigned char>(~parent & ~between);
+                buf_between[q8] = static_cast<unsigned char>(between);
+                if (between) {
+                    _mm512_store_pd(buf_q + 8 * q8, q);
+                    _mm512_store_pd(buf_lam + 8 * q8, lam);
+                }
             }
             // ForceTable::psi: t = (q - q_min) * inv_dq; tc = std::min(n, std::max(-1.0, t)). MAXPD / MINPD return
             // their second operand unless the first is strictly greater / smaller: std::max(-1, t), std::min(n, tc).
@@ -158,11 +175,20 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
         for (std::size_t q8 = 0; q8 < nblk; ++q8) {  // stage 2: table and forces
             const std::size_t e0 = c_begin + 8 * q8, left = c_end - e0;
             __m512d c0, c1, c2, c3;
-            rows8(tv.c, buf_row + 8 * q8, c0, c1, c2, c3);
+            rows8(tv.c, a.product.c, Mixed ? buf_product[q8] : 0u, buf_row + 8 * q8, c0, c1, c2, c3);
             // c0 + b * (c1 + b * (c2 + b * c3)); f_over_r = h * psi
             const __m512d b = _mm512_load_pd(buf_b + 8 * q8);
-            const __m512d psi = _mm512_add_pd(
+            __m512d psi = _mm512_add_pd(
                 c0, _mm512_mul_pd(b, _mm512_add_pd(c1, _mm512_mul_pd(b, _mm512_add_pd(c2, _mm512_mul_pd(b, c3))))));
+            if constexpr (Mixed) {
+                if (const unsigned between = buf_between[q8]) {  // the law's own interpolation, lane by lane
+                    alignas(64) double v[8];
+                    _mm512_store_pd(v, psi);
+                    for (unsigned k = 0; k < 8; ++k)
+                        if ((between >> k) & 1u) v[k] = a.mixed_psi(a.law, buf_q[8 * q8 + k], buf_lam[8 * q8 + k]);
+                    psi = _mm512_load_pd(v);
+                }
+            }
             __m512d f = _mm512_mul_pd(h, psi);
             if constexpr (Damped) f = _mm512_sub_pd(f, _mm512_load_pd(buf_damp + 8 * q8));  // f_over_r -= c vn inv_l
             // g = f_over_r * (dx, dy), interleaved per pair
@@ -227,8 +253,14 @@ double kick_drift_avx512(const KickDriftArgs& k, std::size_t lo, std::size_t hi)
 
 template <bool Damped, bool Heat>
 void bond_pass_avx512(const BondPassArgs& a) {
-    if (a.l0_u > 0.0) bond_pass_avx512_impl<Damped, Heat, true>(a);
-    else bond_pass_avx512_impl<Damped, Heat, false>(a);
+    const bool uniform = a.l0_u > 0.0, mixed = a.mixed_psi != nullptr;
+    if (mixed) {
+        if (uniform) bond_pass_avx512_impl<Damped, Heat, true, true>(a);
+        else bond_pass_avx512_impl<Damped, Heat, false, true>(a);
+    } else {
+        if (uniform) bond_pass_avx512_impl<Damped, Heat, true, false>(a);
+        else bond_pass_avx512_impl<Damped, Heat, false, false>(a);
+    }
 }
 
 #else

@@ -21,6 +21,9 @@ namespace shockdem::dem::detail {
 
 // One bond list's pass, as pair_pass<false, Damped, Heat> with psi = the table: forces (and damping power /
 // heat flow when enabled) of pairs [0, npairs). l0_u > 0: one radius (q = r2 * inv_l0sq_u), else l0 = r_i + r_j.
+// mixed_psi != nullptr: the law mixes phases by lambda (UniaxialTabulatedBond::psi(q, lam), lam = the pair's mean):
+// lam == 0 reads `table` (the parent's), lam >= 1 `product` (the same grid), and a lane in between calls
+// mixed_psi(law, q, lam), the law's own code compiled with the scalar pass.
 struct BondPassArgs {
     std::size_t npairs;
     const std::uint32_t *I, *J;
@@ -29,6 +32,9 @@ struct BondPassArgs {
     ForceTable::View table;
     PairPassState state;
     PairPassOut out;
+    ForceTable::View product{};
+    double (*mixed_psi)(const void* law, double q, double lam) = nullptr;
+    const void* law = nullptr;
 };
 
 // True when this CPU runs the AVX-512 kernel and it is enabled.

@@ -553,10 +553,19 @@ void Simulation::compute_forces() {
     const auto tag = [](bool on, auto&& f) { on ? f(std::true_type{}) : f(std::false_type{}); };
     // table: the unmixed default law's ForceTable when the AVX-512 bond pass may run it (the same bits as the
     // scalar pass, simd_kernels.hpp); nullptr: the scalar pass.
-    const auto run = [&](const auto& psi, auto damped_tag, auto heat_tag, const ForceTable* table) {
+    // mixed: the same law mixing phases by lambda (its tables and its own psi for pairs between the phases).
+    const auto run = [&](const auto& psi, auto damped_tag, auto heat_tag, const ForceTable* table,
+                         const UniaxialTabulatedBond* mixed = nullptr) {
         constexpr bool D = decltype(damped_tag)::value, H = decltype(heat_tag)::value;
-        const detail::BondPassArgs simd{nb, bonds_.i.data(), bonds_.j.data(), bonds_.damping.data(), l0_u, inv_l0sq_u,
-                                        G, table ? table->view() : ForceTable::View{}, st, bset.r};
+        detail::BondPassArgs simd{nb, bonds_.i.data(), bonds_.j.data(), bonds_.damping.data(), l0_u, inv_l0sq_u,
+                                  G, table ? table->view() : ForceTable::View{}, st, bset.r};
+        if (mixed) {
+            simd.product = mixed->product_force().view();
+            simd.mixed_psi = [](const void* law, double q, double lam) {
+                return static_cast<const UniaxialTabulatedBond*>(law)->psi(q, lam);
+            };
+            simd.law = mixed;
+        }
 #pragma omp parallel if (par)
         {
             if (table) detail::bond_pass_avx512<D, H>(simd);
@@ -572,9 +581,17 @@ void Simulation::compute_forces() {
             tag(damped, [&](auto damped_tag) {
                 tag(heat, [&](auto heat_tag) {
                     using LawT = std::decay_t<decltype(law)>;
+                    const auto mixed_psi = [&](double q, std::uint32_t i, std::uint32_t j) {
+                        return law.psi(q, 0.5 * (lam[i] + lam[j]));
+                    };
+                    if constexpr (std::is_same_v<LawT, UniaxialTabulatedBond>) {
+                        if (mixed_ && law.has_product() && detail::simd_bond_pass_available()) {
+                            run(mixed_psi, damped_tag, heat_tag, &law.parent_force(), &law);
+                            return;
+                        }
+                    }
                     if (mixed_) {
-                        run([&](double q, std::uint32_t i, std::uint32_t j) { return law.psi(q, 0.5 * (lam[i] + lam[j])); },
-                            damped_tag, heat_tag, nullptr);
+                        run(mixed_psi, damped_tag, heat_tag, nullptr);
                     } else if constexpr (std::is_same_v<LawT, UniaxialTabulatedBond>) {
                         const ForceTable& t = law.parent_force();
                         run([&t](double q, std::uint32_t, std::uint32_t) { return t.psi(q); }, damped_tag, heat_tag,

@@ -6,6 +6,7 @@
 #include "../thermo/iron_data.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "dem/simd_kernels.hpp"
 #include "io/deck.hpp"
 #include "kinetics/kinetics_engine.hpp"
 #include "run/build_simulation.hpp"
@@ -122,6 +123,26 @@ TEST_CASE("coupled flyer plate: every per-element array and ledger sum the same 
     REQUIRE(one.ledger.transformation_enthalpy_J != 0.0);
     REQUIRE(one.totals.model_work != 0.0);
     require_same(one, two);
+}
+
+TEST_CASE("coupled flyer plate: the AVX-512 bond pass (lambda-mixed law) gives the scalar pass's bits",
+          "[coupling][simd]") {
+    dem::detail::set_simd_enabled(true);
+    if (!dem::detail::simd_bond_pass_available()) {
+        WARN("this CPU has no AVX-512: nothing to compare");
+        return;
+    }
+    const CoupledState simd = run_flyer(1, "exact");
+    dem::detail::set_simd_enabled(false);
+    const CoupledState scalar = run_flyer(1, "exact");
+    dem::detail::set_simd_enabled(true);
+    // Pairs on the parent's table and between the phases (0.12 us is too early for a fully transformed element:
+    // the product's table is covered pair by pair in tests/dem/test_simd_kernels.cpp).
+    std::size_t parent = 0, between = 0;
+    for (const double l : simd.p.lambda) (l == 0.0 ? parent : between) += l < 1.0;
+    CHECK(parent > 0);
+    CHECK(between > 0);
+    require_same(simd, scalar);
 }
 
 TEST_CASE("coupled flyer plate through CVODE (per-block solver pools): the same bits on 1 and 2 threads",

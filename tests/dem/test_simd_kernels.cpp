@@ -57,8 +57,10 @@ PairData random_pairs(std::size_t n, std::size_t pairs, double d, double H, bool
     return p;
 }
 
+// law != nullptr: the lambda-mixed law (psi(q, mean lambda) as the scalar pass evaluates it).
 template <bool Damped, bool Heat>
-void compare(const PairData& p, const dem::ForceTable& table, double d, double H, bool periodic, bool uniform) {
+void compare(const PairData& p, const dem::ForceTable& table, double d, double H, bool periodic, bool uniform,
+             const dem::UniaxialTabulatedBond* law = nullptr) {
     const std::size_t np = p.I.size();
     const dem::detail::PairPassState st{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.radius.data(),
                                         p.lambda.data(), p.mass.data(), p.temperature.data(),
@@ -66,11 +68,21 @@ void compare(const PairData& p, const dem::ForceTable& table, double d, double H
                                         periodic ? 0.5 * H : std::numeric_limits<double>::infinity(), 1e-5};
     const double l0_u = uniform ? d : 0.0, inv_l0sq_u = uniform ? 1.0 / (d * d) : 0.0, G = 0.37;
     std::vector<double> g0(2 * np), pw0(np), hq0(np), g1(2 * np, -7.0), pw1(np, -7.0), hq1(np, -7.0);
-    const auto psi = [&table](double q, std::uint32_t, std::uint32_t) { return table.psi(q); };
+    const double* lam = p.lambda.data();
+    const auto psi = [&](double q, std::uint32_t i, std::uint32_t j) {
+        return law ? law->psi(q, 0.5 * (lam[i] + lam[j])) : table.psi(q);
+    };
     dem::detail::pair_pass<false, Damped, Heat>(np, p.I.data(), p.J.data(), p.damping.data(), 0.0, l0_u, inv_l0sq_u,
                                                 G, psi, st, {g0.data(), pw0.data(), hq0.data()});
-    const dem::detail::BondPassArgs a{np, p.I.data(), p.J.data(), p.damping.data(), l0_u, inv_l0sq_u, G,
-                                      table.view(), st, {g1.data(), pw1.data(), hq1.data()}};
+    dem::detail::BondPassArgs a{np, p.I.data(), p.J.data(), p.damping.data(), l0_u, inv_l0sq_u, G,
+                                table.view(), st, {g1.data(), pw1.data(), hq1.data()}};
+    if (law) {
+        a.product = law->product_force().view();
+        a.mixed_psi = [](const void* l, double q, double lm) {
+            return static_cast<const dem::UniaxialTabulatedBond*>(l)->psi(q, lm);
+        };
+        a.law = law;
+    }
     dem::detail::bond_pass_avx512<Damped, Heat>(a);
     CHECK(std::memcmp(g0.data(), g1.data(), sizeof(double) * g0.size()) == 0);
     if (Damped) CHECK(std::memcmp(pw0.data(), pw1.data(), sizeof(double) * np) == 0);
@@ -107,6 +119,28 @@ TEST_CASE("simd bond pass: the same bits as the scalar pass, pair by pair", "[de
     PairData p = random_pairs(16, 11, d, H, false, 5);
     p.x[p.J[4]] = std::numeric_limits<double>::quiet_NaN();
     compare<true, true>(p, table, d, H, true, true);
+}
+
+TEST_CASE("simd bond pass, lambda-mixed law: the same bits as the scalar pass on every path", "[dem][simd]") {
+    if (!kernel_runs()) return;
+    const dem::UniaxialTabulatedBond law(test::iron_eos(), test::law_params(dem::BondLawKind::UniaxialTabulated));
+    REQUIRE(law.has_product());
+    const double d = 9e-6, H = 12.0 * d;
+    std::mt19937_64 rng(3);
+    for (std::size_t np : {5u, 8u, 41u, 600u}) {
+        for (int variant = 0; variant < 2; ++variant) {
+            PairData p = random_pairs(64, np, d, H, variant == 1, 7 + np);
+            // Elements untransformed, transformed, and between, so pair means hit lam == 0, lam == 1 (and above:
+            // 1 + 1 ulp from rounding is the product's table too), and 0 < lam < 1.
+            for (double& l : p.lambda) {
+                const auto r = rng() % 4;
+                l = r == 0 ? 0.0 : r == 1 ? 1.0 : r == 2 ? std::nextafter(1.0, 2.0) : 0.37 * static_cast<double>(rng() % 3);
+            }
+            CAPTURE(np, variant);
+            compare<false, false>(p, law.parent_force(), d, H, true, variant == 0, &law);
+            compare<true, true>(p, law.parent_force(), d, H, true, variant == 0, &law);
+        }
+    }
 }
 
 TEST_CASE("simd bond pass: a flyer impact runs to the same bits with either kernel", "[dem][simd]") {
