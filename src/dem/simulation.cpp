@@ -14,6 +14,7 @@
 #include <atomic>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace shockdem::dem {
@@ -538,15 +539,55 @@ void Simulation::break_bonds() {
     contacts_.travel = std::numeric_limits<double>::infinity();  // rebuild before the next force evaluation
 }
 
+namespace {
+// Flags of Simulation::changed_ in account_model_work(): the model changed the element's lambda or radius in this
+// step; the element is the first of a bond / contact with a changed element (so its pairs are looked at).
+constexpr std::uint8_t kChanged = 1, kFirstOfChangedBond = 2, kFirstOfChangedContact = 4;
+
+// The first element in [i, end) whose flags have a bit of `mask` (end if none). Flagged elements are a few per cent
+// in a transformation front, so eight flags are tested per load.
+std::size_t next_flagged(const std::vector<std::uint8_t>& flags, std::size_t i, std::size_t end, std::uint8_t mask) {
+    const std::uint64_t mask8 = 0x0101010101010101ull * mask;
+    for (; i + 8 <= end; i += 8) {
+        std::uint64_t w;
+        std::memcpy(&w, flags.data() + i, sizeof w);
+        if (w & mask8) break;
+    }
+    while (i < end && !(flags[i] & mask)) ++i;
+    return i;
+}
+} // namespace
+
 void Simulation::account_model_work() {
     const std::size_t n = p_.size();
-    bool any = false;
+    // Raw pointers: a byte store may alias anything, so through the containers every store would reload them.
+    // Branch-free (bitwise or, no short circuit).
+    std::uint8_t* flag = changed_.data();
+    const double* lam = p_.lambda.data();
+    const double* rad = p_.radius.data();
+    const double* lam_seen = lambda_seen_.data();
+    const double* rad_seen = radius_seen_.data();
+    std::uint8_t any = 0;
     for (std::size_t i = 0; i < n; ++i) {
-        const bool c = p_.lambda[i] != lambda_seen_[i] || p_.radius[i] != radius_seen_[i];
-        changed_[i] = c;
-        any = any || c;
+        const std::uint8_t c = static_cast<std::uint8_t>((lam[i] != lam_seen[i]) | (rad[i] != rad_seen[i]));
+        flag[i] = c;  // kChanged or 0
+        any |= c;
     }
     if (!any) return;
+    // The pairs with a changed element are those of the flagged first elements: a changed element's own pairs (a
+    // contiguous range, pairs are sorted by their first element) and the pairs whose second element changed.
+    const auto flag_first_elements = [&](const Incidence& second, const std::vector<std::uint32_t>& first,
+                                         std::uint8_t first_flag) {
+        const std::uint32_t* start = second.start.data();
+        const std::uint32_t* pair = second.pair.data();
+        const std::uint32_t* pi = first.data();
+        for (std::size_t k = next_flagged(changed_, 0, n, kChanged); k < n; k = next_flagged(changed_, k + 1, n, kChanged)) {
+            flag[k] |= first_flag;
+            for (std::uint32_t e = start[k]; e < start[k + 1]; ++e) flag[pi[pair[e]]] |= first_flag;
+        }
+    };
+    flag_first_elements(bond_second_, bonds_.i, kFirstOfChangedBond);
+    flag_first_elements(contact_second_, contacts_.i, kFirstOfChangedContact);
     // Work of the element model in the discrete scheme, per step (x at t + dt, velocities at t + dt/2):
     //   W = U(x, new radii / lambda) - U(x, old)  +  (dt/2) sum_i v_i . (F_i(new) - F_i(old)).
     // The first term is the pair energy the change creates at fixed positions (sum dU/dr dr + dU/dlambda dlambda);
@@ -591,29 +632,40 @@ void Simulation::account_model_work() {
                 const double dvd = dx * (vx[j] - vx[i]) + dy * (vy[j] - vy[i]);
                 return e1 - e0 + hdt * (f1 - f0) * dvd;
             };
-            // Fixed chunks of each pair list summed in chunk order: the same bits for any thread count.
+            // Fixed chunks of each pair list summed in chunk order: the same bits for any thread count. A chunk's
+            // pairs are those of a range of first elements (pairs are sorted by it); only the pairs of flagged first
+            // elements are visited (a few per cent of the list in a transformation front), in pair order.
             auto sum_pairs = [&](bool compression_only, const std::vector<std::uint32_t>& pi,
-                                 const std::vector<std::uint32_t>& pj) {
+                                 const std::vector<std::uint32_t>& pj, const std::vector<std::uint32_t>& start,
+                                 std::uint8_t first_flag) {
                 constexpr std::size_t kChunks = 64;
                 std::array<double, kChunks> part{};
                 const std::size_t np = pi.size(), per = (np + kChunks - 1) / kChunks;
 #pragma omp parallel for schedule(static) if (np >= min_parallel_elements())
                 for (std::size_t c = 0; c < kChunks; ++c) {
                     double s = 0.0;
-                    const std::size_t e = std::min(np, (c + 1) * per);
-                    for (std::size_t b = c * per; b < e; ++b)
-                        if (changed_[pi[b]] || changed_[pj[b]]) s += pair_change(compression_only, pi[b], pj[b]);
+                    const std::size_t b_lo = std::min(np, c * per), b_hi = std::min(np, (c + 1) * per);
+                    if (b_lo < b_hi) {
+                        const std::size_t i_end = std::size_t{pi[b_hi - 1]} + 1;  // the chunk's first elements end
+                        for (std::size_t i = next_flagged(changed_, pi[b_lo], i_end, first_flag); i < i_end;
+                             i = next_flagged(changed_, i + 1, i_end, first_flag)) {
+                            const bool ci = changed_[i] & kChanged;
+                            const std::size_t e = std::min<std::size_t>(start[i + 1], b_hi);
+                            for (std::size_t b = std::max<std::size_t>(start[i], b_lo); b < e; ++b)
+                                if (ci || (changed_[pj[b]] & kChanged)) s += pair_change(compression_only, pi[b], pj[b]);
+                        }
+                    }
                     part[c] = s;
                 }
                 double total = 0.0;
                 for (const double v : part) total += v;
                 return total;
             };
-            dU += sum_pairs(false, bonds_.i, bonds_.j);
-            dU += sum_pairs(true, contacts_.i, contacts_.j);
+            dU += sum_pairs(false, bonds_.i, bonds_.j, bond_start_, kFirstOfChangedBond);
+            dU += sum_pairs(true, contacts_.i, contacts_.j, contact_start_, kFirstOfChangedContact);
             if (params_.wall.kind == WallKind::Mirror) {
                 for (const std::uint32_t i : contacts_.wall) {
-                    if (!changed_[i]) continue;
+                    if (!(changed_[i] & kChanged)) continue;
                     const double dx = -2.0 * (x[i] - params_.wall.x);
                     if (!(dx < 0.0)) continue;
                     double e1, f1, e0, f0;
@@ -626,11 +678,10 @@ void Simulation::account_model_work() {
         },
         law_);
     model_work_ += dU;
-    for (std::size_t i = 0; i < n; ++i)
-        if (changed_[i]) {
-            lambda_seen_[i] = p_.lambda[i];
-            radius_seen_[i] = p_.radius[i];
-        }
+    for (std::size_t i = next_flagged(changed_, 0, n, kChanged); i < n; i = next_flagged(changed_, i + 1, n, kChanged)) {
+        lambda_seen_[i] = p_.lambda[i];
+        radius_seen_[i] = p_.radius[i];
+    }
 }
 
 void Simulation::step() { advance(1); }

@@ -387,7 +387,8 @@ void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0
             if (q != 0.0 || b1 != br) band_[i] = Band{kInf, -kInf};
             dT_irr_[i] = dT1;
             branch_[i] = b1;
-            release_solver(i);
+            // Tested here: most elements on this path hold no solver, and release_solver is not inlined.
+            if (solver_of_[i] != kNoSolver) release_solver(i);
             ++st.closed_form;
             return;
         }
@@ -434,7 +435,7 @@ bool KineticsEngine::exact_step(std::size_t i, double t0, double t1, double p0, 
     dT_irr_[i] = end.dT_irr_K;
     dG_end_[i] = f1;
     T_end_[i] = T1;
-    release_solver(i);  // its history no longer describes this element's state
+    if (solver_of_[i] != kNoSolver) release_solver(i);  // its history no longer describes this element's state
     ++st.exact;
     return true;
 }
