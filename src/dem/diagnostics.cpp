@@ -1,6 +1,9 @@
 #include "dem/diagnostics.hpp"
 
+#include "core/parallel.hpp"
 #include "thermo/mixture.hpp"
+
+#include <omp.h>
 
 #include <cmath>
 #include <limits>
@@ -35,32 +38,61 @@ void VolumeRatioCalculator::compute(const Particles& p, const Box& box, const Bo
             inv_detB_[i] = detB > 1e-8 * tr * tr ? 1.0 / detB : 0.0;
             inv_count_[i] = r.s2 > 0.0 ? 1.0 / r.s2 : 0.0;
         }
+        first_.assign(n + 1, 0);
+        for (const std::uint32_t i : bonds.i) ++first_[i + 1];
+        for (std::size_t k = 0; k < n; ++k) first_[k + 1] += first_[k];
+        second_.build(bonds.j, n);
         ref_elements_ = n;
         ref_bonds_ = bonds.size();
         ref_data_ = bonds.ref_dx.data();
     }
     // A = sum dx dX^T and sum s^2, one element's sums adjacent (one cache line per bond end). A bond seen from either
-    // end gives the same products, so each bond adds to both.
-    a_.assign(n, Sums{});
+    // end gives the same products.
     const double* x = p.x.data();
     const double* y = p.y.data();
-    for (std::size_t b = 0; b < bonds.size(); ++b) {
+    const auto add_bond = [&](std::size_t b, Sums& a) {
         const std::uint32_t i = bonds.i[b], j = bonds.j[b];
         const double dx = x[j] - x[i], dy = box.min_image_dy(y[j] - y[i]);
         const double dX = bonds.ref_dx[b], dY = bonds.ref_dy[b];
-        const double q11 = dx * dX, q12 = dx * dY, q21 = dy * dX, q22 = dy * dY;
-        const double s2 = (dx * dx + dy * dy) * inv_ref_length2_[b];
-        for (const std::uint32_t k : {i, j}) {
-            Sums& a = a_[k];
-            a.a11 += q11;
-            a.a12 += q12;
-            a.a21 += q21;
-            a.a22 += q22;
-            a.s2 += s2;
+        a.a11 += dx * dX;
+        a.a12 += dx * dY;
+        a.a21 += dy * dX;
+        a.a22 += dy * dY;
+        a.s2 += (dx * dx + dy * dy) * inv_ref_length2_[b];
+    };
+    const bool par = n >= min_parallel_elements() && omp_get_max_threads() > 1;
+    const long nl = static_cast<long>(n);
+    if (par) {
+        // Each element gathers its bonds in increasing index: those where it is second (their first element is
+        // lower, so they come first in a list sorted by i), then its own. Every bond is evaluated from both ends.
+#pragma omp parallel for schedule(static)
+        for (long kl = 0; kl < nl; ++kl) {
+            const std::size_t k = static_cast<std::size_t>(kl);
+            Sums a{};
+            for (std::uint32_t q = second_.start[k]; q < second_.start[k + 1]; ++q) add_bond(second_.pair[q], a);
+            for (std::uint32_t b = first_[k]; b < first_[k + 1]; ++b) add_bond(b, a);
+            a_[k] = a;
+        }
+    } else {
+        // Serial: each bond evaluated once and added to both ends, in bond order.
+        a_.assign(n, Sums{});
+        for (std::size_t b = 0; b < bonds.size(); ++b) {
+            Sums t{};
+            add_bond(b, t);
+            for (const std::uint32_t k : {bonds.i[b], bonds.j[b]}) {
+                Sums& a = a_[k];
+                a.a11 += t.a11;
+                a.a12 += t.a12;
+                a.a21 += t.a21;
+                a.a22 += t.a22;
+                a.s2 += t.s2;
+            }
         }
     }
     J.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static) if (par)
+    for (long il = 0; il < nl; ++il) {
+        const std::size_t i = static_cast<std::size_t>(il);
         const Sums& a = a_[i];
         J[i] = inv_detB_[i] != 0.0 ? (a.a11 * a.a22 - a.a12 * a.a21) * inv_detB_[i] : 1.0;
         // Non-affine neighbourhood (see diagnostics.hpp): the bonds kept their lengths but rotated.

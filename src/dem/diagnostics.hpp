@@ -24,6 +24,7 @@
 //    sigma_xx by construction.
 #include "dem/bond_law.hpp"
 #include "dem/box.hpp"
+#include "dem/incidence.hpp"
 #include "dem/pairs.hpp"
 #include "dem/particles.hpp"
 
@@ -53,7 +54,9 @@ struct Totals {
 // J per element (see above). Allocates its sums on every call; per-step callers use VolumeRatioCalculator.
 void compute_volume_ratio(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
 
-// The same J, allocation-free after the first call: the per-element sums A = sum dx dX^T live in the calculator,
+// The same J, allocation-free after the first call (in parallel over elements from min_parallel_elements() on, with
+// more than one thread: each element sums its own bonds in the serial scatter's order, bond index increasing, so
+// the bits are the same): the per-element sums A = sum dx dX^T live in the calculator,
 // the reference sums B = sum dX dX^T are kept as 1 / det B while the bond list is unchanged, and
 // J = det A / det B (= det(A B^-1)). For the per-step coupling (an ElementModel).
 class VolumeRatioCalculator {
@@ -72,6 +75,9 @@ private:
     // Of the reference configuration, kept while the bond list is unchanged: per element 1 / det B (0 where the
     // bonds do not span 2D) and 1 / (its bond count) (0 without bonds); per bond 1 / |dX|^2.
     std::vector<double> inv_detB_, inv_count_, inv_ref_length2_;
+    // The bonds by element (CSR by i, incidence by j): the parallel form sums each element's bonds itself.
+    std::vector<std::uint32_t> first_;
+    Incidence second_;
     std::size_t ref_elements_ = 0, ref_bonds_ = 0;
     const double* ref_data_ = nullptr;  // the bond list the reference sums were taken from
 };

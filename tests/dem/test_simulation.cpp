@@ -1,4 +1,6 @@
 // The stepper: skin independence, restart, conservation, wall, piston, bond breaking, deformation gradient.
+#include "core/parallel.hpp"
+#include "dem/diagnostics.hpp"
 #include "dem/lattice_response.hpp"
 #include "dem/pair_kernel.hpp"
 #include "dem/simulation.hpp"
@@ -8,7 +10,10 @@
 
 #include <any>
 #include <cmath>
+#include <cstring>
 #include <map>
+#include <omp.h>
+#include <random>
 #include <string>
 
 using namespace shockdem;
@@ -241,6 +246,44 @@ TEST_CASE("the least-squares deformation gradient gives J exactly for affine map
     }
     dem::compute_volume_ratio(p, c.box, bonds, J);
     for (std::size_t i = 0; i < p.size(); ++i) CHECK(J[i] == Approx(0.8 * 0.95).epsilon(1e-12));
+}
+
+TEST_CASE("J in parallel (each element gathers its bonds) has the serial scatter's bits", "[dem][diagnostics][threads]") {
+    // A periodic strip, jittered so every bond differs, with some bonds removed so counts vary.
+    auto c = test::strip(40, 12, 30.0);
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> u(-0.05, 0.05);
+    for (std::size_t i = 0; i < c.particles.size(); ++i) {
+        c.particles.x[i] = 0.9 * c.particles.x[i] + 9e-6 * u(rng);  // 10 % compression in x, jitter 5 % of d
+        c.particles.y[i] += 9e-6 * u(rng);
+    }
+    dem::BondList bonds;
+    for (std::size_t b = 0; b < c.bonds.size(); ++b) {
+        if (b % 7 == 3) continue;
+        bonds.i.push_back(c.bonds.i[b]);
+        bonds.j.push_back(c.bonds.j[b]);
+        bonds.damping.push_back(0);
+        bonds.ref_dx.push_back(c.bonds.ref_dx[b]);
+        bonds.ref_dy.push_back(c.bonds.ref_dy[b]);
+    }
+    std::vector<double> J1, J2;
+    const int saved_threads = omp_get_max_threads();
+    const std::size_t saved_min = min_parallel_elements();
+    omp_set_num_threads(1);
+    dem::VolumeRatioCalculator serial;
+    serial.compute(c.particles, c.box, bonds, J1);
+    omp_set_num_threads(2);
+    set_min_parallel_elements(0);
+    dem::VolumeRatioCalculator parallel;
+    parallel.compute(c.particles, c.box, bonds, J2);
+    parallel.compute(c.particles, c.box, bonds, J2);  // the second call reuses the reference sums
+    omp_set_num_threads(saved_threads);
+    set_min_parallel_elements(saved_min);
+    REQUIRE(J1.size() == c.particles.size());
+    REQUIRE(J2.size() == J1.size());
+    CHECK(std::memcmp(J1.data(), J2.data(), sizeof(double) * J1.size()) == 0);
+    // and J is what the deformation says, not a default: 0.9 within the jitter
+    CHECK(J1[J1.size() / 2] == Approx(0.9).margin(0.05));
 }
 
 namespace {
