@@ -8,8 +8,9 @@
 // The pair pass is straight-line code per pair: the y minimum image is two selects (no `periodic` branch: a
 // box that is not periodic has L = 0 and halfL = inf), compression-only contacts compute their force and select
 // zero out of touch, and the default law's table lookup is branch-free (ForceTable::psi).
-// The loops are orphaned `omp for` directives: called inside a `#pragma omp parallel` region they share the work
-// (with the implied barrier between the passes); called outside one they run serially.
+// The loops are orphaned `omp for` directives: called inside a `#pragma omp parallel` region they share the work;
+// called outside one they run serially. The pair passes do not wait for each other (`nowait`): the caller puts
+// one `omp barrier` between them and the gather.
 #include "dem/incidence.hpp"
 
 #include <cmath>
@@ -41,7 +42,8 @@ void pair_pass(std::size_t npairs, const std::uint32_t* I, const std::uint32_t* 
     const PairPassState s = state;
     const bool uniform = l0_u > 0.0;
     const long np = static_cast<long>(npairs);
-#pragma omp for schedule(static)
+    // nowait: the bond and contact passes are independent; the caller's barrier precedes the gather.
+#pragma omp for schedule(static) nowait
     for (long e = 0; e < np; ++e) {
         const std::uint32_t i = I[e], j = J[e];
         const double dx = s.x[j] - s.x[i];

@@ -92,7 +92,7 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
     // the scalar pass. Split, each stage's blocks are independent of each other and overlap.
     constexpr std::size_t kChunk = 256;
     const long nchunks = static_cast<long>((np + kChunk - 1) / kChunk);
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (long ch = 0; ch < nchunks; ++ch) {
         const std::size_t c_begin = kChunk * static_cast<std::size_t>(ch);
         const std::size_t c_end = std::min(np, c_begin + kChunk);

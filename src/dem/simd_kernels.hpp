@@ -55,7 +55,8 @@ struct KickDriftArgs {
 template <bool Fused>
 double kick_drift_avx512(const KickDriftArgs& k, std::size_t lo, std::size_t hi);
 
-// The AVX-512 bond pass as an orphaned `omp for` (shares the work inside a parallel region, serial outside).
+// The AVX-512 bond pass as an orphaned `omp for ... nowait` (shares the work inside a parallel region, serial
+// outside; the caller's barrier makes its results visible to the gather).
 // Only call when simd_bond_pass_available().
 template <bool Damped, bool Heat>
 void bond_pass_avx512(const BondPassArgs& a);

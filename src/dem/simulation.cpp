@@ -574,6 +574,7 @@ void Simulation::compute_forces() {
                                                 l0_u, inv_l0sq_u, G, psi, st, bset.r);
             detail::pair_pass<true, D, H>(nc, contacts_.i.data(), contacts_.j.data(), nullptr, cfac, 0.0, 0.0, G, psi,
                                           st, cset.r);
+#pragma omp barrier
             detail::gather<D, H>(n, bset, cset, gout);
         }
     };
