@@ -192,8 +192,9 @@ private:
     double uniform_radius_ = 0.0;  // > 0: all elements share this radius and no model can change it
     bool mixed_ = false;  // evaluate the product phase (a model is set or some lambda != 0)
     FourierConduction conduction_;  // pair heat conduction; conductance 0: off
-    // The lambda and radius the pair energies were last evaluated with (model work bookkeeping) and a flag per
-    // element whose values the model changed in this step.
+    // The lambda and radius the pair energies were last evaluated with (model work bookkeeping) and per element
+    // the bit flags of account_model_work (simulation.cpp: its values changed in this step; it is the first
+    // element of a bond / a contact with a changed element).
     std::vector<double> lambda_seen_, radius_seen_;
     std::vector<std::uint8_t> changed_;
     PairEnergyTable model_energy_;  // account_model_work()'s energies, built on first use (a cache, not state)
