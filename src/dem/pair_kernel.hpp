@@ -1,7 +1,9 @@
 #pragma once
 // The one pair kernel: turns one pair's geometry (separation, relative velocity, rest length, mean lambda,
-// damping coefficient) into the central force, damping power and, on request, energy. Every path that
-// evaluates a pair (bonds, contacts, the mirror wall, diagnostics, the static lattice sums) calls this.
+// damping coefficient) into the central force, damping power and, on request, energy. The mirror wall, the
+// diagnostics and the static lattice sums call this; the per-step force pass (force_pass.hpp pair_pass, and its
+// AVX-512 twin in simd_kernels.cpp) writes the same operations in the same order as straight-line code (selects
+// instead of this function's early return): a change of the pair arithmetic goes into both.
 #include "dem/bond_law.hpp"
 
 #include <cmath>

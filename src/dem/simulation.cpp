@@ -210,14 +210,6 @@ void Simulation::derive_caches() {
         const bool driven = params_.piston.enabled && p_.body[i] == params_.piston.body;
         inv_mass_[i] = driven ? 0.0 : 1.0 / p_.mass[i];
     }
-    // Each bond once, under its lower element: the half search (pairs i < j) meets a pair from i only.
-    partner_start_.assign(n + 1, 0);
-    for (std::size_t b = 0; b < bonds_.size(); ++b) ++partner_start_[std::min(bonds_.i[b], bonds_.j[b]) + 1];
-    for (std::size_t i = 0; i < n; ++i) partner_start_[i + 1] += partner_start_[i];
-    partner_.assign(partner_start_[n], 0);
-    std::vector<std::uint32_t> fill(partner_start_.begin(), partner_start_.end() - 1);
-    for (std::size_t b = 0; b < bonds_.size(); ++b)
-        partner_[fill[std::min(bonds_.i[b], bonds_.j[b])]++] = std::max(bonds_.i[b], bonds_.j[b]);
     csr(bonds_.i, n, bond_start_);
     bond_second_.build(bonds_.j, n);
     uniform_radius_ = 0.0;
@@ -322,7 +314,9 @@ void lower_shared(double& target, double v) {
 struct PairSearch {
     const CellGrid& grid;
     const double* radius;
-    const std::uint32_t* partner_start;  // bonded partners above each element (CSR): never candidates
+    // Bonded partners above each element, never candidates: bonds have i < j and are sorted by i, so element i's
+    // are partner[partner_start[i] .. partner_start[i + 1]) with the bonds' CSR offsets and second elements.
+    const std::uint32_t* partner_start;
     const std::uint32_t* partner;
     double skin;  // a pair closer than this (surface to surface) is a candidate
 };
@@ -395,7 +389,7 @@ void Simulation::rebuild_contacts() {
     blocks.resize(nblocks);
     if (n >= 2) {
         contact_grid_.build(p_, box_, range);
-        const PairSearch search{contact_grid_, p_.radius.data(), partner_start_.data(), partner_.data(), skin};
+        const PairSearch search{contact_grid_, p_.radius.data(), bond_start_.data(), bonds_.j.data(), skin};
 #pragma omp parallel for schedule(static) if (par)
         for (long blk = 0; blk < nbl; ++blk) {
             const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);

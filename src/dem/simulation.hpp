@@ -145,7 +145,7 @@ public:
         v("broken_bonds", broken_bonds_);
         v("model_work", model_work_);
     }
-    // Re-derives caches (inverse masses, bonded-partner lookup) after visit_state() has read a checkpoint.
+    // Re-derives caches (inverse masses, the pair lists' CSR and incidence) after visit_state() has read a checkpoint.
     void state_restored();
 
 private:
@@ -178,7 +178,6 @@ private:
     ElementModel* model_ = nullptr;
     // caches
     std::vector<double> inv_mass_;
-    std::vector<std::uint32_t> partner_start_, partner_;  // CSR of bonded partners j > i, by i
     std::vector<std::uint32_t> bond_start_, contact_start_;  // CSR offsets of bonds / contacts by i
     Incidence bond_second_, contact_second_;                 // bonds / contacts by j (force_pass.hpp's gather)
     // The contact search's storage, kept between rebuilds (no large allocation per rebuild; the grid is rebuilt,
