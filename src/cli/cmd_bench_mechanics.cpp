@@ -53,6 +53,9 @@ void run(const BenchMechanicsArgs& a) {
     if (a.steps < 0) throw InputError("--steps: must be >= 0");
     run::check_memory(run::estimate_bench_memory(static_cast<double>(a.n)), 1.0, "--n");
     if (!(a.speed_m_s > 0) || !std::isfinite(a.speed_m_s)) throw InputError("--speed: must be a positive number of m/s");
+    // the deck's range for run.damping_ratio (io/deck.cpp)
+    if (!(a.damping >= 0.0 && a.damping <= 1.0))
+        throw InputError(fmt::format("--damping: {} must be in [0, 1] (a fraction of critical damping)", a.damping));
     if (a.kernel != "auto" && a.kernel != "scalar")
         throw InputError(fmt::format("--kernel: '{}' is not auto or scalar", a.kernel));
     dem::detail::set_simd_enabled(a.kernel == "auto");
