@@ -64,6 +64,9 @@ add_library(shockdem_kinetics STATIC
   kinetics/compact_nvector.cpp
   kinetics/cvode_element_solver.cpp
   kinetics/kinetics_engine.cpp
+  kinetics/rest_band.cpp
+  kinetics/branch_steps.cpp
+  kinetics/cvode_steps.cpp
   kinetics/element_history.cpp
 )
 target_include_directories(shockdem_kinetics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -85,6 +88,10 @@ add_library(shockdem_dem STATIC
   dem/geometry/polycrystal.cpp
   dem/diagnostics.cpp
   dem/lattice_response.cpp
+  dem/contact_search.cpp
+  dem/force_evaluation.cpp
+  dem/pair_diagnostics.cpp
+  dem/model_work.cpp
   dem/simulation.cpp
   dem/simd_kernels.cpp
   dem/threads.cpp

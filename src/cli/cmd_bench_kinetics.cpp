@@ -61,6 +61,7 @@ using Clock = CpuClock;
 
 struct Inputs {
     std::vector<double> p0, p1, q;
+    std::vector<double> lambda;  // the elements' product fractions (the caller owns them: kinetics_engine.hpp)
     kinetics::StepInputs view() const { return {p0, p1, q}; }
 };
 
@@ -77,11 +78,12 @@ double bench_skip(const kinetics::ElementModel& model, long n, long steps, doubl
     for (auto& p : in.p0) p = pressure(rng);
     in.p1 = in.p0;
     for (auto& p : in.p1) p += wobble(rng);
-    engine.advance(dt, in.view());  // first step: classify and solve each element's rest band
+    in.lambda.assign(d.size(), engine.initial_lambda());
+    engine.advance(dt, in.view(), in.lambda);  // first step: classify each element
     const auto t0 = Clock::now();
     for (long s = 0; s < steps; ++s) {
         std::swap(in.p0, in.p1);
-        engine.advance(dt, in.view());
+        engine.advance(dt, in.view(), in.lambda);
     }
     const double sec = seconds_since(t0);
     if (engine.totals().integrated != 0)
@@ -120,12 +122,13 @@ ActiveResult bench_active(const kinetics::ElementModel& model, long n, long step
     in.p0.assign(d.size(), 20.0 * GPa);
     in.p1 = in.p0;
     in.q.assign(d.size(), 0.0);
+    in.lambda.assign(d.size(), engine.initial_lambda());
     const auto t0 = Clock::now();
-    for (long k = 0; k < steps; ++k) engine.advance(dt, in.view());
+    for (long k = 0; k < steps; ++k) engine.advance(dt, in.view(), in.lambda);
     ActiveResult r;
     r.ns_per_element_step = seconds_since(t0) * 1e9 / static_cast<double>(n * steps);
     r.stats = engine.totals();
-    for (double l : engine.lambda()) r.lambda_mean += l / static_cast<double>(n);
+    for (double l : in.lambda) r.lambda_mean += l / static_cast<double>(n);
     return r;
 }
 
@@ -206,6 +209,7 @@ Accuracy bench_accuracy(const kinetics::ElementModel& model, long n, double dt) 
         in.p0.resize(d.size());
         in.p1.resize(d.size());
         in.q = q;
+        in.lambda.assign(d.size(), engine.initial_lambda());
         double& err = compact ? a.design : a.previous;
         double t_prev = 0.0;
         for (std::size_t k = 0; k < ends.size(); ++k) {
@@ -213,9 +217,9 @@ Accuracy bench_accuracy(const kinetics::ElementModel& model, long n, double dt) 
                 in.p0[i] = p_at(i, t_prev);
                 in.p1[i] = p_at(i, ends[k]);
             }
-            engine.advance(ends[k] - engine.time(), in.view());
+            engine.advance(ends[k] - engine.time(), in.view(), in.lambda);
             for (std::size_t i = 0; i < d.size(); ++i)
-                if (k + 1 < truth[i].size()) err = std::max(err, std::abs(engine.lambda()[i] - truth[i][k + 1]));
+                if (k + 1 < truth[i].size()) err = std::max(err, std::abs(in.lambda[i] - truth[i][k + 1]));
             t_prev = ends[k];
         }
     }

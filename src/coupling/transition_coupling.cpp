@@ -57,7 +57,6 @@ TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material,
                                                    d = {-v[0] / (parent_.beta * parent_.B0_Pa * (pr / parent_.B0_Pa + 1.0)),
                                                         -v[1] / (product_.beta * product_.B0_Pa * (pr / product_.B0_Pa + 1.0))};
                                                });
-    J_.assign(n, 1.0);
     // NaN: no cached value (caches, not state: a restored run recomputes the same bits).
     J_last_.assign(n, std::numeric_limits<double>::quiet_NaN());
     p_J_last_.assign(n, 0.0);
@@ -65,6 +64,7 @@ TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material,
     p_start_.assign(n, 0.0);
     p_end_.assign(n, 0.0);
     q_.assign(n, 0.0);
+    lambda_start_.assign(n, 0.0);
 }
 
 thermo::MixturePressureResult TransitionCoupling::mixed_pressure(double V_m3_kg, double lambda, double p_start_Pa) const {
@@ -83,7 +83,7 @@ thermo::MixturePressureResult TransitionCoupling::mixed_pressure(double V_m3_kg,
 void TransitionCoupling::initialise(dem::Particles& p) const {
     const dem::BondLawMaterial bm{parent_, product_};
     for (std::size_t i = 0; i < p.size(); ++i) {
-        const double lam = engine_->lambda()[i];
+        const double lam = engine_->initial_lambda();
         p.lambda[i] = lam;
         p.radius[i] = p.radius0[i] * dem::rest_radius_ratio(bm, lam);
         p.pressure[i] = 0.0;
@@ -92,7 +92,10 @@ void TransitionCoupling::initialise(dem::Particles& p) const {
 }
 
 void TransitionCoupling::state_restored(const dem::Particles& p) {
-    engine_->state_restored();
+    if (p.lambda.size() != engine_->size())
+        throw InputError(fmt::format("checkpoint: particles/lambda has {} entries for {} elements", p.lambda.size(),
+                                     engine_->size()));
+    engine_->state_restored(p.lambda);
     std::fill(J_last_.begin(), J_last_.end(), std::numeric_limits<double>::quiet_NaN());
     std::fill(dT_last_.begin(), dT_last_.end(), std::numeric_limits<double>::quiet_NaN());
     if (p_start_.size() != p.size())
@@ -122,14 +125,13 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
     if (params_.restart_every_steps > 0 && ctx.step > 0 && ctx.step % params_.restart_every_steps == 0)
         engine_->restart_point();
 
-    // 1: J of every element (before the blocks: it gathers over bonds).
-    auto t0 = clock::now();
-    jcalc_.compute(p, ctx.box, ctx.bonds, J_);
-    timings_.pressure_s += seconds_since(t0);
+    // 1: J of every element comes from the force evaluation (dem::StepContext::volume_ratio).
+    J_ = ctx.volume_ratio;
+    heating_ = ctx.damping_power;
 
     // 2-5, block by block and in parallel; an exception must not leave the parallel region.
-    t0 = clock::now();
-    const auto plan = engine_->begin_step(ctx.dt, kinetics::StepInputs{p_start_, p_end_, q_});
+    const auto t0 = clock::now();
+    const auto plan = engine_->begin_step(ctx.dt, kinetics::StepInputs{p_start_, p_end_, q_}, p.lambda);
     const std::size_t nb = engine_->block_count();
     block_out_.resize(nb);
 #pragma omp parallel for schedule(static, 1) if (nb > 1 && p.size() >= min_parallel_elements())
@@ -184,7 +186,7 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
     auto t0 = clock::now();
     for (std::size_t i = lo; i < hi; ++i) {
         const double J = J_[i];
-        q_[i] = (p.dissipated_power[i] + p.heat_power[i]) / p.mass[i];
+        q_[i] = (heating_[i] + p.heat_power[i]) / p.mass[i];
         // A pure phase's pressure is a function of J alone (closed form), so an element whose J has not changed by
         // a bit (a body at rest ahead of the shock) keeps it. Mixed elements solve every step: their Newton result
         // depends on the warm start in the last bits.
@@ -197,7 +199,7 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
         if (!(J > 0.0) || !std::isfinite(J)) fail(i, p, t1, p.pressure[i], "the element is inverted (J <= 0)");
         double pe;
         if (pure && pure_pressure_.contains(J)) {
-            pe = pure_pressure_(J)[li == 0.0 ? 0 : 1];
+            pe = pure_pressure_.value(J, li == 0.0 ? 0 : 1);
         } else {
             const auto r = mixed_pressure(J * V0, li, p.pressure[i]);
             if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
@@ -210,28 +212,28 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
     auto t = clock::now();
     out.pressure_s = std::chrono::duration<double>(t - t0).count();
 
-    // 4: kinetics of this block over [t, t + dt].
+    // 4: kinetics of this block over [t, t + dt]; lambda of the step's start is kept for step 5.
     t0 = t;
-    engine_->advance_block(b, plan, kinetics::StepInputs{p_start_, p_end_, q_}, out.stats);
+    std::copy(p.lambda.begin() + static_cast<std::ptrdiff_t>(lo), p.lambda.begin() + static_cast<std::ptrdiff_t>(hi),
+              lambda_start_.begin() + static_cast<std::ptrdiff_t>(lo));
+    engine_->advance_block(b, plan, out.stats);
     t = clock::now();
     out.kinetics_s = std::chrono::duration<double>(t - t0).count();
 
     // 5: radius, pressure and temperature at the new lambda; the ledger.
     t0 = t;
     const dem::BondLawMaterial bm{parent_, product_};
-    const auto lam = engine_->lambda();
     const auto dT = engine_->dT_irr();
     const auto T_end = engine_->temperature_at_end();
     const kinetics::ElementModel& model = engine_->model();
     double enthalpy = 0.0, conducted = 0.0, conducted_net = 0.0, heating = 0.0;
     for (std::size_t i = lo; i < hi; ++i) {
         double pi = p_end_[i];
-        const double li = lam[i];
-        const bool moved = li != p.lambda[i];
+        const double li = p.lambda[i];
+        const bool moved = li != lambda_start_[i];
         if (moved) {
             const double T = p.temperature[i];
-            enthalpy += p.mass[i] * (li - p.lambda[i]) * model.enthalpy_of_transformation(pi, T);
-            p.lambda[i] = li;
+            enthalpy += p.mass[i] * (li - lambda_start_[i]) * model.enthalpy_of_transformation(pi, T);
             p.radius[i] = p.radius0[i] * dem::rest_radius_ratio(bm, li);
             const auto r = mixed_pressure(J_[i] * V0, li, pi);
             if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");

@@ -77,7 +77,7 @@ public:
     double mixed_phase_pressure(double J, double lambda) const { return mixed_pressure(J * parent_.V0_m3_kg, lambda, 0.0).p_Pa; }
     // The pressure the coupling gives a pure-phase element at J (0: parent, 1: product), for tests.
     double pure_phase_pressure(double J, int phase) const {
-        return pure_pressure_.contains(J) ? pure_pressure_(J)[phase] : (phase == 0 ? parent_ : product_).pressure(J * parent_.V0_m3_kg);
+        return pure_pressure_.contains(J) ? pure_pressure_.value(J, static_cast<std::size_t>(phase)) : (phase == 0 ? parent_ : product_).pressure(J * parent_.V0_m3_kg);
     }
     // `particles`: the configuration the coupling will drive (its radius0 and mass fix tau and the ids).
     TransitionCoupling(const thermo::TwoPhaseMaterial& material, const TransitionParams& params,
@@ -87,6 +87,7 @@ public:
     // p = 0); the caller refreshes the simulation afterwards.
     void initialise(dem::Particles& particles) const;
 
+    bool wants_volume_ratio() const override { return true; }
     void advance(const dem::StepContext& ctx, dem::Particles& particles) override;
 
     // Mass-weighted mean product fraction.
@@ -129,9 +130,10 @@ private:
     numerics::HermiteTable<2> phase_volumes_;  // V(p) of the parent and product, for the mixture Newton
     thermo::MixturePressureResult mixed_pressure(double V_m3_kg, double lambda, double p_start_Pa) const;
     std::unique_ptr<kinetics::KineticsEngine> engine_;
-    // per step, reused (no allocation in advance())
-    dem::VolumeRatioCalculator jcalc_;
-    std::vector<double> J_, p_start_, p_end_, q_;
+    // per step, reused (no allocation in advance()); J_ and heating_ view the step's inputs
+    std::span<const double> J_, heating_;
+    std::vector<double> p_start_, p_end_, q_;
+    std::vector<double> lambda_start_;  // lambda at the step's start (the engine advances Particles::lambda in place)
     // Per-element caches of advance() (see there); NaN entries mean "none". Reset on restore.
     std::vector<double> J_last_, p_J_last_, dT_last_;
     std::vector<BlockOutput> block_out_;

@@ -27,6 +27,7 @@
 #include "dem/incidence.hpp"
 #include "dem/pairs.hpp"
 #include "dem/particles.hpp"
+#include "dem/strain.hpp"
 
 #include <vector>
 
@@ -54,32 +55,16 @@ struct Totals {
 // J per element (see above). Allocates its sums on every call; per-step callers use VolumeRatioCalculator.
 void compute_volume_ratio(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
 
-// The same J, allocation-free after the first call (in parallel over elements from min_parallel_elements() on, with
-// more than one thread: each element sums its own bonds in the serial scatter's order, bond index increasing, so
-// the bits are the same): the per-element sums A = sum dx dX^T live in the calculator,
-// the reference sums B = sum dX dX^T are kept as 1 / det B while the bond list is unchanged, and
-// J = det A / det B (= det(A B^-1)). For the per-step coupling (an ElementModel).
+// The same J, allocation-free after the first call, in one pass over the elements (in parallel from
+// min_parallel_elements() on): each element sums its bonds' strain products in increasing bond index (strain.hpp),
+// the same bits as the force pass's gather forms for the coupling and the same for any thread count.
 class VolumeRatioCalculator {
 public:
     void compute(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
 
-    // J / mean(s^2) outside [kNonAffineLow, 1 / kNonAffineHigh]: non-affine, use mean(s^2).
-    static constexpr double kNonAffineLow = 0.8, kNonAffineHigh = 0.95;
-
 private:
-    struct Sums {
-        double a11 = 0.0, a12 = 0.0, a21 = 0.0, a22 = 0.0;
-        double s2 = 0.0;  // sum over the element's bonds of s_b^2 (the non-affine guard)
-    };
-    std::vector<Sums> a_;
-    // Of the reference configuration, kept while the bond list is unchanged: per element 1 / det B (0 where the
-    // bonds do not span 2D) and 1 / (its bond count) (0 without bonds); per bond 1 / |dX|^2.
-    std::vector<double> inv_detB_, inv_count_, inv_ref_length2_;
-    // The bonds by element (CSR by i, incidence by j): the parallel form sums each element's bonds itself.
-    std::vector<std::uint32_t> first_;
-    Incidence second_;
-    std::size_t ref_elements_ = 0, ref_bonds_ = 0;
-    const double* ref_data_ = nullptr;  // the bond list the reference sums were taken from
+    StrainShape shape_;
+    PairIndex index_;  // the bonds by element (a copy: a caller's list need not carry its index)
 };
 
 // Pressure from the EOS at J and lambda (parent EOS only when `m.product` is absent).

@@ -1,16 +1,18 @@
 #pragma once
-// The hook for per-element physics that the stepper does not know about (the coming thermodynamics + kinetics
-// coupling: temperature, lambda, radius change with lambda, pressure). The Simulation calls advance() once per
-// step, after the drift (positions at t + dt, velocities at t + dt/2) and before the force evaluation, so a
-// radius change made here acts on this step's forces. Implementations may change lambda, temperature,
-// pressure, radius and dissipated_energy; they must not change positions, velocities, masses or the arrays'
-// sizes. The dissipated_power array then holds the damping power of the previous force evaluation (at t), so
-// viscous heating over [t, t + dt] is dissipated_power * dt (Eq. 7).
+// The hook for per-element physics that the stepper does not know about (the thermodynamics + kinetics coupling:
+// temperature, lambda, radius change with lambda, pressure). The Simulation calls advance() once per step, after the
+// drift and the force evaluation at t + dt (positions at t + dt, velocities at t + dt/2), and then evaluates the
+// pairs of the elements it changed again, so a radius change made here acts on this step's forces
+// (simulation.hpp). Implementations may change lambda, temperature, pressure and radius; they must not change
+// positions, velocities, masses or the arrays' sizes. The viscous heating over [t, t + dt] is
+// StepContext::damping_power * dt (Eq. 7: the damping power of the evaluation at t), the conducted heat
+// Particles::heat_power * dt (from the temperatures at t).
 #include "dem/box.hpp"
 #include "dem/pairs.hpp"
 #include "dem/particles.hpp"
 
 #include <cstdint>
+#include <span>
 
 namespace shockdem::dem {
 
@@ -19,13 +21,19 @@ struct StepContext {
     double dt = 0.0;         // step [s]
     std::int64_t step = 0;   // index of the step being taken (0 for the first)
     const Box& box;
-    const BondList& bonds;        // bonded pairs (for conduction and the deformation gradient)
+    const BondList& bonds;        // bonded pairs
     const ContactList& contacts;  // contact candidates (a pair touches while l < r_i + r_j)
+    // Every element's volume ratio J at t + dt (diagnostics.hpp), when the model asks for it (wants_volume_ratio).
+    std::span<const double> volume_ratio;
+    // Every element's damping power of the force evaluation at t [W] (half of each of its pairs').
+    std::span<const double> damping_power;
 };
 
 class ElementModel {
 public:
     virtual ~ElementModel() = default;
+    // True: the force evaluation forms J of every element for advance() (from its own bond vectors).
+    virtual bool wants_volume_ratio() const { return false; }
     virtual void advance(const StepContext& ctx, Particles& p) = 0;
 };
 

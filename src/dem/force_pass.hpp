@@ -1,17 +1,20 @@
 #pragma once
 // The force evaluation in two passes, so that its result is bit-identical for any number of threads:
 //   1. pair pass (parallel over pairs): each pair's force g = (F/l) (dx, dy) on its second element (the first
-//      gets -g), its damping power and its heat flow go into per-pair arrays; no pair writes to a particle.
-//   2. gather (parallel over particles): each particle sums its own pairs in a fixed order: bonds where it is
-//      first (contiguous, bonds are sorted by i), bonds where it is second (incidence.hpp), then the same for
-//      contacts. Every sum has one order whatever the thread count; 1 thread runs the same two passes.
-// The pair pass is straight-line code per pair: the y minimum image is two selects (no `periodic` branch: a
-// box that is not periodic has L = 0 and halfL = inf), compression-only contacts compute their force and select
-// zero out of touch, and the default law's table lookup is branch-free (ForceTable::psi).
+//      gets -g), its damping power and its heat flow go into per-pair arrays; no pair writes to an element. The bond
+//      pass can also write each bond's deformation products (strain.hpp), from which the gather forms J.
+//   2. gather (parallel over elements): each element sums its own pairs in a fixed order: bonds where it is first
+//      (contiguous, bonds are sorted by i), bonds where it is second (incidence.hpp), then the same for contacts.
+//      Every sum has one order whatever the thread count; 1 thread runs the same two passes.
+// The pair pass is straight-line code per pair (pair_terms.hpp): the y minimum image is two selects, compression-only
+// contacts compute their force and select zero out of touch, and the default law's table lookup is branch-free
+// (ForceTable::psi).
 // The loops are orphaned `omp for` directives: called inside a `#pragma omp parallel` region they share the work;
 // called outside one they run serially. The pair passes do not wait for each other (`nowait`): the caller puts
 // one `omp barrier` between them and the gather.
 #include "dem/incidence.hpp"
+#include "dem/pair_terms.hpp"
+#include "dem/strain.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -19,69 +22,74 @@
 
 namespace shockdem::dem::detail {
 
-struct PairPassState {  // what the pair pass reads, per particle
+struct PairPassState {  // what the pair passes read, per element
     const double *x, *y, *vx, *vy, *radius, *lambda, *mass, *temperature;
     double L, halfL;  // y period and half of it; (0, inf) when y is not periodic
     double h;         // element thickness [m]
 };
 
-struct PairPassOut {  // per-pair results; power / heat only with damping / conduction
-    double* g;      // interleaved (gx, gy): the force on the pair's second element [N]
-    double* power;  // damping power c v_n^2 [W]
-    double* heat;   // heat flow into the FIRST element from the second [W]
+struct PairPassOut {  // per-pair results; power / heat only with their terms, strain only when asked for
+    double* g;       // interleaved (gx, gy): the force on the pair's second element [N]
+    double* power;   // damping power c v_n^2 [W]
+    double* heat;    // heat flow into the FIRST element from the second [W]
+    double* strain;  // the bonds' strain products (strain.hpp): 4 per bond, then 1 per bond; nullptr: not computed
 };
 
-// Psi: psi(q, lam_i, lam_j) -> F / (h l) of the law (the caller picks the law and the lambda rule).
-// l0_u > 0: every element has radius l0_u / 2 (no load, and 1 / l0^2 = inv_l0sq_u, no division).
-// damping: per-pair coefficients (bonds); nullptr: c = cfac sqrt(m_ij) from the masses (contacts).
-template <bool CompressionOnly, bool Damped, bool Heat, class Psi>
-void pair_pass(std::size_t npairs, const std::uint32_t* I, const std::uint32_t* J, const double* damping, double cfac,
-               double l0_u, double inv_l0sq_u, double conductance, const Psi& psi, const PairPassState& state,
-               PairPassOut out) {
+// The bonds' reference vectors for the strain products.
+struct BondReference {
+    const double *dx, *dy, *inv_length2;
+    std::size_t count;  // bonds: the strain arrays hold 4 count products, then count
+};
+
+// Psi: psi(q, i, j) -> the law's psi for the pair (the caller picks the law and the lambda rule).
+// l0_u > 0: every element has radius l0_u / 2 (and 1 / l0^2 = inv_l0sq_u, no division).
+// damping: per-pair coefficients (bonds); nullptr: c from the masses (contacts).
+// The pairs e = pair(k), k in [0, count): all of a list (AllPairs) or some (a list of indices, ForceEvaluation::
+// recompute).
+struct AllPairs {
+    std::size_t operator()(long k) const { return static_cast<std::size_t>(k); }
+};
+template <bool CompressionOnly, class Damping, class Conduction, class Psi, class Pair = AllPairs>
+void pair_pass(std::size_t count, const std::uint32_t* I, const std::uint32_t* J, const double* damping,
+               const Damping& dmp, const Conduction& cond, double l0_u, double inv_l0sq_u, const Psi& psi,
+               const PairPassState& state, PairPassOut out, BondReference ref = {}, Pair pair = {}) {
     // Local copies: the stores into out.g cannot alias them, so they stay in registers across the loop.
     const PairPassState s = state;
     const bool uniform = l0_u > 0.0;
-    const long np = static_cast<long>(npairs);
+    const long np = static_cast<long>(count);
     // nowait: the bond and contact passes are independent; the caller's barrier precedes the gather.
 #pragma omp for schedule(static) nowait
-    for (long e = 0; e < np; ++e) {
+    for (long k = 0; k < np; ++k) {
+        const std::size_t e = pair(k);
         const std::uint32_t i = I[e], j = J[e];
         const double dx = s.x[j] - s.x[i];
-        double dy = s.y[j] - s.y[i];
-        dy -= dy > s.halfL ? s.L : 0.0;
-        dy += dy < -s.halfL ? s.L : 0.0;
+        const double dy = min_image_y(s.y[j] - s.y[i], s.L, s.halfL);
         const double r2 = dx * dx + dy * dy;
         const double l0 = uniform ? l0_u : s.radius[i] + s.radius[j];
         const double l0sq = l0 * l0;
         const double q = uniform ? r2 * inv_l0sq_u : r2 / l0sq;
-        double f_over_r = s.h * psi(q, i, j);
-        double power = 0.0;
-        if constexpr (Damped) {
-            double c;
-            if constexpr (CompressionOnly) {
-                const double mi = s.mass[i], mj = s.mass[j];
-                c = cfac * std::sqrt(mi * mj / (mi + mj));
-            } else {
-                c = damping[e];
-            }
-            const double inv_l = 1.0 / std::sqrt(r2);
-            const double vn = ((s.vx[j] - s.vx[i]) * dx + (s.vy[j] - s.vy[i]) * dy) * inv_l;  // > 0 separating
-            f_over_r -= c * vn * inv_l;
-            power = c * vn * vn;
+        double c = 0.0, dvx = 0.0, dvy = 0.0;
+        if constexpr (Damping::enabled) {
+            c = CompressionOnly ? dmp.of_masses(s.mass[i], s.mass[j]) : damping[e];
+            dvx = s.vx[j] - s.vx[i];
+            dvy = s.vy[j] - s.vy[i];
         }
-        double heat = 0.0;
-        if constexpr (Heat) heat = conductance * (s.temperature[j] - s.temperature[i]);
-        if constexpr (CompressionOnly) {
-            // out of touch: no force, no dissipation, no conduction
-            const bool touching = r2 < l0sq;
-            f_over_r = touching ? f_over_r : 0.0;
-            power = touching ? power : 0.0;
-            heat = touching ? heat : 0.0;
+        double Ti = 0.0, Tj = 0.0;
+        if constexpr (Conduction::enabled) {
+            Ti = s.temperature[i];
+            Tj = s.temperature[j];
         }
-        out.g[2 * e] = f_over_r * dx;
-        out.g[2 * e + 1] = f_over_r * dy;
-        if constexpr (Damped) out.power[e] = power;
-        if constexpr (Heat) out.heat[e] = heat;
+        const PairContribution r =
+            evaluate_pair<CompressionOnly>(dmp, cond, s.h, psi(q, i, j), dx, dy, r2, l0sq, dvx, dvy, c, Ti, Tj);
+        out.g[2 * e] = r.f_over_r * dx;
+        out.g[2 * e + 1] = r.f_over_r * dy;
+        if constexpr (Damping::enabled) out.power[e] = r.power;
+        if constexpr (Conduction::enabled) out.heat[e] = r.heat;
+        if constexpr (!CompressionOnly) {
+            if (out.strain)
+                strain_products(dx, dy, ref.dx[e], ref.dy[e], ref.inv_length2[e], out.strain + 4 * e,
+                                out.strain + 4 * ref.count + e);
+        }
     }
 }
 
@@ -93,16 +101,19 @@ struct PairSet {  // one pair list as the gather sees it
 };
 
 struct GatherOut {
-    double *fx, *fy, *power, *heat;  // per particle: force, damping power (half of each pair's), heat inflow
+    double *fx, *fy, *power, *heat;  // per element: force, damping power (half of each pair's), heat inflow
+    double* J;                       // volume ratio from the bonds' strain products (nullptr: not formed)
+    const StrainShape* shape;        // the reference shapes J needs
+    std::size_t bonds;               // the bond count (the strain arrays' stride)
 };
 
 // One pair list's arrays as plain pointers, so the gather's inner loops load nothing but the data.
 struct GatherSet {
     const std::uint32_t *first, *second_start, *second;
-    const double *g, *power, *heat;
+    const double *g, *power, *heat, *strain;
     explicit GatherSet(const PairSet& ps)
         : first(ps.start), second_start(ps.second->start.data()), second(ps.second->pair.data()), g(ps.r.g),
-          power(ps.r.power), heat(ps.r.heat) {}
+          power(ps.r.power), heat(ps.r.heat), strain(ps.r.strain) {}
 };
 
 // (fx, fy) as one SSE2 register: a pair's force is one 16-byte load and one packed add or subtract, lane by
@@ -114,46 +125,64 @@ inline Vec2 load2(const double* p) {
     return v;
 }
 
-// Sums one particle's pairs of one set, i side then j side (fixed order).
-template <bool Damped, bool Heat>
+// Sums one element's pairs of one set, i side then j side (fixed order).
+template <class Damping, class Conduction>
 inline void gather_set(std::size_t p, const GatherSet& s, Vec2& f, double& pw, double& hq) {
     for (std::uint32_t e = s.first[p], end = s.first[p + 1]; e < end; ++e) {
         f -= load2(s.g + 2 * e);
-        if constexpr (Damped) pw += 0.5 * s.power[e];
-        if constexpr (Heat) hq += s.heat[e];
+        if constexpr (Damping::enabled) pw += 0.5 * s.power[e];
+        if constexpr (Conduction::enabled) hq += s.heat[e];
     }
     for (std::uint32_t k = s.second_start[p], end = s.second_start[p + 1]; k < end; ++k) {
         const std::uint32_t e = s.second[k];
         f += load2(s.g + 2 * e);
-        if constexpr (Damped) pw += 0.5 * s.power[e];
-        if constexpr (Heat) hq -= s.heat[e];
+        if constexpr (Damping::enabled) pw += 0.5 * s.power[e];
+        if constexpr (Conduction::enabled) hq -= s.heat[e];
     }
 }
 
-// Writes every particle's force (and power / heat when enabled): bonds, then contacts.
-template <bool Damped, bool Heat, bool Contacts>
-void gather_loop(std::size_t n, const GatherSet& b, const GatherSet& c, GatherOut out) {
-    const long nn = static_cast<long>(n);
+// J of element p from its bonds' strain products, summed in increasing bond index (j side first: those bonds' first
+// elements are lower, so they come first in a list sorted by i), as VolumeRatioCalculator does.
+[[gnu::always_inline]] inline double gather_volume_ratio(std::size_t p, const GatherSet& b, std::size_t nb, const StrainShape& shape) {
+    StrainSums a;
+    const double* s2 = b.strain + 4 * nb;
+    for (std::uint32_t k = b.second_start[p], end = b.second_start[p + 1]; k < end; ++k) {
+        const std::uint32_t e = b.second[k];
+        a.add(b.strain + 4 * e, s2[e]);
+    }
+    for (std::uint32_t e = b.first[p], end = b.first[p + 1]; e < end; ++e) a.add(b.strain + 4 * e, s2[e]);
+    return shape.volume_ratio(p, a);
+}
+
+// Writes the force (and power / heat when enabled, J when asked for) of the elements p = element(k), k in [0, count):
+// bonds, then contacts (Contacts: the contact list is not empty).
+struct AllElements {
+    std::size_t operator()(long k) const { return static_cast<std::size_t>(k); }
+};
+template <class Damping, class Conduction, bool Contacts, class Element>
+void gather_loop(std::size_t count, const GatherSet& b, const GatherSet& c, GatherOut out, Element element) {
+    const long nn = static_cast<long>(count);
 #pragma omp for schedule(static)
-    for (long pi = 0; pi < nn; ++pi) {
-        const std::size_t p = static_cast<std::size_t>(pi);
+    for (long k = 0; k < nn; ++k) {
+        const std::size_t p = element(k);
         Vec2 f = {0.0, 0.0};
         double pw = 0.0, hq = 0.0;
-        gather_set<Damped, Heat>(p, b, f, pw, hq);
-        if constexpr (Contacts) gather_set<Damped, Heat>(p, c, f, pw, hq);
+        gather_set<Damping, Conduction>(p, b, f, pw, hq);
+        if constexpr (Contacts) gather_set<Damping, Conduction>(p, c, f, pw, hq);
         out.fx[p] = f[0];
         out.fy[p] = f[1];
-        if constexpr (Damped) out.power[p] = pw;
-        if constexpr (Heat) out.heat[p] = hq;
+        if constexpr (Damping::enabled) out.power[p] = pw;
+        if constexpr (Conduction::enabled) out.heat[p] = hq;
+        if (out.J) out.J[p] = gather_volume_ratio(p, b, out.bonds, *out.shape);
     }
 }
 
-template <bool Damped, bool Heat>
-void gather(std::size_t n, const PairSet& bonds, const PairSet& contacts, GatherOut out) {
+template <class Damping, class Conduction, class Element = AllElements>
+void gather(std::size_t count, const PairSet& bonds, const PairSet& contacts, GatherOut out, Element element = {}) {
     // Without contacts (a lattice before impact) the second set is skipped: the sums are the same.
     const GatherSet b(bonds), c(contacts);
-    if (contacts.size > 0) gather_loop<Damped, Heat, true>(n, b, c, out);
-    else gather_loop<Damped, Heat, false>(n, b, c, out);
+    if (contacts.size > 0) gather_loop<Damping, Conduction, true>(count, b, c, out, element);
+    else gather_loop<Damping, Conduction, false>(count, b, c, out, element);
 }
 
 } // namespace shockdem::dem::detail

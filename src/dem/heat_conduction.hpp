@@ -1,6 +1,6 @@
 #pragma once
-// Heat conduction between touching elements: a pair sub-model evaluated inside the force loop (as LAMMPS
-// GRANULAR's heat sub-model), not a second sweep over the pairs. Study Eqs. 5-6:
+// Heat conduction between touching elements: a pair term evaluated inside the force pass (as LAMMPS GRANULAR's heat
+// sub-model; pair_terms.hpp), not a second sweep over the pairs. Study Eqs. 5-6:
 //     Q_ij = kappa (T_j - T_i) / d_ij * A_ij      [W into element i],
 // with A_ij = w_ij h the contact area (contact width w_ij times the element thickness h).
 //
@@ -19,12 +19,13 @@
 namespace shockdem::dem {
 
 struct FourierConduction {
+    static constexpr bool enabled = true;  // a pair term (pair_terms.hpp); NoConduction is the absent one
     double conductance_W_K = 0.0;  // G = kappa h / sqrt3, the same for every touching pair
 
     static FourierConduction for_lattice(double kappa_W_mK, double thickness_m) {
         return {kappa_W_mK * thickness_m / std::sqrt(3.0)};
     }
-    bool enabled() const { return conductance_W_K > 0.0; }
+    bool active() const { return conductance_W_K > 0.0; }  // conductance 0: the simulation leaves the term out
     // Heat flow into i from j [W].
     double heat_flow(double T_i, double T_j) const { return conductance_W_K * (T_j - T_i); }
 };

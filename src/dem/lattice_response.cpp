@@ -1,6 +1,6 @@
 #include "dem/lattice_response.hpp"
 
-#include "dem/pair_kernel.hpp"
+#include "dem/pair_terms.hpp"
 
 #include <cmath>
 
@@ -22,7 +22,7 @@ LatticeStress homogeneous_lattice_stress(const BondLaw& law, double angle_deg, d
                 const double th = (angle_deg + 60.0 * k) * pi / 180.0;
                 const double X = std::cos(th), Y = std::sin(th);
                 const double dx = F11 * X + F12 * Y, dy = F21 * X + F22 * Y;
-                const auto r = detail::pair_interaction<false, false, true>(l, 1.0, dx, dy, 0.0, 0.0, rest_scale, lambda, 0.0);
+                const auto r = evaluate_pair_with_energy<false>(l, NoDamping{}, 1.0, dx, dy, 0.0, 0.0, rest_scale, lambda, 0.0);
                 out.sxx += 0.5 * r.f_over_r * dx * dx;
                 out.syy += 0.5 * r.f_over_r * dy * dy;
                 out.sxy += 0.5 * r.f_over_r * dx * dy;

@@ -12,39 +12,58 @@
 //    Rebuild criterion (a per-element Verlet margin with a Galilean shift). At a build every non-bonded pair
 //    closer than r_i + r_j + skin is a candidate; every other non-bonded pair within the search range has a
 //    gap g_ij = l_ij - r_i - r_j >= skin, and element i may move by reach_i = min_j g_ij / 2 (capped at half the
-//    search range; for the mirror wall also by its own gap to the wall). Since a pair closes by at most
-//    |D_i - c| + |D_j - c| + growth_i + growth_j for the displacements D since the build and ANY common vector c,
-//    no new contact can have formed while every element keeps |D_i - c| + growth_i < reach_i. c (`shift`) is the
-//    centre of the displacements' bounding box at the previous check (zero with a mirror wall, which does not
-//    move). In a lattice the nearest non-bonded neighbours sit sqrt3 d apart, so reach ~ 0.37 d instead of
-//    skin / 2, and the shift removes the common motion of a moving plate. `travel` (sum of max |v| dt since the
-//    last check) gates the exact check: while travel + growth < the slack left at that check nothing can
-//    have happened.
+//    search range). Since a pair closes by at most |D_i - c| + |D_j - c| + growth_i + growth_j for the
+//    displacements D since the build and ANY common vector c, no new contact can have formed while every element
+//    keeps |D_i - c| + growth_i < reach_i. c (`shift`) is the centre of the displacements' bounding box at the
+//    previous check. In a lattice the nearest non-bonded neighbours sit sqrt3 d apart, so reach ~ 0.37 d instead
+//    of skin / 2, and the shift removes the common motion of a moving plate. `travel` (sum of max |v| dt since
+//    the last check) gates the exact check: while travel + growth < the slack left at that check nothing can have
+//    happened. A mirror wall is a fixed plane: its criterion is on positions, not on displacements
+//    (contact_search.hpp), so the shift serves a body moving into it too.
+#include "dem/incidence.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace shockdem::dem {
 
+// Which pairs each element takes part in, derived from a pair list sorted by its first element (not state: rebuilt
+// whenever the list changes): CSR offsets by first element (start[i] .. start[i+1] are i's pairs) and the incidence
+// by second element (incidence.hpp).
+struct PairIndex {
+    std::vector<std::uint32_t> start;  // size n + 1
+    Incidence second;
+    void build(const std::vector<std::uint32_t>& I, const std::vector<std::uint32_t>& J, std::size_t n) {
+        start.assign(n + 1, 0);
+        for (const std::uint32_t i : I) ++start[i + 1];
+        for (std::size_t k = 0; k < n; ++k) start[k + 1] += start[k];
+        second.build(J, n);
+    }
+};
+
 struct BondList {
     std::vector<std::uint32_t> i, j;  // i < j, sorted by (i, j) for locality
     std::vector<double> damping;      // c_n [N s/m]: damping fraction * pair's critical damping 2 sqrt(k0 m_ij)
     std::vector<double> ref_dx, ref_dy;  // x_j - x_i in the reference (initial) configuration, minimum image [m]
+    PairIndex index;                     // derived (Simulation keeps it current)
     std::size_t size() const { return i.size(); }
     void clear() { i.clear(); j.clear(); damping.clear(); ref_dx.clear(); ref_dy.clear(); }
 };
 
 struct ContactList {
     std::vector<std::uint32_t> i, j;   // candidate pairs, i < j, not bonded
-    std::vector<std::uint32_t> wall;   // elements within reach of the mirror wall (empty without one)
+    std::vector<std::uint32_t> wall;   // elements within the skin of the mirror wall at the build (empty without one)
     std::vector<double> radius_ref;    // radii at the last rebuild (radius growth counts toward the margin)
     std::vector<double> x_ref, y_ref;  // positions at the last rebuild
     std::vector<double> reach;         // allowed displacement of each element [m]
     double min_reach = 0.0;            // smallest reach [m]
     double shift_x = 0.0, shift_y = 0.0;  // Galilean shift c of the criterion [m]
-    double slack = 0.0;                // smallest reach_i - |D_i - c| at the last check [m]
+    double slack = 0.0;                // smallest reach_i - |D_i - c| (and wall gap) at the last check [m]
     double travel = 0.0;               // bound of any element's displacement since the last check [m]
+    double growth = 0.0;               // largest radius growth since the build at the last check [m] (derived)
     std::int64_t builds = 0;           // number of rebuilds so far (diagnostic)
+    PairIndex index;                   // derived (rebuilt with the list)
     std::size_t size() const { return i.size(); }
 };
 

@@ -73,8 +73,29 @@ SHOCKDEM_TARGET_AVX512 inline void rows8(const double* c, const double* c_alt, u
     c3 = _mm512_permutex2var_pd(hi1, odd, hi2);
 }
 
+// Four vectors of 8 lanes (lane k = bond k) stored as 8 rows of 4, row k = (p0[k], p1[k], p2[k], p3[k]), at out (the
+// first `lanes` rows): the transpose of rows8.
+SHOCKDEM_TARGET_AVX512 inline void store_quads(double* out, std::size_t lanes, __m512d p0, __m512d p1, __m512d p2,
+                                               __m512d p3) {
+    // per 128-bit lane m: t0 = (p0, p1)[2m], t1 = (p0, p1)[2m + 1], t2 = (p2, p3)[2m], t3 = (p2, p3)[2m + 1]
+    const __m512d t0 = _mm512_unpacklo_pd(p0, p1), t1 = _mm512_unpackhi_pd(p0, p1);
+    const __m512d t2 = _mm512_unpacklo_pd(p2, p3), t3 = _mm512_unpackhi_pd(p2, p3);
+    const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11), hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+    const __m512d r02 = _mm512_permutex2var_pd(t0, lo, t2), r13 = _mm512_permutex2var_pd(t1, lo, t3);  // rows 0 2, 1 3
+    const __m512d r46 = _mm512_permutex2var_pd(t0, hi, t2), r57 = _mm512_permutex2var_pd(t1, hi, t3);  // rows 4 6, 5 7
+    const __m512i first = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), second = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+    const __m512d rows[4] = {_mm512_permutex2var_pd(r02, first, r13), _mm512_permutex2var_pd(r02, second, r13),
+                             _mm512_permutex2var_pd(r46, first, r57), _mm512_permutex2var_pd(r46, second, r57)};
+    for (std::size_t v = 0; v < 4; ++v) {  // rows 2v, 2v + 1
+        if (2 * v >= lanes) break;
+        const __mmask8 mk = 2 * v + 1 < lanes ? __mmask8(0xFF) : __mmask8(0x0F);
+        _mm512_mask_storeu_pd(out + 8 * v, mk, rows[v]);
+    }
+}
+
 template <bool Damped, bool Heat, bool Uniform, bool Mixed>
 SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
+    const bool strain = a.out.strain != nullptr;
     const PairPassState s = a.state;
     const ForceTable::View tv = a.table;
     const std::size_t np = a.npairs;
@@ -171,6 +192,15 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
                 const __m512d dT = _mm512_sub_pd(gather8(s.temperature, pj), gather8(s.temperature, pi));
                 _mm512_mask_storeu_pd(a.out.heat + e0, m, _mm512_mul_pd(G, dT));
             }
+            if (strain) {
+                // strain_products: (dx dX, dx dY, dy dX, dy dY) per bond side by side, (dx dx + dy dy) / |dX|^2 (= r2 /
+                // |dX|^2) in its own array
+                const __m512d rx = _mm512_maskz_loadu_pd(m, a.ref.dx + e0), ry = _mm512_maskz_loadu_pd(m, a.ref.dy + e0);
+                const __m512d inv = _mm512_maskz_loadu_pd(m, a.ref.inv_length2 + e0);
+                _mm512_mask_storeu_pd(a.out.strain + 4 * a.ref.count + e0, m, _mm512_mul_pd(r2, inv));
+                store_quads(a.out.strain + 4 * e0, left, _mm512_mul_pd(dx, rx), _mm512_mul_pd(dx, ry),
+                            _mm512_mul_pd(dy, rx), _mm512_mul_pd(dy, ry));
+            }
         }
         for (std::size_t q8 = 0; q8 < nblk; ++q8) {  // stage 2: table and forces
             const std::size_t e0 = c_begin + 8 * q8, left = c_end - e0;
@@ -251,8 +281,9 @@ double kick_drift_avx512(const KickDriftArgs& k, std::size_t lo, std::size_t hi)
     return kick_drift_avx512_impl<Fused>(k, lo, hi);
 }
 
-template <bool Damped, bool Heat>
+template <class Damping, class Conduction>
 void bond_pass_avx512(const BondPassArgs& a) {
+    constexpr bool Damped = Damping::enabled, Heat = Conduction::enabled;
     const bool uniform = a.l0_u > 0.0, mixed = a.mixed_psi != nullptr;
     if (mixed) {
         if (uniform) bond_pass_avx512_impl<Damped, Heat, true, true>(a);
@@ -266,7 +297,7 @@ void bond_pass_avx512(const BondPassArgs& a) {
 #else
 
 // never called: simd_bond_pass_available() is false
-template <bool Damped, bool Heat>
+template <class Damping, class Conduction>
 void bond_pass_avx512(const BondPassArgs&) {}
 template <bool Fused>
 double kick_drift_avx512(const KickDriftArgs&, std::size_t, std::size_t) { return 0.0; }
@@ -276,9 +307,9 @@ double kick_drift_avx512(const KickDriftArgs&, std::size_t, std::size_t) { retur
 template double kick_drift_avx512<false>(const KickDriftArgs&, std::size_t, std::size_t);
 template double kick_drift_avx512<true>(const KickDriftArgs&, std::size_t, std::size_t);
 
-template void bond_pass_avx512<false, false>(const BondPassArgs&);
-template void bond_pass_avx512<false, true>(const BondPassArgs&);
-template void bond_pass_avx512<true, false>(const BondPassArgs&);
-template void bond_pass_avx512<true, true>(const BondPassArgs&);
+template void bond_pass_avx512<NoDamping, NoConduction>(const BondPassArgs&);
+template void bond_pass_avx512<NoDamping, FourierConduction>(const BondPassArgs&);
+template void bond_pass_avx512<CentralDamping, NoConduction>(const BondPassArgs&);
+template void bond_pass_avx512<CentralDamping, FourierConduction>(const BondPassArgs&);
 
 } // namespace shockdem::dem::detail

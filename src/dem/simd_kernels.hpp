@@ -19,8 +19,9 @@
 
 namespace shockdem::dem::detail {
 
-// One bond list's pass, as pair_pass<false, Damped, Heat> with psi = the table: forces (and damping power /
-// heat flow when enabled) of pairs [0, npairs). l0_u > 0: one radius (q = r2 * inv_l0sq_u), else l0 = r_i + r_j.
+// One bond list's pass, as pair_pass<false, Damping, Conduction> with psi = the table: forces (and damping power /
+// heat flow with their terms, the strain products when out.strain is set) of pairs [0, npairs). l0_u > 0: one radius
+// (q = r2 * inv_l0sq_u), else l0 = r_i + r_j.
 // mixed_psi != nullptr: the law mixes phases by lambda (UniaxialTabulatedBond::psi(q, lam), lam = the pair's mean):
 // lam == 0 reads `table` (the parent's), lam >= 1 `product` (the same grid), and a lane in between calls
 // mixed_psi(law, q, lam), the law's own code compiled with the scalar pass.
@@ -32,6 +33,7 @@ struct BondPassArgs {
     ForceTable::View table;
     PairPassState state;
     PairPassOut out;
+    BondReference ref{};  // the bonds' reference vectors (for out.strain)
     ForceTable::View product{};
     double (*mixed_psi)(const void* law, double q, double lam) = nullptr;
     const void* law = nullptr;
@@ -58,7 +60,7 @@ double kick_drift_avx512(const KickDriftArgs& k, std::size_t lo, std::size_t hi)
 // The AVX-512 bond pass as an orphaned `omp for ... nowait` (shares the work inside a parallel region, serial
 // outside; the caller's barrier makes its results visible to the gather).
 // Only call when simd_bond_pass_available().
-template <bool Damped, bool Heat>
+template <class Damping, class Conduction>
 void bond_pass_avx512(const BondPassArgs& a);
 
 } // namespace shockdem::dem::detail

@@ -6,16 +6,23 @@
 // One step (t -> t + dt):
 //   1. half kick   v += (dt/2) f / m                       (piston elements: v = prescribed)
 //   2. drift       x += dt v, wrap y; reflecting wall
-//   3. ElementModel::advance (if set): lambda, T, radius ...; the change of the pair energy it causes at fixed
-//      positions (new radius / lambda against the old) is accumulated as model work (Totals::model_work)
-//   4. contacts    rebuild the candidate list from the cell list when a non-candidate pair may have come
-//                  into touch since the last build (per-element margins, pairs.hpp)
-//   5. forces      bonds (tension + compression) + contacts (compression only) + mirror wall, central damping
-//                  f = -c_n v_n with v_n from the half-step velocities; dissipated power per element; heat
-//                  conduction per touching pair from the temperatures (heat_conduction.hpp), if enabled
+//   3. contacts    rebuild the candidate list (contact_search.hpp) when a non-candidate pair may have come into touch
+//                  since the last build (per-element margins, pairs.hpp)
+//   4. forces      (force_evaluation.hpp) bonds (tension + compression) + contacts (compression only) + mirror wall,
+//                  central damping f = -c_n v_n with v_n from the half-step velocities; dissipated power per element;
+//                  heat conduction per touching pair from the temperatures (heat_conduction.hpp), if enabled; and,
+//                  for an element model that asks, every element's volume ratio J from the bond pass's own bond
+//                  vectors (strain.hpp)
+//   5. ElementModel::advance (if set): lambda, T, radius ... from J and the heating; the change of the pair energy it
+//      causes at fixed positions (new radius / lambda against the old) is accumulated as model work (model_work.hpp),
+//      and the pairs of the elements it changed are evaluated again (ForceEvaluation::recompute), so the forces at
+//      t + dt are those of the updated state, bit for bit what a full evaluation after the update gives
 //   6. half kick   v += (dt/2) f / m; optional bond breaking; t += dt
+// The model runs after the force evaluation so that J and the heating come out of the pair pass that is needed anyway
+// (a second sweep over the bonds for J cost as much as the bond pass); the heating it is given over [t, t + dt] is
+// the damping power of the evaluation at t, and the conducted heat that of the temperatures at t.
 //
-// Threads (OpenMP, dem/threads.hpp): steps 1-2, 4 and 5 run in parallel from min_parallel_elements() elements (core/parallel.hpp),
+// Threads (OpenMP, dem/threads.hpp): steps 1-4 run in parallel from min_parallel_elements() elements (core/parallel.hpp),
 // with results bit-identical for any thread count: forces in two passes (per-pair values, then each element
 // sums its own pairs in a fixed order, force_pass.hpp) and sums over fixed blocks (block_sum.hpp).
 //
@@ -34,13 +41,12 @@
 // reading, call state_restored(). A run continued from restored state is bit-identical to an uninterrupted one.
 #include "dem/bond_law.hpp"
 #include "dem/boundaries.hpp"
-#include "dem/cell_list.hpp"
+#include "dem/contact_search.hpp"
 #include "dem/diagnostics.hpp"
 #include "dem/element_model.hpp"
+#include "dem/force_evaluation.hpp"
 #include "dem/geometry/lattice.hpp"
-#include "dem/heat_conduction.hpp"
-#include "dem/incidence.hpp"
-#include "dem/pair_energy_table.hpp"
+#include "dem/model_work.hpp"
 
 #include <cstdint>
 #include <string>
@@ -63,14 +69,6 @@ struct SimulationParams {
     double thermal_conductivity_W_mK = 0.0;
 };
 
-namespace detail {
-// One block of the contact search (Simulation::rebuild_contacts): its candidate pairs in search order, how many of
-// them each of its elements leads (for the CSR offsets), its wall candidates and its smallest reach.
-struct SearchBlock {
-    std::vector<std::uint32_t> i, j, per_element, wall;
-    double min_reach = 0.0;
-};
-} // namespace detail
 
 class Simulation {
 public:
@@ -149,16 +147,15 @@ public:
     void state_restored();
 
 private:
-    void compute_forces();  // writes every force (and damping power / heat inflow when enabled)
+    void compute_forces(std::vector<double>* J = nullptr);  // every force (and damping power / heat when enabled)
+    ForceScene force_scene() const;
     void rebuild_contacts();
-    double contact_search_range() const;
-    void finish_block(std::size_t lo, std::size_t hi, std::size_t first_pair, double skin, const std::vector<double>& far,
-                      detail::SearchBlock& s);
-    bool contacts_stale();
+    ContactSearchParams search_params(bool with_range) const;
+    void update_model(const StepContext& ctx);  // step 5
     void break_bonds();
     void derive_caches();
     void sort_bonds();
-    void account_model_work();  // after ElementModel::advance: pair energy change at fixed positions
+    double piston_power() const;
 
     Particles p_;
     Box box_;
@@ -178,25 +175,13 @@ private:
     ElementModel* model_ = nullptr;
     // caches
     std::vector<double> inv_mass_;
-    std::vector<std::uint32_t> bond_start_, contact_start_;  // CSR offsets of bonds / contacts by i
-    Incidence bond_second_, contact_second_;                 // bonds / contacts by j (force_pass.hpp's gather)
-    // The contact search's storage, kept between rebuilds (no large allocation per rebuild; the grid is rebuilt,
-    // and re-pointed at this simulation's particles, by every rebuild before it is read).
-    CellGrid contact_grid_;
-    std::vector<detail::SearchBlock> search_blocks_;
-    std::vector<double> far_gap_;
-    // Per-pair results of the last force evaluation (force_pass.hpp): forces (gx, gy interleaved), damping power
-    // and heat flow; not state (recomputed by every evaluation).
-    std::vector<double> bond_g_, bond_pw_, bond_hq_, contact_g_, contact_pw_, contact_hq_;
+    ContactSearch search_;
+    ForceEvaluation forces_;
+    ModelWorkLedger ledger_;
     double uniform_radius_ = 0.0;  // > 0: all elements share this radius and no model can change it
     bool mixed_ = false;  // evaluate the product phase (a model is set or some lambda != 0)
-    FourierConduction conduction_;  // pair heat conduction; conductance 0: off
-    // The lambda and radius the pair energies were last evaluated with (model work bookkeeping) and per element
-    // the bit flags of account_model_work (simulation.cpp: its values changed in this step; it is the first
-    // element of a bond / a contact with a changed element).
-    std::vector<double> lambda_seen_, radius_seen_;
-    std::vector<std::uint8_t> changed_;
-    PairEnergyTable model_energy_;  // account_model_work()'s energies, built on first use (a cache, not state)
+    // Per step, for the element model: J of every element (when it asks) and the damping power it heats with.
+    std::vector<double> volume_ratio_, heating_power_;
 };
 
 } // namespace shockdem::dem

@@ -35,10 +35,6 @@ struct ElementOde {
 // past the point where the branch's bound counts as reached (ElementOde::fire_max forward, fire_min reverse; a
 // constant on the frozen branch).
 inline constexpr int kRootFunctions = 3;
-// A branch entered at a threshold is left only once dG is this far past it (1e-8 J/g: four orders above the
-// round-off of dG, ~1e-9 J/kg, and nine below the thresholds themselves). Without it, round-off right after a
-// switch can fire the same root function back (seen at rtol 1e-12, where the first step is ~1e-23 s).
-inline constexpr double kSwitchHysteresis_J_kg = 1.0e-5;
 
 // Smart-pointer-free RAII wrapper around the SUNDIALS objects one solver needs (SUNDIALS 6 API).
 class CvodeElementSolver {

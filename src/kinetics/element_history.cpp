@@ -33,21 +33,22 @@ ElementHistoryResult integrate_element_history(const ElementModel& model, std::s
 
     const double d[1] = {o.diameter_m};
     KineticsEngine engine(model, d, o.settings, 1, t_s.front());
-    engine.set_state(0, o.lambda0.value_or(model.bounds().initial), o.dT_irr0_K);
+    std::vector<double> lambda(1, o.lambda0.value_or(engine.initial_lambda()));  // the element's product fraction
+    engine.set_state(0, o.dT_irr0_K);
 
     ElementHistoryResult r;
     EventLog log(r.events);
     const auto sample = [&](double t, double p) {
-        const double lam = engine.lambda()[0], dT = engine.dT_irr()[0];
+        const double lam = lambda[0], dT = engine.dT_irr()[0];
         const double T = model.temperature(p, lam, dT);
         r.samples.push_back({t, p, T, model.gibbs_difference(p, T), lam, dT, engine.branch()[0]});
     };
     // The branch at the start: what dG says there.
     {
         const double p = p_Pa[0];
-        const double dG = model.driving_force(p, engine.lambda()[0], engine.dT_irr()[0]);
-        const double T = model.temperature(p, engine.lambda()[0], engine.dT_irr()[0]);
-        r.samples.push_back({t_s[0], p, T, dG, engine.lambda()[0], engine.dT_irr()[0], model.classify(dG)});
+        const double dG = model.driving_force(p, lambda[0], engine.dT_irr()[0]);
+        const double T = model.temperature(p, lambda[0], engine.dT_irr()[0]);
+        r.samples.push_back({t_s[0], p, T, dG, lambda[0], engine.dT_irr()[0], model.classify(dG)});
     }
     const double q[1] = {o.heating_W_kg};
     for (std::size_t k = 0; k + 1 < t_s.size(); ++k) {
@@ -63,7 +64,7 @@ ElementHistoryResult integrate_element_history(const ElementModel& model, std::s
             const double p1[1] = {j + 1 == steps ? p_Pa[k + 1] : p_Pa[k] + fb * (p_Pa[k + 1] - p_Pa[k])};
             // engine.time() is ta up to round-off; the step length is taken from the engine's clock so the
             // step ends exactly at tb.
-            engine.advance(tb - engine.time(), {p0, p1, q}, &log);
+            engine.advance(tb - engine.time(), {p0, p1, q}, lambda, &log);
             sample(tb, p1[0]);
         }
     }

@@ -4,6 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace shockdem::kinetics {
 
 const char* branch_name(Branch b) {
@@ -37,6 +40,19 @@ ElementModel::ElementModel(const thermo::TwoPhaseMaterial& material, thermo::Kin
                                      dG_b_ / 1e3, dG_f_ / 1e3));
     if (!(material.transformation_speed_m_s > 0.0))
         throw InputError("kinetics: transformation speed v_m must be positive");
+}
+
+double ElementModel::dG_dT_bound(double p_lo, double p_hi, double T_lo, double T_hi) const {
+    constexpr int kPoints = 4096;
+    const double l_lo = std::log(T_lo / T0_data_) + 1.0, l_hi = std::log(T_hi / T0_data_) + 1.0;
+    const auto B = [this](const GibbsParameters& g, double p) { return g.cv - g.S0 + g.gamma0 * g.cv * (power(g, p) - 1.0); };
+    double m = 0.0;
+    for (int k = 0; k <= kPoints; ++k) {
+        const double p = p_lo + (p_hi - p_lo) * k / kPoints;
+        const double dB = B(a_, p) - B(e_, p);
+        m = std::max({m, std::abs(dB - dcv_ * l_lo), std::abs(dB - dcv_ * l_hi)});
+    }
+    return 1.01 * m;
 }
 
 ElementModel::Tables ElementModel::build_tables() const {

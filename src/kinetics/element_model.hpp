@@ -28,6 +28,11 @@ namespace shockdem::kinetics {
 enum class Branch : std::uint8_t { Frozen = 0, Forward = 1, Reverse = 2 };
 const char* branch_name(Branch b);
 
+// A branch entered at a threshold is left only once dG is this far past it (1e-8 J/g: four orders above the
+// round-off of dG, ~1e-9 J/kg, and nine below the thresholds themselves). Without it, round-off right after a
+// switch can fire the same root function back (seen at rtol 1e-12, where the first step is ~1e-23 s).
+inline constexpr double kSwitchHysteresis_J_kg = 1.0e-5;
+
 // Bounds and start value of lambda for each order (spec §3, Eq. 11).
 struct LambdaBounds {
     double min = 0.0, max = 1.0, initial = 0.0;
@@ -55,7 +60,7 @@ public:
         // A pure phase: its own Eq. 3, from the table inside its range; a mixed element the mass-averaged
         // parameters (thermo/mixture_rules.hpp).
         if (lambda == 0.0 || lambda == 1.0) {
-            if (tables_.isentropes.contains(p_Pa)) return tables_.isentropes(p_Pa)[lambda == 0.0 ? 0 : 1];
+            if (tables_.isentropes.contains(p_Pa)) return tables_.isentropes.value(p_Pa, lambda == 0.0 ? 0 : 1);
             return lambda == 0.0 ? pure_isentrope(a_, power(a_, p_Pa)) : pure_isentrope(e_, power(e_, p_Pa));
         }
         return thermo::mixture_isentrope_temperature(parent_, product_, p_Pa, lambda, T_initial_);
@@ -81,7 +86,7 @@ public:
     }
     // H_product - H_parent at (p, T) (Eq. 9): H_i = A_i(p) + c_vi T, so from the same table as dG.
     double enthalpy_of_transformation(double p_Pa, double T_K) const {
-        if (tables_.gibbs.contains(p_Pa)) return -(tables_.gibbs(p_Pa)[0] + dcv_ * T_K);
+        if (tables_.gibbs.contains(p_Pa)) return -(tables_.gibbs.value(p_Pa, 0) + dcv_ * T_K);
         return enthalpy(e_, p_Pa, T_K) - enthalpy(a_, p_Pa, T_K);
     }
     // The direct evaluation of Eqs. 9-10 for both phases (no table): the tables' reference in tests.
@@ -101,6 +106,11 @@ public:
         T_K = temperature(p_Pa, lambda, dT_irr_K);
         return gibbs_difference(p_Pa, T_K);
     }
+    // A bound of |d dG/dT| at fixed p [J/(kg K)] over p in [p_lo, p_hi] and T in [T_lo, T_hi] (the rest band's
+    // margin, kinetics_engine.hpp): d dG/dT = B_parent(p) - B_product(p) - (c_v,parent - c_v,product)(ln(T/T0) + 1),
+    // monotone in T at fixed p, so its extremes lie at T_lo and T_hi; in p it is scanned on a fine grid (it varies
+    // by a fraction of a per cent between grid points) and the largest value raised by 1 %.
+    double dG_dT_bound(double p_lo, double p_hi, double T_lo, double T_hi) const;
     // The tables' pressure range [Pa]: inside it the pure-phase T_r and dG are interpolated.
     static constexpr double kTableMin_Pa = -5.0e9, kTableMax_Pa = 100.0e9;
     // 4096 intervals, h = 25.6 MPa: the cubic Hermite error is <= h^4 max|f^(4)| / 384. The largest term is

@@ -47,18 +47,29 @@ public:
 
     // The M interpolated values at x; x must be inside (contains(x)).
     std::array<double, M> operator()(double x) const {
-        const double u = (x - x_min_) * inv_h_;
-        double kf = std::floor(u);
-        if (kf >= n_) kf = n_ - 1.0;  // x a hair below x_max: last interval
-        const double t = u - kf;
-        const double* c = &coef_[static_cast<std::size_t>(kf) * 4 * M];
+        double t;
+        const double* c = interval(x, t);
         std::array<double, M> out;
-        for (std::size_t m = 0; m < M; ++m)
-            out[m] = c[4 * m] + t * (c[4 * m + 1] + t * (c[4 * m + 2] + t * c[4 * m + 3]));
+        for (std::size_t m = 0; m < M; ++m) out[m] = horner(c + 4 * m, t);
         return out;
+    }
+    // Function m alone at x (the same bits as operator()(x)[m], a quarter of the loads for M = 2).
+    double value(double x, std::size_t m) const {
+        double t;
+        const double* c = interval(x, t);  // sets t: not in the same call's arguments (unsequenced)
+        return horner(c + 4 * m, t);
     }
 
 private:
+    // The coefficients of x's interval and the local coordinate t in [0, 1).
+    const double* interval(double x, double& t) const {
+        const double u = (x - x_min_) * inv_h_;
+        double kf = std::floor(u);
+        if (kf >= n_) kf = n_ - 1.0;  // x a hair below x_max: last interval
+        t = u - kf;
+        return &coef_[static_cast<std::size_t>(kf) * 4 * M];
+    }
+    static double horner(const double* c, double t) { return c[0] + t * (c[1] + t * (c[2] + t * c[3])); }
     double x_min_ = 0.0, x_max_ = 0.0, n_ = 0.0, inv_h_ = 0.0;
     std::vector<double> coef_;
 };

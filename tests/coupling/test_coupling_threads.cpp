@@ -54,7 +54,7 @@ struct ThreadCount {
 // What a coupled run leaves: every per-element array of the particles and the engine, the ledgers and statistics.
 struct CoupledState {
     dem::Particles p;
-    std::vector<double> engine_lambda, engine_dT, T_end;
+    std::vector<double> engine_dT, T_end;
     std::vector<kinetics::Branch> branch;
     coupling::TransitionLedger ledger;
     kinetics::KineticsStats stats;
@@ -74,7 +74,6 @@ CoupledState run_flyer(int threads, const std::string& branch_steps) {
     CoupledState s;
     s.p = b.sim->particles();
     const auto& e = b.coupling->engine();
-    s.engine_lambda.assign(e.lambda().begin(), e.lambda().end());
     s.engine_dT.assign(e.dT_irr().begin(), e.dT_irr().end());
     s.T_end.assign(e.temperature_at_end().begin(), e.temperature_at_end().end());
     s.branch.assign(e.branch().begin(), e.branch().end());
@@ -90,7 +89,6 @@ void require_same(const CoupledState& a, const CoupledState& b) {
                    &dem::Particles::pressure, &dem::Particles::dissipated_power, &dem::Particles::dissipated_energy,
                    &dem::Particles::heat_power})
         CHECK(same_bits(a.p.*f, b.p.*f));
-    CHECK(same_bits(a.engine_lambda, b.engine_lambda));
     CHECK(same_bits(a.engine_dT, b.engine_dT));
     CHECK(same_bits(a.T_end, b.T_end));
     CHECK(same_bits(a.branch, b.branch));
@@ -165,8 +163,9 @@ TEST_CASE("kinetics engine: a failure inside the parallel loop is the lowest fai
     for (int t = 1; t <= 2; ++t) {
         const ThreadCount tc(t);
         kinetics::KineticsEngine e({test::table1_iron(), thermo::KineticsOrder::First, 300.0}, d);
+        std::vector<double> lambda(n, e.initial_lambda());
         try {
-            e.advance(0.2e-9, {p0, p1, q});
+            e.advance(0.2e-9, {p0, p1, q}, lambda);
             FAIL("no failure");
         } catch (const SolverError& err) {
             messages[t - 1] = err.what();

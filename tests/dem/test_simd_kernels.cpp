@@ -1,9 +1,10 @@
 // The AVX-512 bond pass (dem/simd_kernels.hpp) against the scalar pass it replaces (force_pass.hpp pair_pass):
 // the same bits for every pair, lane by lane, whatever the case the scalar code has a branch or a select for
 // (periodic wrap either way, a box that is not periodic, q below and above the table, one radius or many,
-// damping, heat, a list whose length is not a multiple of 8, a NaN position); then whole flyer impacts run with
-// either kernel and compared bit for bit. On a CPU without AVX-512 the kernel cannot run and the cases say so.
+// damping, heat, the strain products, a list whose length is not a multiple of 8, a NaN position); then whole flyer
+// impacts run with either kernel and compared bit for bit. On a CPU without AVX-512 the kernel cannot run and the cases say so.
 #include "dem/bond_law.hpp"
+#include "dem/pair_terms.hpp"
 #include "dem/simd_kernels.hpp"
 #include "dem/simulation.hpp"
 #include "dem_test_material.hpp"
@@ -23,6 +24,7 @@ namespace {
 struct PairData {
     std::vector<double> x, y, vx, vy, radius, lambda, mass, temperature, damping;
     std::vector<std::uint32_t> I, J;
+    std::vector<double> ref_dx, ref_dy, inv_ref_length2;  // reference bond vectors (the strain products)
 };
 
 // n elements near a strip of height H, random pairs i < j with separations from 0.5 to 1.6 rest lengths (the
@@ -53,12 +55,17 @@ PairData random_pairs(std::size_t n, std::size_t pairs, double d, double H, bool
         p.I.push_back(i);
         p.J.push_back(j);
         p.damping.push_back(1e-3 * (0.5 + u(rng)));
+        const double b = 6.283185307179586 * u(rng);
+        p.ref_dx.push_back(l0 * std::cos(b));
+        p.ref_dy.push_back(l0 * std::sin(b));
+        p.inv_ref_length2.push_back(1.0 / (p.ref_dx.back() * p.ref_dx.back() + p.ref_dy.back() * p.ref_dy.back()));
     }
     return p;
 }
 
-// law != nullptr: the lambda-mixed law (psi(q, mean lambda) as the scalar pass evaluates it).
-template <bool Damped, bool Heat>
+// law != nullptr: the lambda-mixed law (psi(q, mean lambda) as the scalar pass evaluates it). Also the bonds' strain
+// products, written by both passes.
+template <class Damping, class Conduction>
 void compare(const PairData& p, const dem::ForceTable& table, double d, double H, bool periodic, bool uniform,
              const dem::UniaxialTabulatedBond* law = nullptr) {
     const std::size_t np = p.I.size();
@@ -67,15 +74,19 @@ void compare(const PairData& p, const dem::ForceTable& table, double d, double H
                                         periodic ? H : 0.0,
                                         periodic ? 0.5 * H : std::numeric_limits<double>::infinity(), 1e-5};
     const double l0_u = uniform ? d : 0.0, inv_l0sq_u = uniform ? 1.0 / (d * d) : 0.0, G = 0.37;
-    std::vector<double> g0(2 * np), pw0(np), hq0(np), g1(2 * np, -7.0), pw1(np, -7.0), hq1(np, -7.0);
+    std::vector<double> g0(2 * np), pw0(np), hq0(np), s0(5 * np), g1(2 * np, -7.0), pw1(np, -7.0), hq1(np, -7.0),
+        s1(5 * np, -7.0);
     const double* lam = p.lambda.data();
     const auto psi = [&](double q, std::uint32_t i, std::uint32_t j) {
         return law ? law->psi(q, 0.5 * (lam[i] + lam[j])) : table.psi(q);
     };
-    dem::detail::pair_pass<false, Damped, Heat>(np, p.I.data(), p.J.data(), p.damping.data(), 0.0, l0_u, inv_l0sq_u,
-                                                G, psi, st, {g0.data(), pw0.data(), hq0.data()});
+    const dem::detail::BondReference ref{p.ref_dx.data(), p.ref_dy.data(), p.inv_ref_length2.data(), np};
+    Conduction cond;
+    if constexpr (Conduction::enabled) cond.conductance_W_K = G;
+    dem::detail::pair_pass<false>(np, p.I.data(), p.J.data(), p.damping.data(), Damping{}, cond, l0_u, inv_l0sq_u, psi, st,
+                                  {g0.data(), pw0.data(), hq0.data(), s0.data()}, ref);
     dem::detail::BondPassArgs a{np, p.I.data(), p.J.data(), p.damping.data(), l0_u, inv_l0sq_u, G,
-                                table.view(), st, {g1.data(), pw1.data(), hq1.data()}};
+                                table.view(), st, {g1.data(), pw1.data(), hq1.data(), s1.data()}, ref};
     if (law) {
         a.product = law->product_force().view();
         a.mixed_psi = [](const void* l, double q, double lm) {
@@ -83,10 +94,11 @@ void compare(const PairData& p, const dem::ForceTable& table, double d, double H
         };
         a.law = law;
     }
-    dem::detail::bond_pass_avx512<Damped, Heat>(a);
+    dem::detail::bond_pass_avx512<Damping, Conduction>(a);
     CHECK(std::memcmp(g0.data(), g1.data(), sizeof(double) * g0.size()) == 0);
-    if (Damped) CHECK(std::memcmp(pw0.data(), pw1.data(), sizeof(double) * np) == 0);
-    if (Heat) CHECK(std::memcmp(hq0.data(), hq1.data(), sizeof(double) * np) == 0);
+    if (Damping::enabled) CHECK(std::memcmp(pw0.data(), pw1.data(), sizeof(double) * np) == 0);
+    if (Conduction::enabled) CHECK(std::memcmp(hq0.data(), hq1.data(), sizeof(double) * np) == 0);
+    CHECK(std::memcmp(s0.data(), s1.data(), sizeof(double) * s0.size()) == 0);
 }
 
 bool kernel_runs() {
@@ -109,16 +121,16 @@ TEST_CASE("simd bond pass: the same bits as the scalar pass, pair by pair", "[de
             const bool many = variant & 1, periodic = variant & 2;
             const PairData p = random_pairs(64, np, d, H, many, 100 + np + static_cast<std::uint64_t>(variant));
             CAPTURE(np, many, periodic);
-            compare<false, false>(p, table, d, H, periodic, !many);
-            compare<true, false>(p, table, d, H, periodic, !many);
-            compare<false, true>(p, table, d, H, periodic, !many);
-            compare<true, true>(p, table, d, H, periodic, !many);
+            compare<dem::NoDamping, dem::NoConduction>(p, table, d, H, periodic, !many);
+            compare<dem::CentralDamping, dem::NoConduction>(p, table, d, H, periodic, !many);
+            compare<dem::NoDamping, dem::FourierConduction>(p, table, d, H, periodic, !many);
+            compare<dem::CentralDamping, dem::FourierConduction>(p, table, d, H, periodic, !many);
         }
     }
     // A NaN position stays NaN in both (the table's low row, no read outside it).
     PairData p = random_pairs(16, 11, d, H, false, 5);
     p.x[p.J[4]] = std::numeric_limits<double>::quiet_NaN();
-    compare<true, true>(p, table, d, H, true, true);
+    compare<dem::CentralDamping, dem::FourierConduction>(p, table, d, H, true, true);
 }
 
 TEST_CASE("simd bond pass, lambda-mixed law: the same bits as the scalar pass on every path", "[dem][simd]") {
@@ -137,8 +149,8 @@ TEST_CASE("simd bond pass, lambda-mixed law: the same bits as the scalar pass on
                 l = r == 0 ? 0.0 : r == 1 ? 1.0 : r == 2 ? std::nextafter(1.0, 2.0) : 0.37 * static_cast<double>(rng() % 3);
             }
             CAPTURE(np, variant);
-            compare<false, false>(p, law.parent_force(), d, H, true, variant == 0, &law);
-            compare<true, true>(p, law.parent_force(), d, H, true, variant == 0, &law);
+            compare<dem::NoDamping, dem::NoConduction>(p, law.parent_force(), d, H, true, variant == 0, &law);
+            compare<dem::CentralDamping, dem::FourierConduction>(p, law.parent_force(), d, H, true, variant == 0, &law);
         }
     }
 }

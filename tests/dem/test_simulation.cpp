@@ -2,7 +2,7 @@
 #include "core/parallel.hpp"
 #include "dem/diagnostics.hpp"
 #include "dem/lattice_response.hpp"
-#include "dem/pair_kernel.hpp"
+#include "dem/pair_terms.hpp"
 #include "dem/simulation.hpp"
 #include "dem_test_material.hpp"
 
@@ -134,8 +134,8 @@ TEST_CASE("the mirror wall acts as the element's mirror image", "[dem][wall]") {
     dem::Simulation sim(std::move(c), test::iron_eos(), sp);
     const double k0 = 9e-6 * dem::bond_rest_stiffness(law);
     const double c_n = 0.1 * 2 * std::sqrt(k0 * 0.5e-12);  // reduced mass of element and image
-    const auto pair = dem::detail::pair_interaction<true, true, false>(std::get<dem::UniaxialTabulatedBond>(law), 9e-6,
-                                                                        -2 * x, 0.0, 20.0, 0.0, 2 * r, 0.0, c_n);
+    const auto pair = dem::evaluate_pair_with_energy<true>(std::get<dem::UniaxialTabulatedBond>(law), dem::CentralDamping{}, 9e-6,
+                                                          -2 * x, 0.0, 20.0, 0.0, 2 * r, 0.0, c_n);
     CHECK(sim.particles().fx[0] == Approx(-pair.f_over_r * (-2 * x)).epsilon(1e-14));
     CHECK(sim.particles().fx[0] > 0);
     // Away from the wall: no force.
@@ -155,7 +155,7 @@ TEST_CASE("a contact with a disc of growing radius tends to the flat-wall limit 
     double prev_err = 1e300;
     for (double rj : {1e-5, 1e-4, 1e-3, 1e-2}) {
         const double l0 = ri + rj;
-        const auto r = dem::detail::pair_interaction<true, false, false>(ev, h, l0 - delta, 0.0, 0, 0, l0, 0.0, 0.0);
+        const auto r = dem::evaluate_pair_with_energy<true>(ev, dem::NoDamping{}, h, l0 - delta, 0.0, 0, 0, l0, 0.0, 0.0);
         const double err = std::abs(r.f_over_r * (l0 - delta) - limit) / limit;
         CHECK(err < prev_err);
         prev_err = err;

@@ -83,6 +83,7 @@ TEST_CASE("the engine's exact path agrees with CVODE through activation, a thres
         kinetics::KineticsSettings exact, cvode;
         cvode.exact_branch_steps = false;
         kinetics::KineticsEngine a(m, d, exact, 4), b(m, d, cvode, 4);
+        std::vector<double> la(n, a.initial_lambda()), lb(n, b.initial_lambda());  // each engine's lambda (the caller's)
         // Each element: a pressure ramp from 11 to 14-22 GPa over 30 ns, held, then down to 11.5 GPa (the forward
         // branch ends at the threshold: a crossing inside a step), under a heating of 1e9-4e10 W/kg.
         const double dt = 0.15 * ns;
@@ -100,8 +101,8 @@ TEST_CASE("the engine's exact path agrees with CVODE through activation, a thres
                 p1[i] = pressure(i, (k + 1) * dt);
                 q[i] = 1e9 + 1e9 * static_cast<double>(i);
             }
-            a.advance(dt, {p0, p1, q});
-            b.advance(dt, {p0, p1, q});
+            a.advance(dt, {p0, p1, q}, la);
+            b.advance(dt, {p0, p1, q}, lb);
         }
         CHECK(a.totals().exact > 0);
         CHECK(a.totals().integrated < b.totals().integrated / 10);  // CVODE only around switches
@@ -111,7 +112,7 @@ TEST_CASE("the engine's exact path agrees with CVODE through activation, a thres
             // CVODE's global error over the run: each step's local error is <= rtol |y| + atol (rtol 1e-6), and
             // Eq. 11 contracts errors (d r / d lambda <= 0 near completion), so 600 steps bound it by
             // 600 (1e-6 + 1e-9) ~ 6e-4 in lambda; dT_irr (~50 K here) by 600 (1e-6 x 50 + 1e-6) ~ 3e-2 K.
-            CHECK(a.lambda()[i] == Approx(b.lambda()[i]).margin(6e-4));
+            CHECK(la[i] == Approx(lb[i]).margin(6e-4));
             CHECK(a.dT_irr()[i] == Approx(b.dT_irr()[i]).margin(3e-2));
         }
     }

@@ -5,6 +5,7 @@
 // bit-identical continuation).
 #include "../thermo/iron_data.hpp"
 #include "core/error.hpp"
+#include "kinetics/cvode_element_solver.hpp"
 #include "kinetics/element_history.hpp"
 #include "kinetics/kinetics_engine.hpp"
 #include "numerics/brent_root.hpp"
@@ -30,6 +31,28 @@ const double tau9 = 9 * ns;
 
 kinetics::ElementModel model(KineticsOrder o = KineticsOrder::First) { return {test::table1_iron(), o, 300.0}; }
 
+// The engine with its elements' lambda: the caller owns lambda (kinetics_engine.hpp), here one vector per engine,
+// checkpointed beside the engine's own state.
+struct Engine : kinetics::KineticsEngine {
+    std::vector<double> lam;
+    Engine(kinetics::ElementModel m, std::span<const double> d, kinetics::KineticsSettings s = {}, std::size_t pool = 0)
+        : kinetics::KineticsEngine(std::move(m), d, s, pool), lam(size(), initial_lambda()) {}
+    std::span<const double> lambda() const { return lam; }
+    kinetics::KineticsStats advance(double dt, const kinetics::StepInputs& in, kinetics::BranchEventSink* ev = nullptr) {
+        return kinetics::KineticsEngine::advance(dt, in, lam, ev);
+    }
+    void set_state(std::size_t i, double l, double dT) {
+        lam.at(i) = l;
+        kinetics::KineticsEngine::set_state(i, dT);
+    }
+    template <class V>
+    void visit_state(V&& v) {
+        v("lambda", lam);
+        kinetics::KineticsEngine::visit_state(v);
+    }
+    void state_restored() { kinetics::KineticsEngine::state_restored(lam); }
+};
+
 // Every step of a transforming element through CVODE (the closed forms of exact_branch_steps off): the tests of
 // CVODE's own behaviour (history, stepping past step ends, the pool) use this.
 kinetics::KineticsSettings cvode_only() {
@@ -39,7 +62,7 @@ kinetics::KineticsSettings cvode_only() {
 }
 
 // Hold one element at constant p for `steps` steps of dt; returns lambda after each step.
-[[gnu::noinline]] std::vector<double> hold(kinetics::KineticsEngine& e, double p, double dt, int steps, double q = 0.0) {
+[[gnu::noinline]] std::vector<double> hold(Engine& e, double p, double dt, int steps, double q = 0.0) {
     std::vector<double> p0(e.size(), p), p1(e.size(), p), qq(e.size(), q), out;
     for (int k = 0; k < steps; ++k) {
         e.advance(dt, {p0, p1, qq});
@@ -82,23 +105,23 @@ struct Loader {
 
 TEST_CASE("frozen between the thresholds: lambda exactly unchanged, skip path taken", "[kinetics][engine][branch]") {
     const double d[1] = {d9};
-    kinetics::KineticsEngine e(model(), d, {}, 1);
+    Engine e(model(), d, {}, 1);
     e.set_state(0, 0.3, 0.0);
     hold(e, 11 * GPa, 0.3 * ns, 50);
     CHECK(e.lambda()[0] == 0.3);
     CHECK(e.branch()[0] == Branch::Frozen);
     CHECK(e.totals().integrated == 0);
-    // The first kQuietStepsBeforeBand - 1 unheated steps classify their end point; then the band is solved and
+    // The first kRestStepsBeforeBand - 1 unheated steps classify their end point; then the band is solved and
     // every further step is skipped.
-    CHECK(e.totals().closed_form == kinetics::kQuietStepsBeforeBand - 1);
-    CHECK(e.totals().skipped == 50 - (kinetics::kQuietStepsBeforeBand - 1));
+    CHECK(e.totals().closed_form == kinetics::kRestStepsBeforeBand - 1);
+    CHECK(e.totals().skipped == 50 - (kinetics::kRestStepsBeforeBand - 1));
     CHECK(e.totals().band_solves == 1);
     CHECK(e.live_solvers() == 0);
 }
 
 TEST_CASE("forward at 20 GPa follows 1 - exp(-t/tau)", "[kinetics][engine][branch]") {
     const double d[1] = {d9};
-    kinetics::KineticsEngine e(model(), d, cvode_only(), 1);
+    Engine e(model(), d, cvode_only(), 1);
     const auto l = hold(e, 20 * GPa, 0.3 * ns, 100);
     for (std::size_t k = 0; k < l.size(); ++k) {
         const double t = 0.3 * ns * static_cast<double>(k + 1);
@@ -112,7 +135,7 @@ TEST_CASE("forward at 20 GPa follows 1 - exp(-t/tau)", "[kinetics][engine][branc
 
 TEST_CASE("reverse at 5 GPa follows the mirror law lambda0 exp(-t/tau)", "[kinetics][engine][branch]") {
     const double d[1] = {d9};
-    kinetics::KineticsEngine e(model(), d, {}, 1);
+    Engine e(model(), d, {}, 1);
     e.set_state(0, 0.8, 0.0);
     const auto l = hold(e, 5 * GPa, 0.3 * ns, 100);
     for (std::size_t k = 0; k < l.size(); ++k) {
@@ -127,7 +150,7 @@ TEST_CASE("second order: lambda stops exactly at 0.999 and 0.001, located by roo
     kinetics::KineticsSettings tight;
     tight.rtol = 1e-10;
     tight.atol_lambda = 1e-13;
-    kinetics::KineticsEngine e(model(KineticsOrder::Second), d, tight, 1);
+    Engine e(model(KineticsOrder::Second), d, tight, 1);
     CHECK(e.lambda()[0] == 0.001);
     // Logistic from 0.001 reaches 0.999 at t = tau ln(0.999 * 0.999 / (0.001 * 0.001)) = 13.81 tau.
     const auto up = hold(e, 20 * GPa, 1.0 * ns, 200);
@@ -160,7 +183,7 @@ TEST_CASE("second order: lambda stops exactly at 0.999 and 0.001, located by roo
 
 TEST_CASE("first order keeps lambda in [0, 1]", "[kinetics][engine][bounds]") {
     const double d[1] = {d9};
-    kinetics::KineticsEngine e(model(), d, {}, 1);
+    Engine e(model(), d, {}, 1);
     for (double l : hold(e, 40 * GPa, 3 * ns, 100)) {
         CHECK(l >= 0.0);
         CHECK(l <= 1.0);
@@ -175,7 +198,7 @@ TEST_CASE("first order keeps lambda in [0, 1]", "[kinetics][engine][bounds]") {
 
 TEST_CASE("a pressure jump between steps re-classifies the branch", "[kinetics][engine][branch]") {
     const double d[1] = {d9};
-    kinetics::KineticsEngine e(model(), d, {}, 1);
+    Engine e(model(), d, {}, 1);
     hold(e, 11 * GPa, 1 * ns, 5);
     CHECK(e.branch()[0] == Branch::Frozen);
     hold(e, 20 * GPa, 1 * ns, 1);
@@ -191,7 +214,7 @@ TEST_CASE("many elements in one engine give the single-element results, only act
         d[i] = (8.0 + 0.4 * static_cast<double>(i)) * 1e-6;
         p[i] = i % 2 ? 20 * GPa : 11 * GPa;  // odd: forward, even: frozen (at rest)
     }
-    kinetics::KineticsEngine bulk(model(), d, {}, n);
+    Engine bulk(model(), d, {}, n);
     for (int k = 0; k < 30; ++k) {
         const auto st = bulk.advance(0.3 * ns, {p, p, q});
         CHECK(st.integrated + st.exact == 3);     // the forward ones, off CVODE once their branch is clear
@@ -199,7 +222,7 @@ TEST_CASE("many elements in one engine give the single-element results, only act
     }
     for (std::size_t i = 0; i < n; ++i) {
         const double di[1] = {d[i]};
-        kinetics::KineticsEngine one(model(), di, {}, 1);
+        Engine one(model(), di, {}, 1);
         hold(one, p[i], 0.3 * ns, 30);
         CHECK(bulk.lambda()[i] == one.lambda()[0]);  // same kernel, same arithmetic
     }
@@ -209,14 +232,15 @@ TEST_CASE("CVODE failure is a SolverError with the element's state", "[kinetics]
     const double d[2] = {d9, d9};
     kinetics::KineticsSettings s = cvode_only();
     s.max_internal_steps = 2;  // far too few for a 100 tau step
-    kinetics::KineticsEngine e(model(), d, s, 2);
+    Engine e(model(), d, s, 2);
     const std::vector<double> p{11 * GPa, 20 * GPa}, q{0.0, 0.0};
     try {
         e.advance(900 * ns, {p, p, q});
         FAIL("no SolverError");
     } catch (const SolverError& err) {
         const std::string msg = err.what();
-        CHECK_THAT(msg, Catch::Contains("CVODE failed on element 1"));
+        CHECK_THAT(msg, Catch::Contains("element 1 at t ="));
+        CHECK_THAT(msg, Catch::Contains("CVODE failed"));
         CHECK_THAT(msg, Catch::Contains("CV_TOO_MUCH_WORK"));
         CHECK_THAT(msg, Catch::Contains("lambda ="));
         CHECK_THAT(msg, Catch::Contains("p = 20 GPa"));
@@ -226,22 +250,22 @@ TEST_CASE("CVODE failure is a SolverError with the element's state", "[kinetics]
 
 TEST_CASE("bad inputs are errors, not clamps", "[kinetics][engine][errors]") {
     const double d[2] = {d9, d9};
-    kinetics::KineticsEngine e(model(), d, {}, 1);
+    Engine e(model(), d, {}, 1);
     const std::vector<double> q{0.0, 0.0};
     const std::vector<double> bad{std::nan(""), 11 * GPa};
     CHECK_THROWS_AS(e.advance(1 * ns, {bad, bad, q}), SolverError);
     const std::vector<double> both_active{20 * GPa, 20 * GPa};
     const std::vector<double> out_of_domain{-40 * GPa, 11 * GPa};
-    kinetics::KineticsEngine f(model(), d, {}, 2);
+    Engine f(model(), d, {}, 2);
     CHECK_THROWS_WITH(f.advance(1 * ns, {out_of_domain, out_of_domain, q}), Catch::Contains("dG is not finite"));
     CHECK_THROWS_AS(f.advance(-1 * ns, {both_active, both_active, q}), SolverError);
     const double zero_d[1] = {0.0};
-    CHECK_THROWS_AS(kinetics::KineticsEngine(model(), zero_d), InputError);
+    CHECK_THROWS_AS(Engine(model(), zero_d), InputError);
 }
 
 TEST_CASE("heating at frozen lambda: dT_irr = q t / c_v, and it can trigger the forward branch", "[kinetics][engine]") {
     const double d[1] = {d9};
-    kinetics::KineticsEngine e(model(), d, {}, 1);
+    Engine e(model(), d, {}, 1);
     e.set_state(0, 0.0, 0.0);
     // 12.5 GPa at 300 K start is frozen (dG ~ 10 J/g < 13.4); dG rises with T at ~0.05 J/g/K, so ~70 K of
     // heating crosses dG_f. q = 4.414e10 W/kg heats alpha by 100 K per 1000 ns.
@@ -286,7 +310,7 @@ TEST_CASE("heating that changes every step is integrated exactly (no history pas
     for (bool past : {true, false}) {
         kinetics::KineticsSettings s;
         s.step_past_end = past;
-        kinetics::KineticsEngine e(model(), d, s, 1);
+        Engine e(model(), d, s, 1);
         e.set_state(0, 0.5, 0.0);
         const std::vector<double> p{11 * GPa};
         double sum = 0.0;
@@ -317,7 +341,7 @@ TEST_CASE("a transforming element whose heating changes every step is not re-ini
     for (bool past : {true, false}) {
         kinetics::KineticsSettings s;
         s.step_past_end = past;
-        kinetics::KineticsEngine e(model(), d, s, 1);
+        Engine e(model(), d, s, 1);
         const std::vector<double> p{20 * GPa};
         for (int k = 0; k < 60; ++k) {
             const std::vector<double> q{1e10 * (1.0 + 0.1 * (k % 7))};
@@ -339,7 +363,7 @@ TEST_CASE("stepping past the step end agrees with a stop time at every step end"
     const double d[1] = {d9};
     kinetics::KineticsSettings past = cvode_only(), stop = cvode_only();
     stop.step_past_end = false;
-    kinetics::KineticsEngine a(model(KineticsOrder::Second), d, past, 1), b(model(KineticsOrder::Second), d, stop, 1);
+    Engine a(model(KineticsOrder::Second), d, past, 1), b(model(KineticsOrder::Second), d, stop, 1);
     const auto la = hold(a, 20 * GPa, 0.3 * ns, 150);
     const auto lb = hold(b, 20 * GPa, 0.3 * ns, 150);
     for (std::size_t k = 0; k < la.size(); ++k) {
@@ -378,7 +402,7 @@ TEST_CASE("compact and serial vectors integrate the same element alike", "[kinet
     kinetics::KineticsSettings serial;
     serial.compact_solvers = false;
     for (const auto order : {KineticsOrder::First, KineticsOrder::Second}) {
-        kinetics::KineticsEngine a(model(order), d, {}, 1), b(model(order), d, serial, 1);
+        Engine a(model(order), d, {}, 1), b(model(order), d, serial, 1);
         const auto la = hold(a, 20 * GPa, 0.3 * ns, 200), lb = hold(b, 20 * GPa, 0.3 * ns, 200);
         double worst = 0.0;
         for (std::size_t k = 0; k < la.size(); ++k) worst = std::max(worst, std::abs(la[k] - lb[k]));
@@ -388,10 +412,10 @@ TEST_CASE("compact and serial vectors integrate the same element alike", "[kinet
     }
 }
 
-TEST_CASE("closed-form path: a heated frozen element gets dT = q t / c_v and never takes a solver",
+TEST_CASE("heated at rest: dT = q t / c_v on the closed form and then the rest band, never a solver",
           "[kinetics][engine][closed_form]") {
     const double d[1] = {d9};
-    kinetics::KineticsEngine e(model(), d, {}, 1);
+    Engine e(model(), d, {}, 1);
     e.set_state(0, 0.3, 0.0);
     const double q = 1.0e10;  // ~0.68 K over the 30 ns below: stays frozen at 11 GPa
     const std::vector<double> p{11 * GPa}, qq{q};
@@ -402,16 +426,20 @@ TEST_CASE("closed-form path: a heated frozen element gets dT = q t / c_v and nev
     CHECK(e.dT_irr()[0] == Approx(q * steps * 0.3 * ns / cv).epsilon(1e-13));
     CHECK(e.lambda()[0] == 0.3);
     CHECK(e.branch()[0] == Branch::Frozen);
-    CHECK(e.totals().closed_form == steps);
+    // The closed form until the element has been at rest for kRestStepsBeforeBand steps; then one band, whose dT_irr
+    // window (kBandHeatingSteps steps of this heating, 1.7 K) holds the remaining 69 steps.
+    CHECK(e.totals().closed_form == kinetics::kRestStepsBeforeBand - 1);
+    CHECK(e.totals().skipped == steps - (kinetics::kRestStepsBeforeBand - 1));
+    CHECK(e.totals().band_solves == 1);
     CHECK(e.totals().integrated == 0);
     CHECK(e.totals().reinits == 0);
     CHECK(e.live_solvers() == 0);
 }
 
-TEST_CASE("negligible heating (round-off of a body at rest) takes the skip path, real heating does not",
+TEST_CASE("negligible heating (round-off of a body at rest) is no heating, real heating is",
           "[kinetics][engine][closed_form]") {
     const double d[2] = {d9, d9};
-    kinetics::KineticsEngine e(model(), d, {}, 1);
+    Engine e(model(), d, {}, 1);
     e.set_state(0, 0.3, 0.0);
     e.set_state(1, 0.3, 0.0);
     const double dt = 0.3 * ns;
@@ -422,15 +450,17 @@ TEST_CASE("negligible heating (round-off of a body at rest) takes the skip path,
     for (int k = 0; k < steps; ++k) e.advance(dt, {p, p, q});
     CHECK(e.dT_irr()[0] == 0.0);
     CHECK(e.dT_irr()[1] == Approx(1e6 * steps * dt / e.model().cv(0.3)).epsilon(1e-13));
-    // Element 0 counts as unheated: it classifies its end point for kQuietStepsBeforeBand - 1 steps, then skips.
-    CHECK(e.totals().skipped == steps - (kinetics::kQuietStepsBeforeBand - 1));
-    CHECK(e.totals().closed_form == steps + kinetics::kQuietStepsBeforeBand - 1);  // element 1 every step
+    // Both classify their end point for kRestStepsBeforeBand - 1 steps, then take their rest band (element 0's exact,
+    // element 1's with a dT_irr window).
+    CHECK(e.totals().skipped == 2 * (steps - (kinetics::kRestStepsBeforeBand - 1)));
+    CHECK(e.totals().closed_form == 2 * (kinetics::kRestStepsBeforeBand - 1));
+    CHECK(e.totals().band_solves == 2);
 }
 
 TEST_CASE("closed-form path: a transformed element (lambda = 1, forward) under heat stays off CVODE",
           "[kinetics][engine][closed_form]") {
     const double d[1] = {d9};
-    kinetics::KineticsEngine e(model(), d, {}, 1);
+    Engine e(model(), d, {}, 1);
     e.set_state(0, 1.0, 0.0);
     const std::vector<double> p{20 * GPa}, q{1.0e9};
     for (int k = 0; k < 20; ++k) e.advance(0.3 * ns, {p, p, q});
@@ -452,7 +482,7 @@ TEST_CASE("closed-form path: heating across the forward threshold switches at th
         {0.0, 1e-15, 200});
     REQUIRE(t_ref.has_value());
     const double d[1] = {d9};
-    kinetics::KineticsEngine e(m, d, {}, 1);
+    Engine e(m, d, {}, 1);
     EventLog log;
     const std::vector<double> pp{p}, qq{q};
     while (e.time() < *t_ref + 20 * ns) e.advance(0.3 * ns, {pp, pp, qq}, &log);
@@ -466,9 +496,11 @@ TEST_CASE("closed-form path: heating across the forward threshold switches at th
     // (~5 J/kg per ns) is ~1e-10 ns. 1e-10 relative (~0.07 ps at ~700 ns) covers all of these with margin and
     // is five orders below the 0.3 ns step, so a switch at the step end instead would fail.
     CHECK(ev.t_s == Approx(*t_ref).epsilon(1e-10));
-    // All steps before the crossing step took the closed form, none after it (lambda moves on forward).
+    // All steps before the crossing step were at rest (closed form or rest band), none after it (lambda moves on
+    // forward); the bands stop short of the crossing by their margin, so the crossing step itself is classified.
     const auto before = static_cast<long>(std::floor(*t_ref / (0.3 * ns)));
-    CHECK(e.totals().closed_form == before);
+    CHECK(e.totals().closed_form + e.totals().skipped == before);
+    CHECK(e.totals().skipped > 0);
     CHECK(e.branch()[0] == Branch::Forward);
     CHECK(e.lambda()[0] > 0.5);
 }
@@ -482,7 +514,7 @@ TEST_CASE("first-order completion: lambda snaps to exactly 1 at t = tau ln(1/com
         s.rtol = 1e-10;
         s.atol_lambda = 1e-13;
         s.completion = 1e-4;
-        kinetics::KineticsEngine e(model(), d, s, 1);
+        Engine e(model(), d, s, 1);
         EventLog log;
         while (e.time() < 12 * tau9) e.advance(0.3 * ns, {p, p, q}, &log);
         REQUIRE(log.events.size() == 1);
@@ -494,7 +526,7 @@ TEST_CASE("first-order completion: lambda snaps to exactly 1 at t = tau ln(1/com
         CHECK(e.lambda()[0] == 1.0);
     }
     SECTION("default: completion = rtol") {
-        kinetics::KineticsEngine e(model(), d, {}, 1);
+        Engine e(model(), d, {}, 1);
         EventLog log;
         const double rtol = e.settings().rtol;
         while (e.time() < 1.2 * tau9 * std::log(1 / rtol)) e.advance(0.3 * ns, {p, p, q}, &log);
@@ -535,7 +567,7 @@ TEST_CASE("pool grows on demand: capacity 1, 100 active elements, same results a
         p1[i] = p0[i];
         q[i] = i % 3 == 0 ? 1e9 : 0.0;
     }
-    kinetics::KineticsEngine small(model(), d, cvode_only(), 1), large(model(), d, cvode_only(), n);
+    Engine small(model(), d, cvode_only(), 1), large(model(), d, cvode_only(), n);
     for (int k = 0; k < 40; ++k) {
         const auto a = small.advance(0.3 * ns, {p0, p1, q});
         const auto b = large.advance(0.3 * ns, {p0, p1, q});
@@ -549,10 +581,10 @@ TEST_CASE("pool grows on demand: capacity 1, 100 active elements, same results a
         CHECK(small.lambda()[i] == large.lambda()[i]);
         CHECK(small.dT_irr()[i] == large.dT_irr()[i]);
     }
-    // Memory report: an element is bytes_per_element() (4 doubles, branch, band, solver index); a transforming
+    // Memory report: an element is bytes_per_element() (5 doubles, branch, band, solver index, rest count); a transforming
     // one adds a live solver: 5.5 KB measured by bench kinetics over 2000 solvers (docs/model.md §4). The range
     // allows for another glibc or SUNDIALS build moving it by a factor ~2, not for a unit error (x8, /1000).
-    CHECK(small.bytes_per_element() == 4 * sizeof(double) + 1 + 16 + 4);
+    CHECK(small.bytes_per_element() == 5 * sizeof(double) + 1 + 32 + 4 + 1);
 #if !defined(__SANITIZE_ADDRESS__)
     // glibc's mallinfo2 does the measuring; under AddressSanitizer (scripts/dev.sh sanitize) malloc is ASan's own
     // and the count is not the solver's size.
@@ -567,7 +599,7 @@ TEST_CASE("failure messages name the element's stable id, p, T, lambda, branch a
     SECTION("CVODE failure") {
         kinetics::KineticsSettings s = cvode_only();
         s.max_internal_steps = 2;
-        kinetics::KineticsEngine e(model(), d, s, 2);
+        Engine e(model(), d, s, 2);
         e.set_element_ids(ids);
         const std::vector<double> p{11 * GPa, 20 * GPa}, q{0.0, 0.0};
         try {
@@ -581,7 +613,7 @@ TEST_CASE("failure messages name the element's stable id, p, T, lambda, branch a
         }
     }
     SECTION("non-finite input and dG not finite") {
-        kinetics::KineticsEngine e(model(), d, {}, 2);
+        Engine e(model(), d, {}, 2);
         e.set_element_ids(ids);
         const std::vector<double> q{0.0, 0.0}, bad{11 * GPa, std::nan("")}, deep{-40 * GPa, 11 * GPa};
         for (const auto* p : {&bad, &deep}) {
@@ -597,7 +629,7 @@ TEST_CASE("failure messages name the element's stable id, p, T, lambda, branch a
             }
         }
     }
-    kinetics::KineticsEngine e(model(), d, {}, 1);
+    Engine e(model(), d, {}, 1);
     const std::int64_t one[1] = {5};
     CHECK_THROWS_AS(e.set_element_ids(one), InputError);
 }
@@ -624,12 +656,12 @@ struct Ensemble {
     }
     std::size_t size() const { return d.size(); }
     double p(std::size_t i, double t) const { return base[i] + amp[i] * std::sin(6.283185307179586 * t / period[i] + i); }
-    void init(kinetics::KineticsEngine& e) const {
+    void init(Engine& e) const {
         const auto& b = e.model().bounds();
         for (std::size_t i = 0; i < size(); ++i) e.set_state(i, std::clamp(lambda0[i], b.min, b.max), 0.0);
     }
     // One mechanical step of dt from the engine's time.
-    void step(kinetics::KineticsEngine& e, double dt) const {
+    void step(Engine& e, double dt) const {
         std::vector<double> p0(size()), p1(size());
         for (std::size_t i = 0; i < size(); ++i) {
             p0[i] = p(i, e.time());
@@ -651,7 +683,7 @@ TEST_CASE("restart point: N steps, restart_point, M steps == N steps, checkpoint
         const double dt = 0.3 * ns;
         const int N = 173, M = 211;  // restart point mid-cycle: many elements active, some just switched
         const kinetics::KineticsSettings s = cvode ? cvode_only() : kinetics::KineticsSettings{};
-        kinetics::KineticsEngine a(model(order), ens.d, s, 8), b(model(order), ens.d, s, 8);
+        Engine a(model(order), ens.d, s, 8), b(model(order), ens.d, s, 8);
         ens.init(a);
         ens.init(b);
         for (int k = 0; k < N; ++k) {
@@ -664,7 +696,7 @@ TEST_CASE("restart point: N steps, restart_point, M steps == N steps, checkpoint
         Archive ar;
         b.visit_state(Saver{ar});
         // C: a fresh engine (other pool size) with the default state, overwritten from the checkpoint.
-        kinetics::KineticsEngine c(model(order), ens.d, s, 3);
+        Engine c(model(order), ens.d, s, 3);
         c.visit_state(Loader{ar});
         c.state_restored();
         CHECK(c.time() == a.time());
@@ -692,20 +724,77 @@ TEST_CASE("restart point: N steps, restart_point, M steps == N steps, checkpoint
     }
 }
 
+TEST_CASE("the rest band changes no bit: an engine that may never use one gives the same states", "[kinetics][engine][band]") {
+    // A band may only skip steps on which nothing but dT_irr's closed-form increment happens. An engine whose bands are
+    // dropped before every step (restart_point(); with the closed forms on, the only other thing it drops is the
+    // rest-step count) classifies every step instead: any band that wrongly holds an element past a threshold, or a
+    // wrong dT_irr increment on the band, shows as a difference. The ensemble's elements cross both thresholds by
+    // pressure and by heating or cooling, slowly (after long stretches at rest, where bands are solved) and quickly.
+    for (const auto order : {KineticsOrder::First, KineticsOrder::Second}) {
+        INFO("order " << static_cast<int>(order));
+        const std::size_t n = 96;
+        const Ensemble ens(n);
+        Engine a(model(order), ens.d, {}, 4), b(model(order), ens.d, {}, 4);
+        ens.init(a);
+        ens.init(b);
+        // A third of the elements held at a constant pressure 0.05-0.3 GPa inside a threshold (at 300 K, lambda 0.5)
+        // and heated (forward) or cooled (reverse) across it: dG moves by ~23 J/(kg K) against ~6 J/kg per MPa, so the
+        // 0.02-0.04 K per step reaches the threshold after 100-2500 steps, most of them at rest on a band.
+        const auto& m = a.model();
+        const auto threshold_p = [&](double target) {
+            return *numerics::brent_root([&](double p) { return m.driving_force(p, 0.5, 0.0) - target; }, 0.0, 40 * GPa, {});
+        };
+        const double p_f = threshold_p(m.dG_forward()), p_b = threshold_p(m.dG_reverse());
+        std::vector<double> q = ens.q, hold_p(n, 0.0);
+        for (std::size_t i = 0; i < n; i += 3) {
+            const double x = static_cast<double>(i) / static_cast<double>(n);
+            const bool heat = (i / 3) % 2 == 0;
+            hold_p[i] = heat ? p_f - (0.05 + 0.25 * x) * GPa : p_b + (0.05 + 0.25 * x) * GPa;
+            q[i] = (heat ? 1.0 : -1.0) * (3e10 + 3e10 * x);
+            a.set_state(i, 0.5, 0.0);
+            b.set_state(i, 0.5, 0.0);
+        }
+        const double dt = 0.3 * ns;
+        std::vector<double> p0(n), p1(n);
+        for (int k = 0; k < 3000; ++k) {
+            for (std::size_t i = 0; i < n; ++i) {
+                p0[i] = hold_p[i] != 0.0 ? hold_p[i] : ens.p(i, a.time());
+                p1[i] = hold_p[i] != 0.0 ? hold_p[i] : ens.p(i, a.time() + dt);
+            }
+            b.restart_point();
+            a.advance(dt, {p0, p1, q});
+            b.advance(dt, {p0, p1, q});
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            INFO("element " << i);
+            CHECK(a.lambda()[i] == b.lambda()[i]);
+            CHECK(a.dT_irr()[i] == b.dT_irr()[i]);
+            CHECK(a.branch()[i] == b.branch()[i]);
+        }
+        // The bands were really used (and the comparison engine never used one), and elements really switched.
+        CHECK(a.totals().skipped > 1000);
+        CHECK(b.totals().skipped == 0);
+        CHECK(a.totals().root_events > 20);
+        std::size_t switched = 0;  // the held elements crossed their threshold
+        for (std::size_t i = 0; i < n; i += 3) switched += a.branch()[i] != Branch::Frozen;
+        CHECK(switched >= 28);
+    }
+}
+
 TEST_CASE("state_restored rejects a malformed checkpoint, naming the key", "[kinetics][engine][restart]") {
     const double d[3] = {d9, d9, d9};
-    kinetics::KineticsEngine src(model(), d, {}, 1);
+    Engine src(model(), d, {}, 1);
     Archive good;
     src.visit_state(Saver{good});
     const auto rejects = [&](Archive ar, const char* key) {
-        kinetics::KineticsEngine e(model(), d, {}, 1);
+        Engine e(model(), d, {}, 1);
         e.visit_state(Loader{ar});
         CHECK_THROWS_WITH(e.state_restored(), Catch::Contains(key));
     };
     {
         Archive ar = good;
-        ar.vd["kinetics/lambda"][1] = std::nan("");
-        rejects(ar, "kinetics/lambda");
+        ar.vd["lambda"][1] = std::nan("");
+        rejects(ar, "lambda");
     }
     {
         Archive ar = good;
@@ -716,11 +805,6 @@ TEST_CASE("state_restored rejects a malformed checkpoint, naming the key", "[kin
         Archive ar = good;
         ar.vi["kinetics/branch"][0] = 3;
         rejects(ar, "kinetics/branch");
-    }
-    {
-        Archive ar = good;
-        ar.vd["kinetics/band_lo"][2] = 5e9;  // a band edge without its partner
-        rejects(ar, "kinetics/band_hi");
     }
     {
         Archive ar = good;
@@ -742,7 +826,7 @@ TEST_CASE("restart-point accuracy cost", "[.restart_accuracy]") {
         tight.atol_lambda = 1e-15;
         tight.atol_dT_K = 1e-12;
         tight.max_internal_steps = 100000;
-        kinetics::KineticsEngine ref(model(order), ens.d, tight, ens.size());
+        Engine ref(model(order), ens.d, tight, ens.size());
         ens.init(ref);
         std::vector<std::vector<double>> truth;
         for (int k = 0; k < steps; ++k) {
@@ -750,7 +834,7 @@ TEST_CASE("restart-point accuracy cost", "[.restart_accuracy]") {
             truth.emplace_back(ref.lambda().begin(), ref.lambda().end());
         }
         for (const int K : {0, 2000, 100, 10, 1}) {
-            kinetics::KineticsEngine e(model(order), ens.d, {}, ens.size());
+            Engine e(model(order), ens.d, {}, ens.size());
             ens.init(e);
             double err = 0.0;
             for (int k = 0; k < steps; ++k) {
@@ -782,7 +866,7 @@ TEST_CASE("sliding at a threshold: chattering ends the step at rest and lambda c
     for (int refine : {1, 2, 4}) {
         for (const bool exact : {true, false}) {
             kinetics::KineticsSettings s = exact ? kinetics::KineticsSettings{} : cvode_only();
-            kinetics::KineticsEngine e(m, d, s, 1);
+            Engine e(m, d, s, 1);
             e.set_state(0, 0.3, 356.767);
             const double dt = 0.196 * ns / refine;
             REQUIRE_NOTHROW(hold(e, p, dt, static_cast<int>(std::lround(t_end / dt)), q));

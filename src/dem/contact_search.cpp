@@ -1,0 +1,278 @@
+#include "dem/contact_search.hpp"
+
+#include "core/parallel.hpp"
+#include "dem/block_sum.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+
+namespace shockdem::dem {
+namespace {
+
+// target = min(target, v) where several blocks (threads) may lower the same entry: the result, the smallest value
+// offered, does not depend on the order of the updates. A NaN never lowers.
+void lower_shared(double& target, double v) {
+    std::atomic_ref<double> a(target);
+    double cur = a.load(std::memory_order_relaxed);
+    while (v < cur && !a.compare_exchange_weak(cur, v, std::memory_order_relaxed)) {
+    }
+}
+
+// The inputs of the half search, shared read-only by every block.
+struct PairSearch {
+    const CellGrid& grid;
+    const double* radius;
+    // Bonded partners above each element, never candidates: bonds have i < j and are sorted by i, so element i's
+    // are partner[partner_start[i] .. partner_start[i + 1]) with the bonds' CSR offsets and second elements.
+    const std::uint32_t* partner_start;
+    const std::uint32_t* partner;
+    double skin;  // a pair closer than this (surface to surface) is a candidate
+};
+
+// Candidates i < j for the i of [lo, hi), in search order, and the gaps of the other pairs in range: into gap[]
+// for the block's own elements (plain loads and stores, no locked instruction: no other block writes them; i's
+// own minimum is kept in a register), into far[] for a j in a later block (shared: the atomic min).
+template <class Block>
+void search_block(const PairSearch& s, std::size_t lo, std::size_t hi, double* gap, double* far, Block& out) {
+    out.per_element.assign(hi - lo, 0);
+    out.i.clear();
+    out.j.clear();
+    out.wall.clear();
+    out.i.reserve(4 * (hi - lo));  // a compressed lattice has about three candidates per element
+    out.j.reserve(4 * (hi - lo));
+    const double* r = s.radius;
+    const double skin = s.skin;
+    for (std::size_t i = lo; i < hi; ++i) {
+        const std::uint32_t* bonded = s.partner + s.partner_start[i];
+        const std::uint32_t* bonded_end = s.partner + s.partner_start[i + 1];
+        const double ri = r[i];
+        double gi = gap[i];  // already lowered by this block's earlier elements
+        std::uint32_t found = 0;
+        s.grid.for_each_neighbour<true>(i, [&](std::uint32_t j, double dx, double dy) {
+            for (const std::uint32_t* b = bonded; b != bonded_end; ++b)  // about three: a plain scan
+                if (*b == j) return;
+            const double g = std::sqrt(dx * dx + dy * dy) - ri - r[j];
+            if (g < skin) {
+                out.i.push_back(static_cast<std::uint32_t>(i));
+                out.j.push_back(j);
+                ++found;
+            } else {
+                gi = std::min(gi, g);
+                if (j < hi) gap[j] = std::min(gap[j], g);
+                else lower_shared(far[j], g);
+            }
+        });
+        gap[i] = gi;
+        out.per_element[i - lo] = found;
+    }
+}
+
+// Gap of element i to the mirror wall at xw [m] (negative: across it).
+inline double wall_gap(double x, double r, double xw) { return x - xw - r; }
+
+} // namespace
+
+double ContactSearch::range_for(const Particles& p, const Box& box, double skin, double margin) {
+    const double range = std::max(skin, margin);
+    if (!box.periodic_y) return range;
+    double rmax = 0.0;
+    for (double r : p.radius) rmax = std::max(rmax, r);
+    return std::max(skin, std::min(range, 0.5 * box.Ly() - 2.0 * rmax));
+}
+
+void ContactSearch::rebuild(const Particles& p, const Box& box, const BondList& bonds,
+                            const std::vector<std::uint32_t>& bond_start, const ContactSearchParams& sp,
+                            ContactList& c) {
+    const std::size_t n = p.size();
+    const double skin = sp.skin, range = sp.range;
+    // gap[]: lowered only by the element's own block; far[]: by blocks below it. reach = min(gap, far) / 2.
+    std::vector<double>& gap = c.reach;
+    gap.assign(n, range);
+    std::vector<double>& far = far_gap_;
+    far.assign(n, range);
+    const std::size_t nblocks = (n + kBlock - 1) / kBlock;
+    const long nbl = static_cast<long>(nblocks);
+    const bool par = n >= min_parallel_elements();
+    blocks_.resize(nblocks);
+    if (n >= 2) {
+        grid_.build(p, box, range);
+        const PairSearch search{grid_, p.radius.data(), bond_start.data(), bonds.j.data(), skin};
+#pragma omp parallel for schedule(static) if (par)
+        for (long blk = 0; blk < nbl; ++blk) {
+            const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
+            search_block(search, lo, hi, gap.data(), far.data(), blocks_[static_cast<std::size_t>(blk)]);
+        }
+    } else {
+        for (Block& s : blocks_) {  // no pair: at most one block, of n elements
+            s.per_element.assign(n, 0);
+            s.i.clear();
+            s.j.clear();
+            s.wall.clear();
+        }
+    }
+    // Join the blocks in order: where each block's pairs start (serial, one number per block), then per block the
+    // pairs, CSR offsets, reaches and reference state (parallel, each block its own ranges).
+    std::vector<std::size_t> first_pair(nblocks + 1, 0);
+    for (std::size_t b = 0; b < nblocks; ++b) first_pair[b + 1] = first_pair[b] + blocks_[b].i.size();
+    c.i.resize(first_pair[nblocks]);
+    c.j.resize(first_pair[nblocks]);
+    std::vector<std::uint32_t>& start = c.index.start;
+    start.resize(n + 1);
+    start[0] = 0;
+    c.radius_ref.resize(n);
+    c.x_ref.resize(n);
+    c.y_ref.resize(n);
+    const bool mirror = sp.wall.kind == WallKind::Mirror;
+    const double xw = sp.wall.x;
+#pragma omp parallel for schedule(static) if (par)
+    for (long blk = 0; blk < nbl; ++blk) {
+        const std::size_t b = static_cast<std::size_t>(blk);
+        const std::size_t lo = b * kBlock, hi = std::min(n, (b + 1) * kBlock);
+        Block& s = blocks_[b];
+        std::copy(s.i.begin(), s.i.end(), c.i.begin() + static_cast<std::ptrdiff_t>(first_pair[b]));
+        std::copy(s.j.begin(), s.j.end(), c.j.begin() + static_cast<std::ptrdiff_t>(first_pair[b]));
+        std::size_t at = first_pair[b];
+        double least = std::numeric_limits<double>::infinity();
+        for (std::size_t i = lo; i < hi; ++i) {
+            at += s.per_element[i - lo];
+            start[i + 1] = static_cast<std::uint32_t>(at);
+            const double reach = 0.5 * std::min(c.reach[i], far[i]);
+            c.reach[i] = reach;
+            least = std::min(least, reach);
+            // The wall's candidates: elements within the skin of it (the others are checked on their positions).
+            if (mirror && wall_gap(p.x[i], p.radius[i], xw) < skin) s.wall.push_back(static_cast<std::uint32_t>(i));
+        }
+        s.min_reach = least;
+        const auto from = static_cast<std::ptrdiff_t>(lo), to = static_cast<std::ptrdiff_t>(hi);
+        std::copy(p.radius.begin() + from, p.radius.begin() + to, c.radius_ref.begin() + from);
+        std::copy(p.x.begin() + from, p.x.begin() + to, c.x_ref.begin() + from);
+        std::copy(p.y.begin() + from, p.y.begin() + to, c.y_ref.begin() + from);
+    }
+    c.wall.clear();
+    c.min_reach = std::numeric_limits<double>::infinity();
+    for (const Block& s : blocks_) {
+        c.wall.insert(c.wall.end(), s.wall.begin(), s.wall.end());
+        c.min_reach = std::min(c.min_reach, s.min_reach);
+    }
+    c.index.second.build(c.j, n);
+    c.shift_x = c.shift_y = 0.0;
+    c.slack = c.min_reach;
+    if (mirror) {
+        // The elements off the wall list keep off the wall by at least their build gap (>= skin) minus travel.
+        double least = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < n; ++i) {
+            const double g = wall_gap(p.x[i], p.radius[i], xw);
+            if (g >= skin) least = std::min(least, g);
+        }
+        c.slack = std::min(c.slack, least);
+    }
+    c.travel = 0.0;
+    c.growth = 0.0;
+    ++c.builds;
+}
+
+bool ContactSearch::stale(const Particles& p, const Box& box, const ContactSearchParams& sp, bool radii_may_change,
+                          ContactList& c) {
+    if (!std::isfinite(c.travel)) return true;  // forced (a restored list without its gate, or an explicit request)
+    const std::size_t n = p.size();
+    const long nl = static_cast<long>(n);
+    const bool par = n >= min_parallel_elements();
+    // Every reduction here is a max / min / or: exact, so the same for any thread count.
+    const double* rad = p.radius.data();
+    const double* rr = c.radius_ref.data();
+    double growth = 0.0;
+    if (radii_may_change) {
+#pragma omp parallel for schedule(static) reduction(max : growth) if (par)
+        for (long i = 0; i < nl; ++i) growth = std::max(growth, rad[i] - rr[i]);
+    }
+    c.growth = growth;
+    // Gate: since the last check no element moved more than `travel`, so nothing can have reached its margin
+    // while travel + growth stays below the smallest slack left at that check.
+    if (c.travel + growth < c.slack) return false;
+    const double cx = c.shift_x, cy = c.shift_y;
+    // Exact per-element check; also the displacements' bounding box for the next shift.
+    const double* x = p.x.data();
+    const double* y = p.y.data();
+    const double* xr = c.x_ref.data();
+    const double* yr = c.y_ref.data();
+    const double* reach = c.reach.data();
+    const Box b = box;
+    const bool mirror = sp.wall.kind == WallKind::Mirror;
+    const double xw = sp.wall.x, skin = sp.skin;
+    int stale = 0;
+    double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
+#pragma omp parallel for schedule(static) reduction(max : hi_x, hi_y, stale) reduction(min : lo_x, lo_y) if (par)
+    for (long i = 0; i < nl; ++i) {
+        const double Dx = x[i] - xr[i], Dy = b.min_image_dy(y[i] - yr[i]);
+        lo_x = std::min(lo_x, Dx);
+        hi_x = std::max(hi_x, Dx);
+        lo_y = std::min(lo_y, Dy);
+        hi_y = std::max(hi_y, Dy);
+        const double ex = Dx - cx, ey = Dy - cy;
+        const double g = radii_may_change ? std::max(0.0, rad[i] - rr[i]) : 0.0;
+        int bad = std::sqrt(ex * ex + ey * ey) + g >= reach[i];
+        // Off the wall list at the build (gap >= skin then): it must not touch the wall now.
+        if (mirror) bad |= wall_gap(xr[i], rr[i], xw) >= skin && !(wall_gap(x[i], rad[i], xw) > 0.0);
+        stale = std::max(stale, bad);
+    }
+    if (stale) return true;
+    // Still valid: move the shift to the centre of the displacements and record the slack left with it.
+    c.shift_x = 0.5 * (lo_x + hi_x);
+    c.shift_y = 0.5 * (lo_y + hi_y);
+    const double sx = c.shift_x, sy = c.shift_y;
+    double slack = 1e300;
+#pragma omp parallel for schedule(static) reduction(min : slack) if (par)
+    for (long i = 0; i < nl; ++i) {
+        const double ex = x[i] - xr[i] - sx, ey = b.min_image_dy(y[i] - yr[i]) - sy;
+        const double g = radii_may_change ? std::max(0.0, rad[i] - rr[i]) : 0.0;
+        double s = reach[i] - std::sqrt(ex * ex + ey * ey) - g;
+        // Wall: the gap now with the radius of the build (the gate adds the growth since the build).
+        if (mirror && wall_gap(xr[i], rr[i], xw) >= skin) s = std::min(s, wall_gap(x[i], rr[i], xw));
+        slack = std::min(slack, s);
+    }
+    c.slack = slack;
+    c.travel = 0.0;
+    return false;
+}
+
+bool ContactSearch::stale_after_growth(const Particles& p, const Box& box, const ContactSearchParams& s,
+                                       const std::vector<std::uint32_t>& changed, ContactList& c) {
+    double growth = c.growth;
+    for (const std::uint32_t i : changed) growth = std::max(growth, p.radius[i] - c.radius_ref[i]);
+    if (c.travel + growth < c.slack) {
+        c.growth = growth;
+        return false;
+    }
+    return stale(p, box, s, true, c);
+}
+
+void ContactSearch::add_pairs(const std::vector<std::uint32_t>& I, const std::vector<std::uint32_t>& J, ContactList& c) {
+    if (I.empty()) return;
+    // Merge: the list stays sorted by i, the new pairs of an i after its existing ones, in the order given.
+    std::vector<std::size_t> order(I.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return I[a] < I[b]; });
+    std::vector<std::uint32_t> ni, nj;
+    ni.reserve(c.i.size() + I.size());
+    nj.reserve(c.i.size() + I.size());
+    std::size_t e = 0;
+    for (const std::size_t k : order) {
+        while (e < c.i.size() && c.i[e] <= I[k]) {
+            ni.push_back(c.i[e]);
+            nj.push_back(c.j[e]);
+            ++e;
+        }
+        ni.push_back(I[k]);
+        nj.push_back(J[k]);
+    }
+    for (; e < c.i.size(); ++e) {
+        ni.push_back(c.i[e]);
+        nj.push_back(c.j[e]);
+    }
+    c.i.swap(ni);
+    c.j.swap(nj);
+}
+
+} // namespace shockdem::dem

@@ -1,0 +1,209 @@
+#include "dem/force_evaluation.hpp"
+
+#include "core/parallel.hpp"
+#include "dem/force_pass.hpp"
+#include "dem/mirror_wall.hpp"
+#include "dem/simd_kernels.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+namespace shockdem::dem {
+namespace {
+
+// The pairs or elements in a list of indices (recompute()).
+struct Listed {
+    const std::uint32_t* list;
+    std::size_t operator()(long k) const { return list[k]; }
+};
+// The mirror wall's candidates to add the wall's force to.
+struct EveryElement {
+    bool operator()(std::size_t) const { return true; }
+};
+
+detail::PairPassState pass_state(const ForceScene& s, const Particles& p, double h) {
+    const bool per = s.box.periodic_y;
+    return {p.x.data(),        p.y.data(),    p.vx.data(),
+            p.vy.data(),       p.radius.data(), p.lambda.data(),
+            p.mass.data(),     p.temperature.data(),
+            per ? s.box.Ly() : 0.0, per ? 0.5 * s.box.Ly() : std::numeric_limits<double>::infinity(), h};
+}
+
+// The law's psi for a pair: the unmixed default law is its parent table (the hot path); a mixed evaluation takes the
+// pairs' mean lambda; any other law its parent phase. f(psi, table, mixed_law): table is the ForceTable the AVX-512 bond
+// pass may run (nullptr: the scalar pass), mixed_law the law that pass mixes with.
+template <class Law, class F>
+void with_psi(const Law& law, const double* lam, bool mixed, F&& f) {
+    const bool simd = detail::simd_bond_pass_available();
+    const auto mixed_psi = [&law, lam](double q, std::uint32_t i, std::uint32_t j) { return law.psi(q, 0.5 * (lam[i] + lam[j])); };
+    if constexpr (std::is_same_v<Law, UniaxialTabulatedBond>) {
+        if (mixed) {
+            f(mixed_psi, simd && law.has_product() ? &law.parent_force() : nullptr, law.has_product() ? &law : nullptr);
+            return;
+        }
+        const ForceTable& t = law.parent_force();
+        f([&t](double q, std::uint32_t, std::uint32_t) { return t.psi(q); }, simd ? &t : nullptr, nullptr);
+    } else {
+        if (mixed) f(mixed_psi, nullptr, nullptr);
+        else f([&law](double q, std::uint32_t, std::uint32_t) { return law.psi(q, 0.0); }, nullptr, nullptr);
+    }
+}
+
+} // namespace
+
+// f(damping, conduction) with the evaluation's terms as concrete types.
+template <class F>
+void ForceEvaluation::with_terms(F&& f) const {
+    const bool damped = terms_.damping_fraction > 0.0, heat = terms_.conduction.active();
+    const CentralDamping damping{terms_.damping_fraction * 2.0 * std::sqrt(terms_.rest_stiffness)};
+    if (damped) {
+        if (heat) f(damping, terms_.conduction);
+        else f(damping, NoConduction{});
+    } else {
+        if (heat) f(NoDamping{}, terms_.conduction);
+        else f(NoDamping{}, NoConduction{});
+    }
+}
+
+template <class Select>
+void ForceEvaluation::gather_wall(const BondLaw& law_v, const ForceScene& s, Particles& p, Select&& select) {
+    if (s.wall.kind != WallKind::Mirror) return;
+    std::visit(
+        [&](const auto& law) {
+            with_terms([&](const auto& damping, const auto&) {
+                mirror_wall_forces(law, damping, terms_.thickness, s.contacts.wall, s.wall.x, p, select);
+            });
+        },
+        law_v);
+}
+
+void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particles& p, std::vector<double>* J) {
+    const std::size_t n = p.size(), nb = s.bonds.size(), nc = s.contacts.size();
+    const bool damped = terms_.damping_fraction > 0.0, heat = terms_.conduction.active();
+    bond_g_.resize(2 * nb);
+    contact_g_.resize(2 * nc);
+    bond_pw_.resize(damped ? nb : 0);
+    contact_pw_.resize(damped ? nc : 0);
+    bond_hq_.resize(heat ? nb : 0);
+    contact_hq_.resize(heat ? nc : 0);
+    if (J) {
+        shape_.update(n, s.bonds);
+        bond_strain_.resize(5 * nb);  // 4 products a bond, then |dx|^2 / |dX|^2 (strain.hpp)
+        J->resize(n);
+    }
+    const detail::PairPassState st = pass_state(s, p, terms_.thickness);
+    const detail::BondReference ref{s.bonds.ref_dx.data(), s.bonds.ref_dy.data(), J ? shape_.inv_ref_length2() : nullptr, nb};
+    const detail::PairSet bset{s.bonds.index.start.data(), &s.bonds.index.second,
+                               {bond_g_.data(), bond_pw_.data(), bond_hq_.data(), J ? bond_strain_.data() : nullptr}, nb};
+    const detail::PairSet cset{s.contacts.index.start.data(), &s.contacts.index.second,
+                               {contact_g_.data(), contact_pw_.data(), contact_hq_.data(), nullptr}, nc};
+    const detail::GatherOut gout{p.fx.data(), p.fy.data(), p.dissipated_power.data(), p.heat_power.data(),
+                                 J ? J->data() : nullptr, &shape_, nb};
+    const double l0_u = 2.0 * s.uniform_radius, inv_l0sq_u = s.uniform_radius > 0.0 ? 1.0 / (l0_u * l0_u) : 0.0;
+    const bool par = n >= min_parallel_elements();  // below, one thread runs the same passes (same result)
+    std::visit(
+        [&](const auto& law) {
+            with_terms([&](const auto& damping, const auto& conduction) {
+                using D = std::decay_t<decltype(damping)>;
+                using C = std::decay_t<decltype(conduction)>;
+                with_psi(law, p.lambda.data(), s.mixed, [&](const auto& psi, const ForceTable* table, const UniaxialTabulatedBond* mixed_law) {
+                    detail::BondPassArgs simd{nb, s.bonds.i.data(), s.bonds.j.data(), s.bonds.damping.data(), l0_u,
+                                              inv_l0sq_u, terms_.conduction.conductance_W_K,
+                                              table ? table->view() : ForceTable::View{}, st, bset.r, ref};
+                    if (mixed_law) {
+                        simd.product = mixed_law->product_force().view();
+                        simd.mixed_psi = [](const void* l, double q, double lam) {
+                            return static_cast<const UniaxialTabulatedBond*>(l)->psi(q, lam);
+                        };
+                        simd.law = mixed_law;
+                    }
+#pragma omp parallel if (par)
+                    {
+                        if (table) detail::bond_pass_avx512<D, C>(simd);
+                        else detail::pair_pass<false>(nb, s.bonds.i.data(), s.bonds.j.data(), s.bonds.damping.data(),
+                                                      damping, conduction, l0_u, inv_l0sq_u, psi, st, bset.r, ref);
+                        detail::pair_pass<true>(nc, s.contacts.i.data(), s.contacts.j.data(), nullptr, damping, conduction,
+                                                0.0, 0.0, psi, st, cset.r);
+#pragma omp barrier
+                        detail::gather<D, C>(n, bset, cset, gout);
+                    }
+                });
+            });
+        },
+        law_v);
+    // After the gather: one entry per element, so its force adds to the gathered sum in a fixed order.
+    gather_wall(law_v, s, p, EveryElement{});
+}
+
+void ForceEvaluation::recompute(const BondLaw& law_v, const ForceScene& s, Particles& p,
+                                const std::vector<std::uint32_t>& changed) {
+    const std::size_t n = p.size();
+    // The pairs with a changed element, each once: a changed element's own pairs, and the pairs it is the second
+    // element of whose first element did not change (else they are that one's own); then the elements they touch
+    // (and the changed ones, which may meet the wall alone), each once. mark_ is all 0 between calls.
+    mark_.resize(n, 0);
+    for (const std::uint32_t k : changed) mark_[k] = 1;
+    const auto collect = [&](const auto& list, std::vector<std::uint32_t>& redo) {
+        redo.clear();
+        for (const std::uint32_t k : changed) {
+            for (std::uint32_t e = list.index.start[k]; e < list.index.start[k + 1]; ++e) redo.push_back(e);
+            for (std::uint32_t q = list.index.second.start[k]; q < list.index.second.start[k + 1]; ++q) {
+                const std::uint32_t e = list.index.second.pair[q];
+                if (!mark_[list.i[e]]) redo.push_back(e);
+            }
+        }
+    };
+    collect(s.bonds, redo_bonds_);
+    collect(s.contacts, redo_contacts_);
+    redo_elements_.assign(changed.begin(), changed.end());  // marked already
+    const auto touch = [&](std::uint32_t k) {
+        if (!mark_[k]) {
+            mark_[k] = 1;
+            redo_elements_.push_back(k);
+        }
+    };
+    for (const std::uint32_t e : redo_bonds_) touch(s.bonds.i[e]), touch(s.bonds.j[e]);
+    for (const std::uint32_t e : redo_contacts_) touch(s.contacts.i[e]), touch(s.contacts.j[e]);
+    const std::size_t nb = s.bonds.size(), nc = s.contacts.size();
+    const detail::PairPassState st = pass_state(s, p, terms_.thickness);
+    // The strain products are not redone: J was the model's input, the bonds' positions are unchanged.
+    const detail::PairSet bset{s.bonds.index.start.data(), &s.bonds.index.second,
+                               {bond_g_.data(), bond_pw_.data(), bond_hq_.data(), nullptr}, nb};
+    const detail::PairSet cset{s.contacts.index.start.data(), &s.contacts.index.second,
+                               {contact_g_.data(), contact_pw_.data(), contact_hq_.data(), nullptr}, nc};
+    const detail::GatherOut gout{p.fx.data(), p.fy.data(), p.dissipated_power.data(), p.heat_power.data(), nullptr,
+                                 &shape_, nb};
+    const double l0_u = 2.0 * s.uniform_radius, inv_l0sq_u = s.uniform_radius > 0.0 ? 1.0 / (l0_u * l0_u) : 0.0;
+    const std::size_t ne = redo_elements_.size();
+    const bool par = ne >= min_parallel_elements();
+    const std::uint8_t* again = mark_.data();
+    const auto selected = [again](std::size_t k) { return again[k] != 0; };
+    std::visit(
+        [&](const auto& law) {
+            with_terms([&](const auto& damping, const auto& conduction) {
+                using D = std::decay_t<decltype(damping)>;
+                using C = std::decay_t<decltype(conduction)>;
+                with_psi(law, p.lambda.data(), s.mixed, [&](const auto& psi, const ForceTable*, const UniaxialTabulatedBond*) {
+                    // The scalar pass: the AVX-512 one gives the same bits (tests/dem/test_simd_kernels.cpp).
+#pragma omp parallel if (par)
+                    {
+                        detail::pair_pass<false>(redo_bonds_.size(), s.bonds.i.data(), s.bonds.j.data(),
+                                                 s.bonds.damping.data(), damping, conduction, l0_u, inv_l0sq_u, psi, st,
+                                                 bset.r, {}, Listed{redo_bonds_.data()});
+                        detail::pair_pass<true>(redo_contacts_.size(), s.contacts.i.data(), s.contacts.j.data(), nullptr,
+                                                damping, conduction, 0.0, 0.0, psi, st, cset.r, {},
+                                                Listed{redo_contacts_.data()});
+#pragma omp barrier
+                        detail::gather<D, C>(ne, bset, cset, gout, Listed{redo_elements_.data()});
+                    }
+                });
+            });
+        },
+        law_v);
+    gather_wall(law_v, s, p, selected);
+    for (const std::uint32_t k : redo_elements_) mark_[k] = 0;
+}
+
+} // namespace shockdem::dem

@@ -1,0 +1,155 @@
+#include "dem/model_work.hpp"
+
+#include "core/parallel.hpp"
+#include "dem/pair_terms.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+namespace shockdem::dem {
+namespace {
+
+// The first element in [i, end) whose flags have a bit of `mask` (end if none). Flagged elements are a few per cent
+// in a transformation front, so eight flags are tested per load.
+std::size_t next_flagged(const std::vector<std::uint8_t>& flags, std::size_t i, std::size_t end, std::uint8_t mask) {
+    const std::uint64_t mask8 = 0x0101010101010101ull * mask;
+    for (; i + 8 <= end; i += 8) {
+        std::uint64_t w;
+        std::memcpy(&w, flags.data() + i, sizeof w);
+        if (w & mask8) break;
+    }
+    while (i < end && !(flags[i] & mask)) ++i;
+    return i;
+}
+
+} // namespace
+
+void ModelWorkLedger::reset(const Particles& p) {
+    lambda_seen_ = p.lambda;
+    radius_seen_ = p.radius;
+    flags_.assign(p.size(), 0);
+    changed_list_.clear();
+}
+
+double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const Particles& p, const Box& box,
+                                const BondList& bonds, const ContactList& contacts, const WallParams& wall) {
+    const std::size_t n = p.size();
+    // Raw pointers: a byte store may alias anything, so through the containers every store would reload them.
+    // Branch-free (bitwise or, no short circuit).
+    std::uint8_t* flag = flags_.data();
+    const double* lam = p.lambda.data();
+    const double* rad = p.radius.data();
+    const double* lam_seen = lambda_seen_.data();
+    const double* rad_seen = radius_seen_.data();
+    std::uint8_t any = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint8_t c = static_cast<std::uint8_t>((lam[i] != lam_seen[i]) | (rad[i] != rad_seen[i]));
+        flag[i] = c;  // kChanged or 0
+        any |= c;
+    }
+    changed_list_.clear();
+    if (!any) return 0.0;
+    for (std::size_t k = next_flagged(flags_, 0, n, kChanged); k < n; k = next_flagged(flags_, k + 1, n, kChanged))
+        changed_list_.push_back(static_cast<std::uint32_t>(k));
+    // The pairs with a changed element are those of the flagged first elements: a changed element's own pairs (a
+    // contiguous range, pairs are sorted by their first element) and the pairs whose second element changed.
+    const auto flag_first_elements = [&](const Incidence& second, const std::vector<std::uint32_t>& first,
+                                         std::uint8_t first_flag) {
+        const std::uint32_t* start = second.start.data();
+        const std::uint32_t* pair = second.pair.data();
+        const std::uint32_t* pi = first.data();
+        for (const std::uint32_t k : changed_list_) {
+            flag[k] |= first_flag;
+            for (std::uint32_t e = start[k]; e < start[k + 1]; ++e) flag[pi[pair[e]]] |= first_flag;
+        }
+    };
+    flag_first_elements(bonds.index.second, bonds.i, kFirstOfChangedBond);
+    flag_first_elements(contacts.index.second, contacts.i, kFirstOfChangedContact);
+    if (table_.empty()) table_ = PairEnergyTable(law);
+    const double* x = p.x.data();
+    const double* y = p.y.data();
+    const double* vx = p.vx.data();
+    const double* vy = p.vy.data();
+    const double hdt = 0.5 * dt;
+    const PairEnergyTable& table = table_;
+    double dU = 0.0;
+    std::visit(
+        [&](const auto& l) {
+            // h l0^2 Phi and F / l = h psi of one pair at squared length r2, through the pair kernel (a contact out of
+            // touch has neither).
+            auto energy_force = [&](bool compression_only, double r2, double l0, double lm, double& e, double& f) {
+                const double l0sq = l0 * l0;
+                if (compression_only && r2 >= l0sq) {
+                    e = f = 0.0;
+                    return;
+                }
+                double phi_e = 0.0, psi = 0.0;
+                table.evaluate(l, r2 / l0sq, lm, phi_e, psi);
+                f = evaluate_pair<false>(NoDamping{}, NoConduction{}, h, psi, 0.0, 0.0, r2, l0sq, 0.0, 0.0, 0.0, 0.0, 0.0)
+                        .f_over_r;
+                e = h * l0sq * phi_e;
+            };
+            auto pair_change = [&](bool compression_only, std::uint32_t i, std::uint32_t j) {
+                const double dx = x[j] - x[i], dy = box.min_image_dy(y[j] - y[i]);
+                const double r2 = dx * dx + dy * dy;
+                double e1, f1, e0, f0;
+                energy_force(compression_only, r2, rad[i] + rad[j], 0.5 * (lam[i] + lam[j]), e1, f1);
+                energy_force(compression_only, r2, rad_seen[i] + rad_seen[j], 0.5 * (lam_seen[i] + lam_seen[j]), e0, f0);
+                // force on j = f_over_r (dx, dy), on i the opposite: the kick term is (dt/2) df (d . (v_j - v_i))
+                const double dvd = dx * (vx[j] - vx[i]) + dy * (vy[j] - vy[i]);
+                return e1 - e0 + hdt * (f1 - f0) * dvd;
+            };
+            // Fixed chunks of each pair list summed in chunk order: the same bits for any thread count. A chunk's
+            // pairs are those of a range of first elements (pairs are sorted by it); only the pairs of flagged first
+            // elements are visited, in pair order.
+            auto sum_pairs = [&](bool compression_only, const std::vector<std::uint32_t>& pi,
+                                 const std::vector<std::uint32_t>& pj, const std::vector<std::uint32_t>& start,
+                                 std::uint8_t first_flag) {
+                constexpr std::size_t kChunks = 64;
+                std::array<double, kChunks> part{};
+                const std::size_t np = pi.size(), per = (np + kChunks - 1) / kChunks;
+#pragma omp parallel for schedule(static) if (np >= min_parallel_elements())
+                for (std::size_t c = 0; c < kChunks; ++c) {
+                    double s = 0.0;
+                    const std::size_t b_lo = std::min(np, c * per), b_hi = std::min(np, (c + 1) * per);
+                    if (b_lo < b_hi) {
+                        const std::size_t i_end = std::size_t{pi[b_hi - 1]} + 1;  // the chunk's first elements end
+                        for (std::size_t i = next_flagged(flags_, pi[b_lo], i_end, first_flag); i < i_end;
+                             i = next_flagged(flags_, i + 1, i_end, first_flag)) {
+                            const bool ci = flags_[i] & kChanged;
+                            const std::size_t e = std::min<std::size_t>(start[i + 1], b_hi);
+                            for (std::size_t b = std::max<std::size_t>(start[i], b_lo); b < e; ++b)
+                                if (ci || (flags_[pj[b]] & kChanged)) s += pair_change(compression_only, pi[b], pj[b]);
+                        }
+                    }
+                    part[c] = s;
+                }
+                double total = 0.0;
+                for (const double v : part) total += v;
+                return total;
+            };
+            dU += sum_pairs(false, bonds.i, bonds.j, bonds.index.start, kFirstOfChangedBond);
+            dU += sum_pairs(true, contacts.i, contacts.j, contacts.index.start, kFirstOfChangedContact);
+            if (wall.kind == WallKind::Mirror) {
+                for (const std::uint32_t i : contacts.wall) {
+                    if (!(flag[i] & kChanged)) continue;
+                    const double dx = -2.0 * (x[i] - wall.x);
+                    if (!(dx < 0.0)) continue;
+                    double e1, f1, e0, f0;
+                    energy_force(true, dx * dx, 2.0 * rad[i], lam[i], e1, f1);
+                    energy_force(true, dx * dx, 2.0 * rad_seen[i], lam_seen[i], e0, f0);
+                    // the image holds half the energy; element i takes the whole force (fx_i = -f_over_r dx)
+                    dU += 0.5 * (e1 - e0) - hdt * (f1 - f0) * dx * vx[i];
+                }
+            }
+        },
+        law);
+    for (const std::uint32_t i : changed_list_) {
+        lambda_seen_[i] = lam[i];
+        radius_seen_[i] = rad[i];
+    }
+    return dU;
+}
+
+} // namespace shockdem::dem

@@ -1,0 +1,46 @@
+#pragma once
+// The work the element model does on the lattice (simulation.hpp, diagnostics.hpp Totals::model_work): when it changes
+// an element's radius or lambda, the pair energies change at fixed positions. Per step (x at t + dt, velocities at
+// t + dt/2):
+//   W = U(x, new radii / lambda) - U(x, old)  +  (dt/2) sum_i v_i . (F_i(new) - F_i(old)).
+// The first term is the pair energy the change creates at fixed positions (sum dU/dr dr + dU/dlambda dlambda); the
+// second is what the closing half kick of this step gives the kinetic energy because it uses the new force instead of
+// the old one. Velocity Verlet conserves K + U to O(dt^2) only for a fixed potential; with this term the ledger
+// K + U + D - W closes to the Verlet error (the term is O(dt) and vanishes as dt -> 0).
+// Only the pairs with a changed element are visited (a few per cent of the list in a transformation front), their
+// energy and force from PairEnergyTable (the law's, no square root, one cache line per lambda node) through the pair
+// kernel (pair_terms.hpp). Sums over fixed chunks of each pair list, added in chunk order: the same bits for any
+// thread count.
+#include "dem/bond_law.hpp"
+#include "dem/boundaries.hpp"
+#include "dem/box.hpp"
+#include "dem/pair_energy_table.hpp"
+#include "dem/pairs.hpp"
+#include "dem/particles.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace shockdem::dem {
+
+class ModelWorkLedger {
+public:
+    // The lambda and radius the pair energies hold now (after construction, a restore or an external edit).
+    void reset(const Particles& p);
+    // After the element model's update: the work it did in this step [J], and the elements it changed (changed()).
+    double account(const BondLaw& law, double h, double dt, const Particles& p, const Box& box, const BondList& bonds,
+                   const ContactList& contacts, const WallParams& wall);
+    // The elements whose lambda or radius the last account() saw change, in increasing index.
+    const std::vector<std::uint32_t>& changed() const { return changed_list_; }
+
+private:
+    // Bit flags per element: its values changed in this step; it is the first element of a bond / a contact with a
+    // changed element.
+    static constexpr std::uint8_t kChanged = 1, kFirstOfChangedBond = 2, kFirstOfChangedContact = 4;
+    std::vector<double> lambda_seen_, radius_seen_;
+    std::vector<std::uint8_t> flags_;
+    std::vector<std::uint32_t> changed_list_;
+    PairEnergyTable table_;  // built on first use (a cache, not state)
+};
+
+} // namespace shockdem::dem

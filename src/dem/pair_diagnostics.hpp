@@ -1,0 +1,31 @@
+#pragma once
+// The pair sums of the diagnostics (diagnostics.hpp: virial stress, potential energy), through the pair kernel with
+// energy (pair_terms.hpp), serially: they run at output times only, and one summation order serves every thread count.
+// Pairs are visited by first element (bonds, then contacts, then the mirror wall), each element's pairs in list order.
+#include "dem/bond_law.hpp"
+#include "dem/boundaries.hpp"
+#include "dem/box.hpp"
+#include "dem/force_evaluation.hpp"
+#include "dem/pairs.hpp"
+#include "dem/particles.hpp"
+
+#include <vector>
+
+namespace shockdem::dem {
+
+struct PairScene {
+    const Box& box;
+    const BondList& bonds;  // with its index
+    const ContactList& contacts;
+    const WallParams& wall;
+};
+
+// The potential energy of every bond, touching contact and the wall (its half) [J].
+double pair_potential_energy(const BondLaw& law, double h, const Particles& p, const PairScene& s);
+
+// Per element 1/2 sum_j F_ij l_ij n n^T (the virial stress times the element's area h A_i), F the pair's whole
+// central force (elastic and damping, with the terms' damping), into wxx, wyy, wxy (sized and zeroed here).
+void pair_virial_sums(const BondLaw& law, const ForceTerms& terms, const Particles& p, const PairScene& s,
+                      std::vector<double>& wxx, std::vector<double>& wyy, std::vector<double>& wxy);
+
+} // namespace shockdem::dem

@@ -1,0 +1,66 @@
+#pragma once
+// The volume ratio J of an element from its bonds (diagnostics.hpp states the definition and the non-affine guard):
+// J = det F, F = (sum_b dx_b dX_b^T)(sum_b dX_b dX_b^T)^-1, dx the current and dX the reference bond vector.
+// The per-bond part, strain_products(), is the same seen from either end (dx and dX both change sign), so a bond's
+// products can be formed once (the force pass's bond pass does, from its own dx, dy) and summed by both elements;
+// each element sums its bonds in increasing bond index, so J has one set of bits whichever pass forms it
+// (VolumeRatioCalculator or the force pass's gather) and whatever the thread count.
+#include "dem/pairs.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace shockdem::dem {
+
+// A bond's products: (dx dX, dx dY, dy dX, dy dY) into quad[0..3] and |dx|^2 / |dX|^2 into s2 (the force pass keeps
+// the four of every bond side by side, 32 bytes a bond, and the fifth in an array of its own: an element reads each of
+// its bonds' products from one line).
+inline void strain_products(double dx, double dy, double dX, double dY, double inv_ref_length2, double* quad, double* s2) {
+    quad[0] = dx * dX;
+    quad[1] = dx * dY;
+    quad[2] = dy * dX;
+    quad[3] = dy * dY;
+    *s2 = (dx * dx + dy * dy) * inv_ref_length2;
+}
+
+struct StrainSums {  // A = sum dx dX^T and sum s^2 of one element's bonds
+    double a11 = 0.0, a12 = 0.0, a21 = 0.0, a22 = 0.0, s2 = 0.0;
+    void add(const double* quad, double s2_bond) {
+        a11 += quad[0];
+        a12 += quad[1];
+        a21 += quad[2];
+        a22 += quad[3];
+        s2 += s2_bond;
+    }
+};
+
+// The reference configuration's part of J, kept while the bond list is unchanged: per bond 1 / |dX|^2, per element
+// 1 / det B (0 where its bonds do not span 2D: J = 1) and 1 / (its bond count) (0 without bonds).
+class StrainShape {
+public:
+    // J / mean(s^2) outside [kNonAffineLow, 1 / kNonAffineHigh]: non-affine, use mean(s^2).
+    static constexpr double kNonAffineLow = 0.8, kNonAffineHigh = 0.95;
+
+    // Up to date for this bond list (taken again when it changed: bonds only ever break, which shortens the list;
+    // a rebuilt list is a new allocation); true when it was taken again.
+    bool update(std::size_t n, const BondList& bonds);
+    const double* inv_ref_length2() const { return inv_ref_length2_.data(); }
+
+    double volume_ratio(std::size_t k, const StrainSums& a) const {
+        double J = inv_detB_[k] != 0.0 ? (a.a11 * a.a22 - a.a12 * a.a21) * inv_detB_[k] : 1.0;
+        // Non-affine neighbourhood (diagnostics.hpp): the bonds kept their lengths but rotated.
+        if (inv_count_[k] != 0.0) {
+            const double iso = a.s2 * inv_count_[k];
+            if (J < kNonAffineLow * iso || J * kNonAffineHigh > iso) J = iso;
+        }
+        return J;
+    }
+
+private:
+    std::vector<double> inv_ref_length2_, inv_detB_, inv_count_;
+    std::size_t elements_ = 0, bonds_ = 0;
+    const double* bond_data_ = nullptr;  // the bond list the shape was taken from
+};
+
+} // namespace shockdem::dem
