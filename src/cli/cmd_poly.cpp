@@ -25,21 +25,7 @@ struct PolyArgs {
     bool quick = false, no_png = false;
 };
 
-std::vector<int> parse_orders(const std::string& text) {
-    std::vector<int> out;
-    if (text.empty()) return out;
-    for (const auto& f : split_fields(text, ',')) {
-        const double v = parse_finite_number("--orders", f, " (kinetics orders are 1 or 2)");
-        if (v != 1.0 && v != 2.0) throw InputError(fmt::format("--orders: '{}' is not a kinetics order (1 or 2)", f));
-        out.push_back(static_cast<int>(v));
-    }
-    return out;
-}
-
-std::string ms(const analysis::MeanSpread& m, double scale, int digits = 3) {
-    if (!std::isfinite(m.mean)) return "n/a";
-    return fmt::format("{:.{}g} ± {:.{}g}", m.mean * scale, digits, m.spread * scale, digits);
-}
+std::string ms(const analysis::MeanSpread& m, double scale) { return format_mean_spread(m, scale); }
 
 void write_csvs(const std::filesystem::path& out, const run::PolyStudy& st) {
     std::ofstream irr(out / "irregularity.csv"), gb(out / "gb_statistics.csv"), pl(out / "pressure_lambda.csv"),
@@ -216,7 +202,7 @@ void poly_command(const PolyArgs& a, const std::string& command_line) {
     o.sets = a.sets;
     o.speed_m_s = a.speed;
     o.seeds = a.seeds;
-    o.orders = parse_orders(a.orders);
+    o.orders = parse_kinetics_orders("--orders", a.orders);
     o.jobs = jobs;
     o.quick = a.quick;
     // The output directory before the runs (a file of that name is exit 2 now, not after the study).

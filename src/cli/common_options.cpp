@@ -117,4 +117,20 @@ double parse_finite_number(const std::string& option, const std::string& text, c
     return v;
 }
 
+std::vector<int> parse_kinetics_orders(const std::string& option, const std::string& text) {
+    std::vector<int> out;
+    if (text.empty()) return out;
+    for (const auto& f : split_fields(text, ',')) {
+        const double v = parse_finite_number(option, f, " (kinetics orders are 1 or 2)");
+        if (v != 1.0 && v != 2.0) throw InputError(fmt::format("{}: '{}' is not a kinetics order (1 or 2)", option, f));
+        out.push_back(static_cast<int>(v));
+    }
+    return out;
+}
+
+std::string format_mean_spread(const analysis::MeanSpread& m, double scale, int digits) {
+    if (!std::isfinite(m.mean)) return "n/a";
+    return fmt::format("{:.{}g} ± {:.{}g}", m.mean * scale, digits, m.spread * scale, digits);
+}
+
 } // namespace shockdem::cli

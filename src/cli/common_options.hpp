@@ -1,5 +1,6 @@
 #pragma once
 // Options shared by several commands: --material and --format.
+#include "analysis/poly/seed_spread.hpp"
 #include "io/material_file.hpp"
 #include "io/table.hpp"
 
@@ -67,5 +68,11 @@ struct ThreadsOption {
 // finite number, else InputError "<option>: '<text>' is not a number<unit_note>".
 std::vector<std::string> split_fields(const std::string& text, char sep);
 double parse_finite_number(const std::string& option, const std::string& text, const std::string& unit_note);
+
+// Kinetics orders "1,2" (poly, converge): each 1 or 2, else InputError naming `option`; empty text: none.
+std::vector<int> parse_kinetics_orders(const std::string& option, const std::string& text);
+
+// "mean ± spread" of a seed statistic in a display unit (scale: factor from SI), "n/a" without a value.
+std::string format_mean_spread(const analysis::MeanSpread& m, double scale, int digits = 3);
 
 } // namespace shockdem::cli

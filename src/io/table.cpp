@@ -23,6 +23,11 @@ bool non_finite_text(const std::string& c) {
     return s == "nan" || s == "inf" || s == "NaN" || s == "Inf" || s == "infinity";
 }
 
+// Columns are aligned by characters, not bytes: a UTF-8 continuation byte (10xxxxxx) starts no character.
+std::size_t display_width(const std::string& s) {
+    return static_cast<std::size_t>(std::count_if(s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+}
+
 } // namespace
 
 double require_finite(double v, const std::string& what) {
@@ -61,15 +66,32 @@ void Table::print(std::ostream& out, TableFormat format) const {
         for (const auto& r : rows_) line(r);
         return;
     }
+    if (format == TableFormat::Markdown) {
+        auto line = [&](const std::vector<std::string>& cells) {
+            out << '|';
+            for (const auto& c : cells) {
+                out << ' ';
+                for (char ch : c) out << (ch == '|' ? "\\|" : std::string(1, ch));
+                out << " |";
+            }
+            out << '\n';
+        };
+        line(columns_);
+        out << '|';
+        for (std::size_t i = 0; i < columns_.size(); ++i) out << "---|";
+        out << '\n';
+        for (const auto& r : rows_) line(r);
+        return;
+    }
     std::vector<std::size_t> width(columns_.size());
-    for (std::size_t i = 0; i < columns_.size(); ++i) width[i] = columns_[i].size();
+    for (std::size_t i = 0; i < columns_.size(); ++i) width[i] = display_width(columns_[i]);
     for (const auto& r : rows_)
-        for (std::size_t i = 0; i < r.size(); ++i) width[i] = std::max(width[i], r[i].size());
+        for (std::size_t i = 0; i < r.size(); ++i) width[i] = std::max(width[i], display_width(r[i]));
     auto line = [&](const std::vector<std::string>& cells) {
         std::string s;
         for (std::size_t i = 0; i < cells.size(); ++i) {
             s += cells[i];
-            if (i + 1 < cells.size()) s += std::string(width[i] - cells[i].size() + 2, ' ');
+            if (i + 1 < cells.size()) s += std::string(width[i] - display_width(cells[i]) + 2, ' ');
         }
         out << s << '\n';
     };

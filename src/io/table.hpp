@@ -7,7 +7,8 @@
 
 namespace shockdem::io {
 
-enum class TableFormat { Human, Csv };
+// Markdown: a pipe table for report files (summary.md); not a --format choice.
+enum class TableFormat { Human, Csv, Markdown };
 
 TableFormat parse_table_format(const std::string& name);  // "human" | "csv"; throws InputError otherwise
 

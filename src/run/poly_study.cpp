@@ -29,7 +29,7 @@ void summarise_case(PolyCase& c, const PolyStudyOptions& o) {
     c.critical_pressure_Pa = analysis::pressure_lambda_curve(c.result.windows, o.pressure_bin_Pa, o.lambda_onset).critical_pressure_Pa;
     c.gb_share_transformed_early = c.gb_share_shocked_early = c.distance_transformed_early_m = c.distance_shocked_early_m = nan;
     for (const auto& s : snaps)
-        if (s.gb.transformed >= 20) {
+        if (s.gb.transformed >= o.early_transformed_min) {
             c.gb_share_transformed_early = s.gb.boundary_share_transformed;
             c.gb_share_shocked_early = s.gb.boundary_share_shocked;
             c.distance_transformed_early_m = s.gb.mean_distance_transformed_m;
@@ -49,7 +49,7 @@ void summarise_case(PolyCase& c, const PolyStudyOptions& o) {
 
 } // namespace
 
-PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& o) {
+PolyStudyPlan plan_poly_study(const std::string& deck_file, const PolyStudyOptions& o) {
     if (o.seeds == 0) throw InputError("--seeds: must be at least 1");
     const io::Deck base = io::load_deck(deck_file, o.sets);
     if (base.geometry.setup != io::SetupKind::Polycrystal)
@@ -57,9 +57,8 @@ PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& o
     std::vector<int> orders = o.orders;
     if (orders.empty())
         orders.push_back(base.transition.order.value_or(base.material.data.material.kinetics_order) == thermo::KineticsOrder::Second ? 2 : 1);
-    // All decks are read before any run (a bad override fails at once; workers share no parser state).
-    std::vector<io::Deck> decks;
-    PolyStudy st;
+    PolyStudyPlan plan;
+    PolyStudy& st = plan.study;
     st.deck = deck_file;
     for (int order : orders)
         for (unsigned k = 0; k < o.seeds; ++k) {
@@ -71,22 +70,31 @@ PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& o
             sets.push_back(fmt::format("grains.seed={}", base.grains.seed + k));
             if (o.speed_m_s >= 0.0) sets.push_back(fmt::format("geometry.impact_speed={} m/s", o.speed_m_s));
             if (base.material.transition) sets.push_back(fmt::format("transition.kinetics_order={}", order));
-            decks.push_back(io::load_deck(deck_file, sets));
+            plan.decks.push_back(io::load_deck(deck_file, sets));
             PolyCase c;
             c.order = order;
             c.seed = base.grains.seed + k;
             st.cases.push_back(std::move(c));
         }
-    st.speed_m_s = decks.front().geometry.impact_speed_m_s;
-    st.length_m = decks.front().geometry.body_length_m;
-    st.width_m = decks.front().geometry.width_m;
-    for_each_in_parallel(decks.size(), o.jobs, [&](std::size_t i) {
-        st.cases[i].result = run_polycrystal(decks[i], o.analysis);
-        summarise_case(st.cases[i], o);
-    });
+    st.speed_m_s = plan.decks.front().geometry.impact_speed_m_s;
+    st.length_m = plan.decks.front().geometry.body_length_m;
+    st.width_m = plan.decks.front().geometry.width_m;
     for (int order : orders) {
         PolyOrderSummary s;
         s.order = order;
+        st.orders.push_back(std::move(s));
+    }
+    return plan;
+}
+
+void run_poly_case(PolyCase& c, const io::Deck& deck, const PolyStudyOptions& o) {
+    c.result = run_polycrystal(deck, o.analysis);
+    summarise_case(c, o);
+}
+
+void summarise_poly_study(PolyStudy& st, const PolyStudyOptions& o) {
+    for (PolyOrderSummary& s : st.orders) {
+        const int order = s.order;
         std::vector<double> slope, fin, pc, gte, gse, gtl, gsl, dte, dse, gfp;
         std::vector<analysis::Curve> curves;
         std::vector<analysis::PressureLambdaPoint> pooled;
@@ -117,9 +125,15 @@ PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& o
         s.gb_front_preference = analysis::mean_spread(gfp);
         s.irregularity_vs_distance = analysis::bin_curves(curves, 0.0, st.length_m, o.distance_bins);
         s.pooled_curve = analysis::pressure_lambda_curve(pooled, o.pressure_bin_Pa, o.lambda_onset);
-        st.orders.push_back(std::move(s));
     }
-    return st;
+}
+
+PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& o) {
+    PolyStudyPlan plan = plan_poly_study(deck_file, o);
+    PolyStudy& st = plan.study;
+    for_each_in_parallel(plan.decks.size(), o.jobs, [&](std::size_t i) { run_poly_case(st.cases[i], plan.decks[i], o); });
+    summarise_poly_study(st, o);
+    return std::move(plan.study);
 }
 
 } // namespace shockdem::run

@@ -3,7 +3,11 @@
 // (order, seed), in parallel, and the seed-to-seed statistics of what the study states: irregularity vs
 // propagation distance and its growth; the grain-boundary share of the transformed elements early and late
 // against their share of the shocked elements, and the boundary preference in the band at the front; the p-lambda curve and its critical pressure.
+// run_poly_study = plan_poly_study + run_poly_case for every case (in parallel) + summarise_poly_study; the three
+// steps are public so that a resolution study (run/poly_convergence.hpp) can run the cases of several studies in
+// one pool.
 #include "analysis/poly/seed_spread.hpp"
+#include "io/deck.hpp"
 #include "run/poly_run.hpp"
 
 #include <cstdint>
@@ -23,6 +27,8 @@ struct PolyStudyOptions {
     double pressure_bin_Pa = 0.5e9;  // p-lambda curve bins
     double lambda_onset = 0.01;      // critical pressure: onset of lambda > 0.01
     std::size_t distance_bins = 12;  // irregularity vs distance, over [0, length)
+    // 'Early': the first snapshot with at least this many transformed (lambda > 0.5) counted elements.
+    std::size_t early_transformed_min = 20;
 };
 
 struct PolyCase {
@@ -61,5 +67,18 @@ struct PolyStudy {
 };
 
 PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& opt);
+
+// The study's cases (order-major, then seed; results empty) and the deck each runs, all loaded before any run (a
+// bad override fails at once; workers share no parser state).
+struct PolyStudyPlan {
+    PolyStudy study;
+    std::vector<io::Deck> decks;  // decks[i] runs study.cases[i]
+};
+PolyStudyPlan plan_poly_study(const std::string& deck_file, const PolyStudyOptions& opt);
+// Runs one case and reduces it to its statements (irregularity curve and slope, early shares, front preference,
+// critical pressure). Thread-safe for distinct cases.
+void run_poly_case(PolyCase& c, const io::Deck& deck, const PolyStudyOptions& opt);
+// The per-order seed statistics of cases that have run.
+void summarise_poly_study(PolyStudy& st, const PolyStudyOptions& opt);
 
 } // namespace shockdem::run

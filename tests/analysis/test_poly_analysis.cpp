@@ -126,3 +126,16 @@ TEST_CASE("seed statistics: sample spread, binned curves and slopes", "[analysis
     CHECK(bc.y[0].spread == Approx(std::sqrt(0.5)));
     CHECK(bc.y[1].n == 2);
 }
+
+TEST_CASE("a curve's value where it first reaches a distance", "[analysis][poly]") {
+    // Irregularity vs front midline: 10 um at 100 um, 30 um at 300 um, then the midline jitters back and on.
+    const Curve c{{100.0, 300.0, 250.0, 500.0}, {10.0, 30.0, 20.0, 60.0}};
+    CHECK(value_at_first_reach(c, 200.0) == Approx(20.0));  // first segment, halfway: exact linear interpolation
+    CHECK(value_at_first_reach(c, 100.0) == 10.0);           // a point exactly at x
+    // 275 um is first reached on 100 -> 300 (10 + 0.875 x 20), not on the way back (300 -> 250 would give 25).
+    CHECK(value_at_first_reach(c, 275.0) == Approx(27.5));
+    CHECK(value_at_first_reach(c, 400.0) == Approx(44.0));   // 250 -> 500: 20 + 0.6 x 40
+    CHECK(std::isnan(value_at_first_reach(c, 600.0)));       // never reached
+    CHECK(std::isnan(value_at_first_reach(c, 50.0)));        // before the first point: not reached from the start
+    CHECK(std::isnan(value_at_first_reach(Curve{}, 1.0)));
+}

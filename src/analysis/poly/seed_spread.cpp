@@ -63,4 +63,18 @@ double slope(const Curve& c) {
     return (n * sxy - sx * sy) / den;
 }
 
+double value_at_first_reach(const Curve& c, double x) {
+    const std::size_t n = std::min(c.x.size(), c.y.size());
+    for (std::size_t k = 0; k < n; ++k) {
+        if (!std::isfinite(c.x[k]) || !std::isfinite(c.y[k])) continue;
+        if (c.x[k] == x) return c.y[k];
+        if (k + 1 < n && std::isfinite(c.x[k + 1]) && std::isfinite(c.y[k + 1]) &&
+            (c.x[k] - x) * (c.x[k + 1] - x) < 0.0) {
+            const double t = (x - c.x[k]) / (c.x[k + 1] - c.x[k]);
+            return c.y[k] + t * (c.y[k + 1] - c.y[k]);
+        }
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+}
+
 } // namespace shockdem::analysis

@@ -24,4 +24,8 @@ BinnedCurves bin_curves(const std::vector<Curve>& curves, double x_lo, double x_
 // Least-squares slope dy/dx of one curve (NaN with fewer than two points).
 double slope(const Curve& c);
 
+// y where the curve first reaches x (its points in order, e.g. irregularity vs front midline over time): linear
+// interpolation on the first segment whose ends bracket x (a point at x exactly: its y); NaN if it never does.
+double value_at_first_reach(const Curve& c, double x);
+
 } // namespace shockdem::analysis
