@@ -117,6 +117,7 @@ add_library(shockdem_run STATIC
   run/convergence.cpp
   run/poly_run.cpp
   run/poly_study.cpp
+  run/poly_convergence.cpp
   run/restart_checks.cpp
   run/memory_estimate.cpp
   run/interrupt.cpp
@@ -129,6 +130,7 @@ add_executable(shockdem
   cli/cmd_run.cpp
   cli/cmd_hugoniot.cpp
   cli/cmd_converge.cpp
+  cli/cmd_converge_poly.cpp
   cli/main.cpp
   cli/common_options.cpp
   cli/subprocess.cpp

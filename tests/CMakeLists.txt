@@ -71,7 +71,7 @@ shockdem_add_tests(test_coupling_threads SOURCES coupling/test_coupling_threads.
 shockdem_add_tests(test_cli_element SOURCES cli/test_cli_element.cpp LIBS fmt::fmt)
 add_dependencies(test_cli_element shockdem)
 # Resolution study (shockdem converge): observed orders, resolution -> deck mapping, the command.
-shockdem_add_tests(test_convergence SOURCES run/test_convergence.cpp LIBS shockdem_run)
+shockdem_add_tests(test_convergence SOURCES run/test_convergence.cpp run/test_poly_convergence.cpp LIBS shockdem_run)
 shockdem_add_tests(test_cli_converge SOURCES cli/test_cli_converge.cpp LIBS fmt::fmt)
 shockdem_add_tests(test_cli_poly SOURCES cli/test_cli_poly.cpp LIBS fmt::fmt)
 add_dependencies(test_cli_poly shockdem)

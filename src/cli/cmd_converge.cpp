@@ -1,8 +1,9 @@
 // shockdem converge <deck> --speed v: the case rerun at several Courant numbers and element diameters
 // (run::convergence_study), every Hugoniot quantity per run, the changes between successive resolutions and the
-// observed order. Format and columns: docs/convergence.md.
+// observed order; a polycrystal deck goes to converge_poly_command (cmd_converge_poly.cpp). Format and columns:
+// docs/convergence.md.
+#include "cli/cmd_converge.hpp"
 #include "cli/commands.hpp"
-#include "cli/common_options.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "io/table.hpp"
@@ -18,47 +19,60 @@
 #include <memory>
 
 namespace shockdem::cli {
-namespace {
 
-struct ConvergeArgs {
-    std::string deck;
-    std::string speed;
-    std::string courants = "0.2,0.1,0.05";
-    std::string diameters = "18,9,4.5";
-    std::string tau = "both";
-    std::string format = "human";
-    std::vector<std::string> sets;
-    std::string jobs;  // empty: one run per hardware thread
-    ThreadsOption threads;
-    bool quick = false, quiet = false, tau_given = false;
-};
-
-std::vector<double> parse_list(const std::string& opt, const std::string& text, const char* unit) {
+std::vector<double> parse_number_list(const std::string& opt, const std::string& text, const char* unit) {
     if (text.empty()) throw InputError(fmt::format("{}: the list is empty", opt));
     std::vector<double> out;
     for (const auto& field : split_fields(text, ',')) out.push_back(parse_finite_number(opt, field, unit));
     return out;
 }
 
-std::string num(double v, int digits = 6) { return std::isfinite(v) ? io::format_number(v, digits) : ""; }
+std::vector<double> parse_courants(const std::string& text) {
+    const auto c = parse_number_list("--courant", text, "");
+    for (double v : c)
+        if (!(v > 0 && v < io::kCourantVerletLimit))
+            throw InputError(fmt::format("--courant: {} is outside (0, {:.3f}) (the velocity-Verlet limit)", v, io::kCourantVerletLimit));
+    return c;
+}
+
+std::vector<double> parse_diameters_m(const std::string& text) {
+    std::vector<double> out;
+    for (double d : parse_number_list("--diameters", text, " (diameters are in um)")) {
+        if (!(d > 0)) throw InputError(fmt::format("--diameters: element diameter must be positive, got {} um", d));
+        out.push_back(d * units::um);
+    }
+    return out;
+}
+
+std::string converge_num(double v, int digits) { return std::isfinite(v) ? io::format_number(v, digits) : ""; }
 
 std::string h_label(run::SweepKind k, double h) {
-    return k == run::SweepKind::Courant ? fmt::format("C={}", num(h)) : fmt::format("d={}um", num(h / units::um));
+    return k == run::SweepKind::Courant ? fmt::format("C={}", converge_num(h)) : fmt::format("d={}um", converge_num(h / units::um));
 }
-std::string h_value(run::SweepKind k, double h) { return k == run::SweepKind::Courant ? num(h, 10) : num(h / units::um, 10); }
+std::string h_value(run::SweepKind k, double h) {
+    return k == run::SweepKind::Courant ? converge_num(h, 10) : converge_num(h / units::um, 10);
+}
 
-std::string sweep_title(const run::ConvergenceStudy& st, const run::Sweep& s) {
-    if (s.kind == run::SweepKind::Courant)
-        return fmt::format("Courant sweep at d = {} um{}", num(st.base_diameter_m / units::um),
-                           st.base_tau_rule == run::TauRule::None ? std::string()
-                                                                  : fmt::format(", tau = {} ns", num(st.base_tau_s / units::ns)));
-    switch (s.tau_rule) {
-    case run::TauRule::Scaled: return fmt::format("Diameter sweep at Courant {}, tau = d / v_m (scaled)", num(st.base_courant));
+std::string sweep_title(run::SweepKind kind, run::TauRule rule, const SweepBase& b) {
+    if (kind == run::SweepKind::Courant)
+        return fmt::format("Courant sweep at d = {} um{}", converge_num(b.diameter_m / units::um),
+                           b.tau_rule == run::TauRule::None ? std::string()
+                                                            : fmt::format(", tau = {} ns", converge_num(b.tau_s / units::ns)));
+    switch (rule) {
+    case run::TauRule::Scaled: return fmt::format("Diameter sweep at Courant {}, tau = d / v_m (scaled)", converge_num(b.courant));
     case run::TauRule::Fixed:
-        return fmt::format("Diameter sweep at Courant {}, tau = {} ns (fixed)", num(st.base_courant), num(st.base_tau_s / units::ns));
+        return fmt::format("Diameter sweep at Courant {}, tau = {} ns (fixed)", converge_num(b.courant), converge_num(b.tau_s / units::ns));
     case run::TauRule::None: break;
     }
-    return fmt::format("Diameter sweep at Courant {}", num(st.base_courant));
+    return fmt::format("Diameter sweep at Courant {}", converge_num(b.courant));
+}
+
+namespace {
+
+std::string num(double v, int digits = 6) { return converge_num(v, digits); }
+
+std::string sweep_title(const run::ConvergenceStudy& st, const run::Sweep& s) {
+    return cli::sweep_title(s.kind, s.tau_rule, {st.base_courant, st.base_diameter_m, st.base_tau_s, st.base_tau_rule});
 }
 
 // What the sweep shows, in plain words, from its numbers.
@@ -120,20 +134,21 @@ std::string sweep_note(const run::ConvergenceStudy& st, const run::Sweep& s) {
     return n;
 }
 
-void converge_command(const ConvergeArgs& a) {
+void converge_command(const ConvergeArgs& a, const std::string& command_line) {
     const double speed = parse_finite_number("--speed", a.speed, " (m/s)");
     if (!(speed > 0)) throw InputError(fmt::format("--speed: impact speed must be positive, got {} m/s", speed));
+    // The deck's set-up decides the study (the --quick sizes differ: plates or the polycrystal box).
+    if (io::load_deck(a.deck, a.sets).geometry.setup == io::SetupKind::Polycrystal) {
+        converge_poly_command(a, speed, command_line);
+        return;
+    }
+    if (!a.poly_only_given.empty())
+        throw InputError(fmt::format("{}: only for polycrystal decks (geometry.setup = \"polycrystal\"); {} is a {} deck",
+                                     a.poly_only_given.front(), a.deck, "flyer/wall"));
     run::ConvergenceOptions opt;
     opt.impact_speed_m_s = speed;
-    opt.courants = parse_list("--courant", a.courants, "");
-    for (double c : opt.courants)
-        if (!(c > 0 && c < io::kCourantVerletLimit))
-            throw InputError(fmt::format("--courant: {} is outside (0, {:.3f}) (the velocity-Verlet limit)", c, io::kCourantVerletLimit));
-    opt.diameters_m.clear();
-    for (double d : parse_list("--diameters", a.diameters, " (diameters are in um)")) {
-        if (!(d > 0)) throw InputError(fmt::format("--diameters: element diameter must be positive, got {} um", d));
-        opt.diameters_m.push_back(d * units::um);
-    }
+    opt.courants = parse_courants(a.courants);
+    opt.diameters_m = parse_diameters_m(a.diameters);
     opt.tau_scaled = a.tau != "fixed";
     opt.tau_fixed = a.tau != "scaled";
     opt.jobs = parse_thread_count("--jobs", a.jobs);
@@ -233,13 +248,15 @@ void converge_command(const ConvergeArgs& a) {
 void add_converge_command(CLI::App& app, CliState& state) {
     auto a = std::make_shared<ConvergeArgs>();
     auto* c = app.add_subcommand("converge", "resolution study of a deck: reruns it at several Courant numbers and "
-                                             "element diameters and prints every Hugoniot quantity per run, the "
-                                             "changes between successive resolutions and the observed order");
-    c->add_option("deck", a->deck, "the deck (flyer-plate or wall set-up)")->required();
+                                             "element diameters and prints every Hugoniot quantity per run (a "
+                                             "polycrystal: the study's statements over seeds), the changes between "
+                                             "successive resolutions and the observed order");
+    c->add_option("deck", a->deck, "the deck (flyer-plate, wall or polycrystal set-up)")->required();
     c->add_option("--speed", a->speed, "impact speed in m/s (replaces geometry.impact_speed)")->required();
-    c->add_option("--courant", a->courants, "Courant numbers of the Courant sweep, at the deck's d (default 0.2,0.1,0.05)");
-    c->add_option("--diameters", a->diameters, "element diameters in um of the diameter sweep, at the deck's Courant "
-                                               "number (default 18,9,4.5)");
+    auto* courant = c->add_option("--courant", a->courants, "Courant numbers of the Courant sweep, at the deck's d "
+                                                            "(default 0.2,0.1,0.05; polycrystal: none)");
+    auto* diameters = c->add_option("--diameters", a->diameters, "element diameters in um of the diameter sweep, at the "
+                                                                 "deck's Courant number (default 18,9,4.5; polycrystal: 9,4.5,2.25)");
     auto* tau = c->add_option("--tau", a->tau, "relaxation time in the diameter sweep (transition decks): scaled "
                                                "(tau = d / v_m), fixed (the deck's tau at its d), both (default)")
                     ->check(CLI::IsMember({"fixed", "scaled", "both"}));
@@ -251,11 +268,25 @@ void add_converge_command(CLI::App& app, CliState& state) {
     add_max_memory_option(*c);
     c->add_option("--jobs", a->jobs, "runs in parallel (default: the number of hardware threads)");
     a->threads.add_to(*c);
-    c->add_flag("--quick", a->quick, "CI sizes: 1500 + 2500 um plates, end_time 0.45 us, snapshots every 25 ns");
+    c->add_flag("--quick", a->quick, "CI sizes: 1500 + 2500 um plates, end_time 0.45 us, snapshots every 25 ns (a "
+                                     "polycrystal: 810 um x 135 um to 0.12 us, as poly --quick)");
     c->add_flag("--quiet", a->quiet, "no progress lines on stderr");
-    c->callback([a, tau, &state] {
+    std::vector<CLI::Option*> poly_only = {
+        c->add_option("--seeds", a->seeds, "polycrystal: grain seeds per resolution, the deck's seed, +1, ... (default 3)")
+            ->check(integer_in(1, 1000)),
+        c->add_option("--orders", a->orders, "polycrystal: kinetics orders, e.g. 1,2 (default: the deck's)"),
+        c->add_option("--out", a->out, "polycrystal: also write convergence.csv, changes.csv, per_seed.csv, summary.md and "
+                                       "one figure per statement to this directory"),
+        c->add_flag("--no-png", a->no_png, "polycrystal --out: no figures (no matplotlib needed)"),
+    };
+    c->callback([a, tau, courant, diameters, poly_only, &state] {
         a->tau_given = tau->count() > 0;
-        converge_command(*a);
+        a->courants_given = courant->count() > 0;
+        a->diameters_given = diameters->count() > 0;
+        a->poly_only_given.clear();
+        for (const auto* o : poly_only)
+            if (o->count() > 0) a->poly_only_given.push_back(o->get_name());
+        converge_command(*a, state.command_line);
         state.exit_code = 0;
     });
 }

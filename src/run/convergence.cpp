@@ -70,8 +70,17 @@ std::vector<std::string> resolution_overrides(const io::Deck& base, const Resolu
     if (!same_diameter(r.diameter_m, d0)) {
         o.push_back("geometry.element_diameter=" + si(r.diameter_m, "m"));
         o.push_back("geometry.thickness=" + si(g.thickness_m * s, "m"));
-        // Keep the number of rows across the period: width = rows * d (the deck's width / d rows).
-        o.push_back("geometry.width=" + si(g.width_m / d0 * r.diameter_m, "m"));
+        if (g.setup == io::SetupKind::Polycrystal) {
+            // The box and the grains stay; the wall layer's lattice needs whole rows across the periodic width.
+            const double rows = g.width_m / r.diameter_m;
+            if (base.grains.wall_layer_columns > 0 && std::abs(rows - std::round(rows)) > 1e-9 * rows)
+                throw InputError(fmt::format("element diameter {:.6g} um: the polycrystal width {:.6g} um is {:.6g} d, not a "
+                                             "whole number of rows (grains.wall_layer_columns = {} needs whole rows)",
+                                             r.diameter_m * 1e6, g.width_m * 1e6, rows, base.grains.wall_layer_columns));
+        } else {
+            // Keep the number of rows across the period: width = rows * d (the deck's width / d rows).
+            o.push_back("geometry.width=" + si(g.width_m / d0 * r.diameter_m, "m"));
+        }
         o.push_back("run.profile_bin=" + si(base.run.profile_bin_m / d0 * r.diameter_m, "m"));
     }
     // Tau: the deck's own setting wherever it already is the rule asked for. Fixed tau is the deck's tau at its d.
@@ -81,8 +90,31 @@ std::vector<std::string> resolution_overrides(const io::Deck& base, const Resolu
     return o;
 }
 
-double observed_order(double q1, double q2, double q3, double r) {
-    const double a = std::abs(q1 - q2), b = std::abs(q2 - q3);
+std::vector<SweepPlan> plan_sweeps(const io::Deck& base, const std::vector<double>& courants,
+                                   const std::vector<double>& diameters_m, bool tau_scaled, bool tau_fixed) {
+    const double c0 = base.run.courant, d0 = base.geometry.element_diameter_m;
+    const TauRule own = deck_tau_rule(base);
+    std::vector<SweepPlan> plans;
+    auto add = [&](SweepKind kind, TauRule rule, const std::vector<double>& hs) {
+        if (hs.empty()) return;
+        SweepPlan p{kind, rule, hs, {}};
+        for (double h : hs) p.resolution.push_back(kind == SweepKind::Courant ? Resolution{h, d0, rule} : Resolution{c0, h, rule});
+        plans.push_back(std::move(p));
+    };
+    add(SweepKind::Courant, own, courants);
+    if (own == TauRule::None) {
+        add(SweepKind::Diameter, TauRule::None, diameters_m);
+    } else {
+        if (tau_scaled) add(SweepKind::Diameter, TauRule::Scaled, diameters_m);
+        if (tau_fixed) add(SweepKind::Diameter, TauRule::Fixed, diameters_m);
+    }
+    return plans;
+}
+
+double observed_order(double q1, double q2, double q3, double r) { return observed_order_of_changes(q2 - q1, q3 - q2, r); }
+
+double observed_order_of_changes(double change1, double change2, double r) {
+    const double a = std::abs(change1), b = std::abs(change2);
     if (!std::isfinite(a) || !std::isfinite(b) || !(a > 0.0) || !(b > 0.0) || !(r > 1.0) || !std::isfinite(r))
         return kNaN;
     return std::log(a / b) / std::log(r);
@@ -152,28 +184,19 @@ ConvergenceStudy convergence_study(const std::filesystem::path& deck_file, const
     st.rows_across = base.geometry.width_m / base.geometry.element_diameter_m;
 
     // The rows, sweep by sweep.
-    auto add_sweep = [&](SweepKind kind, TauRule rule, const std::vector<double>& hs) {
-        if (hs.empty()) return;
+    for (const SweepPlan& p : plan_sweeps(base, opt.courants, opt.diameters_m, opt.tau_scaled, opt.tau_fixed)) {
         Sweep s;
-        s.kind = kind;
-        s.tau_rule = rule;
-        for (double h : hs) {
+        s.kind = p.kind;
+        s.tau_rule = p.tau_rule;
+        s.h = p.h;
+        for (const Resolution& r : p.resolution) {
             ConvergenceRow row;
-            row.sweep = kind;
-            row.res = kind == SweepKind::Courant ? Resolution{h, st.base_diameter_m, rule}
-                                                 : Resolution{st.base_courant, h, rule};
+            row.sweep = p.kind;
+            row.res = r;
             s.rows.push_back(st.rows.size());
-            s.h.push_back(h);
             st.rows.push_back(row);
         }
         st.sweeps.push_back(std::move(s));
-    };
-    add_sweep(SweepKind::Courant, st.base_tau_rule, opt.courants);
-    if (st.base_tau_rule == TauRule::None) {
-        add_sweep(SweepKind::Diameter, TauRule::None, opt.diameters_m);
-    } else {
-        if (opt.tau_scaled) add_sweep(SweepKind::Diameter, TauRule::Scaled, opt.diameters_m);
-        if (opt.tau_fixed) add_sweep(SweepKind::Diameter, TauRule::Fixed, opt.diameters_m);
     }
 
     // Distinct decks (identical override lists give identical runs: the stepper is deterministic).

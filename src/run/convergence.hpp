@@ -39,12 +39,30 @@ TauRule deck_tau_rule(const io::Deck& deck);
 // The relaxation time a deck runs with (d / v_m or its fixed tau); NaN without transition.
 double deck_tau_s(const io::Deck& deck);
 // The `--set` overrides that turn `base` (loaded with its own overrides) into the run at `r`; applied after the
-// base's overrides. Throws InputError if r.tau_rule is not None on a deck without transition.
+// base's overrides. Throws InputError if r.tau_rule is not None on a deck without transition. Flyer and wall decks
+// keep their rows across (width scales with d); a polycrystal keeps its box and grains in um (width, length and
+// grains unchanged: the same Voronoi grains filled with smaller elements; fillers and the wall layer follow d
+// through grains.filler_ratio and grains.wall_layer_columns) and throws InputError if a wall layer cannot have
+// whole rows across the width at r.diameter_m.
 std::vector<std::string> resolution_overrides(const io::Deck& base, const Resolution& r);
+
+// The sweeps a resolution study runs, in output order: the Courant sweep at the deck's d (with the deck's tau rule),
+// then a diameter sweep at the deck's Courant number per tau rule (scaled, then fixed; one with rule None on a deck
+// without transition). An empty list of h gives no sweep of that kind.
+struct SweepPlan {
+    SweepKind kind = SweepKind::Courant;
+    TauRule tau_rule = TauRule::None;
+    std::vector<double> h;               // courant, or diameter in m, as given
+    std::vector<Resolution> resolution;  // one per h
+};
+std::vector<SweepPlan> plan_sweeps(const io::Deck& base, const std::vector<double>& courants,
+                                   const std::vector<double>& diameters_m, bool tau_scaled, bool tau_fixed);
 
 // p = log(|q1 - q2| / |q2 - q3|) / log(r) for three successive resolutions refined by the ratio r > 1 each time;
 // NaN where it is undefined (a non-finite value, a zero difference, r <= 1).
 double observed_order(double q1, double q2, double q3, double r);
+// The same from the two successive changes: log(|change1| / |change2|) / log(r).
+double observed_order_of_changes(double change1, double change2, double r);
 
 // The Hugoniot quantities of a measurement, in the order of the `hugoniot` columns: final state (up, sigma_xx,
 // V/V0, Us) then per wave (Us, up, sigma_xx, V/V0) for `waves` waves (NaN where the run has fewer).
