@@ -29,6 +29,7 @@ add_library(shockdem_verification STATIC
   poly/builder.cpp
   poly/single_crystal.cpp
   poly/study_statements.cpp
+  poly/convergence.cpp
 )
 target_include_directories(shockdem_verification PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shockdem_verification PUBLIC shockdem_verify shockdem_io PRIVATE shockdem_warnings)

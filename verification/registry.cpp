@@ -25,6 +25,7 @@ std::vector<verify::Case> all_cases() {
     add_poly_builder_cases(out);
     add_poly_single_crystal_cases(out);
     add_poly_study_cases(out);
+    add_poly_convergence_cases(out);
     return out;
 }
 

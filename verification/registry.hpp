@@ -30,5 +30,6 @@ void add_transition_convergence_cases(std::vector<verify::Case>& out);
 void add_poly_builder_cases(std::vector<verify::Case>& out);
 void add_poly_single_crystal_cases(std::vector<verify::Case>& out);
 void add_poly_study_cases(std::vector<verify::Case>& out);
+void add_poly_convergence_cases(std::vector<verify::Case>& out);
 
 } // namespace shockdem::verification
