@@ -120,7 +120,10 @@ StatementConvergence converge_statement(const std::vector<double>& h, const std:
     } else if (n < 3) {
         c.reason += "; two resolutions: no order to extrapolate with";
     } else if (!std::isfinite(c.order)) {
-        c.reason += "; the changes do not shrink with one sign: no order to extrapolate with";
+        const double a = c.changes[n - 3].mean, b = c.changes[n - 2].mean;
+        c.reason += a * b < 0.0 ? "; the changes change sign: no order to extrapolate with"
+                  : a * b > 0.0 ? "; the changes grow: no order to extrapolate with"
+                                : "; a change is zero or missing: no order to extrapolate with";
     }
     return c;
 }

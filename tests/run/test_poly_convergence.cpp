@@ -132,9 +132,13 @@ TEST_CASE("statement verdicts on synthetic numbers", "[convergence][poly]") {
         CHECK(std::isnan(c.orders[0]));
         CHECK(c.verdict == run::Verdict::NotConverged);
         CHECK(std::isnan(c.needed_h));
+        CHECK_THAT(c.reason, Catch::Contains("change sign"));
         auto w = sequence(0.8);
         for (double& x : w[2]) x -= 0.3;  // change 2 becomes -0.5: larger than change 1 (-0.4)
-        CHECK(std::isnan(run::converge_statement(h, w).orders[0]));
+        const auto g = run::converge_statement(h, w);
+        CHECK(std::isnan(g.orders[0]));
+        CHECK(g.verdict == run::Verdict::NotConverged);
+        CHECK_THAT(g.reason, Catch::Contains("grow"));
     }
     SECTION("one seed, one resolution or a missing value: undetermined") {
         CHECK(run::converge_statement(h, {{1.0}, {1.1}, {1.15}}).verdict == run::Verdict::Undetermined);

@@ -15,8 +15,9 @@
 // statements move less than the seed spread between 9 and 4.5 um at that size. What it cannot show: convergence of
 // the study-size statements (the front runs ~0.4 mm here, 2.1 mm there; the quick spreads are 20-100 % of the
 // means, so "within the spread" is a weak claim), an observed order (two diameters), or anything about 2.25 um.
-// Full: the study's 3240 um x 540 um coarse model at the same two diameters (~25k and ~100k elements to 0.7 us),
-// all REPORT rows until the full study (docs/results/poly-convergence/README.md) has said which statements converge.
+// Full: the study's 3240 um x 540 um coarse model at the same two diameters (~25k and ~100k elements to 0.7 us; at
+// today's step about 0.5 and 4.5 min per run on one idle core, ~10 min for the case on 2 cores), all REPORT rows
+// until the full study (docs/results/poly-convergence/README.md) has said which statements converge.
 #include "run/poly_convergence.hpp"
 #include "verification/poly/poly_models.hpp"
 #include "verification/registry.hpp"
