@@ -156,7 +156,7 @@ void ContactSearch::rebuild(const Particles& p, const Box& box, const BondList& 
         c.wall.insert(c.wall.end(), s.wall.begin(), s.wall.end());
         c.min_reach = std::min(c.min_reach, s.min_reach);
     }
-    c.index.second.build(c.j, n);
+    c.index.build_ends(c.i, c.j, n);
     c.shift_x = c.shift_y = 0.0;
     c.slack = c.min_reach;
     if (mirror) {

@@ -59,12 +59,8 @@ void VolumeRatioCalculator::compute(const Particles& p, const Box& box, const Bo
         const std::size_t k = static_cast<std::size_t>(kl);
         StrainSums a;
         double quad[4], s2;
-        for (std::uint32_t q = index_.second.start[k]; q < index_.second.start[k + 1]; ++q) {
-            products(index_.second.pair[q], quad, &s2);
-            a.add(quad, s2);
-        }
-        for (std::uint32_t b = index_.start[k]; b < index_.start[k + 1]; ++b) {
-            products(b, quad, &s2);
+        for (std::uint32_t q = index_.end_start[k]; q < index_.end_start[k + 1]; ++q) {
+            products(PairIndex::pair_of(index_.ends[q]), quad, &s2);
             a.add(quad, s2);
         }
         J[k] = shape_.volume_ratio(k, a);

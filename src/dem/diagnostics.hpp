@@ -24,7 +24,6 @@
 //    sigma_xx by construction.
 #include "dem/bond_law.hpp"
 #include "dem/box.hpp"
-#include "dem/incidence.hpp"
 #include "dem/pairs.hpp"
 #include "dem/particles.hpp"
 #include "dem/strain.hpp"

@@ -95,10 +95,9 @@ void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particl
     }
     const detail::PairPassState st = pass_state(s, p, terms_.thickness);
     const detail::BondReference ref{s.bonds.ref_dx.data(), s.bonds.ref_dy.data(), J ? shape_.inv_ref_length2() : nullptr, nb};
-    const detail::PairSet bset{s.bonds.index.start.data(), &s.bonds.index.second,
+    const detail::PairSet bset{&s.bonds.index,
                                {bond_g_.data(), bond_pw_.data(), bond_hq_.data(), J ? bond_strain_.data() : nullptr}, nb};
-    const detail::PairSet cset{s.contacts.index.start.data(), &s.contacts.index.second,
-                               {contact_g_.data(), contact_pw_.data(), contact_hq_.data(), nullptr}, nc};
+    const detail::PairSet cset{&s.contacts.index, {contact_g_.data(), contact_pw_.data(), contact_hq_.data(), nullptr}, nc};
     const detail::GatherOut gout{p.fx.data(), p.fy.data(), p.dissipated_power.data(), p.heat_power.data(),
                                  J ? J->data() : nullptr, &shape_, nb};
     const double l0_u = 2.0 * s.uniform_radius, inv_l0sq_u = s.uniform_radius > 0.0 ? 1.0 / (l0_u * l0_u) : 0.0;
@@ -147,13 +146,11 @@ void ForceEvaluation::recompute(const BondLaw& law_v, const ForceScene& s, Parti
     for (const std::uint32_t k : changed) mark_[k] = 1;
     const auto collect = [&](const auto& list, std::vector<std::uint32_t>& redo) {
         redo.clear();
-        for (const std::uint32_t k : changed) {
-            for (std::uint32_t e = list.index.start[k]; e < list.index.start[k + 1]; ++e) redo.push_back(e);
-            for (std::uint32_t q = list.index.second.start[k]; q < list.index.second.start[k + 1]; ++q) {
-                const std::uint32_t e = list.index.second.pair[q];
-                if (!mark_[list.i[e]]) redo.push_back(e);
+        for (const std::uint32_t k : changed)
+            for (std::uint32_t q = list.index.end_start[k]; q < list.index.end_start[k + 1]; ++q) {
+                const std::uint32_t x = list.index.ends[q], e = PairIndex::pair_of(x);
+                if (!PairIndex::is_second(x) || !mark_[list.i[e]]) redo.push_back(e);
             }
-        }
     };
     collect(s.bonds, redo_bonds_);
     collect(s.contacts, redo_contacts_);
@@ -169,10 +166,8 @@ void ForceEvaluation::recompute(const BondLaw& law_v, const ForceScene& s, Parti
     const std::size_t nb = s.bonds.size(), nc = s.contacts.size();
     const detail::PairPassState st = pass_state(s, p, terms_.thickness);
     // The strain products are not redone: J was the model's input, the bonds' positions are unchanged.
-    const detail::PairSet bset{s.bonds.index.start.data(), &s.bonds.index.second,
-                               {bond_g_.data(), bond_pw_.data(), bond_hq_.data(), nullptr}, nb};
-    const detail::PairSet cset{s.contacts.index.start.data(), &s.contacts.index.second,
-                               {contact_g_.data(), contact_pw_.data(), contact_hq_.data(), nullptr}, nc};
+    const detail::PairSet bset{&s.bonds.index, {bond_g_.data(), bond_pw_.data(), bond_hq_.data(), nullptr}, nb};
+    const detail::PairSet cset{&s.contacts.index, {contact_g_.data(), contact_pw_.data(), contact_hq_.data(), nullptr}, nc};
     const detail::GatherOut gout{p.fx.data(), p.fy.data(), p.dissipated_power.data(), p.heat_power.data(), nullptr,
                                  &shape_, nb};
     const double l0_u = 2.0 * s.uniform_radius, inv_l0sq_u = s.uniform_radius > 0.0 ? 1.0 / (l0_u * l0_u) : 0.0;

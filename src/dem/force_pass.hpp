@@ -3,22 +3,23 @@
 //   1. pair pass (parallel over pairs): each pair's force g = (F/l) (dx, dy) on its second element (the first
 //      gets -g), its damping power and its heat flow go into per-pair arrays; no pair writes to an element. The bond
 //      pass can also write each bond's deformation products (strain.hpp), from which the gather forms J.
-//   2. gather (parallel over elements): each element sums its own pairs in a fixed order: bonds where it is first
-//      (contiguous, bonds are sorted by i), bonds where it is second (incidence.hpp), then the same for contacts.
-//      Every sum has one order whatever the thread count; 1 thread runs the same two passes.
+//   2. gather (parallel over elements): each element sums its own pairs in a fixed order: its bonds in increasing bond
+//      index (PairIndex::ends: those it is second of, then its own), then its contacts likewise, and J from the same
+//      bonds in the same order. Every sum has one order whatever the thread count; 1 thread runs the same two passes.
 // The pair pass is straight-line code per pair (pair_terms.hpp): the y minimum image is two selects, compression-only
 // contacts compute their force and select zero out of touch, and the default law's table lookup is branch-free
 // (ForceTable::psi).
 // The loops are orphaned `omp for` directives: called inside a `#pragma omp parallel` region they share the work;
 // called outside one they run serially. The pair passes do not wait for each other (`nowait`): the caller puts
 // one `omp barrier` between them and the gather.
-#include "dem/incidence.hpp"
 #include "dem/pair_terms.hpp"
+#include "dem/pairs.hpp"
 #include "dem/strain.hpp"
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace shockdem::dem::detail {
 
@@ -94,30 +95,29 @@ void pair_pass(std::size_t count, const std::uint32_t* I, const std::uint32_t* J
 }
 
 struct PairSet {  // one pair list as the gather sees it
-    const std::uint32_t* start;  // CSR offsets by first element
-    const Incidence* second;     // pairs by second element
+    const PairIndex* index;
     PairPassOut r;
-    std::size_t size;            // number of pairs
+    std::size_t size;  // number of pairs
 };
 
 struct GatherOut {
     double *fx, *fy, *power, *heat;  // per element: force, damping power (half of each pair's), heat inflow
     double* J;                       // volume ratio from the bonds' strain products (nullptr: not formed)
     const StrainShape* shape;        // the reference shapes J needs
-    std::size_t bonds;               // the bond count (the strain arrays' stride)
+    std::size_t bonds;               // the bond count (where the strain arrays' last product starts)
 };
 
-// One pair list's arrays as plain pointers, so the gather's inner loops load nothing but the data.
+// One pair list's arrays as plain pointers, so the gather's inner loop loads nothing but the data.
 struct GatherSet {
-    const std::uint32_t *first, *second_start, *second;
+    const std::uint32_t *end_start, *ends;
     const double *g, *power, *heat, *strain;
     explicit GatherSet(const PairSet& ps)
-        : first(ps.start), second_start(ps.second->start.data()), second(ps.second->pair.data()), g(ps.r.g),
-          power(ps.r.power), heat(ps.r.heat), strain(ps.r.strain) {}
+        : end_start(ps.index->end_start.data()), ends(ps.index->ends.data()), g(ps.r.g), power(ps.r.power),
+          heat(ps.r.heat), strain(ps.r.strain) {}
 };
 
-// (fx, fy) as one SSE2 register: a pair's force is one 16-byte load and one packed add or subtract, lane by
-// lane the same IEEE operations as two scalar ones (so the same bits). GCC / Clang vector extension.
+// (fx, fy) as one SSE2 register: a pair's force is one 16-byte load and one packed multiply-add by +-1 (exact), lane
+// by lane the same IEEE operations as scalar code (so the same bits). GCC / Clang vector extension.
 typedef double Vec2 __attribute__((vector_size(16)));
 inline Vec2 load2(const double* p) {
     Vec2 v;
@@ -125,41 +125,30 @@ inline Vec2 load2(const double* p) {
     return v;
 }
 
-// Sums one element's pairs of one set, i side then j side (fixed order).
-template <class Damping, class Conduction>
-inline void gather_set(std::size_t p, const GatherSet& s, Vec2& f, double& pw, double& hq) {
-    for (std::uint32_t e = s.first[p], end = s.first[p + 1]; e < end; ++e) {
-        f -= load2(s.g + 2 * e);
+// Sums one element's pairs of one set in increasing pair index: the force g on the pair's second element, -g on its
+// first; half of each pair's damping power; heat into the first element from the second. Strain: also J's sums
+// (strain.hpp), from the same bonds in the same order.
+template <class Damping, class Conduction, bool Strain>
+[[gnu::always_inline]] inline void gather_set(std::size_t p, const GatherSet& s, std::size_t nb, Vec2& f, double& pw,
+                                              double& hq, StrainSums& a) {
+    static constexpr double kSide[2] = {-1.0, 1.0};  // the element is the pair's first / second
+    const double* s2 = Strain ? s.strain + 4 * nb : nullptr;
+    for (std::uint32_t k = s.end_start[p], end = s.end_start[p + 1]; k < end; ++k) {
+        const std::uint32_t x = s.ends[k], e = PairIndex::pair_of(x);
+        const double side = kSide[x & 1u];
+        f += load2(s.g + 2 * e) * side;
         if constexpr (Damping::enabled) pw += 0.5 * s.power[e];
-        if constexpr (Conduction::enabled) hq += s.heat[e];
-    }
-    for (std::uint32_t k = s.second_start[p], end = s.second_start[p + 1]; k < end; ++k) {
-        const std::uint32_t e = s.second[k];
-        f += load2(s.g + 2 * e);
-        if constexpr (Damping::enabled) pw += 0.5 * s.power[e];
-        if constexpr (Conduction::enabled) hq -= s.heat[e];
+        if constexpr (Conduction::enabled) hq -= side * s.heat[e];
+        if constexpr (Strain) a.add(s.strain + 4 * e, s2[e]);
     }
 }
 
-// J of element p from its bonds' strain products, summed in increasing bond index (j side first: those bonds' first
-// elements are lower, so they come first in a list sorted by i), as VolumeRatioCalculator does.
-[[gnu::always_inline]] inline double gather_volume_ratio(std::size_t p, const GatherSet& b, std::size_t nb, const StrainShape& shape) {
-    StrainSums a;
-    const double* s2 = b.strain + 4 * nb;
-    for (std::uint32_t k = b.second_start[p], end = b.second_start[p + 1]; k < end; ++k) {
-        const std::uint32_t e = b.second[k];
-        a.add(b.strain + 4 * e, s2[e]);
-    }
-    for (std::uint32_t e = b.first[p], end = b.first[p + 1]; e < end; ++e) a.add(b.strain + 4 * e, s2[e]);
-    return shape.volume_ratio(p, a);
-}
-
-// Writes the force (and power / heat when enabled, J when asked for) of the elements p = element(k), k in [0, count):
+// Writes the force (and power / heat when enabled, J with Strain) of the elements p = element(k), k in [0, count):
 // bonds, then contacts (Contacts: the contact list is not empty).
 struct AllElements {
     std::size_t operator()(long k) const { return static_cast<std::size_t>(k); }
 };
-template <class Damping, class Conduction, bool Contacts, class Element>
+template <class Damping, class Conduction, bool Contacts, bool Strain, class Element>
 void gather_loop(std::size_t count, const GatherSet& b, const GatherSet& c, GatherOut out, Element element) {
     const long nn = static_cast<long>(count);
 #pragma omp for schedule(static)
@@ -167,13 +156,14 @@ void gather_loop(std::size_t count, const GatherSet& b, const GatherSet& c, Gath
         const std::size_t p = element(k);
         Vec2 f = {0.0, 0.0};
         double pw = 0.0, hq = 0.0;
-        gather_set<Damping, Conduction>(p, b, f, pw, hq);
-        if constexpr (Contacts) gather_set<Damping, Conduction>(p, c, f, pw, hq);
+        StrainSums a, unused;
+        gather_set<Damping, Conduction, Strain>(p, b, out.bonds, f, pw, hq, a);
+        if constexpr (Contacts) gather_set<Damping, Conduction, false>(p, c, 0, f, pw, hq, unused);
         out.fx[p] = f[0];
         out.fy[p] = f[1];
         if constexpr (Damping::enabled) out.power[p] = pw;
         if constexpr (Conduction::enabled) out.heat[p] = hq;
-        if (out.J) out.J[p] = gather_volume_ratio(p, b, out.bonds, *out.shape);
+        if constexpr (Strain) out.J[p] = out.shape->volume_ratio(p, a);
     }
 }
 
@@ -181,8 +171,18 @@ template <class Damping, class Conduction, class Element = AllElements>
 void gather(std::size_t count, const PairSet& bonds, const PairSet& contacts, GatherOut out, Element element = {}) {
     // Without contacts (a lattice before impact) the second set is skipped: the sums are the same.
     const GatherSet b(bonds), c(contacts);
-    if (contacts.size > 0) gather_loop<Damping, Conduction, true>(count, b, c, out, element);
-    else gather_loop<Damping, Conduction, false>(count, b, c, out, element);
+    const auto run = [&](auto contacts_tag, auto strain_tag) {
+        gather_loop<Damping, Conduction, decltype(contacts_tag)::value, decltype(strain_tag)::value>(count, b, c, out,
+                                                                                                     element);
+    };
+    const bool strain = out.J != nullptr;
+    if (contacts.size > 0) {
+        if (strain) run(std::true_type{}, std::true_type{});
+        else run(std::true_type{}, std::false_type{});
+    } else {
+        if (strain) run(std::false_type{}, std::true_type{});
+        else run(std::false_type{}, std::false_type{});
+    }
 }
 
 } // namespace shockdem::dem::detail

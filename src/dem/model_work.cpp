@@ -54,18 +54,19 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
         changed_list_.push_back(static_cast<std::uint32_t>(k));
     // The pairs with a changed element are those of the flagged first elements: a changed element's own pairs (a
     // contiguous range, pairs are sorted by their first element) and the pairs whose second element changed.
-    const auto flag_first_elements = [&](const Incidence& second, const std::vector<std::uint32_t>& first,
+    const auto flag_first_elements = [&](const PairIndex& index, const std::vector<std::uint32_t>& first,
                                          std::uint8_t first_flag) {
-        const std::uint32_t* start = second.start.data();
-        const std::uint32_t* pair = second.pair.data();
+        const std::uint32_t* start = index.end_start.data();
+        const std::uint32_t* ends = index.ends.data();
         const std::uint32_t* pi = first.data();
         for (const std::uint32_t k : changed_list_) {
             flag[k] |= first_flag;
-            for (std::uint32_t e = start[k]; e < start[k + 1]; ++e) flag[pi[pair[e]]] |= first_flag;
+            for (std::uint32_t q = start[k]; q < start[k + 1]; ++q)
+                if (PairIndex::is_second(ends[q])) flag[pi[PairIndex::pair_of(ends[q])]] |= first_flag;
         }
     };
-    flag_first_elements(bonds.index.second, bonds.i, kFirstOfChangedBond);
-    flag_first_elements(contacts.index.second, contacts.i, kFirstOfChangedContact);
+    flag_first_elements(bonds.index, bonds.i, kFirstOfChangedBond);
+    flag_first_elements(contacts.index, contacts.i, kFirstOfChangedContact);
     if (table_.empty()) table_ = PairEnergyTable(law);
     const double* x = p.x.data();
     const double* y = p.y.data();

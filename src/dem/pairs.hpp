@@ -20,8 +20,6 @@
 //    the last check) gates the exact check: while travel + growth < the slack left at that check nothing can have
 //    happened. A mirror wall is a fixed plane: its criterion is on positions, not on displacements
 //    (contact_search.hpp), so the shift serves a body moving into it too.
-#include "dem/incidence.hpp"
-
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -29,16 +27,39 @@
 namespace shockdem::dem {
 
 // Which pairs each element takes part in, derived from a pair list sorted by its first element (not state: rebuilt
-// whenever the list changes): CSR offsets by first element (start[i] .. start[i+1] are i's pairs) and the incidence
-// by second element (incidence.hpp).
+// whenever the list changes):
+//  - start: CSR offsets by first element (start[i] .. start[i+1] are i's own pairs, contiguous);
+//  - ends: per element (ends[end_start[i] .. end_start[i+1]]) every pair it is an end of, in increasing pair index, as
+//    (pair << 1) | side with side 1 where the element is the pair's second. In a list sorted by first element the
+//    pairs an element is second of come first (their first elements are lower). The force pass's gather and J sum
+//    each element's pairs in this order (force_pass.hpp).
 struct PairIndex {
-    std::vector<std::uint32_t> start;  // size n + 1
-    Incidence second;
+    std::vector<std::uint32_t> start;      // size n + 1
+    std::vector<std::uint32_t> end_start;  // size n + 1
+    std::vector<std::uint32_t> ends;       // size 2 x pairs
+    static std::uint32_t pair_of(std::uint32_t end) { return end >> 1; }
+    static bool is_second(std::uint32_t end) { return (end & 1u) != 0; }
     void build(const std::vector<std::uint32_t>& I, const std::vector<std::uint32_t>& J, std::size_t n) {
         start.assign(n + 1, 0);
         for (const std::uint32_t i : I) ++start[i + 1];
         for (std::size_t k = 0; k < n; ++k) start[k + 1] += start[k];
-        second.build(J, n);
+        build_ends(I, J, n);
+    }
+    // ends and end_start alone (start is up to date).
+    void build_ends(const std::vector<std::uint32_t>& I, const std::vector<std::uint32_t>& J, std::size_t n) {
+        end_start.assign(n + 1, 0);
+        for (std::size_t e = 0; e < I.size(); ++e) {
+            ++end_start[I[e] + 1];
+            ++end_start[J[e] + 1];
+        }
+        for (std::size_t k = 0; k < n; ++k) end_start[k + 1] += end_start[k];
+        ends.resize(2 * I.size());
+        std::vector<std::uint32_t> fill(end_start.begin(), end_start.end() - 1);
+        for (std::size_t e = 0; e < I.size(); ++e) {
+            const auto end = static_cast<std::uint32_t>(e << 1);
+            ends[fill[I[e]]++] = end;
+            ends[fill[J[e]]++] = end | 1u;
+        }
     }
 };
 
