@@ -87,6 +87,7 @@ add_library(shockdem_dem STATIC
   dem/geometry/power_cells.cpp
   dem/geometry/polycrystal.cpp
   dem/diagnostics.cpp
+  dem/strain.cpp
   dem/lattice_response.cpp
   dem/contact_search.cpp
   dem/force_evaluation.cpp

@@ -169,7 +169,6 @@ void ContactSearch::rebuild(const Particles& p, const Box& box, const BondList& 
         c.slack = std::min(c.slack, least);
     }
     c.travel = 0.0;
-    c.growth = 0.0;
     ++c.builds;
 }
 
@@ -187,7 +186,6 @@ bool ContactSearch::stale(const Particles& p, const Box& box, const ContactSearc
 #pragma omp parallel for schedule(static) reduction(max : growth) if (par)
         for (long i = 0; i < nl; ++i) growth = std::max(growth, rad[i] - rr[i]);
     }
-    c.growth = growth;
     // Gate: since the last check no element moved more than `travel`, so nothing can have reached its margin
     // while travel + growth stays below the smallest slack left at that check.
     if (c.travel + growth < c.slack) return false;
@@ -235,17 +233,6 @@ bool ContactSearch::stale(const Particles& p, const Box& box, const ContactSearc
     c.slack = slack;
     c.travel = 0.0;
     return false;
-}
-
-bool ContactSearch::stale_after_growth(const Particles& p, const Box& box, const ContactSearchParams& s,
-                                       const std::vector<std::uint32_t>& changed, ContactList& c) {
-    double growth = c.growth;
-    for (const std::uint32_t i : changed) growth = std::max(growth, p.radius[i] - c.radius_ref[i]);
-    if (c.travel + growth < c.slack) {
-        c.growth = growth;
-        return false;
-    }
-    return stale(p, box, s, true, c);
 }
 
 void ContactSearch::add_pairs(const std::vector<std::uint32_t>& I, const std::vector<std::uint32_t>& J, ContactList& c) {

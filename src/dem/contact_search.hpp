@@ -50,10 +50,7 @@ public:
     // True when `c` may miss a pair (or wall contact) that touches now; otherwise moves the shift and records the
     // slack. radii_may_change: radius growth since the build counts against the reaches.
     bool stale(const Particles& p, const Box& box, const ContactSearchParams& s, bool radii_may_change, ContactList& c);
-    // The same question after the radii of the elements `changed` changed since the last stale() (the element model's
-    // update within a step): the gate with their growth, and the exact check only where the gate fails.
-    bool stale_after_growth(const Particles& p, const Box& box, const ContactSearchParams& s,
-                            const std::vector<std::uint32_t>& changed, ContactList& c);
+
 
     // Adds pairs (i < j, each not yet a candidate) to the candidates, keeping the list sorted by i (a new pair goes
     // after the existing pairs of its i); the caller rebuilds the list's index.

@@ -51,20 +51,8 @@ struct Totals {
     double energy() const { return kinetic + potential + dissipated - piston_work - model_work; }
 };
 
-// J per element (see above). Allocates its sums on every call; per-step callers use VolumeRatioCalculator.
+// J per element (see above). Allocates its sums on every call; per-step callers use VolumeRatioCalculator (strain.hpp).
 void compute_volume_ratio(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
-
-// The same J, allocation-free after the first call, in one pass over the elements (in parallel from
-// min_parallel_elements() on): each element sums its bonds' strain products in increasing bond index (strain.hpp),
-// the same bits as the force pass's gather forms for the coupling and the same for any thread count.
-class VolumeRatioCalculator {
-public:
-    void compute(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
-
-private:
-    StrainShape shape_;
-    PairIndex index_;  // the bonds by element (a copy: a caller's list need not carry its index)
-};
 
 // Pressure from the EOS at J and lambda (parent EOS only when `m.product` is absent).
 double element_pressure(const BondLawMaterial& m, double J, double lambda);

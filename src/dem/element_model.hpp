@@ -1,11 +1,10 @@
 #pragma once
 // The hook for per-element physics that the stepper does not know about (the thermodynamics + kinetics coupling:
 // temperature, lambda, radius change with lambda, pressure). The Simulation calls advance() once per step, after the
-// drift and the force evaluation at t + dt (positions at t + dt, velocities at t + dt/2), and then evaluates the
-// pairs of the elements it changed again, so a radius change made here acts on this step's forces
-// (simulation.hpp). Implementations may change lambda, temperature, pressure and radius; they must not change
-// positions, velocities, masses or the arrays' sizes. The viscous heating over [t, t + dt] is
-// StepContext::damping_power * dt (Eq. 7: the damping power of the evaluation at t), the conducted heat
+// drift (positions at t + dt, velocities at t + dt/2) and before the force evaluation, so a radius change made here
+// acts on this step's forces (simulation.hpp). Implementations may change lambda, temperature, pressure and radius;
+// they must not change positions, velocities, masses or the arrays' sizes. The viscous heating over [t, t + dt] is
+// StepContext::damping_power * dt (Eq. 7: the damping power of the force evaluation at t), the conducted heat
 // Particles::heat_power * dt (from the temperatures at t).
 #include "dem/box.hpp"
 #include "dem/pairs.hpp"
@@ -32,7 +31,7 @@ struct StepContext {
 class ElementModel {
 public:
     virtual ~ElementModel() = default;
-    // True: the force evaluation forms J of every element for advance() (from its own bond vectors).
+    // True: the stepper forms J of every element for advance() (StepContext::volume_ratio).
     virtual bool wants_volume_ratio() const { return false; }
     virtual void advance(const StepContext& ctx, Particles& p) = 0;
 };

@@ -13,15 +13,6 @@
 namespace shockdem::dem {
 namespace {
 
-// The pairs or elements in a list of indices (recompute()).
-struct Listed {
-    const std::uint32_t* list;
-    std::size_t operator()(long k) const { return list[k]; }
-};
-// The mirror wall's candidates to add the wall's force to.
-struct EveryElement {
-    bool operator()(std::size_t) const { return true; }
-};
 
 detail::PairPassState pass_state(const ForceScene& s, const Particles& p, double h) {
     const bool per = s.box.periodic_y;
@@ -67,19 +58,7 @@ void ForceEvaluation::with_terms(F&& f) const {
     }
 }
 
-template <class Select>
-void ForceEvaluation::gather_wall(const BondLaw& law_v, const ForceScene& s, Particles& p, Select&& select) {
-    if (s.wall.kind != WallKind::Mirror) return;
-    std::visit(
-        [&](const auto& law) {
-            with_terms([&](const auto& damping, const auto&) {
-                mirror_wall_forces(law, damping, terms_.thickness, s.contacts.wall, s.wall.x, p, select);
-            });
-        },
-        law_v);
-}
-
-void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particles& p, std::vector<double>* J) {
+void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particles& p) {
     const std::size_t n = p.size(), nb = s.bonds.size(), nc = s.contacts.size();
     const bool damped = terms_.damping_fraction > 0.0, heat = terms_.conduction.active();
     bond_g_.resize(2 * nb);
@@ -88,18 +67,10 @@ void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particl
     contact_pw_.resize(damped ? nc : 0);
     bond_hq_.resize(heat ? nb : 0);
     contact_hq_.resize(heat ? nc : 0);
-    if (J) {
-        shape_.update(n, s.bonds);
-        bond_strain_.resize(5 * nb);  // 4 products a bond, then |dx|^2 / |dX|^2 (strain.hpp)
-        J->resize(n);
-    }
     const detail::PairPassState st = pass_state(s, p, terms_.thickness);
-    const detail::BondReference ref{s.bonds.ref_dx.data(), s.bonds.ref_dy.data(), J ? shape_.inv_ref_length2() : nullptr, nb};
-    const detail::PairSet bset{&s.bonds.index,
-                               {bond_g_.data(), bond_pw_.data(), bond_hq_.data(), J ? bond_strain_.data() : nullptr}, nb};
-    const detail::PairSet cset{&s.contacts.index, {contact_g_.data(), contact_pw_.data(), contact_hq_.data(), nullptr}, nc};
-    const detail::GatherOut gout{p.fx.data(), p.fy.data(), p.dissipated_power.data(), p.heat_power.data(),
-                                 J ? J->data() : nullptr, &shape_, nb};
+    const detail::PairSet bset{&s.bonds.index, {bond_g_.data(), bond_pw_.data(), bond_hq_.data()}, nb};
+    const detail::PairSet cset{&s.contacts.index, {contact_g_.data(), contact_pw_.data(), contact_hq_.data()}, nc};
+    const detail::GatherOut gout{p.fx.data(), p.fy.data(), p.dissipated_power.data(), p.heat_power.data()};
     const double l0_u = 2.0 * s.uniform_radius, inv_l0sq_u = s.uniform_radius > 0.0 ? 1.0 / (l0_u * l0_u) : 0.0;
     const bool par = n >= min_parallel_elements();  // below, one thread runs the same passes (same result)
     std::visit(
@@ -110,7 +81,7 @@ void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particl
                 with_psi(law, p.lambda.data(), s.mixed, [&](const auto& psi, const ForceTable* table, const UniaxialTabulatedBond* mixed_law) {
                     detail::BondPassArgs simd{nb, s.bonds.i.data(), s.bonds.j.data(), s.bonds.damping.data(), l0_u,
                                               inv_l0sq_u, terms_.conduction.conductance_W_K,
-                                              table ? table->view() : ForceTable::View{}, st, bset.r, ref};
+                                              table ? table->view() : ForceTable::View{}, st, bset.r};
                     if (mixed_law) {
                         simd.product = mixed_law->product_force().view();
                         simd.mixed_psi = [](const void* l, double q, double lam) {
@@ -122,7 +93,7 @@ void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particl
                     {
                         if (table) detail::bond_pass_avx512<D, C>(simd);
                         else detail::pair_pass<false>(nb, s.bonds.i.data(), s.bonds.j.data(), s.bonds.damping.data(),
-                                                      damping, conduction, l0_u, inv_l0sq_u, psi, st, bset.r, ref);
+                                                      damping, conduction, l0_u, inv_l0sq_u, psi, st, bset.r);
                         detail::pair_pass<true>(nc, s.contacts.i.data(), s.contacts.j.data(), nullptr, damping, conduction,
                                                 0.0, 0.0, psi, st, cset.r);
 #pragma omp barrier
@@ -133,72 +104,14 @@ void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particl
         },
         law_v);
     // After the gather: one entry per element, so its force adds to the gathered sum in a fixed order.
-    gather_wall(law_v, s, p, EveryElement{});
-}
-
-void ForceEvaluation::recompute(const BondLaw& law_v, const ForceScene& s, Particles& p,
-                                const std::vector<std::uint32_t>& changed) {
-    const std::size_t n = p.size();
-    // The pairs with a changed element, each once: a changed element's own pairs, and the pairs it is the second
-    // element of whose first element did not change (else they are that one's own); then the elements they touch
-    // (and the changed ones, which may meet the wall alone), each once. mark_ is all 0 between calls.
-    mark_.resize(n, 0);
-    for (const std::uint32_t k : changed) mark_[k] = 1;
-    const auto collect = [&](const auto& list, std::vector<std::uint32_t>& redo) {
-        redo.clear();
-        for (const std::uint32_t k : changed)
-            for (std::uint32_t q = list.index.end_start[k]; q < list.index.end_start[k + 1]; ++q) {
-                const std::uint32_t x = list.index.ends[q], e = PairIndex::pair_of(x);
-                if (!PairIndex::is_second(x) || !mark_[list.i[e]]) redo.push_back(e);
-            }
-    };
-    collect(s.bonds, redo_bonds_);
-    collect(s.contacts, redo_contacts_);
-    redo_elements_.assign(changed.begin(), changed.end());  // marked already
-    const auto touch = [&](std::uint32_t k) {
-        if (!mark_[k]) {
-            mark_[k] = 1;
-            redo_elements_.push_back(k);
-        }
-    };
-    for (const std::uint32_t e : redo_bonds_) touch(s.bonds.i[e]), touch(s.bonds.j[e]);
-    for (const std::uint32_t e : redo_contacts_) touch(s.contacts.i[e]), touch(s.contacts.j[e]);
-    const std::size_t nb = s.bonds.size(), nc = s.contacts.size();
-    const detail::PairPassState st = pass_state(s, p, terms_.thickness);
-    // The strain products are not redone: J was the model's input, the bonds' positions are unchanged.
-    const detail::PairSet bset{&s.bonds.index, {bond_g_.data(), bond_pw_.data(), bond_hq_.data(), nullptr}, nb};
-    const detail::PairSet cset{&s.contacts.index, {contact_g_.data(), contact_pw_.data(), contact_hq_.data(), nullptr}, nc};
-    const detail::GatherOut gout{p.fx.data(), p.fy.data(), p.dissipated_power.data(), p.heat_power.data(), nullptr,
-                                 &shape_, nb};
-    const double l0_u = 2.0 * s.uniform_radius, inv_l0sq_u = s.uniform_radius > 0.0 ? 1.0 / (l0_u * l0_u) : 0.0;
-    const std::size_t ne = redo_elements_.size();
-    const bool par = ne >= min_parallel_elements();
-    const std::uint8_t* again = mark_.data();
-    const auto selected = [again](std::size_t k) { return again[k] != 0; };
-    std::visit(
-        [&](const auto& law) {
-            with_terms([&](const auto& damping, const auto& conduction) {
-                using D = std::decay_t<decltype(damping)>;
-                using C = std::decay_t<decltype(conduction)>;
-                with_psi(law, p.lambda.data(), s.mixed, [&](const auto& psi, const ForceTable*, const UniaxialTabulatedBond*) {
-                    // The scalar pass: the AVX-512 one gives the same bits (tests/dem/test_simd_kernels.cpp).
-#pragma omp parallel if (par)
-                    {
-                        detail::pair_pass<false>(redo_bonds_.size(), s.bonds.i.data(), s.bonds.j.data(),
-                                                 s.bonds.damping.data(), damping, conduction, l0_u, inv_l0sq_u, psi, st,
-                                                 bset.r, {}, Listed{redo_bonds_.data()});
-                        detail::pair_pass<true>(redo_contacts_.size(), s.contacts.i.data(), s.contacts.j.data(), nullptr,
-                                                damping, conduction, 0.0, 0.0, psi, st, cset.r, {},
-                                                Listed{redo_contacts_.data()});
-#pragma omp barrier
-                        detail::gather<D, C>(ne, bset, cset, gout, Listed{redo_elements_.data()});
-                    }
+    if (s.wall.kind == WallKind::Mirror)
+        std::visit(
+            [&](const auto& law) {
+                with_terms([&](const auto& damping, const auto&) {
+                    mirror_wall_forces(law, damping, terms_.thickness, s.contacts.wall, s.wall.x, p);
                 });
-            });
-        },
-        law_v);
-    gather_wall(law_v, s, p, selected);
-    for (const std::uint32_t k : redo_elements_) mark_[k] = 0;
+            },
+            law_v);
 }
 
 } // namespace shockdem::dem

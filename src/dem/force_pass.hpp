@@ -1,11 +1,10 @@
 #pragma once
 // The force evaluation in two passes, so that its result is bit-identical for any number of threads:
 //   1. pair pass (parallel over pairs): each pair's force g = (F/l) (dx, dy) on its second element (the first
-//      gets -g), its damping power and its heat flow go into per-pair arrays; no pair writes to an element. The bond
-//      pass can also write each bond's deformation products (strain.hpp), from which the gather forms J.
+//      gets -g), its damping power and its heat flow go into per-pair arrays; no pair writes to an element.
 //   2. gather (parallel over elements): each element sums its own pairs in a fixed order: its bonds in increasing bond
-//      index (PairIndex::ends: those it is second of, then its own), then its contacts likewise, and J from the same
-//      bonds in the same order. Every sum has one order whatever the thread count; 1 thread runs the same two passes.
+//      index (PairIndex::ends: those it is second of, then its own), then its contacts likewise. Every sum has one
+//      order whatever the thread count; 1 thread runs the same two passes.
 // The pair pass is straight-line code per pair (pair_terms.hpp): the y minimum image is two selects, compression-only
 // contacts compute their force and select zero out of touch, and the default law's table lookup is branch-free
 // (ForceTable::psi).
@@ -14,12 +13,10 @@
 // one `omp barrier` between them and the gather.
 #include "dem/pair_terms.hpp"
 #include "dem/pairs.hpp"
-#include "dem/strain.hpp"
 
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <type_traits>
 
 namespace shockdem::dem::detail {
 
@@ -29,39 +26,26 @@ struct PairPassState {  // what the pair passes read, per element
     double h;         // element thickness [m]
 };
 
-struct PairPassOut {  // per-pair results; power / heat only with their terms, strain only when asked for
-    double* g;       // interleaved (gx, gy): the force on the pair's second element [N]
-    double* power;   // damping power c v_n^2 [W]
-    double* heat;    // heat flow into the FIRST element from the second [W]
-    double* strain;  // the bonds' strain products (strain.hpp): 4 per bond, then 1 per bond; nullptr: not computed
-};
-
-// The bonds' reference vectors for the strain products.
-struct BondReference {
-    const double *dx, *dy, *inv_length2;
-    std::size_t count;  // bonds: the strain arrays hold 4 count products, then count
+struct PairPassOut {  // per-pair results; power / heat only with their terms
+    double* g;      // interleaved (gx, gy): the force on the pair's second element [N]
+    double* power;  // damping power c v_n^2 [W]
+    double* heat;   // heat flow into the FIRST element from the second [W]
 };
 
 // Psi: psi(q, i, j) -> the law's psi for the pair (the caller picks the law and the lambda rule).
 // l0_u > 0: every element has radius l0_u / 2 (and 1 / l0^2 = inv_l0sq_u, no division).
 // damping: per-pair coefficients (bonds); nullptr: c from the masses (contacts).
-// The pairs e = pair(k), k in [0, count): all of a list (AllPairs) or some (a list of indices, ForceEvaluation::
-// recompute).
-struct AllPairs {
-    std::size_t operator()(long k) const { return static_cast<std::size_t>(k); }
-};
-template <bool CompressionOnly, class Damping, class Conduction, class Psi, class Pair = AllPairs>
-void pair_pass(std::size_t count, const std::uint32_t* I, const std::uint32_t* J, const double* damping,
+template <bool CompressionOnly, class Damping, class Conduction, class Psi>
+void pair_pass(std::size_t npairs, const std::uint32_t* I, const std::uint32_t* J, const double* damping,
                const Damping& dmp, const Conduction& cond, double l0_u, double inv_l0sq_u, const Psi& psi,
-               const PairPassState& state, PairPassOut out, BondReference ref = {}, Pair pair = {}) {
+               const PairPassState& state, PairPassOut out) {
     // Local copies: the stores into out.g cannot alias them, so they stay in registers across the loop.
     const PairPassState s = state;
     const bool uniform = l0_u > 0.0;
-    const long np = static_cast<long>(count);
+    const long np = static_cast<long>(npairs);
     // nowait: the bond and contact passes are independent; the caller's barrier precedes the gather.
 #pragma omp for schedule(static) nowait
-    for (long k = 0; k < np; ++k) {
-        const std::size_t e = pair(k);
+    for (long e = 0; e < np; ++e) {
         const std::uint32_t i = I[e], j = J[e];
         const double dx = s.x[j] - s.x[i];
         const double dy = min_image_y(s.y[j] - s.y[i], s.L, s.halfL);
@@ -86,11 +70,6 @@ void pair_pass(std::size_t count, const std::uint32_t* I, const std::uint32_t* J
         out.g[2 * e + 1] = r.f_over_r * dy;
         if constexpr (Damping::enabled) out.power[e] = r.power;
         if constexpr (Conduction::enabled) out.heat[e] = r.heat;
-        if constexpr (!CompressionOnly) {
-            if (out.strain)
-                strain_products(dx, dy, ref.dx[e], ref.dy[e], ref.inv_length2[e], out.strain + 4 * e,
-                                out.strain + 4 * ref.count + e);
-        }
     }
 }
 
@@ -102,18 +81,15 @@ struct PairSet {  // one pair list as the gather sees it
 
 struct GatherOut {
     double *fx, *fy, *power, *heat;  // per element: force, damping power (half of each pair's), heat inflow
-    double* J;                       // volume ratio from the bonds' strain products (nullptr: not formed)
-    const StrainShape* shape;        // the reference shapes J needs
-    std::size_t bonds;               // the bond count (where the strain arrays' last product starts)
 };
 
 // One pair list's arrays as plain pointers, so the gather's inner loop loads nothing but the data.
 struct GatherSet {
     const std::uint32_t *end_start, *ends;
-    const double *g, *power, *heat, *strain;
+    const double *g, *power, *heat;
     explicit GatherSet(const PairSet& ps)
         : end_start(ps.index->end_start.data()), ends(ps.index->ends.data()), g(ps.r.g), power(ps.r.power),
-          heat(ps.r.heat), strain(ps.r.strain) {}
+          heat(ps.r.heat) {}
 };
 
 // (fx, fy) as one SSE2 register: a pair's force is one 16-byte load and one packed multiply-add by +-1 (exact), lane
@@ -126,63 +102,44 @@ inline Vec2 load2(const double* p) {
 }
 
 // Sums one element's pairs of one set in increasing pair index: the force g on the pair's second element, -g on its
-// first; half of each pair's damping power; heat into the first element from the second. Strain: also J's sums
-// (strain.hpp), from the same bonds in the same order.
-template <class Damping, class Conduction, bool Strain>
-[[gnu::always_inline]] inline void gather_set(std::size_t p, const GatherSet& s, std::size_t nb, Vec2& f, double& pw,
-                                              double& hq, StrainSums& a) {
+// first; half of each pair's damping power; heat into the first element from the second.
+template <class Damping, class Conduction>
+[[gnu::always_inline]] inline void gather_set(std::size_t p, const GatherSet& s, Vec2& f, double& pw, double& hq) {
     static constexpr double kSide[2] = {-1.0, 1.0};  // the element is the pair's first / second
-    const double* s2 = Strain ? s.strain + 4 * nb : nullptr;
     for (std::uint32_t k = s.end_start[p], end = s.end_start[p + 1]; k < end; ++k) {
         const std::uint32_t x = s.ends[k], e = PairIndex::pair_of(x);
         const double side = kSide[x & 1u];
         f += load2(s.g + 2 * e) * side;
         if constexpr (Damping::enabled) pw += 0.5 * s.power[e];
         if constexpr (Conduction::enabled) hq -= side * s.heat[e];
-        if constexpr (Strain) a.add(s.strain + 4 * e, s2[e]);
     }
 }
 
-// Writes the force (and power / heat when enabled, J with Strain) of the elements p = element(k), k in [0, count):
-// bonds, then contacts (Contacts: the contact list is not empty).
-struct AllElements {
-    std::size_t operator()(long k) const { return static_cast<std::size_t>(k); }
-};
-template <class Damping, class Conduction, bool Contacts, bool Strain, class Element>
-void gather_loop(std::size_t count, const GatherSet& b, const GatherSet& c, GatherOut out, Element element) {
-    const long nn = static_cast<long>(count);
+// Writes every element's force (and power / heat when enabled): bonds, then contacts (Contacts: the contact list is
+// not empty).
+template <class Damping, class Conduction, bool Contacts>
+void gather_loop(std::size_t n, const GatherSet& b, const GatherSet& c, GatherOut out) {
+    const long nn = static_cast<long>(n);
 #pragma omp for schedule(static)
-    for (long k = 0; k < nn; ++k) {
-        const std::size_t p = element(k);
+    for (long pl = 0; pl < nn; ++pl) {
+        const std::size_t p = static_cast<std::size_t>(pl);
         Vec2 f = {0.0, 0.0};
         double pw = 0.0, hq = 0.0;
-        StrainSums a, unused;
-        gather_set<Damping, Conduction, Strain>(p, b, out.bonds, f, pw, hq, a);
-        if constexpr (Contacts) gather_set<Damping, Conduction, false>(p, c, 0, f, pw, hq, unused);
+        gather_set<Damping, Conduction>(p, b, f, pw, hq);
+        if constexpr (Contacts) gather_set<Damping, Conduction>(p, c, f, pw, hq);
         out.fx[p] = f[0];
         out.fy[p] = f[1];
         if constexpr (Damping::enabled) out.power[p] = pw;
         if constexpr (Conduction::enabled) out.heat[p] = hq;
-        if constexpr (Strain) out.J[p] = out.shape->volume_ratio(p, a);
     }
 }
 
-template <class Damping, class Conduction, class Element = AllElements>
-void gather(std::size_t count, const PairSet& bonds, const PairSet& contacts, GatherOut out, Element element = {}) {
+template <class Damping, class Conduction>
+void gather(std::size_t n, const PairSet& bonds, const PairSet& contacts, GatherOut out) {
     // Without contacts (a lattice before impact) the second set is skipped: the sums are the same.
     const GatherSet b(bonds), c(contacts);
-    const auto run = [&](auto contacts_tag, auto strain_tag) {
-        gather_loop<Damping, Conduction, decltype(contacts_tag)::value, decltype(strain_tag)::value>(count, b, c, out,
-                                                                                                     element);
-    };
-    const bool strain = out.J != nullptr;
-    if (contacts.size > 0) {
-        if (strain) run(std::true_type{}, std::true_type{});
-        else run(std::true_type{}, std::false_type{});
-    } else {
-        if (strain) run(std::false_type{}, std::true_type{});
-        else run(std::false_type{}, std::false_type{});
-    }
+    if (contacts.size > 0) gather_loop<Damping, Conduction, true>(n, b, c, out);
+    else gather_loop<Damping, Conduction, false>(n, b, c, out);
 }
 
 } // namespace shockdem::dem::detail

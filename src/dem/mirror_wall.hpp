@@ -12,12 +12,11 @@
 
 namespace shockdem::dem {
 
-// Adds the wall's force (and half its damping power) to the elements of `list` with select(i), after the gather.
-template <class Law, class Damping, class Select>
+// Adds the wall's force (and half its damping power) to the elements of `list`, after the gather.
+template <class Law, class Damping>
 void mirror_wall_forces(const Law& law, const Damping& damping, double h, const std::vector<std::uint32_t>& list, double xw,
-                        Particles& p, Select&& select) {
+                        Particles& p) {
     for (const std::uint32_t i : list) {
-        if (!select(i)) continue;
         const double dx = -2.0 * (p.x[i] - xw);
         const double l0 = 2.0 * p.radius[i], l0sq = l0 * l0, r2 = dx * dx;
         if (!(r2 < l0sq) || dx >= 0.0) continue;  // out of touch, or beyond the wall

@@ -82,7 +82,6 @@ struct ContactList {
     double shift_x = 0.0, shift_y = 0.0;  // Galilean shift c of the criterion [m]
     double slack = 0.0;                // smallest reach_i - |D_i - c| (and wall gap) at the last check [m]
     double travel = 0.0;               // bound of any element's displacement since the last check [m]
-    double growth = 0.0;               // largest radius growth since the build at the last check [m] (derived)
     std::int64_t builds = 0;           // number of rebuilds so far (diagnostic)
     PairIndex index;                   // derived (rebuilt with the list)
     std::size_t size() const { return i.size(); }

@@ -95,7 +95,6 @@ SHOCKDEM_TARGET_AVX512 inline void store_quads(double* out, std::size_t lanes, _
 
 template <bool Damped, bool Heat, bool Uniform, bool Mixed>
 SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
-    const bool strain = a.out.strain != nullptr;
     const PairPassState s = a.state;
     const ForceTable::View tv = a.table;
     const std::size_t np = a.npairs;
@@ -192,15 +191,6 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
                 const __m512d dT = _mm512_sub_pd(gather8(s.temperature, pj), gather8(s.temperature, pi));
                 _mm512_mask_storeu_pd(a.out.heat + e0, m, _mm512_mul_pd(G, dT));
             }
-            if (strain) {
-                // strain_products: (dx dX, dx dY, dy dX, dy dY) per bond side by side, (dx dx + dy dy) / |dX|^2 (= r2 /
-                // |dX|^2) in its own array
-                const __m512d rx = _mm512_maskz_loadu_pd(m, a.ref.dx + e0), ry = _mm512_maskz_loadu_pd(m, a.ref.dy + e0);
-                const __m512d inv = _mm512_maskz_loadu_pd(m, a.ref.inv_length2 + e0);
-                _mm512_mask_storeu_pd(a.out.strain + 4 * a.ref.count + e0, m, _mm512_mul_pd(r2, inv));
-                store_quads(a.out.strain + 4 * e0, left, _mm512_mul_pd(dx, rx), _mm512_mul_pd(dx, ry),
-                            _mm512_mul_pd(dy, rx), _mm512_mul_pd(dy, ry));
-            }
         }
         for (std::size_t q8 = 0; q8 < nblk; ++q8) {  // stage 2: table and forces
             const std::size_t e0 = c_begin + 8 * q8, left = c_end - e0;
@@ -240,6 +230,36 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
 }
 
 } // namespace
+
+namespace {
+// strain_products (strain.hpp) of bonds [lo, hi), eight at a time: the geometry of the bond pass's stage 1.
+SHOCKDEM_TARGET_AVX512 void strain_pass_avx512_impl(const StrainPassArgs& a, std::size_t lo, std::size_t hi) {
+    const __m512d L = _mm512_set1_pd(a.L), halfL = _mm512_set1_pd(a.halfL), neg_halfL = _mm512_set1_pd(-a.halfL);
+    for (std::size_t e0 = lo; e0 < hi; e0 += 8) {
+        const std::size_t left = hi - e0;
+        const std::uint32_t *pi = a.I + e0, *pj = a.J + e0;
+        std::uint32_t tail_i[8] = {}, tail_j[8] = {};
+        if (left < 8) {
+            for (std::size_t k = 0; k < left; ++k) tail_i[k] = pi[k], tail_j[k] = pj[k];
+            pi = tail_i;
+            pj = tail_j;
+        }
+        const __mmask8 m = left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1u);
+        // dx = x[j] - x[i]; dy = min_image_y(y[j] - y[i]); r2 = dx dx + dy dy
+        const __m512d dx = _mm512_sub_pd(gather8(a.x, pj), gather8(a.x, pi));
+        __m512d dy = _mm512_sub_pd(gather8(a.y, pj), gather8(a.y, pi));
+        dy = _mm512_sub_pd(dy, _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(dy, halfL, _CMP_GT_OQ), L));
+        dy = _mm512_add_pd(dy, _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(dy, neg_halfL, _CMP_LT_OQ), L));
+        const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+        const __m512d rx = _mm512_maskz_loadu_pd(m, a.ref_dx + e0), ry = _mm512_maskz_loadu_pd(m, a.ref_dy + e0);
+        _mm512_mask_storeu_pd(a.s2 + e0, m, _mm512_mul_pd(r2, _mm512_maskz_loadu_pd(m, a.inv_ref_length2 + e0)));
+        store_quads(a.quad + 4 * e0, std::min<std::size_t>(left, 8), _mm512_mul_pd(dx, rx), _mm512_mul_pd(dx, ry),
+                    _mm512_mul_pd(dy, rx), _mm512_mul_pd(dy, ry));
+    }
+}
+} // namespace
+
+void strain_pass_avx512(const StrainPassArgs& a, std::size_t lo, std::size_t hi) { strain_pass_avx512_impl(a, lo, hi); }
 
 namespace {
 template <bool Fused>
@@ -299,6 +319,7 @@ void bond_pass_avx512(const BondPassArgs& a) {
 // never called: simd_bond_pass_available() is false
 template <class Damping, class Conduction>
 void bond_pass_avx512(const BondPassArgs&) {}
+void strain_pass_avx512(const StrainPassArgs&, std::size_t, std::size_t) {}
 template <bool Fused>
 double kick_drift_avx512(const KickDriftArgs&, std::size_t, std::size_t) { return 0.0; }
 

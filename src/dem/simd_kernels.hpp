@@ -20,8 +20,7 @@
 namespace shockdem::dem::detail {
 
 // One bond list's pass, as pair_pass<false, Damping, Conduction> with psi = the table: forces (and damping power /
-// heat flow with their terms, the strain products when out.strain is set) of pairs [0, npairs). l0_u > 0: one radius
-// (q = r2 * inv_l0sq_u), else l0 = r_i + r_j.
+// heat flow with their terms) of pairs [0, npairs). l0_u > 0: one radius (q = r2 * inv_l0sq_u), else l0 = r_i + r_j.
 // mixed_psi != nullptr: the law mixes phases by lambda (UniaxialTabulatedBond::psi(q, lam), lam = the pair's mean):
 // lam == 0 reads `table` (the parent's), lam >= 1 `product` (the same grid), and a lane in between calls
 // mixed_psi(law, q, lam), the law's own code compiled with the scalar pass.
@@ -33,11 +32,20 @@ struct BondPassArgs {
     ForceTable::View table;
     PairPassState state;
     PairPassOut out;
-    BondReference ref{};  // the bonds' reference vectors (for out.strain)
     ForceTable::View product{};
     double (*mixed_psi)(const void* law, double q, double lam) = nullptr;
     const void* law = nullptr;
 };
+
+// The strain products (strain.hpp) of bonds [lo, hi): quad[4 e ..], s2[e]; the same operations as strain_products().
+struct StrainPassArgs {
+    const std::uint32_t *I, *J;
+    const double *x, *y;
+    double L, halfL;  // y period and half of it; (0, inf) when y is not periodic
+    const double *ref_dx, *ref_dy, *inv_ref_length2;
+    double *quad, *s2;
+};
+void strain_pass_avx512(const StrainPassArgs& a, std::size_t lo, std::size_t hi);
 
 // True when this CPU runs the AVX-512 kernel and it is enabled.
 bool simd_bond_pass_available();

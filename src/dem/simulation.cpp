@@ -182,7 +182,7 @@ ForceScene Simulation::force_scene() const {
     return {box_, bonds_, contacts_, params_.wall, mixed_, uniform_radius_};
 }
 
-void Simulation::compute_forces(std::vector<double>* J) { forces_.compute(law_, force_scene(), p_, J); }
+void Simulation::compute_forces() { forces_.compute(law_, force_scene(), p_); }
 
 double Simulation::piston_power() const {
     // The power the piston delivers against the current forces: -sum f . v_p.
@@ -195,27 +195,37 @@ double Simulation::piston_power() const {
 }
 
 void Simulation::break_bonds() {
-    const double lim = 1.0 + params_.bond_break_strain;
-    std::size_t keep = 0;
+    const double lim2 = (1.0 + params_.bond_break_strain) * (1.0 + params_.bond_break_strain);
     const std::size_t nb = bonds_.size();
-    std::vector<std::uint32_t> bi, bj;  // the broken pairs
-    for (std::size_t b = 0; b < nb; ++b) {
+    const auto broken = [&](std::size_t b) {
         const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
         const double dx = p_.x[j] - p_.x[i], dy = box_.min_image_dy(p_.y[j] - p_.y[i]);
         const double l0 = p_.radius[i] + p_.radius[j];
-        if (dx * dx + dy * dy > lim * lim * l0 * l0) {  // broken: dropped, becomes a contact candidate
-            bi.push_back(i);
-            bj.push_back(j);
+        return dx * dx + dy * dy > lim2 * l0 * l0;
+    };
+    // Most steps break nothing: a read-only scan for the first broken bond (a min reduction: exact, the same for any
+    // thread count) before the list is compacted from there.
+    const long nbl = static_cast<long>(nb);
+    long first = nbl;
+#pragma omp parallel for schedule(static) reduction(min : first) if (nb >= min_parallel_elements())
+    for (long b = 0; b < nbl; ++b)
+        if (broken(static_cast<std::size_t>(b))) first = std::min(first, b);
+    if (first == nbl) return;
+    std::size_t keep = static_cast<std::size_t>(first);
+    std::vector<std::uint32_t> bi, bj;  // the broken pairs
+    for (std::size_t b = keep; b < nb; ++b) {
+        if (broken(b)) {  // dropped: the pair becomes a contact candidate
+            bi.push_back(bonds_.i[b]);
+            bj.push_back(bonds_.j[b]);
             continue;
         }
-        bonds_.i[keep] = i;
-        bonds_.j[keep] = j;
+        bonds_.i[keep] = bonds_.i[b];
+        bonds_.j[keep] = bonds_.j[b];
         bonds_.damping[keep] = bonds_.damping[b];
         bonds_.ref_dx[keep] = bonds_.ref_dx[b];
         bonds_.ref_dy[keep] = bonds_.ref_dy[b];
         ++keep;
     }
-    if (keep == nb) return;
     broken_bonds_ += static_cast<std::int64_t>(nb - keep);
     for (auto* v : {&bonds_.damping, &bonds_.ref_dx, &bonds_.ref_dy}) v->resize(keep);
     bonds_.i.resize(keep);
@@ -225,21 +235,6 @@ void Simulation::break_bonds() {
     // A candidate needs no reach, so the list stays valid with the broken pairs in it (contact_search.hpp).
     ContactSearch::add_pairs(bi, bj, contacts_);
     contacts_.index.build(contacts_.i, contacts_.j, n);
-}
-
-void Simulation::update_model(const StepContext& ctx) {
-    model_->advance(ctx, p_);
-    model_work_ += ledger_.account(law_, thickness_, dt_, p_, box_, bonds_, contacts_, params_.wall);
-    const auto& changed = ledger_.changed();
-    if (changed.empty()) return;
-    // The forces were evaluated with the state before the update: redo the changed elements' pairs, unless a radius
-    // grew past what the contact list allows, which needs a new list and every force again.
-    if (search_.stale_after_growth(p_, box_, search_params(false), changed, contacts_)) {
-        rebuild_contacts();
-        compute_forces();
-    } else {
-        forces_.recompute(law_, force_scene(), p_, changed);
-    }
 }
 
 void Simulation::step() { advance(1); }
@@ -293,16 +288,19 @@ void Simulation::advance(std::int64_t n_steps) {
         }
         // A reflection moves an element by up to 2 |v| dt on top of its drift.
         contacts_.travel += (params_.wall.kind == WallKind::Reflecting ? 3.0 : 1.0) * std::sqrt(vmax2) * dt;
-        // 3: contacts at t + dt
+        // 3: per-element physics: J from the bonds at t + dt when the model asks for it, the heating of the force
+        // evaluation at t; the pair-energy change of what it changed is the model's work.
+        if (model_) {
+            if (wants_J) volume_ratio_calc_.compute(p_, box_, bonds_, volume_ratio_);
+            model_->advance({time_, dt_, step_, box_, bonds_, contacts_,
+                             wants_J ? std::span<const double>(volume_ratio_) : std::span<const double>(),
+                             p_.dissipated_power},
+                            p_);
+            model_work_ += ledger_.account(law_, thickness_, dt_, p_, box_, bonds_, contacts_, params_.wall);
+        }
+        // 4 + 5: contacts and forces at t + dt (the gather overwrites every force)
         if (search_.stale(p_, box_, search_params(false), model_ != nullptr, contacts_)) rebuild_contacts();
-        // 4: forces at t + dt from the element state of t (the gather overwrites every force), and J on request.
-        // The element model heats over the step with the damping power of the previous evaluation (at t).
-        if (model_) heating_power_ = p_.dissipated_power;
-        compute_forces(wants_J ? &volume_ratio_ : nullptr);
-        // 5: per-element physics, and the forces of the elements it changed
-        if (model_)
-            update_model({time_, dt_, step_, box_, bonds_, contacts_,
-                          wants_J ? std::span<const double>(volume_ratio_) : std::span<const double>(), heating_power_});
+        compute_forces();
         if (damped) {
             double* pw = p_.dissipated_power.data();
             double* de = p_.dissipated_energy.data();

@@ -6,23 +6,18 @@
 // One step (t -> t + dt):
 //   1. half kick   v += (dt/2) f / m                       (piston elements: v = prescribed)
 //   2. drift       x += dt v, wrap y; reflecting wall
-//   3. contacts    rebuild the candidate list (contact_search.hpp) when a non-candidate pair may have come into touch
+//   3. ElementModel::advance (if set): lambda, T, radius ... from every element's volume ratio J at t + dt (when the
+//      model asks: VolumeRatioCalculator, strain.hpp) and the heating of the force evaluation at t; the change of the
+//      pair energy it causes at fixed positions (new radius / lambda against the old) is accumulated as model work
+//      (model_work.hpp)
+//   4. contacts    rebuild the candidate list (contact_search.hpp) when a non-candidate pair may have come into touch
 //                  since the last build (per-element margins, pairs.hpp)
-//   4. forces      (force_evaluation.hpp) bonds (tension + compression) + contacts (compression only) + mirror wall,
+//   5. forces      (force_evaluation.hpp) bonds (tension + compression) + contacts (compression only) + mirror wall,
 //                  central damping f = -c_n v_n with v_n from the half-step velocities; dissipated power per element;
-//                  heat conduction per touching pair from the temperatures (heat_conduction.hpp), if enabled; and,
-//                  for an element model that asks, every element's volume ratio J from the bond pass's own bond
-//                  vectors (strain.hpp)
-//   5. ElementModel::advance (if set): lambda, T, radius ... from J and the heating; the change of the pair energy it
-//      causes at fixed positions (new radius / lambda against the old) is accumulated as model work (model_work.hpp),
-//      and the pairs of the elements it changed are evaluated again (ForceEvaluation::recompute), so the forces at
-//      t + dt are those of the updated state, bit for bit what a full evaluation after the update gives
+//                  heat conduction per touching pair from the temperatures (heat_conduction.hpp), if enabled
 //   6. half kick   v += (dt/2) f / m; optional bond breaking; t += dt
-// The model runs after the force evaluation so that J and the heating come out of the pair pass that is needed anyway
-// (a second sweep over the bonds for J cost as much as the bond pass); the heating it is given over [t, t + dt] is
-// the damping power of the evaluation at t, and the conducted heat that of the temperatures at t.
 //
-// Threads (OpenMP, dem/threads.hpp): steps 1-4 run in parallel from min_parallel_elements() elements (core/parallel.hpp),
+// Threads (OpenMP, dem/threads.hpp): steps 1-5 run in parallel from min_parallel_elements() elements (core/parallel.hpp),
 // with results bit-identical for any thread count: forces in two passes (per-pair values, then each element
 // sums its own pairs in a fixed order, force_pass.hpp) and sums over fixed blocks (block_sum.hpp).
 //
@@ -47,6 +42,7 @@
 #include "dem/force_evaluation.hpp"
 #include "dem/geometry/lattice.hpp"
 #include "dem/model_work.hpp"
+#include "dem/strain.hpp"
 
 #include <cstdint>
 #include <string>
@@ -147,11 +143,10 @@ public:
     void state_restored();
 
 private:
-    void compute_forces(std::vector<double>* J = nullptr);  // every force (and damping power / heat when enabled)
+    void compute_forces();  // every force (and damping power / heat when enabled)
     ForceScene force_scene() const;
     void rebuild_contacts();
     ContactSearchParams search_params(bool with_range) const;
-    void update_model(const StepContext& ctx);  // step 5
     void break_bonds();
     void derive_caches();
     void sort_bonds();
@@ -180,8 +175,9 @@ private:
     ModelWorkLedger ledger_;
     double uniform_radius_ = 0.0;  // > 0: all elements share this radius and no model can change it
     bool mixed_ = false;  // evaluate the product phase (a model is set or some lambda != 0)
-    // Per step, for the element model: J of every element (when it asks) and the damping power it heats with.
-    std::vector<double> volume_ratio_, heating_power_;
+    // Per step, for the element model: J of every element (when it asks).
+    VolumeRatioCalculator volume_ratio_calc_;
+    std::vector<double> volume_ratio_;
 };
 
 } // namespace shockdem::dem

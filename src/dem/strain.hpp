@@ -2,10 +2,11 @@
 // The volume ratio J of an element from its bonds (diagnostics.hpp states the definition and the non-affine guard):
 // J = det F, F = (sum_b dx_b dX_b^T)(sum_b dX_b dX_b^T)^-1, dx the current and dX the reference bond vector.
 // The per-bond part, strain_products(), is the same seen from either end (dx and dX both change sign), so a bond's
-// products can be formed once (the force pass's bond pass does, from its own dx, dy) and summed by both elements;
-// each element sums its bonds in increasing bond index, so J has one set of bits whichever pass forms it
-// (VolumeRatioCalculator or the force pass's gather) and whatever the thread count.
+// products are formed once, in a pass over the bonds (with an AVX-512 twin, simd_kernels.hpp), and summed by both
+// elements, each in increasing bond index: J has one set of bits for any thread count.
+#include "dem/box.hpp"
 #include "dem/pairs.hpp"
+#include "dem/particles.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -61,6 +62,20 @@ private:
     std::vector<double> inv_ref_length2_, inv_detB_, inv_count_;
     std::size_t elements_ = 0, bonds_ = 0;
     const double* bond_data_ = nullptr;  // the bond list the shape was taken from
+};
+
+// J of every element, allocation-free after the first call: the products pass over the bonds, then each element's
+// sum over its bonds (PairIndex::ends of the list's own index when it carries one), in parallel from
+// min_parallel_elements() on. The stepper gives it to an element model that asks (element_model.hpp); the snapshots'
+// J is the same function of the same positions.
+class VolumeRatioCalculator {
+public:
+    void compute(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
+
+private:
+    StrainShape shape_;
+    PairIndex index_;  // for a bond list that carries no index of its own
+    std::vector<double> quad_, s2_;
 };
 
 } // namespace shockdem::dem

@@ -7,6 +7,7 @@
 #include "dem/pair_terms.hpp"
 #include "dem/simd_kernels.hpp"
 #include "dem/simulation.hpp"
+#include "dem/strain.hpp"
 #include "dem_test_material.hpp"
 
 #include <catch2/catch.hpp>
@@ -63,8 +64,7 @@ PairData random_pairs(std::size_t n, std::size_t pairs, double d, double H, bool
     return p;
 }
 
-// law != nullptr: the lambda-mixed law (psi(q, mean lambda) as the scalar pass evaluates it). Also the bonds' strain
-// products, written by both passes.
+// law != nullptr: the lambda-mixed law (psi(q, mean lambda) as the scalar pass evaluates it).
 template <class Damping, class Conduction>
 void compare(const PairData& p, const dem::ForceTable& table, double d, double H, bool periodic, bool uniform,
              const dem::UniaxialTabulatedBond* law = nullptr) {
@@ -74,19 +74,17 @@ void compare(const PairData& p, const dem::ForceTable& table, double d, double H
                                         periodic ? H : 0.0,
                                         periodic ? 0.5 * H : std::numeric_limits<double>::infinity(), 1e-5};
     const double l0_u = uniform ? d : 0.0, inv_l0sq_u = uniform ? 1.0 / (d * d) : 0.0, G = 0.37;
-    std::vector<double> g0(2 * np), pw0(np), hq0(np), s0(5 * np), g1(2 * np, -7.0), pw1(np, -7.0), hq1(np, -7.0),
-        s1(5 * np, -7.0);
+    std::vector<double> g0(2 * np), pw0(np), hq0(np), g1(2 * np, -7.0), pw1(np, -7.0), hq1(np, -7.0);
     const double* lam = p.lambda.data();
     const auto psi = [&](double q, std::uint32_t i, std::uint32_t j) {
         return law ? law->psi(q, 0.5 * (lam[i] + lam[j])) : table.psi(q);
     };
-    const dem::detail::BondReference ref{p.ref_dx.data(), p.ref_dy.data(), p.inv_ref_length2.data(), np};
     Conduction cond;
     if constexpr (Conduction::enabled) cond.conductance_W_K = G;
     dem::detail::pair_pass<false>(np, p.I.data(), p.J.data(), p.damping.data(), Damping{}, cond, l0_u, inv_l0sq_u, psi, st,
-                                  {g0.data(), pw0.data(), hq0.data(), s0.data()}, ref);
+                                  {g0.data(), pw0.data(), hq0.data()});
     dem::detail::BondPassArgs a{np, p.I.data(), p.J.data(), p.damping.data(), l0_u, inv_l0sq_u, G,
-                                table.view(), st, {g1.data(), pw1.data(), hq1.data(), s1.data()}, ref};
+                                table.view(), st, {g1.data(), pw1.data(), hq1.data()}};
     if (law) {
         a.product = law->product_force().view();
         a.mixed_psi = [](const void* l, double q, double lm) {
@@ -98,6 +96,22 @@ void compare(const PairData& p, const dem::ForceTable& table, double d, double H
     CHECK(std::memcmp(g0.data(), g1.data(), sizeof(double) * g0.size()) == 0);
     if (Damping::enabled) CHECK(std::memcmp(pw0.data(), pw1.data(), sizeof(double) * np) == 0);
     if (Conduction::enabled) CHECK(std::memcmp(hq0.data(), hq1.data(), sizeof(double) * np) == 0);
+}
+
+// The strain pass (strain.hpp) of pairs [lo, hi) with either kernel: the same products, and nothing written outside.
+void compare_strain(const PairData& p, double H, bool periodic, std::size_t lo, std::size_t hi) {
+    const std::size_t np = p.I.size();
+    std::vector<double> q0(4 * np, -7.0), s0(np, -7.0), q1(4 * np, -7.0), s1(np, -7.0);
+    const double L = periodic ? H : 0.0, halfL = periodic ? 0.5 * H : std::numeric_limits<double>::infinity();
+    for (std::size_t e = lo; e < hi; ++e) {
+        const std::uint32_t i = p.I[e], j = p.J[e];
+        const double dx = p.x[j] - p.x[i], dy = dem::min_image_y(p.y[j] - p.y[i], L, halfL);
+        dem::strain_products(dx, dy, p.ref_dx[e], p.ref_dy[e], p.inv_ref_length2[e], q0.data() + 4 * e, s0.data() + e);
+    }
+    const dem::detail::StrainPassArgs a{p.I.data(), p.J.data(), p.x.data(), p.y.data(), L, halfL, p.ref_dx.data(),
+                                        p.ref_dy.data(), p.inv_ref_length2.data(), q1.data(), s1.data()};
+    dem::detail::strain_pass_avx512(a, lo, hi);
+    CHECK(std::memcmp(q0.data(), q1.data(), sizeof(double) * q0.size()) == 0);
     CHECK(std::memcmp(s0.data(), s1.data(), sizeof(double) * s0.size()) == 0);
 }
 
@@ -127,6 +141,14 @@ TEST_CASE("simd bond pass: the same bits as the scalar pass, pair by pair", "[de
             compare<dem::CentralDamping, dem::FourierConduction>(p, table, d, H, periodic, !many);
         }
     }
+    // The strain products: every tail of a block of 8, ranges that start inside the list (the chunks of the pass).
+    for (std::size_t np : {1u, 5u, 8u, 13u, 600u})
+        for (const bool periodic : {false, true}) {
+            const PairData p = random_pairs(64, np, d, H, true, 300 + np);
+            CAPTURE(np, periodic);
+            compare_strain(p, H, periodic, 0, np);
+            if (np > 3) compare_strain(p, H, periodic, 3, np - 1);
+        }
     // A NaN position stays NaN in both (the table's low row, no read outside it).
     PairData p = random_pairs(16, 11, d, H, false, 5);
     p.x[p.J[4]] = std::numeric_limits<double>::quiet_NaN();
