@@ -84,24 +84,30 @@ std::vector<std::size_t> weakly_bonded(const Configuration& c) {
     return out;
 }
 
-// Elements from the discs (slots = ids), flags, distances, power-cell masses, bonds and boundary flags.
-void assemble(PolycrystalModel& m, const PolycrystalParams& q, const std::vector<Disc>& discs,
-              const std::vector<std::int32_t>& grain, const std::vector<std::uint8_t>& filler, double h) {
-    const VoronoiGrains& G = m.grains;
-    const double d = q.diameter, L = q.length, W = q.width;
+// Elements from the discs (slots = ids) and their bonds: what the repair pass looks at.
+void place_elements(PolycrystalModel& m, const PolycrystalParams& q, const std::vector<Disc>& discs,
+                    const std::vector<std::int32_t>& grain, double h) {
     Configuration& c = m.config;
-    c = empty_configuration(0.0, W, true, d, h, q.density);
+    c = empty_configuration(0.0, q.width, true, q.diameter, h, q.density);
     c.particles.reserve(discs.size());
     for (std::size_t i = 0; i < discs.size(); ++i)
         c.particles.add(discs[i].x, c.box.wrap_y(discs[i].y), -q.impact_speed, 0.0, 0.0, 0.0, discs[i].r, 0, grain[i],
                         static_cast<std::int64_t>(i), q.temperature_K);
+    form_bonds(c, q.gap_tolerance);
+}
+
+// The rest of the model, once the elements are final: flags, distances, power-cell masses, statistics.
+void finish_model(PolycrystalModel& m, const PolycrystalParams& q, const GrainLocator& locate,
+                  const std::vector<std::uint8_t>& filler, double h) {
+    const double d = q.diameter, L = q.length, W = q.width;
+    Configuration& c = m.config;
     const std::size_t n = c.particles.size();
     m.filler = filler;
     m.boundary_distance.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         double s = 0.0;
-        const std::size_t k = G.nearest(c.particles.x[i], c.particles.y[i], &s);
-        m.boundary_distance[i] = G.distance_to_boundary(c.particles.x[i], c.particles.y[i], k, s);
+        const std::size_t k = locate.nearest(c.particles.x[i], c.particles.y[i], &s);
+        m.boundary_distance[i] = locate.distance_to_boundary(c.particles.x[i], c.particles.y[i], k, s);
     }
     const std::vector<double> areas = power_cell_areas(c.particles, c.box, 0.0, L, 2.0 * d);
     m.cell_area_sum = m.disc_area = 0.0;
@@ -112,7 +118,6 @@ void assemble(PolycrystalModel& m, const PolycrystalParams& q, const std::vector
         m.disc_area += kPi * c.particles.radius[i] * c.particles.radius[i];
     }
     m.box_area = L * W;
-    form_bonds(c, q.gap_tolerance);
     m.bonds = c.bonds.size();
     m.boundary = m.filler;
     m.cross_boundary_bonds = 0;
@@ -147,6 +152,7 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
     PolycrystalModel m;
     m.grains = random_voronoi_grains(L, W, q.grains, q.seed, q.fixed_angle_deg);
     const VoronoiGrains& G = m.grains;
+    const GrainLocator locate(G);
     const std::size_t ng = G.size();
 
     // Reach of each cell from its seed, from a raster of spacing d/2 (+ 2 d margin for the raster's error).
@@ -154,7 +160,7 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
     for (double x = 0.0; x <= L; x += 0.5 * d)
         for (double y = 0.0; y < W; y += 0.5 * d) {
             double s = 0.0;
-            const std::size_t k = G.nearest(x, y, &s);
+            const std::size_t k = locate.nearest(x, y, &s);
             reach[k] = std::max(reach[k], std::hypot(x - G.seed_x[k], y - (G.seed_y[k] + s)));
         }
 
@@ -187,11 +193,13 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
             for (long n1 = -2 * nmax; n1 <= 2 * nmax; ++n1) {
                 const double x = G.seed_x[k] + static_cast<double>(n1) * a1x + static_cast<double>(n2) * a2x;
                 const double y = G.seed_y[k] + static_cast<double>(n1) * a1y + static_cast<double>(n2) * a2y;
-                if (std::hypot(x - G.seed_x[k], y - G.seed_y[k]) > R) continue;
                 if (x - r < 0.0 || x + r > L || x < x_layer) continue;
+                // |site - seed| > R, with hypot only where the squared distance cannot tell.
+                const double ux = x - G.seed_x[k], uy = y - G.seed_y[k], u2 = ux * ux + uy * uy;
+                if (u2 > R * R * (1.0 + 1e-9) || (u2 >= R * R * (1.0 - 1e-9) && std::hypot(ux, uy) > R)) continue;
                 double s = 0.0;
-                if (G.nearest(x, y, &s) != k || s != 0.0) continue;
-                sites.push_back({x, y, static_cast<std::int32_t>(k), G.distance_to_boundary(x, y, k)});
+                if (locate.nearest(x, y, &s) != k || s != 0.0) continue;
+                sites.push_back({x, y, static_cast<std::int32_t>(k), locate.distance_to_boundary(x, y, k)});
             }
     }
     m.lattice_elements = sites.size();
@@ -199,21 +207,32 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
     // 3. Overlaps across boundaries: shallowest first, drop a site that still overlaps a kept one.
     Configuration tmp = empty_configuration(0.0, W, true, d, h, q.density);
     for (const Site& s : sites) tmp.particles.add(s.x, tmp.box.wrap_y(s.y), 0, 0, 1, 1, r, 0, s.grain, 0, 0);
-    std::vector<std::vector<std::uint32_t>> conflicts(sites.size());
+    // Conflicting pairs as a compressed list per site (which partner comes first does not matter below).
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
     const double too_close = d * (1.0 - q.gap_tolerance);
     for_each_close_pair(tmp.particles, tmp.box, 0.0, [&](std::uint32_t i, std::uint32_t j, double dx, double dy) {
-        if (dx * dx + dy * dy < too_close * too_close) {
-            conflicts[i].push_back(j);
-            conflicts[j].push_back(i);
-        }
+        if (dx * dx + dy * dy < too_close * too_close) pairs.emplace_back(i, j);
     });
+    std::vector<std::uint32_t> conflict_start(sites.size() + 1, 0), conflict(2 * pairs.size());
+    for (const auto& [i, j] : pairs) {
+        ++conflict_start[i + 1];
+        ++conflict_start[j + 1];
+    }
+    for (std::size_t i = 1; i < conflict_start.size(); ++i) conflict_start[i] += conflict_start[i - 1];
+    {
+        std::vector<std::uint32_t> fill(conflict_start.begin(), conflict_start.end() - 1);
+        for (const auto& [i, j] : pairs) {
+            conflict[fill[i]++] = j;
+            conflict[fill[j]++] = i;
+        }
+    }
     std::vector<std::size_t> order(sites.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return sites[a].depth < sites[b].depth; });
     std::vector<std::uint8_t> alive(sites.size(), 1);
     for (const std::size_t i : order)
-        for (const std::uint32_t j : conflicts[i])
-            if (alive[j]) {
+        for (std::uint32_t k = conflict_start[i]; k < conflict_start[i + 1]; ++k)
+            if (alive[conflict[k]]) {
                 alive[i] = 0;
                 break;
             }
@@ -237,11 +256,11 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
         for (const Disc& f : fill.fillers) {
             double s = 0.0;
             discs.push_back(f);
-            disc_grain.push_back(static_cast<std::int32_t>(G.nearest(f.x, f.y, &s)));
+            disc_grain.push_back(static_cast<std::int32_t>(locate.nearest(f.x, f.y, &s)));
             is_filler.push_back(1);
         }
         m.largest_remaining_hole = fill.largest_remaining;
-        assemble(m, q, discs, disc_grain, is_filler, h);
+        place_elements(m, q, discs, disc_grain, h);
         const std::vector<std::size_t> weak = weakly_bonded(m.config);
         m.weakly_bonded = weak.size();
         if (weak.empty() || pass == kRepairPasses) break;
@@ -260,6 +279,8 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
         disc_grain.resize(w);
         is_filler.resize(w);
     }
+    // Masses, distances and flags of the final elements only (the repair looks at bonds alone).
+    finish_model(m, q, locate, is_filler, h);
     m.fillers = 0;
     for (auto f : m.filler) m.fillers += f;
     return m;

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace shockdem::dem {
@@ -12,13 +13,22 @@ namespace {
 
 struct Pt { double x, y; };
 
-// Keeps the part of the convex polygon `poly` with a x + b y <= c (Sutherland-Hodgman, one edge).
-void clip(std::vector<Pt>& poly, double a, double b, double c, std::vector<Pt>& scratch) {
-    scratch.clear();
+// Keeps the part of the convex polygon `poly` with a x + b y <= c (Sutherland-Hodgman, one edge). A polygon with
+// no vertex outside is left as it is (the pass would copy every vertex and add none).
+void clip(std::vector<Pt>& poly, double a, double b, double c, std::vector<Pt>& scratch, std::vector<double>& f) {
     const std::size_t n = poly.size();
+    f.resize(n);
+    bool outside = false;
     for (std::size_t k = 0; k < n; ++k) {
-        const Pt P = poly[k], Q = poly[(k + 1) % n];
-        const double fp = a * P.x + b * P.y - c, fq = a * Q.x + b * Q.y - c;
+        f[k] = a * poly[k].x + b * poly[k].y - c;
+        outside = outside || f[k] > 0;
+    }
+    if (!outside) return;
+    scratch.clear();
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t l = k + 1 == n ? 0 : k + 1;
+        const Pt P = poly[k], Q = poly[l];
+        const double fp = f[k], fq = f[l];
         if (fp <= 0) scratch.push_back(P);
         if ((fp < 0 && fq > 0) || (fp > 0 && fq < 0)) {
             const double t = fp / (fp - fq);
@@ -26,6 +36,13 @@ void clip(std::vector<Pt>& poly, double a, double b, double c, std::vector<Pt>& 
         }
     }
     poly.swap(scratch);
+}
+
+// Largest |q|^2 over the vertices.
+double max_norm2(const std::vector<Pt>& poly) {
+    double m = 0.0;
+    for (const Pt& q : poly) m = std::max(m, q.x * q.x + q.y * q.y);
+    return m;
 }
 
 double area(const std::vector<Pt>& poly) {
@@ -41,31 +58,45 @@ double area(const std::vector<Pt>& poly) {
 
 std::vector<double> power_cell_areas(const Particles& p, const Box& box, double x_lo, double x_hi, double reach) {
     const std::size_t n = p.size();
-    // Neighbour lists within 2 reach (both directions), relative positions by minimum image.
-    std::vector<std::vector<std::uint32_t>> nb(n);
-    std::vector<std::vector<Pt>> rel(n);
+    std::vector<double> out(n, 0.0);
+    if (n == 0) return out;
+    // Neighbours within 2 reach, relative positions by minimum image. Each cell is clipped by its neighbours in a
+    // fixed order, which the clipped vertices' bits depend on: first those of lower index (ascending), then those
+    // of higher index in the cell grid's visiting order (the order of a pair search over i < j).
     double rmax = 0.0;
     for (double r : p.radius) rmax = std::max(rmax, r);
-    for_each_close_pair(p, box, std::max(0.0, 2.0 * reach - 2.0 * rmax), [&](std::uint32_t i, std::uint32_t j, double dx, double dy) {
-        nb[i].push_back(j);
-        rel[i].push_back({dx, dy});
-        nb[j].push_back(i);
-        rel[j].push_back({-dx, -dy});
-    });
-    std::vector<double> out(n, 0.0);
+    const CellGrid grid(p, box, std::max(0.0, 2.0 * reach - 2.0 * rmax));
+    struct Near { std::uint32_t j; Pt d; };
+    std::vector<Near> lower, upper;
     std::vector<Pt> poly, scratch;
+    std::vector<double> side;  // clip scratch
     for (std::size_t i = 0; i < n; ++i) {
+        lower.clear();
+        upper.clear();
+        grid.for_each_neighbour(i, [&](std::uint32_t j, double dx, double dy) {
+            (j < i ? lower : upper).push_back({j, {dx, dy}});
+        });
+        std::sort(lower.begin(), lower.end(), [](const Near& a, const Near& b) { return a.j < b.j; });
         // Coordinates relative to element i.
         const double lo = std::max(-reach, x_lo - p.x[i]), hi = std::min(reach, x_hi - p.x[i]);
         poly = {{lo, -reach}, {hi, -reach}, {hi, reach}, {lo, reach}};
+        double extent2 = max_norm2(poly);
         const double ri2 = p.radius[i] * p.radius[i];
-        for (std::size_t k = 0; k < nb[i].size(); ++k) {
-            const Pt D = rel[i][k];
-            const double rj = p.radius[nb[i][k]];
+        auto cut = [&](const Near& nb) {
+            const Pt D = nb.d;
+            const double rj = p.radius[nb.j];
             // |q|^2 - ri^2 <= |q - D|^2 - rj^2  <=>  2 q.D <= |D|^2 + ri^2 - rj^2
-            clip(poly, 2.0 * D.x, 2.0 * D.y, D.x * D.x + D.y * D.y + ri2 - rj * rj, scratch);
-            if (poly.empty()) break;
-        }
+            const double a = 2.0 * D.x, b = 2.0 * D.y, c = D.x * D.x + D.y * D.y + ri2 - rj * rj;
+            // A bisector beyond every vertex (|a x + b y| <= |(a, b)| max|q| < c, margin 1e-9 for the rounding of
+            // the test and of clip's own sign tests) leaves the polygon as it is: skip it.
+            if (c > 0.0 && (a * a + b * b) * extent2 < c * c * (1.0 - 1e-9)) return true;
+            clip(poly, a, b, c, scratch, side);
+            extent2 = max_norm2(poly);
+            return !poly.empty();
+        };
+        bool open = true;
+        for (std::size_t k = 0; open && k < lower.size(); ++k) open = cut(lower[k]);
+        for (std::size_t k = 0; open && k < upper.size(); ++k) open = cut(upper[k]);
         for (const Pt& q : poly)
             if (std::abs(q.y) >= reach * (1 - 1e-12) || (std::abs(q.x) >= reach * (1 - 1e-12)))
                 throw SolverError(fmt::format("power cells: the cell of element {} reaches its search square ({} m); "
@@ -73,7 +104,6 @@ std::vector<double> power_cell_areas(const Particles& p, const Box& box, double 
                                               i, reach));
         out[i] = area(poly);
     }
-    (void)box;
     return out;
 }
 

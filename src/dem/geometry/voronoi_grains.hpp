@@ -32,6 +32,29 @@ struct VoronoiGrains {
     double distance_to_boundary(double x, double y, std::size_t k, double shift = 0.0) const;
 };
 
+// VoronoiGrains::nearest and ::distance_to_boundary for many queries, with the same answers bit for bit (ties
+// included): the seed images (0, +width, -width) bucketed on a square grid and searched ring by ring outward
+// from the query until a bound shows that no farther ring can hold a nearer image (a nearer bisector). The
+// brute-force members stay the definition; this is how the builder asks them (O(1) per query, not O(grains)).
+class GrainLocator {
+public:
+    explicit GrainLocator(const VoronoiGrains& g);
+    std::size_t nearest(double x, double y, double* image_shift = nullptr) const;
+    double distance_to_boundary(double x, double y, std::size_t k, double shift = 0.0) const;
+
+private:
+    struct Image { double x, y; std::uint32_t grain, s; };  // y = seed_y + kShift[s]
+    // f(image) for every image in the cells at Chebyshev distance m from the cell of (x, y).
+    template <class F> void for_each_in_ring(double x, double y, long m, F&& f) const;
+    long max_ring(double x, double y) const;  // the farthest ring that still meets the grid
+    const VoronoiGrains* g_;
+    double shifts_[3];
+    double cell_ = 1.0, y0_ = 0.0;  // square cells of side cell_, rows from y0_ = -width
+    long nx_ = 1, ny_ = 1;
+    std::vector<std::uint32_t> start_;  // images of cell c: images_[start_[c] .. start_[c + 1])
+    std::vector<Image> images_;
+};
+
 // `count` seeds uniform in the rectangle, each grain an angle uniform in [0, 60) (or fixed_angle_deg >= 0 for all).
 VoronoiGrains random_voronoi_grains(double length, double width, std::size_t count, std::uint64_t seed,
                                     double fixed_angle_deg = -1.0);
