@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fmt/format.h>
+#include <future>
 #include <iostream>
 
 namespace shockdem::cli {
@@ -55,13 +56,26 @@ void build_command(const BuildArgs& a, const std::string& command_line) {
                                      deck.file, io::setup_name(deck.geometry.setup)));
     std::filesystem::path out(a.out);
     if (out.extension() != ".h5") throw InputError(fmt::format("--out '{}': the model file must end in .h5", a.out));
-    if (!a.no_png && !python_has_matplotlib())
-        throw std::runtime_error(fmt::format("--out: '{}' cannot import matplotlib for the PNG (install python3-matplotlib, set "
-                                     "SHOCKDEM_PYTHON, or pass --no-png)",
-                                     python_interpreter()));
+    // The matplotlib check (a Python start, ~0.3 s) runs beside the build; its verdict still comes first: a
+    // missing matplotlib stops the command before anything is written, whatever the build did.
+    std::future<bool> has_matplotlib;
+    if (!a.no_png) has_matplotlib = std::async(std::launch::async, python_has_matplotlib);
+    auto require_matplotlib = [&] {
+        if (has_matplotlib.valid() && !has_matplotlib.get())
+            throw std::runtime_error(fmt::format("--out: '{}' cannot import matplotlib for the PNG (install python3-matplotlib, set "
+                                                 "SHOCKDEM_PYTHON, or pass --no-png)",
+                                                 python_interpreter()));
+    };
     const auto t0 = std::chrono::steady_clock::now();
-    const dem::PolycrystalModel m = dem::build_polycrystal(run::polycrystal_params(deck));
+    dem::PolycrystalModel m;
+    try {
+        m = dem::build_polycrystal(run::polycrystal_params(deck));
+    } catch (...) {
+        require_matplotlib();
+        throw;
+    }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    require_matplotlib();
     std::size_t gb = 0;
     for (auto b : m.boundary) gb += b;
     const std::size_t n = m.config.particles.size();

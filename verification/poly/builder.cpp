@@ -6,8 +6,10 @@
 #include "verification/poly/poly_models.hpp"
 #include "verification/registry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <numeric>
 
 namespace shockdem::verification {
 namespace {
@@ -27,18 +29,28 @@ double rejected(const dem::PolycrystalParams& p) {
     return 0.0;
 }
 
-// Largest 1 - l / (r_i + r_j) over ALL pairs (brute force, minimum image in y), independent of the builder's
-// own bond statistics.
+// Largest 1 - l / (r_i + r_j) over ALL pairs (minimum image in y), independent of the builder's own bond
+// statistics and cell lists: the elements sorted by x, each paired with every later one less than 2 r_max further
+// along x (the pairs left out are farther apart in x than r_i + r_j, which the test skips anyway), so the same
+// values as a loop over all N^2 / 2 pairs at O(N sqrt N).
 double largest_overlap(const dem::Configuration& c) {
     const auto& p = c.particles;
+    std::vector<std::size_t> order(p.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p.x[a] < p.x[b]; });
+    double rmax = 0.0;
+    for (const double r : p.radius) rmax = std::max(rmax, r);
     double worst = -1.0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-        for (std::size_t j = i + 1; j < p.size(); ++j) {
+    for (std::size_t a = 0; a < order.size(); ++a) {
+        const std::size_t i = order[a];
+        for (std::size_t b = a + 1; b < order.size() && p.x[order[b]] - p.x[i] <= 2.0 * rmax; ++b) {
+            const std::size_t j = order[b];
             const double dx = p.x[j] - p.x[i], dy = c.box.min_image_dy(p.y[j] - p.y[i]);
             const double rs = p.radius[i] + p.radius[j];
             if (std::abs(dx) > rs || std::abs(dy) > rs) continue;
             worst = std::max(worst, 1.0 - std::hypot(dx, dy) / rs);
         }
+    }
     return worst;
 }
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <queue>
 
 namespace shockdem::dem {
@@ -102,6 +103,8 @@ public:
         });
         return c;
     }
+    // The same value with a hypot for every disc of the 3 x 3 cells (fill_gaps_exhaustive's reference).
+    double clearance_all(double x, double y, double cap) const { return clearance(x, y, cap, [](long, double) {}); }
     const Disc& disc(std::size_t j) const { return discs_[j]; }
     double length() const { return L_; }
     double width() const { return W_; }
@@ -258,26 +261,36 @@ struct CompassDirections {
 };
 
 // Local maximum of the clearance near (x, y): compass search, then Newton on the three nearest constraints.
-// `local` is scratch (reused between calls). A compass probe needs the clearance only where it may beat the
-// current best: LocalDiscs shows most probes below it from squared distances.
-Disc refine(const DiscGrid& g, double x, double y, double step, double cap, LocalDiscs& local) {
+// `local` is scratch (reused between calls), or null for the exhaustive reference. A compass probe needs the
+// clearance only where it may beat the current best: LocalDiscs shows most probes below it from squared distances.
+Disc refine(const DiscGrid& g, double x, double y, double step, double cap, LocalDiscs* local) {
     static const CompassDirections dirs;
-    double c = g.clearance(x, y, cap);
-    // Probes stay within a few steps of the start; the grid's 3 x 3 cells hold every disc that can matter there.
-    local.gather(g, x, y, std::min(4.0 * step, 0.999 * (g.near_reach() - cap - g.largest_radius())), cap);
-    local.set_level(c);
+    auto clearance = [&](double px, double py) { return local ? g.clearance(px, py, cap) : g.clearance_all(px, py, cap); };
+    double c = clearance(x, y);
+    if (local) {
+        // Probes stay within a few steps of the start; the grid's 3 x 3 cells hold every disc that can matter there.
+        local->gather(g, x, y, std::min(4.0 * step, 0.999 * (g.near_reach() - cap - g.largest_radius())), cap);
+        local->set_level(c);
+    }
     while (step > 1e-7 * cap) {
         bool moved = false;
         for (int k = 0; k < CompassDirections::kDirs; ++k) {
             const double nx = x + step * dirs.cos[k], ny = y + step * dirs.sin[k];
             double nc;
-            if (local.covers(nx, ny)) {
-                if (local.at_most_level(nx, ny)) continue;  // nc <= c: no move
-                nc = local.clearance(nx, ny);
+            if (local && local->covers(nx, ny)) {
+                if (local->at_most_level(nx, ny)) continue;  // nc <= c: no move
+                nc = local->clearance(nx, ny);
             } else {
-                nc = g.clearance(nx, ny, cap);
+                nc = clearance(nx, ny);
             }
-            if (nc > c) { x = nx; y = ny; c = nc; moved = true; local.set_level(c); break; }
+            if (nc > c) {
+                x = nx;
+                y = ny;
+                c = nc;
+                moved = true;
+                if (local) local->set_level(c);
+                break;
+            }
         }
         if (!moved) step *= 0.5;
     }
@@ -302,7 +315,7 @@ Disc refine(const DiscGrid& g, double x, double y, double step, double cap, Loca
                 double px = x, py = y, r = c;
                 if (!newton_tangent(g, ids, px, py, r, cap)) continue;
                 if (!(r > result.r) || std::hypot(px - x, g.dy(py, y)) > 2.0 * cap) continue;
-                const double cn = g.clearance(px, py, cap);
+                const double cn = clearance(px, py);
                 if (cn >= r * (1.0 - 1e-9)) result = {px, py, std::min(cn, cap)};
             }
     return result;
@@ -330,7 +343,8 @@ struct SearchGrid {
 
 // Calls open(i, j), column by column (i, then j ascending), for every grid point whose clearance is not certainly
 // below `bound`: the others lie closer than (r_k + bound)(1 - 1e-9) to some disc k's centre, or closer than
-// `bound` to an x end. A sweep over the columns with the discs that reach each one: O(points + discs x reach^2 / h^2).
+// `bound` to an x end. A sweep over the columns with the discs that reach each one; in a column a disc covers
+// one run of rows (its test is monotone in |dy| within one period image), found from the run's ends.
 template <class Open>
 void for_each_open_point(const std::vector<Disc>& discs, double length, double width, const SearchGrid& sg, double bound,
                          Open&& open) {
@@ -341,9 +355,12 @@ void for_each_open_point(const std::vector<Disc>& discs, double length, double w
     std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
         return discs[a].x - (discs[a].r + bound) < discs[b].x - (discs[b].r + bound);
     });
-    std::vector<std::uint8_t> low(static_cast<std::size_t>(sg.ny), 0);
+    const std::size_t ny = static_cast<std::size_t>(sg.ny);
+    std::vector<std::uint8_t> low(ny + 1, 0);
+    low[ny] = 0;  // sentinel for the scan
     std::vector<std::uint32_t> active;
     std::size_t next = 0;
+    const double inv_h = 1.0 / sg.h;
     for (long i = 0; i <= sg.nx; ++i) {
         const double x = sg.x(i);
         if (x < bound || length - x < bound) continue;  // clearance <= min(x, length - x) < bound
@@ -356,21 +373,39 @@ void for_each_open_point(const std::vector<Disc>& discs, double length, double w
             active[kept++] = k;
             const double ux = x - d.x, lim = R * R * (1.0 - 1e-9), rest = lim - ux * ux;
             if (!(rest > 0.0)) continue;
+            auto inside = [&](long j) {
+                const double uy = periodic_dy(sg.y(j), d.y, width);
+                return ux * ux + uy * uy < lim;
+            };
             const double half = std::sqrt(rest);
-            for (const double image : {-width, 0.0, width}) {
-                long j0, j1;
-                sg.rows_near(d.y + image, half, j0, j1);
-                for (long j = j0; j <= j1; ++j) {
-                    const double uy = periodic_dy(sg.y(j), d.y, width);
-                    if (ux * ux + uy * uy < lim) low[static_cast<std::size_t>(j)] = 1;
+            // A window (reach + 2 h) stays within one period image of the disc.
+            const bool run = R + 2.0 * sg.h < 0.25 * width;
+            auto mark = [&](double yc) {
+                // Rows near yc (any window will do: marking fewer points only costs time), then the run inside.
+                long j0 = std::max(0L, static_cast<long>((yc - half) * inv_h - 0.5) - 1);
+                long j1 = std::min(sg.ny - 1, static_cast<long>((yc + half) * inv_h + 0.5) + 1);
+                if (run) {
+                    while (j0 <= j1 && !inside(j0)) ++j0;
+                    while (j1 >= j0 && !inside(j1)) --j1;
+                    if (j0 <= j1) std::fill(low.begin() + j0, low.begin() + j1 + 1, std::uint8_t{1});
+                } else {
+                    for (long j = j0; j <= j1; ++j)
+                        if (inside(j)) low[static_cast<std::size_t>(j)] = 1;
                 }
-            }
+            };
+            if (d.y + half > 0.0 && d.y - half < width) mark(d.y);
+            if (d.y - half < 2.0 * sg.h) mark(d.y + width);             // reaches across y = 0
+            if (d.y + half > width - 2.0 * sg.h) mark(d.y - width);     // reaches across y = width
         }
         active.resize(kept);
-        for (long j = 0; j < sg.ny; ++j) {
-            if (!low[static_cast<std::size_t>(j)]) open(i, j);
-            low[static_cast<std::size_t>(j)] = 0;
+        for (std::size_t j = 0; j < ny; ++j) {
+            // Skip marked rows fast (memchr finds the next 0 byte; the sentinel stops it).
+            const void* z = std::memchr(low.data() + j, 0, ny + 1 - j);
+            j = static_cast<std::size_t>(static_cast<const std::uint8_t*>(z) - low.data());
+            if (j >= ny) break;
+            open(i, static_cast<long>(j));
         }
+        std::fill(low.begin(), low.begin() + static_cast<std::ptrdiff_t>(ny), std::uint8_t{0});
     }
 }
 
@@ -446,17 +481,8 @@ double largest_on_grid(const DiscGrid& g, const std::vector<Disc>& discs, const 
     return best;
 }
 
-} // namespace
-
-double largest_clearance(const std::vector<Disc>& discs, double length, double width, double spacing, double cap) {
-    double rmax = 0.0;
-    for (const Disc& d : discs) rmax = std::max(rmax, d.r);
-    DiscGrid g(length, width, 2.0 * rmax + cap);
-    for (const Disc& d : discs) g.add(d);
-    return largest_on_grid(g, discs, SearchGrid(length, width, spacing), cap);
-}
-
-GapFillResult fill_gaps(const std::vector<Disc>& discs, double length, double width, double r_min, double r_max) {
+// fill_gaps; `exhaustive`: without any pruning (every grid point, every disc nearby, from scratch each time).
+GapFillResult fill(const std::vector<Disc>& discs, double length, double width, double r_min, double r_max, bool exhaustive) {
     GapFillResult out;
     double rmax = r_max;
     for (const Disc& d : discs) rmax = std::max(rmax, d.r);
@@ -480,10 +506,18 @@ GapFillResult fill_gaps(const std::vector<Disc>& discs, double length, double wi
         y = (static_cast<double>(idx % ny) + 0.5) * h;
     };
     LivePoints live(sg, length, width);
-    for_each_open_point(discs, length, width, sg, threshold, [&](long i, long j) {
-        const double c = g.clearance(sg.x(i), sg.y(j), r_max);
-        if (c >= threshold) queue.push({c, -(static_cast<std::int64_t>(i) * ny + j), live.add(i, j, c)});
-    });
+    if (exhaustive) {
+        for (long i = 0; i <= sg.nx; ++i)
+            for (long j = 0; j < ny; ++j) {
+                const double c = g.clearance_all(sg.x(i), sg.y(j), r_max);
+                if (c >= threshold) queue.push({c, -(static_cast<std::int64_t>(i) * ny + j), 0});
+            }
+    } else {
+        for_each_open_point(discs, length, width, sg, threshold, [&](long i, long j) {
+            const double c = g.clearance(sg.x(i), sg.y(j), r_max);
+            if (c >= threshold) queue.push({c, -(static_cast<std::int64_t>(i) * ny + j), live.add(i, j, c)});
+        });
+    }
     live.finish();
     out.candidates = queue.size();
     LocalDiscs local;
@@ -492,18 +526,24 @@ GapFillResult fill_gaps(const std::vector<Disc>& discs, double length, double wi
         queue.pop();
         double x, y;
         point(-top.neg, x, y);
-        const double c = live.clearance(top.slot);
+        const double c = exhaustive ? g.clearance_all(x, y, r_max) : live.clearance(top.slot);
         if (c < threshold) continue;
         if (c < top.c * (1.0 - 1e-12)) {  // stale: a disc was placed nearby since
             queue.push({c, top.neg, top.slot});
             continue;
         }
-        const Disc f = refine(g, x, y, h, r_max, local);
+        const Disc f = refine(g, x, y, h, r_max, exhaustive ? nullptr : &local);
         if (f.r < r_min) continue;
         const Disc placed{f.x, wrap(f.y, width), f.r};
         g.add(placed);
-        live.lower(placed, r_max);
+        if (!exhaustive) live.lower(placed, r_max);
         out.fillers.push_back(placed);
+    }
+    if (exhaustive) {
+        out.largest_remaining = 0.0;
+        for (long i = 0; i <= sg.nx; ++i)
+            for (long j = 0; j < ny; ++j) out.largest_remaining = std::max(out.largest_remaining, g.clearance_all(sg.x(i), sg.y(j), r_max));
+        return out;
     }
     // Points never live stayed below the threshold; if no live point is above it, look at every point.
     out.largest_remaining = live.largest(0.0);
@@ -513,6 +553,24 @@ GapFillResult fill_gaps(const std::vector<Disc>& discs, double length, double wi
         out.largest_remaining = largest_on_grid(g, all, sg, r_max);
     }
     return out;
+}
+
+} // namespace
+
+double largest_clearance(const std::vector<Disc>& discs, double length, double width, double spacing, double cap) {
+    double rmax = 0.0;
+    for (const Disc& d : discs) rmax = std::max(rmax, d.r);
+    DiscGrid g(length, width, 2.0 * rmax + cap);
+    for (const Disc& d : discs) g.add(d);
+    return largest_on_grid(g, discs, SearchGrid(length, width, spacing), cap);
+}
+
+GapFillResult fill_gaps(const std::vector<Disc>& discs, double length, double width, double r_min, double r_max) {
+    return fill(discs, length, width, r_min, r_max, false);
+}
+
+GapFillResult fill_gaps_exhaustive(const std::vector<Disc>& discs, double length, double width, double r_min, double r_max) {
+    return fill(discs, length, width, r_min, r_max, true);
 }
 
 } // namespace shockdem::dem

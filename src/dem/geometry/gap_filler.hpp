@@ -9,6 +9,10 @@
 // added), and each is moved to the local maximum of c: a compass search, then Newton on the three nearest
 // constraints (the disc tangent to three neighbours, Apollonius' problem), kept only if it does not cut
 // another disc. The result: no hole admitting a disc of radius r_min remains (up to the grid's guarantee above).
+// Cost: the grid points certainly below the threshold (within r_j + threshold of a centre) are marked disc by disc
+// and never evaluated; the candidates' clearances are lowered as discs are placed, not recomputed; a disc enters a
+// clearance's hypot only where its squared distance says it can be the minimum. None of this changes a bit of the
+// result (fill_gaps_exhaustive below is the plain search it is tested against).
 #include <cstddef>
 #include <vector>
 
@@ -23,6 +27,11 @@ struct GapFillResult {
 };
 
 GapFillResult fill_gaps(const std::vector<Disc>& discs, double length, double width, double r_min, double r_max);
+
+// The same search with none of fill_gaps' pruning: every grid point examined, every clearance from a hypot to every
+// disc nearby, from scratch each time. fill_gaps must give its result bit for bit (the tests hold it to that);
+// slow, O(grid points x discs nearby) per pass, for small cases.
+GapFillResult fill_gaps_exhaustive(const std::vector<Disc>& discs, double length, double width, double r_min, double r_max);
 
 // Largest clearance c(q) over a grid of spacing `spacing` (for checks: the holes left).
 double largest_clearance(const std::vector<Disc>& discs, double length, double width, double spacing, double cap);

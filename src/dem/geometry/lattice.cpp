@@ -128,7 +128,15 @@ void form_bonds(Configuration& c, double tolerance) {
         const double rc = (p.radius[i] + p.radius[j]) * (1.0 + tolerance);
         if (dx * dx + dy * dy < rc * rc) list.push_back({i, j, dx, dy});
     });
-    std::sort(list.begin(), list.end(), [](const B& a, const B& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+    // The search visits i in ascending order, so the list is sorted by i already: sorting each i's few partners by
+    // j gives the (i, j) order (the pairs are distinct) without sorting the whole list.
+    for (std::size_t a = 0; a < list.size();) {
+        std::size_t b = a + 1;
+        while (b < list.size() && list[b].i == list[a].i) ++b;
+        std::sort(list.begin() + static_cast<std::ptrdiff_t>(a), list.begin() + static_cast<std::ptrdiff_t>(b),
+                  [](const B& u, const B& v) { return u.j < v.j; });
+        a = b;
+    }
     c.bonds.clear();
     c.bonds.i.reserve(list.size());
     c.bonds.j.reserve(list.size());

@@ -84,16 +84,30 @@ std::vector<std::size_t> weakly_bonded(const Configuration& c) {
     return out;
 }
 
-// Elements from the discs (slots = ids) and their bonds: what the repair pass looks at.
+// The bonds of the discs as elements (slots = ids), in `c`, reused between repair passes: form_bonds reads only
+// positions, radii and bodies, so the other fields stay zero here (place_elements writes them once, at the end).
+void bond_discs(Configuration& c, const PolycrystalParams& q, const std::vector<Disc>& discs) {
+    auto& p = c.particles;
+    p.resize(0);
+    p.resize(discs.size());
+    for (std::size_t i = 0; i < discs.size(); ++i) {
+        p.x[i] = discs[i].x;
+        p.y[i] = c.box.wrap_y(discs[i].y);
+        p.radius[i] = discs[i].r;
+    }
+    form_bonds(c, q.gap_tolerance);
+}
+
+// The model's elements from the final discs (slots = ids), with the bonds bond_discs found for them.
 void place_elements(PolycrystalModel& m, const PolycrystalParams& q, const std::vector<Disc>& discs,
-                    const std::vector<std::int32_t>& grain, double h) {
+                    const std::vector<std::int32_t>& grain, BondList&& bonds, double h) {
     Configuration& c = m.config;
     c = empty_configuration(0.0, q.width, true, q.diameter, h, q.density);
     c.particles.reserve(discs.size());
     for (std::size_t i = 0; i < discs.size(); ++i)
         c.particles.add(discs[i].x, c.box.wrap_y(discs[i].y), -q.impact_speed, 0.0, 0.0, 0.0, discs[i].r, 0, grain[i],
                         static_cast<std::int64_t>(i), q.temperature_K);
-    form_bonds(c, q.gap_tolerance);
+    c.bonds = std::move(bonds);
 }
 
 // The rest of the model, once the elements are final: flags, distances, power-cell masses, statistics.
@@ -206,6 +220,7 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
 
     // 3. Overlaps across boundaries: shallowest first, drop a site that still overlaps a kept one.
     Configuration tmp = empty_configuration(0.0, W, true, d, h, q.density);
+    tmp.particles.reserve(sites.size());
     for (const Site& s : sites) tmp.particles.add(s.x, tmp.box.wrap_y(s.y), 0, 0, 1, 1, r, 0, s.grain, 0, 0);
     // Conflicting pairs as a compressed list per site (which partner comes first does not matter below).
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
@@ -251,6 +266,7 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
     std::vector<std::int32_t> disc_grain;
     for (const Site& s : kept) disc_grain.push_back(s.grain);
     std::vector<std::uint8_t> is_filler(discs.size(), 0);
+    Configuration bonded = empty_configuration(0.0, W, true, d, h, q.density);
     for (int pass = 0;; ++pass) {
         const GapFillResult fill = fill_gaps(discs, L, W, 0.5 * q.filler_ratio * d, r);
         for (const Disc& f : fill.fillers) {
@@ -260,8 +276,8 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
             is_filler.push_back(1);
         }
         m.largest_remaining_hole = fill.largest_remaining;
-        place_elements(m, q, discs, disc_grain, h);
-        const std::vector<std::size_t> weak = weakly_bonded(m.config);
+        bond_discs(bonded, q, discs);
+        const std::vector<std::size_t> weak = weakly_bonded(bonded);
         m.weakly_bonded = weak.size();
         if (weak.empty() || pass == kRepairPasses) break;
         std::vector<std::uint8_t> drop(discs.size(), 0);
@@ -280,6 +296,7 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
         is_filler.resize(w);
     }
     // Masses, distances and flags of the final elements only (the repair looks at bonds alone).
+    place_elements(m, q, discs, disc_grain, std::move(bonded.bonds), h);
     finish_model(m, q, locate, is_filler, h);
     m.fillers = 0;
     for (auto f : m.filler) m.fillers += f;

@@ -13,9 +13,20 @@ namespace {
 
 struct Pt { double x, y; };
 
+// Largest |q|^2 over the vertices.
+double max_norm2(const std::vector<Pt>& poly) {
+    double m = 0.0;
+    for (const Pt& q : poly) {
+        const double r2 = q.x * q.x + q.y * q.y;
+        m = r2 > m ? r2 : m;
+    }
+    return m;
+}
+
 // Keeps the part of the convex polygon `poly` with a x + b y <= c (Sutherland-Hodgman, one edge). A polygon with
-// no vertex outside is left as it is (the pass would copy every vertex and add none).
-void clip(std::vector<Pt>& poly, double a, double b, double c, std::vector<Pt>& scratch, std::vector<double>& f) {
+// no vertex outside is left as it is (the pass would copy every vertex and add none). Returns the largest |q|^2
+// of the new vertices, or -1 where nothing changed.
+double clip(std::vector<Pt>& poly, double a, double b, double c, std::vector<Pt>& scratch, std::vector<double>& f) {
     const std::size_t n = poly.size();
     f.resize(n);
     bool outside = false;
@@ -23,26 +34,26 @@ void clip(std::vector<Pt>& poly, double a, double b, double c, std::vector<Pt>& 
         f[k] = a * poly[k].x + b * poly[k].y - c;
         outside = outside || f[k] > 0;
     }
-    if (!outside) return;
+    if (!outside) return -1.0;
     scratch.clear();
+    double extent2 = 0.0;
+    auto keep = [&](Pt q) {
+        scratch.push_back(q);
+        const double r2 = q.x * q.x + q.y * q.y;
+        extent2 = r2 > extent2 ? r2 : extent2;
+    };
     for (std::size_t k = 0; k < n; ++k) {
         const std::size_t l = k + 1 == n ? 0 : k + 1;
         const Pt P = poly[k], Q = poly[l];
         const double fp = f[k], fq = f[l];
-        if (fp <= 0) scratch.push_back(P);
+        if (fp <= 0) keep(P);
         if ((fp < 0 && fq > 0) || (fp > 0 && fq < 0)) {
             const double t = fp / (fp - fq);
-            scratch.push_back({P.x + t * (Q.x - P.x), P.y + t * (Q.y - P.y)});
+            keep({P.x + t * (Q.x - P.x), P.y + t * (Q.y - P.y)});
         }
     }
     poly.swap(scratch);
-}
-
-// Largest |q|^2 over the vertices.
-double max_norm2(const std::vector<Pt>& poly) {
-    double m = 0.0;
-    for (const Pt& q : poly) m = std::max(m, q.x * q.x + q.y * q.y);
-    return m;
+    return extent2;
 }
 
 double area(const std::vector<Pt>& poly) {
@@ -90,8 +101,8 @@ std::vector<double> power_cell_areas(const Particles& p, const Box& box, double 
             // A bisector beyond every vertex (|a x + b y| <= |(a, b)| max|q| < c, margin 1e-9 for the rounding of
             // the test and of clip's own sign tests) leaves the polygon as it is: skip it.
             if (c > 0.0 && (a * a + b * b) * extent2 < c * c * (1.0 - 1e-9)) return true;
-            clip(poly, a, b, c, scratch, side);
-            extent2 = max_norm2(poly);
+            const double changed = clip(poly, a, b, c, scratch, side);
+            if (changed >= 0.0) extent2 = changed;
             return !poly.empty();
         };
         bool open = true;
