@@ -14,7 +14,8 @@ namespace shockdem::dem {
 
 // Power-cell areas of every element, clipped to x in [x_lo, x_hi] (periodic in y through `box`). Each cell is
 // built by clipping a square of half-size `reach` around the element with the power bisectors of every element
-// closer than 2 reach; `reach` must exceed the largest distance from an element to a point of its cell
+// closer than 2 reach, in a fixed order (a bisector beyond every vertex of the polygon so far is skipped: it would
+// leave it as it is); `reach` must exceed the largest distance from an element to a point of its cell
 // (twice the diameter is ample when no hole is larger than an element). Throws SolverError if a cell touches
 // its starting square (reach too small).
 std::vector<double> power_cell_areas(const Particles& p, const Box& box, double x_lo, double x_hi, double reach);

@@ -131,7 +131,7 @@ std::size_t GrainLocator::nearest(double x, double y, double* image_shift) const
         if (found && m >= 2 && lb * lb * (1.0 - 1e-9) > best) break;
         for_each_in_ring(x, y, m, [&](const Image& im) {
             // VoronoiGrains::nearest's arithmetic; ties go to the lower (grain, image) as in its loop order.
-            const double dx = x - g_->seed_x[im.grain];
+            const double dx = x - im.x;
             const double dy = y - im.y;
             const double d2 = dx * dx + dy * dy;
             if (!found || d2 < best || (d2 == best && (im.grain < k_best || (im.grain == k_best && im.s < s_best)))) {

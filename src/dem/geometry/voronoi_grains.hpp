@@ -36,6 +36,7 @@ struct VoronoiGrains {
 // included): the seed images (0, +width, -width) bucketed on a square grid and searched ring by ring outward
 // from the query until a bound shows that no farther ring can hold a nearer image (a nearer bisector). The
 // brute-force members stay the definition; this is how the builder asks them (O(1) per query, not O(grains)).
+// `g` must outlive the locator.
 class GrainLocator {
 public:
     explicit GrainLocator(const VoronoiGrains& g);
@@ -43,7 +44,7 @@ public:
     double distance_to_boundary(double x, double y, std::size_t k, double shift = 0.0) const;
 
 private:
-    struct Image { double x, y; std::uint32_t grain, s; };  // y = seed_y + kShift[s]
+    struct Image { double x, y; std::uint32_t grain, s; };  // a seed image: y = seed_y + shifts_[s]
     // f(image) for every image in the cells at Chebyshev distance m from the cell of (x, y).
     template <class F> void for_each_in_ring(double x, double y, long m, F&& f) const;
     long max_ring(double x, double y) const;  // the farthest ring that still meets the grid
