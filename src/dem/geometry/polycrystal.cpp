@@ -84,6 +84,48 @@ std::vector<std::size_t> weakly_bonded(const Configuration& c) {
     return out;
 }
 
+// A lattice site kept in its grain's cell, with its distance to the cell boundary.
+struct Site { double x, y; std::int32_t grain; double depth; };
+
+// Step 3: which sites survive the overlap removal. Pairs closer than d (1 - gap_tolerance) conflict; sites are
+// taken shallowest first, and one that still conflicts with a kept site is dropped.
+std::vector<std::uint8_t> overlap_survivors(const std::vector<Site>& sites, const PolycrystalParams& q, double h) {
+    const double d = q.diameter;
+    Configuration tmp = empty_configuration(0.0, q.width, true, d, h, q.density);
+    tmp.particles.reserve(sites.size());
+    for (const Site& s : sites) tmp.particles.add(s.x, tmp.box.wrap_y(s.y), 0, 0, 1, 1, 0.5 * d, 0, s.grain, 0, 0);
+    // Conflicting pairs as a compressed list per site (which partner comes first does not matter below).
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    const double too_close = d * (1.0 - q.gap_tolerance);
+    for_each_close_pair(tmp.particles, tmp.box, 0.0, [&](std::uint32_t i, std::uint32_t j, double dx, double dy) {
+        if (dx * dx + dy * dy < too_close * too_close) pairs.emplace_back(i, j);
+    });
+    std::vector<std::uint32_t> conflict_start(sites.size() + 1, 0), conflict(2 * pairs.size());
+    for (const auto& [i, j] : pairs) {
+        ++conflict_start[i + 1];
+        ++conflict_start[j + 1];
+    }
+    for (std::size_t i = 1; i < conflict_start.size(); ++i) conflict_start[i] += conflict_start[i - 1];
+    {
+        std::vector<std::uint32_t> fill(conflict_start.begin(), conflict_start.end() - 1);
+        for (const auto& [i, j] : pairs) {
+            conflict[fill[i]++] = j;
+            conflict[fill[j]++] = i;
+        }
+    }
+    std::vector<std::size_t> order(sites.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return sites[a].depth < sites[b].depth; });
+    std::vector<std::uint8_t> alive(sites.size(), 1);
+    for (const std::size_t i : order)
+        for (std::uint32_t k = conflict_start[i]; k < conflict_start[i + 1]; ++k)
+            if (alive[conflict[k]]) {
+                alive[i] = 0;
+                break;
+            }
+    return alive;
+}
+
 // The bonds of the discs as elements (slots = ids), in `c`, reused between repair passes: form_bonds reads only
 // positions, radii and bodies, so the other fields stay zero here (place_elements writes them once, at the end).
 void bond_discs(Configuration& c, const PolycrystalParams& q, const std::vector<Disc>& discs) {
@@ -179,7 +221,6 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
         }
 
     // 2. Lattice sites kept in their own cell.
-    struct Site { double x, y; std::int32_t grain; double depth; };
     std::vector<Site> sites;
     // The wall layer: `wall_layer_columns` columns of the flyer-orientation lattice (rows along y, the first
     // column d/2 from the wall, as build_wall_impact), grain id = number of grains; the grains start behind it.
@@ -219,52 +260,21 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
     m.lattice_elements = sites.size();
 
     // 3. Overlaps across boundaries: shallowest first, drop a site that still overlaps a kept one.
-    Configuration tmp = empty_configuration(0.0, W, true, d, h, q.density);
-    tmp.particles.reserve(sites.size());
-    for (const Site& s : sites) tmp.particles.add(s.x, tmp.box.wrap_y(s.y), 0, 0, 1, 1, r, 0, s.grain, 0, 0);
-    // Conflicting pairs as a compressed list per site (which partner comes first does not matter below).
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    const double too_close = d * (1.0 - q.gap_tolerance);
-    for_each_close_pair(tmp.particles, tmp.box, 0.0, [&](std::uint32_t i, std::uint32_t j, double dx, double dy) {
-        if (dx * dx + dy * dy < too_close * too_close) pairs.emplace_back(i, j);
-    });
-    std::vector<std::uint32_t> conflict_start(sites.size() + 1, 0), conflict(2 * pairs.size());
-    for (const auto& [i, j] : pairs) {
-        ++conflict_start[i + 1];
-        ++conflict_start[j + 1];
-    }
-    for (std::size_t i = 1; i < conflict_start.size(); ++i) conflict_start[i] += conflict_start[i - 1];
-    {
-        std::vector<std::uint32_t> fill(conflict_start.begin(), conflict_start.end() - 1);
-        for (const auto& [i, j] : pairs) {
-            conflict[fill[i]++] = j;
-            conflict[fill[j]++] = i;
-        }
-    }
-    std::vector<std::size_t> order(sites.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return sites[a].depth < sites[b].depth; });
-    std::vector<std::uint8_t> alive(sites.size(), 1);
-    for (const std::size_t i : order)
-        for (std::uint32_t k = conflict_start[i]; k < conflict_start[i + 1]; ++k)
-            if (alive[conflict[k]]) {
-                alive[i] = 0;
-                break;
-            }
+    const std::vector<std::uint8_t> alive = overlap_survivors(sites, q, h);
     std::vector<Disc> discs;
-    std::vector<Site> kept;
+    std::vector<std::int32_t> disc_grain;
+    const Box box{0.0, W, true};
     for (std::size_t i = 0; i < sites.size(); ++i)
         if (alive[i]) {
-            kept.push_back(sites[i]);
-            discs.push_back({sites[i].x, tmp.box.wrap_y(sites[i].y), r});
+            discs.push_back({sites[i].x, box.wrap_y(sites[i].y), r});
+            disc_grain.push_back(sites[i].grain);
         }
-    m.removed_overlaps = sites.size() - kept.size();
+    m.removed_overlaps = sites.size() - discs.size();
+    std::vector<Site>().swap(sites);
 
     // 4.-7. Fillers, assembly, bonds; then repair: an element whose bonds do not span the plane well has no
     // usable deformation gradient (its J, hence its pressure, is ill-conditioned or undefined; dem/diagnostics.hpp),
     // so it is removed and the hole refilled, a few passes.
-    std::vector<std::int32_t> disc_grain;
-    for (const Site& s : kept) disc_grain.push_back(s.grain);
     std::vector<std::uint8_t> is_filler(discs.size(), 0);
     Configuration bonded = empty_configuration(0.0, W, true, d, h, q.density);
     for (int pass = 0;; ++pass) {
@@ -296,7 +306,9 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
         is_filler.resize(w);
     }
     // Masses, distances and flags of the final elements only (the repair looks at bonds alone).
-    place_elements(m, q, discs, disc_grain, std::move(bonded.bonds), h);
+    BondList bonds = std::move(bonded.bonds);
+    bonded = Configuration{};  // its memory back before the model's is taken
+    place_elements(m, q, discs, disc_grain, std::move(bonds), h);
     finish_model(m, q, locate, is_filler, h);
     m.fillers = 0;
     for (auto f : m.filler) m.fillers += f;
