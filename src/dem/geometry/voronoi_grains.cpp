@@ -46,18 +46,25 @@ std::size_t VoronoiGrains::nearest(double x, double y, double* image_shift) cons
     return k_best;
 }
 
+namespace {
+// Distance from q = (x, y) to the bisector between the seed image s (own = |q - s|^2) and another image o:
+// (|q - o|^2 - own) / (2 |o - s|); +inf for an image on top of s (no bisector).
+double bisector_distance(double x, double y, double sx, double sy, double own, double ox, double oy) {
+    const double sep = std::hypot(ox - sx, oy - sy);
+    if (!(sep > 0)) return std::numeric_limits<double>::infinity();
+    const double other = (x - ox) * (x - ox) + (y - oy) * (y - oy);
+    return (other - own) / (2.0 * sep);
+}
+} // namespace
+
 double VoronoiGrains::distance_to_boundary(double x, double y, std::size_t k, double shift) const {
     const double sx = seed_x[k], sy = seed_y[k] + shift;
     const double own = (x - sx) * (x - sx) + (y - sy) * (y - sy);
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j < size(); ++j)
         for (const double s : {0.0, width, -width}) {
-            const double ox = seed_x[j], oy = seed_y[j] + s + shift;
             if (j == k && s == 0.0) continue;
-            const double sep = std::hypot(ox - sx, oy - sy);
-            if (!(sep > 0)) continue;
-            const double other = (x - ox) * (x - ox) + (y - oy) * (y - oy);
-            best = std::min(best, (other - own) / (2.0 * sep));
+            best = std::min(best, bisector_distance(x, y, sx, sy, own, seed_x[j], seed_y[j] + s + shift));
         }
     return best;
 }
@@ -165,15 +172,10 @@ double GrainLocator::distance_to_boundary(double x, double y, std::size_t k, dou
             if (lb > best) break;
         }
         for_each_in_ring(x, qy, m, [&](const Image& im) {
-            // VoronoiGrains::distance_to_boundary's arithmetic.
-            const std::size_t j = im.grain;
+            // VoronoiGrains::distance_to_boundary's terms (the image's y shifted as it shifts them).
             const double s = shifts_[im.s];
-            const double ox = g_->seed_x[j], oy = g_->seed_y[j] + s + shift;
-            if (j == k && s == 0.0) return;
-            const double sep = std::hypot(ox - sx, oy - sy);
-            if (!(sep > 0)) return;
-            const double other = (x - ox) * (x - ox) + (y - oy) * (y - oy);
-            best = std::min(best, (other - own) / (2.0 * sep));
+            if (im.grain == k && s == 0.0) return;
+            best = std::min(best, bisector_distance(x, y, sx, sy, own, im.x, g_->seed_y[im.grain] + s + shift));
         });
     }
     return best;
