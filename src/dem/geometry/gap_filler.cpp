@@ -22,6 +22,11 @@ bool may_lower(double d2, double c_now, double r) {
     return s > 0.0 && d2 < s * s * (1.0 + 1e-12);
 }
 
+// min(c, |u| - r) for a disc of radius r at separation u = (ux, uy): the hypot only where may_lower.
+double lower_clearance(double c, double ux, double uy, double r) {
+    return may_lower(ux * ux + uy * uy, c, r) ? std::min(c, std::hypot(ux, uy) - r) : c;
+}
+
 // y separation a - b by minimum image over the period W.
 double periodic_dy(double a, double b, double W) {
     double v = a - b;
@@ -98,8 +103,7 @@ public:
         double c = std::min({cap, x, L_ - x});
         for_each_near(x, y, [&](std::uint32_t j) {
             const Disc& d = discs_[j];
-            const double ux = x - d.x, uy = dy(y, d.y);
-            if (may_lower(ux * ux + uy * uy, c, d.r)) c = std::min(c, std::hypot(ux, uy) - d.r);
+            c = lower_clearance(c, x - d.x, dy(y, d.y), d.r);
         });
         return c;
     }
@@ -167,13 +171,10 @@ public:
     // DiscGrid::clearance(x, y, cap), bit for bit, where covers(x, y).
     double clearance(double x, double y) const {
         double c = std::min({cap_, x, g_->length() - x});
-        for (const Disc& d : discs_) {
-            const double ux = x - d.x, uy = g_->dy(y, d.y);
-            if (may_lower(ux * ux + uy * uy, c, d.r)) c = std::min(c, std::hypot(ux, uy) - d.r);
-        }
+        for (const Disc& d : discs_) c = lower_clearance(c, x - d.x, g_->dy(y, d.y), d.r);
         return c;
     }
-    // Sets the level c of below().
+    // Sets the level of at_most_level() (the current best clearance).
     void set_level(double c) {
         level_ = c;
         below2_.resize(discs_.size());
@@ -448,9 +449,7 @@ public:
                 if (j0 > j1) continue;
                 for (auto it = std::lower_bound(b, e, static_cast<std::int32_t>(j0)); it != e && *it <= j1; ++it) {
                     const std::size_t k = static_cast<std::size_t>(it - row_.begin());
-                    const double uy = periodic_dy(sg_.y(*it), f.y, W_);
-                    const double c = clearance_[k];
-                    if (may_lower(ux * ux + uy * uy, c, f.r)) clearance_[k] = std::min(c, std::hypot(ux, uy) - f.r);
+                    clearance_[k] = lower_clearance(clearance_[k], ux, periodic_dy(sg_.y(*it), f.y, W_), f.r);
                 }
             }
         }
