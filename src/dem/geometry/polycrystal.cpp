@@ -84,24 +84,86 @@ std::vector<std::size_t> weakly_bonded(const Configuration& c) {
     return out;
 }
 
-// Elements from the discs (slots = ids), flags, distances, power-cell masses, bonds and boundary flags.
-void assemble(PolycrystalModel& m, const PolycrystalParams& q, const std::vector<Disc>& discs,
-              const std::vector<std::int32_t>& grain, const std::vector<std::uint8_t>& filler, double h) {
-    const VoronoiGrains& G = m.grains;
-    const double d = q.diameter, L = q.length, W = q.width;
+// A lattice site kept in its grain's cell, with its distance to the cell boundary.
+struct Site { double x, y; std::int32_t grain; double depth; };
+
+// Step 3: which sites survive the overlap removal. Pairs closer than d (1 - gap_tolerance) conflict; sites are
+// taken shallowest first, and one that still conflicts with a kept site is dropped.
+std::vector<std::uint8_t> overlap_survivors(const std::vector<Site>& sites, const PolycrystalParams& q, double h) {
+    const double d = q.diameter;
+    Configuration tmp = empty_configuration(0.0, q.width, true, d, h, q.density);
+    tmp.particles.reserve(sites.size());
+    for (const Site& s : sites) tmp.particles.add(s.x, tmp.box.wrap_y(s.y), 0, 0, 1, 1, 0.5 * d, 0, s.grain, 0, 0);
+    // Conflicting pairs as a compressed list per site (which partner comes first does not matter below).
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    const double too_close = d * (1.0 - q.gap_tolerance);
+    for_each_close_pair(tmp.particles, tmp.box, 0.0, [&](std::uint32_t i, std::uint32_t j, double dx, double dy) {
+        if (dx * dx + dy * dy < too_close * too_close) pairs.emplace_back(i, j);
+    });
+    std::vector<std::uint32_t> conflict_start(sites.size() + 1, 0), conflict(2 * pairs.size());
+    for (const auto& [i, j] : pairs) {
+        ++conflict_start[i + 1];
+        ++conflict_start[j + 1];
+    }
+    for (std::size_t i = 1; i < conflict_start.size(); ++i) conflict_start[i] += conflict_start[i - 1];
+    {
+        std::vector<std::uint32_t> fill(conflict_start.begin(), conflict_start.end() - 1);
+        for (const auto& [i, j] : pairs) {
+            conflict[fill[i]++] = j;
+            conflict[fill[j]++] = i;
+        }
+    }
+    std::vector<std::size_t> order(sites.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return sites[a].depth < sites[b].depth; });
+    std::vector<std::uint8_t> alive(sites.size(), 1);
+    for (const std::size_t i : order)
+        for (std::uint32_t k = conflict_start[i]; k < conflict_start[i + 1]; ++k)
+            if (alive[conflict[k]]) {
+                alive[i] = 0;
+                break;
+            }
+    return alive;
+}
+
+// The bonds of the discs as elements (slots = ids), in `c`, reused between repair passes: form_bonds reads only
+// positions, radii and bodies, so the other fields stay zero here (place_elements writes them once, at the end).
+void bond_discs(Configuration& c, const PolycrystalParams& q, const std::vector<Disc>& discs) {
+    auto& p = c.particles;
+    p.resize(0);
+    p.resize(discs.size());
+    for (std::size_t i = 0; i < discs.size(); ++i) {
+        p.x[i] = discs[i].x;
+        p.y[i] = c.box.wrap_y(discs[i].y);
+        p.radius[i] = discs[i].r;
+    }
+    form_bonds(c, q.gap_tolerance);
+}
+
+// The model's elements from the final discs (slots = ids), with the bonds bond_discs found for them.
+void place_elements(PolycrystalModel& m, const PolycrystalParams& q, const std::vector<Disc>& discs,
+                    const std::vector<std::int32_t>& grain, BondList&& bonds, double h) {
     Configuration& c = m.config;
-    c = empty_configuration(0.0, W, true, d, h, q.density);
+    c = empty_configuration(0.0, q.width, true, q.diameter, h, q.density);
     c.particles.reserve(discs.size());
     for (std::size_t i = 0; i < discs.size(); ++i)
         c.particles.add(discs[i].x, c.box.wrap_y(discs[i].y), -q.impact_speed, 0.0, 0.0, 0.0, discs[i].r, 0, grain[i],
                         static_cast<std::int64_t>(i), q.temperature_K);
+    c.bonds = std::move(bonds);
+}
+
+// The rest of the model, once the elements are final: flags, distances, power-cell masses, statistics.
+void finish_model(PolycrystalModel& m, const PolycrystalParams& q, const GrainLocator& locate,
+                  const std::vector<std::uint8_t>& filler, double h) {
+    const double d = q.diameter, L = q.length, W = q.width;
+    Configuration& c = m.config;
     const std::size_t n = c.particles.size();
     m.filler = filler;
     m.boundary_distance.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         double s = 0.0;
-        const std::size_t k = G.nearest(c.particles.x[i], c.particles.y[i], &s);
-        m.boundary_distance[i] = G.distance_to_boundary(c.particles.x[i], c.particles.y[i], k, s);
+        const std::size_t k = locate.nearest(c.particles.x[i], c.particles.y[i], &s);
+        m.boundary_distance[i] = locate.distance_to_boundary(c.particles.x[i], c.particles.y[i], k, s);
     }
     const std::vector<double> areas = power_cell_areas(c.particles, c.box, 0.0, L, 2.0 * d);
     m.cell_area_sum = m.disc_area = 0.0;
@@ -112,7 +174,6 @@ void assemble(PolycrystalModel& m, const PolycrystalParams& q, const std::vector
         m.disc_area += kPi * c.particles.radius[i] * c.particles.radius[i];
     }
     m.box_area = L * W;
-    form_bonds(c, q.gap_tolerance);
     m.bonds = c.bonds.size();
     m.boundary = m.filler;
     m.cross_boundary_bonds = 0;
@@ -147,6 +208,7 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
     PolycrystalModel m;
     m.grains = random_voronoi_grains(L, W, q.grains, q.seed, q.fixed_angle_deg);
     const VoronoiGrains& G = m.grains;
+    const GrainLocator locate(G);
     const std::size_t ng = G.size();
 
     // Reach of each cell from its seed, from a raster of spacing d/2 (+ 2 d margin for the raster's error).
@@ -154,12 +216,11 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
     for (double x = 0.0; x <= L; x += 0.5 * d)
         for (double y = 0.0; y < W; y += 0.5 * d) {
             double s = 0.0;
-            const std::size_t k = G.nearest(x, y, &s);
+            const std::size_t k = locate.nearest(x, y, &s);
             reach[k] = std::max(reach[k], std::hypot(x - G.seed_x[k], y - (G.seed_y[k] + s)));
         }
 
     // 2. Lattice sites kept in their own cell.
-    struct Site { double x, y; std::int32_t grain; double depth; };
     std::vector<Site> sites;
     // The wall layer: `wall_layer_columns` columns of the flyer-orientation lattice (rows along y, the first
     // column d/2 from the wall, as build_wall_impact), grain id = number of grains; the grains start behind it.
@@ -187,62 +248,46 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
             for (long n1 = -2 * nmax; n1 <= 2 * nmax; ++n1) {
                 const double x = G.seed_x[k] + static_cast<double>(n1) * a1x + static_cast<double>(n2) * a2x;
                 const double y = G.seed_y[k] + static_cast<double>(n1) * a1y + static_cast<double>(n2) * a2y;
-                if (std::hypot(x - G.seed_x[k], y - G.seed_y[k]) > R) continue;
                 if (x - r < 0.0 || x + r > L || x < x_layer) continue;
+                // |site - seed| > R, with hypot only where the squared distance cannot tell.
+                const double ux = x - G.seed_x[k], uy = y - G.seed_y[k], u2 = ux * ux + uy * uy;
+                if (u2 > R * R * (1.0 + 1e-9) || (u2 >= R * R * (1.0 - 1e-9) && std::hypot(ux, uy) > R)) continue;
                 double s = 0.0;
-                if (G.nearest(x, y, &s) != k || s != 0.0) continue;
-                sites.push_back({x, y, static_cast<std::int32_t>(k), G.distance_to_boundary(x, y, k)});
+                if (locate.nearest(x, y, &s) != k || s != 0.0) continue;
+                sites.push_back({x, y, static_cast<std::int32_t>(k), locate.distance_to_boundary(x, y, k)});
             }
     }
     m.lattice_elements = sites.size();
 
     // 3. Overlaps across boundaries: shallowest first, drop a site that still overlaps a kept one.
-    Configuration tmp = empty_configuration(0.0, W, true, d, h, q.density);
-    for (const Site& s : sites) tmp.particles.add(s.x, tmp.box.wrap_y(s.y), 0, 0, 1, 1, r, 0, s.grain, 0, 0);
-    std::vector<std::vector<std::uint32_t>> conflicts(sites.size());
-    const double too_close = d * (1.0 - q.gap_tolerance);
-    for_each_close_pair(tmp.particles, tmp.box, 0.0, [&](std::uint32_t i, std::uint32_t j, double dx, double dy) {
-        if (dx * dx + dy * dy < too_close * too_close) {
-            conflicts[i].push_back(j);
-            conflicts[j].push_back(i);
-        }
-    });
-    std::vector<std::size_t> order(sites.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return sites[a].depth < sites[b].depth; });
-    std::vector<std::uint8_t> alive(sites.size(), 1);
-    for (const std::size_t i : order)
-        for (const std::uint32_t j : conflicts[i])
-            if (alive[j]) {
-                alive[i] = 0;
-                break;
-            }
+    const std::vector<std::uint8_t> alive = overlap_survivors(sites, q, h);
     std::vector<Disc> discs;
-    std::vector<Site> kept;
+    std::vector<std::int32_t> disc_grain;
+    const Box box{0.0, W, true};
     for (std::size_t i = 0; i < sites.size(); ++i)
         if (alive[i]) {
-            kept.push_back(sites[i]);
-            discs.push_back({sites[i].x, tmp.box.wrap_y(sites[i].y), r});
+            discs.push_back({sites[i].x, box.wrap_y(sites[i].y), r});
+            disc_grain.push_back(sites[i].grain);
         }
-    m.removed_overlaps = sites.size() - kept.size();
+    m.removed_overlaps = sites.size() - discs.size();
+    std::vector<Site>().swap(sites);
 
     // 4.-7. Fillers, assembly, bonds; then repair: an element whose bonds do not span the plane well has no
     // usable deformation gradient (its J, hence its pressure, is ill-conditioned or undefined; dem/diagnostics.hpp),
     // so it is removed and the hole refilled, a few passes.
-    std::vector<std::int32_t> disc_grain;
-    for (const Site& s : kept) disc_grain.push_back(s.grain);
     std::vector<std::uint8_t> is_filler(discs.size(), 0);
+    Configuration bonded = empty_configuration(0.0, W, true, d, h, q.density);
     for (int pass = 0;; ++pass) {
         const GapFillResult fill = fill_gaps(discs, L, W, 0.5 * q.filler_ratio * d, r);
         for (const Disc& f : fill.fillers) {
             double s = 0.0;
             discs.push_back(f);
-            disc_grain.push_back(static_cast<std::int32_t>(G.nearest(f.x, f.y, &s)));
+            disc_grain.push_back(static_cast<std::int32_t>(locate.nearest(f.x, f.y, &s)));
             is_filler.push_back(1);
         }
         m.largest_remaining_hole = fill.largest_remaining;
-        assemble(m, q, discs, disc_grain, is_filler, h);
-        const std::vector<std::size_t> weak = weakly_bonded(m.config);
+        bond_discs(bonded, q, discs);
+        const std::vector<std::size_t> weak = weakly_bonded(bonded);
         m.weakly_bonded = weak.size();
         if (weak.empty() || pass == kRepairPasses) break;
         std::vector<std::uint8_t> drop(discs.size(), 0);
@@ -260,6 +305,11 @@ PolycrystalModel build_polycrystal(const PolycrystalParams& q) {
         disc_grain.resize(w);
         is_filler.resize(w);
     }
+    // Masses, distances and flags of the final elements only (the repair looks at bonds alone).
+    BondList bonds = std::move(bonded.bonds);
+    bonded = Configuration{};  // its memory back before the model's is taken
+    place_elements(m, q, discs, disc_grain, std::move(bonds), h);
+    finish_model(m, q, locate, is_filler, h);
     m.fillers = 0;
     for (auto f : m.filler) m.fillers += f;
     return m;
