@@ -2,9 +2,10 @@
 // The force evaluation in two passes, so that its result is bit-identical for any number of threads:
 //   1. pair pass (parallel over pairs): each pair's force g = (F/l) (dx, dy) on its second element (the first
 //      gets -g), its damping power and its heat flow go into per-pair arrays; no pair writes to an element.
-//   2. gather (parallel over elements): each element sums its own pairs in a fixed order: its bonds in increasing bond
-//      index (PairIndex::ends: those it is second of, then its own), then its contacts likewise. Every sum has one
-//      order whatever the thread count; 1 thread runs the same two passes.
+//   2. gather (parallel over elements): each element sums its own pairs in a fixed order: the bonds where it is first
+//      (contiguous: bonds are sorted by i), then those where it is second (the leading part of its PairIndex::ends),
+//      then its contacts likewise. Every sum has one order whatever the thread count; 1 thread runs the same two
+//      passes.
 // The pair pass is straight-line code per pair (pair_terms.hpp): the y minimum image is two selects, compression-only
 // contacts compute their force and select zero out of touch, and the default law's table lookup is branch-free
 // (ForceTable::psi).
@@ -83,17 +84,17 @@ struct GatherOut {
     double *fx, *fy, *power, *heat;  // per element: force, damping power (half of each pair's), heat inflow
 };
 
-// One pair list's arrays as plain pointers, so the gather's inner loop loads nothing but the data.
+// One pair list's arrays as plain pointers, so the gather's inner loops load nothing but the data.
 struct GatherSet {
-    const std::uint32_t *end_start, *ends;
+    const std::uint32_t *start, *end_start, *ends;
     const double *g, *power, *heat;
     explicit GatherSet(const PairSet& ps)
-        : end_start(ps.index->end_start.data()), ends(ps.index->ends.data()), g(ps.r.g), power(ps.r.power),
-          heat(ps.r.heat) {}
+        : start(ps.index->start.data()), end_start(ps.index->end_start.data()), ends(ps.index->ends.data()), g(ps.r.g),
+          power(ps.r.power), heat(ps.r.heat) {}
 };
 
-// (fx, fy) as one SSE2 register: a pair's force is one 16-byte load and one packed multiply-add by +-1 (exact), lane
-// by lane the same IEEE operations as scalar code (so the same bits). GCC / Clang vector extension.
+// (fx, fy) as one SSE2 register: a pair's force is one 16-byte load and one packed add or subtract, lane by lane the
+// same IEEE operations as two scalar ones (so the same bits). GCC / Clang vector extension.
 typedef double Vec2 __attribute__((vector_size(16)));
 inline Vec2 load2(const double* p) {
     Vec2 v;
@@ -101,17 +102,22 @@ inline Vec2 load2(const double* p) {
     return v;
 }
 
-// Sums one element's pairs of one set in increasing pair index: the force g on the pair's second element, -g on its
-// first; half of each pair's damping power; heat into the first element from the second.
+// Sums one element's pairs of one set: those it is first of (force -g, heat in), then those it is second of (+g, heat
+// out), each in increasing pair index; half of each pair's damping power.
 template <class Damping, class Conduction>
 [[gnu::always_inline]] inline void gather_set(std::size_t p, const GatherSet& s, Vec2& f, double& pw, double& hq) {
-    static constexpr double kSide[2] = {-1.0, 1.0};  // the element is the pair's first / second
-    for (std::uint32_t k = s.end_start[p], end = s.end_start[p + 1]; k < end; ++k) {
-        const std::uint32_t x = s.ends[k], e = PairIndex::pair_of(x);
-        const double side = kSide[x & 1u];
-        f += load2(s.g + 2 * e) * side;
+    const std::uint32_t own_lo = s.start[p], own_hi = s.start[p + 1];
+    for (std::uint32_t e = own_lo; e < own_hi; ++e) {
+        f -= load2(s.g + 2 * e);
         if constexpr (Damping::enabled) pw += 0.5 * s.power[e];
-        if constexpr (Conduction::enabled) hq -= side * s.heat[e];
+        if constexpr (Conduction::enabled) hq += s.heat[e];
+    }
+    // The pairs p is second of lead its ends (their first elements are lower); its own pairs follow.
+    for (std::uint32_t k = s.end_start[p], end = s.end_start[p + 1] - (own_hi - own_lo); k < end; ++k) {
+        const std::uint32_t e = PairIndex::pair_of(s.ends[k]);
+        f += load2(s.g + 2 * e);
+        if constexpr (Damping::enabled) pw += 0.5 * s.power[e];
+        if constexpr (Conduction::enabled) hq -= s.heat[e];
     }
 }
 
