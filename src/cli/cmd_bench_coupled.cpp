@@ -1,9 +1,11 @@
-// shockdem bench coupled: the cost of the coupled transition. The study's flyer plate (cases/flyer_plate.toml,
-// 4926 elements) at 1000 m/s (two waves: about half the target transforms) is run twice in one call, transition
-// on and off, in memory (no files), and a third time with the transition on and conduction off to isolate the
-// heat sub-model of the pair loop. Prints particle-steps per second of both, their ratio (cost_ratio = wall time
-// on / off; target <= 2) and the share of the coupled run's time in mechanics, pressure (J + mixture EOS),
-// heat (conduction in the pair loop), kinetics (the CVODE engine) and the rest of the element update.
+// shockdem bench coupled: the cost of the coupled transition. A deck with the transition on (default the study's flyer
+// plate, cases/flyer_plate.toml, 4926 elements, at 1000 m/s: two waves, about half the target transforms; any deck
+// with --deck, e.g. a polycrystal) is run in memory (no files) with the transition on and off, and a third time with
+// the transition on and conduction off to isolate the heat term of the pair pass. Times the stepping alone
+// (Simulation::advance; the set-up, i.e. building the model, in its own column, the snapshots' analysis left out) and
+// prints element-steps per second of both runs, their ratio (cost_ratio = stepping time on / off) and the share of the
+// coupled stepping time in mechanics (the force evaluation, contacts, the stepper's J and the model-work ledger),
+// pressure (the mixture EOS), heat (conduction in the pair pass), kinetics (the engine) and the rest of the update.
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "core/error.hpp"
@@ -54,26 +56,30 @@ void run(const BenchCoupledArgs& a) {
     const double ps = static_cast<double>(on.particles) * static_cast<double>(on.steps);
     const auto& c = on.coupling_timings;
     const double coupling_s = c.pressure_s + c.kinetics_s + c.update_s;
-    const double heat_s = std::max(0.0, on.wall_s - cold.wall_s);
-    const double mech_s = std::max(0.0, on.wall_s - coupling_s - heat_s);
-    io::Table t({"particles", "steps", "wall_on_s", "wall_off_s", "particle_steps_per_s", "mechanics_particle_steps_per_s",
-                 "cost_ratio", "share_mechanics", "share_pressure", "share_heat", "share_kinetics", "share_update",
-                 "transformed_fraction", "kinetics_integrated", "kinetics_exact", "kinetics_exact_events", "kinetics_closed_form", "kinetics_skipped", "kinetics_band_solves",
+    const double step_on = on.stepping_s, step_off = off.stepping_s;
+    const double heat_s = std::max(0.0, step_on - cold.stepping_s);
+    const double mech_s = std::max(0.0, step_on - coupling_s - heat_s);
+    io::Table t({"particles", "steps", "setup_s", "stepping_on_s", "stepping_off_s", "element_steps_per_s",
+                 "mechanics_element_steps_per_s", "cost_ratio", "share_mechanics", "share_pressure", "share_heat",
+                 "share_kinetics", "share_update", "transformed_fraction", "kinetics_integrated", "kinetics_exact",
+                 "kinetics_exact_events", "kinetics_closed_form", "kinetics_skipped", "kinetics_band_solves",
                  "cvode_internal_steps", "cvode_reinits", "cvode_root_evals"});
     const auto& k = on.kinetics_totals;
-    t.add_row({std::to_string(on.particles), std::to_string(on.steps), io::format_number(on.wall_s, 4),
-               io::format_number(off.wall_s, 4), io::format_number(ps / on.wall_s, 4), io::format_number(ps / off.wall_s, 4),
-               io::format_number(on.wall_s / off.wall_s, 3), io::format_number(mech_s / on.wall_s, 3),
-               io::format_number(c.pressure_s / on.wall_s, 3), io::format_number(heat_s / on.wall_s, 3),
-               io::format_number(c.kinetics_s / on.wall_s, 3), io::format_number(c.update_s / on.wall_s, 3),
+    t.add_row({std::to_string(on.particles), std::to_string(on.steps), io::format_number(on.setup_s, 4),
+               io::format_number(step_on, 4), io::format_number(step_off, 4), io::format_number(ps / step_on, 4),
+               io::format_number(ps / step_off, 4), io::format_number(step_on / step_off, 3),
+               io::format_number(mech_s / step_on, 3), io::format_number(c.pressure_s / step_on, 3),
+               io::format_number(heat_s / step_on, 3), io::format_number(c.kinetics_s / step_on, 3),
+               io::format_number(c.update_s / step_on, 3),
                io::format_number(on.transformed_fraction, 4), std::to_string(k.integrated), std::to_string(k.exact), std::to_string(k.exact_events),
                std::to_string(k.closed_form),
                std::to_string(k.skipped), std::to_string(k.band_solves), std::to_string(k.internal_steps), std::to_string(k.reinits),
                std::to_string(k.root_evals)});
     a.format.notes_stream() << fmt::format(
-        "# {} at {} m/s, in memory, {} thread(s); shares of the coupled run's wall time (output = the snapshot analysis, "
-        "inside mechanics); heat from a third run with conduction off ({:.4g} s)\n",
-        deck.file, a.speed_m_s, dem::threads(), cold.wall_s);
+        "# {} at {} m/s, in memory, {} thread(s); stepping alone timed (set-up {:.3g} s on, {:.3g} s off; with the "
+        "snapshots' analysis the runs took {:.4g} s and {:.4g} s); shares of the coupled stepping time; heat from a "
+        "third run with conduction off ({:.4g} s of stepping)\n",
+        deck.file, a.speed_m_s, dem::threads(), on.setup_s, off.setup_s, on.wall_s, off.wall_s, cold.stepping_s);
     t.print(std::cout, a.format.format());
 }
 
@@ -82,9 +88,11 @@ void run(const BenchCoupledArgs& a) {
 void add_bench_coupled_command(CLI::App& app, CliState& /*state*/) {
     auto args = std::make_shared<BenchCoupledArgs>();
     auto* c = bench_command(app).add_subcommand(
-        "coupled", "cost of the coupled transition: the flyer plate at 1000 m/s with the transition on and off.\n"
-                   "Columns: particles,steps,wall_on_s,wall_off_s,particle_steps_per_s,mechanics_particle_steps_per_s,"
-                   "cost_ratio,share_mechanics,share_pressure,share_heat,share_kinetics,share_update,...");
+        "coupled", "cost of the coupled transition: a deck (default the flyer plate at 1000 m/s) with the transition on and "
+                   "off, the stepping timed alone.\n"
+                   "Columns: particles,steps,setup_s,stepping_on_s,stepping_off_s,element_steps_per_s,"
+                   "mechanics_element_steps_per_s,cost_ratio,share_mechanics,share_pressure,share_heat,share_kinetics,"
+                   "share_update,...");
     c->add_option("--deck", args->deck, "deck with the transition on (default cases/flyer_plate.toml)");
     c->add_option("--speed", args->speed_m_s, "impact speed [m/s] (default 1000)");
     c->add_option("--set", args->sets, "override a deck key (repeatable)")->allow_extra_args(false);

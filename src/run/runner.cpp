@@ -13,6 +13,7 @@
 #include "run/restart_checks.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 #include <fstream>
@@ -165,6 +166,7 @@ std::vector<std::int64_t> snapshot_steps(const io::Deck& deck, double dt) {
 }
 
 RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
+    const auto t_setup = std::chrono::steady_clock::now();
     // Installed first: a signal while the simulation is built is acted on after the first stretch of steps.
     std::optional<SignalGuard> signals;
     if (opt.handle_signals) signals.emplace();
@@ -201,6 +203,7 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     const double bin = deck.run.profile_bin_m;
 
     RunResult res;
+    res.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
     res.particles = n_particles;
     res.dt_s = dt;
     res.rho0_kg_m3 = built.rho0_kg_m3;
@@ -273,7 +276,9 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         if (ck_every > 0) next = std::min(next, (s / ck_every + 1) * ck_every);
         // Keep progress lines coming on long stretches without events.
         next = std::min(next, s + std::max<std::int64_t>(1, 2000000 / static_cast<std::int64_t>(std::max<std::size_t>(1, n_particles))));
+        const auto t_step = std::chrono::steady_clock::now();
         sim.advance(next - s);
+        res.stepping_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_step).count();
         const std::int64_t now = sim.step_index();
         checkpoint_current = false;
         // The watchdog looks before anything of this step is written: output stays free of a diverged state.

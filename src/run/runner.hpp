@@ -47,8 +47,10 @@ struct RunResult {
     double rho0_kg_m3 = 0.0;
     double impact_speed_m_s = 0.0;
     double wave_speed_m_s = 0.0;     // small-strain c_L of the lattice
-    double wall_s = 0.0;
+    double wall_s = 0.0;             // the run after set-up: stepping, analysis and output
     double particle_steps_per_s = 0.0;
+    double setup_s = 0.0;            // building the model and the simulation (and reading a checkpoint)
+    double stepping_s = 0.0;         // inside Simulation::advance only (no snapshots, analysis or output)
     std::size_t snapshots = 0;
     double transformed_fraction = 0.0;  // mass-weighted mean lambda at the end (0 with the transition off)
     coupling::TransitionLedger ledger;  // the transition's bookkeeping at the end (zero with it off)
