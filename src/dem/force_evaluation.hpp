@@ -44,6 +44,8 @@ public:
     void compute(const BondLaw& law, const ForceScene& s, Particles& p);
 
     const ForceTerms& terms() const { return terms_; }
+    // The largest (l / l0)^2 over the bonds at the last compute() (the bond-breaking test's gate; 0 without bonds).
+    double max_bond_q() const;
 
 private:
     template <class F>
@@ -53,6 +55,7 @@ private:
     // Per-pair results of the last evaluation (force_pass.hpp): forces (gx, gy interleaved), damping power and heat
     // flow; not state (every evaluation writes them anew).
     std::vector<double> bond_g_, bond_pw_, bond_hq_, contact_g_, contact_pw_, contact_hq_;
+    std::vector<double> max_q_;  // per thread (PairPassOut::max_q)
 };
 
 } // namespace shockdem::dem

@@ -15,6 +15,9 @@
 #include "dem/pair_terms.hpp"
 #include "dem/pairs.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -31,6 +34,9 @@ struct PairPassOut {  // per-pair results; power / heat only with their terms
     double* g;      // interleaved (gx, gy): the force on the pair's second element [N]
     double* power;  // damping power c v_n^2 [W]
     double* heat;   // heat flow into the FIRST element from the second [W]
+    // Bonds: the largest q = (l / l0)^2 of the pairs a thread evaluated, into max_q[thread] (nullptr: not tracked; the
+    // bond-breaking test's gate: a max is exact, so the largest over the slots does not depend on the thread count).
+    double* max_q = nullptr;
 };
 
 // Psi: psi(q, i, j) -> the law's psi for the pair (the caller picks the law and the lambda rule).
@@ -44,6 +50,7 @@ void pair_pass(std::size_t npairs, const std::uint32_t* I, const std::uint32_t* 
     const PairPassState s = state;
     const bool uniform = l0_u > 0.0;
     const long np = static_cast<long>(npairs);
+    double qmax = 0.0;
     // nowait: the bond and contact passes are independent; the caller's barrier precedes the gather.
 #pragma omp for schedule(static) nowait
     for (long e = 0; e < np; ++e) {
@@ -54,6 +61,7 @@ void pair_pass(std::size_t npairs, const std::uint32_t* I, const std::uint32_t* 
         const double l0 = uniform ? l0_u : s.radius[i] + s.radius[j];
         const double l0sq = l0 * l0;
         const double q = uniform ? r2 * inv_l0sq_u : r2 / l0sq;
+        if constexpr (!CompressionOnly) qmax = std::max(qmax, q);
         double c = 0.0, dvx = 0.0, dvy = 0.0;
         if constexpr (Damping::enabled) {
             c = CompressionOnly ? dmp.of_masses(s.mass[i], s.mass[j]) : damping[e];
@@ -72,6 +80,7 @@ void pair_pass(std::size_t npairs, const std::uint32_t* I, const std::uint32_t* 
         if constexpr (Damping::enabled) out.power[e] = r.power;
         if constexpr (Conduction::enabled) out.heat[e] = r.heat;
     }
+    if (out.max_q) out.max_q[omp_get_thread_num()] = std::max(out.max_q[omp_get_thread_num()], qmax);
 }
 
 struct PairSet {  // one pair list as the gather sees it

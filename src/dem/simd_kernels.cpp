@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <atomic>
 
+#include <omp.h>
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 // GCC 12's AVX-512 headers start some intrinsics from _mm512_undefined_pd(), which -W(maybe-)uninitialized reports.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -112,6 +114,7 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
     // the scalar pass. Split, each stage's blocks are independent of each other and overlap.
     constexpr std::size_t kChunk = 256;
     const long nchunks = static_cast<long>((np + kChunk - 1) / kChunk);
+    __m512d qmax = zero;  // the largest q (PairPassOut::max_q); lanes past the end are masked out
 #pragma omp for schedule(static) nowait
     for (long ch = 0; ch < nchunks; ++ch) {
         const std::size_t c_begin = kChunk * static_cast<std::size_t>(ch);
@@ -148,6 +151,7 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
                 const __m512d l0 = _mm512_add_pd(gather8(s.radius, pi), gather8(s.radius, pj));
                 q = _mm512_div_pd(r2, _mm512_mul_pd(l0, l0));
             }
+            qmax = _mm512_mask_max_pd(qmax, left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1u), q, qmax);
             if constexpr (Mixed) {
                 // lam = 0.5 * (lam[i] + lam[j]); psi(q, lam): lam == 0 parent, !(lam < 1) product, else between
                 const __m512d lam = _mm512_mul_pd(half, _mm512_add_pd(gather8(s.lambda, pi), gather8(s.lambda, pj)));
@@ -226,6 +230,10 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
                 _mm512_mask_storeu_pd(g + 8, m1, _mm512_permutex2var_pd(gx, hi_pairs, gy));
             }
         }
+    }
+    if (a.out.max_q) {
+        double& slot = a.out.max_q[omp_get_thread_num()];
+        slot = std::max(slot, _mm512_reduce_max_pd(qmax));
     }
 }
 

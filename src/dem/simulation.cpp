@@ -203,8 +203,10 @@ void Simulation::break_bonds() {
         const double l0 = p_.radius[i] + p_.radius[j];
         return dx * dx + dy * dy > lim2 * l0 * l0;
     };
-    // Most steps break nothing: a read-only scan for the first broken bond (a min reduction: exact, the same for any
-    // thread count) before the list is compacted from there.
+    // Most steps break nothing. The force pass's largest q = (l / l0)^2 says so without a pass (its q and the test's
+    // l^2 > lim^2 l0^2 round differently: the gate keeps a margin of 1e-12); else a read-only scan for the first broken
+    // bond (a min reduction: exact, the same for any thread count) before the list is compacted from there.
+    if (forces_.max_bond_q() <= lim2 * (1.0 - 1.0e-12)) return;
     const long nbl = static_cast<long>(nb);
     long first = nbl;
 #pragma omp parallel for schedule(static) reduction(min : first) if (nb >= min_parallel_elements())

@@ -219,6 +219,43 @@ TEST_CASE("bonds break beyond the tensile strain and the pair becomes a compress
     CHECK(sim.contacts().size() <= 1);
 }
 
+TEST_CASE("no bond outlives its break strain: the force pass's gate misses none", "[dem][bonds]") {
+    // A plate stretched by a velocity gradient (vx = 2e7/s x, with a random jitter so the bonds reach the strain at
+    // different steps): after every step, every bond longer than (1 + strain) l0 must be gone. The stepper skips its
+    // scan when the force pass's largest (l / l0)^2 is below the limit (simulation.cpp): a gate that missed a bond
+    // would leave one here.
+    dem::FlyerPlateParams fp;
+    fp.density = 7870.0;
+    fp.flyer_length = 30.0 * 9e-6;
+    fp.target_length = 30.0 * 9e-6;
+    fp.width = 6.0 * 9e-6;
+    fp.impact_speed = 0.0;
+    dem::Configuration c = dem::build_flyer_plate(fp);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> jitter(-0.02, 0.02);
+    for (std::size_t i = 0; i < c.particles.size(); ++i) c.particles.vx[i] = 2e7 * c.particles.x[i] * (1.0 + jitter(rng));
+    dem::SimulationParams sp;
+    sp.bond_break_strain = 0.02;
+    dem::Simulation sim(std::move(c), test::iron_eos(), sp);
+    const std::size_t bonds0 = sim.bonds().size();
+    const double lim = 1.0 + sp.bond_break_strain;
+    std::size_t survivors_past_limit = 0;
+    for (int k = 0; k < 400; ++k) {
+        sim.step();
+        const auto& b = sim.bonds();
+        const auto& p = sim.particles();
+        for (std::size_t e = 0; e < b.size(); ++e) {
+            const double dx = p.x[b.j[e]] - p.x[b.i[e]], dy = sim.box().min_image_dy(p.y[b.j[e]] - p.y[b.i[e]]);
+            const double l0 = p.radius[b.i[e]] + p.radius[b.j[e]];
+            survivors_past_limit += dx * dx + dy * dy > lim * lim * l0 * l0;
+        }
+    }
+    CHECK(survivors_past_limit == 0);
+    // and bonds did break, over many steps (not all in one)
+    CHECK(sim.broken_bonds() > static_cast<std::int64_t>(bonds0 / 10));
+    CHECK(sim.bonds().size() > 0);
+}
+
 TEST_CASE("the least-squares deformation gradient gives J exactly for affine maps and rotations", "[dem][diagnostics]") {
     auto c = test::strip(20, 3, 30.0);
     std::vector<double> J;
