@@ -54,13 +54,16 @@ struct PairIndex {
         }
         for (std::size_t k = 0; k < n; ++k) end_start[k + 1] += end_start[k];
         ends.resize(2 * I.size());
-        std::vector<std::uint32_t> fill(end_start.begin(), end_start.end() - 1);
+        fill_.assign(end_start.begin(), end_start.end() - 1);
         for (std::size_t e = 0; e < I.size(); ++e) {
             const auto end = static_cast<std::uint32_t>(e << 1);
-            ends[fill[I[e]]++] = end;
-            ends[fill[J[e]]++] = end | 1u;
+            ends[fill_[I[e]]++] = end;
+            ends[fill_[J[e]]++] = end | 1u;
         }
     }
+
+private:
+    std::vector<std::uint32_t> fill_;  // build scratch (kept: a list rebuilt every few steps allocates nothing)
 };
 
 struct BondList {

@@ -243,6 +243,7 @@ namespace {
 // strain_products (strain.hpp) of bonds [lo, hi), eight at a time: the geometry of the bond pass's stage 1.
 SHOCKDEM_TARGET_AVX512 void strain_pass_avx512_impl(const StrainPassArgs& a, std::size_t lo, std::size_t hi) {
     const __m512d L = _mm512_set1_pd(a.L), halfL = _mm512_set1_pd(a.halfL), neg_halfL = _mm512_set1_pd(-a.halfL);
+    const __m512d one = _mm512_set1_pd(1.0);
     for (std::size_t e0 = lo; e0 < hi; e0 += 8) {
         const std::size_t left = hi - e0;
         const std::uint32_t *pi = a.I + e0, *pj = a.J + e0;
@@ -260,7 +261,9 @@ SHOCKDEM_TARGET_AVX512 void strain_pass_avx512_impl(const StrainPassArgs& a, std
         dy = _mm512_add_pd(dy, _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(dy, neg_halfL, _CMP_LT_OQ), L));
         const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
         const __m512d rx = _mm512_maskz_loadu_pd(m, a.ref_dx + e0), ry = _mm512_maskz_loadu_pd(m, a.ref_dy + e0);
-        _mm512_mask_storeu_pd(a.s2 + e0, m, _mm512_mul_pd(r2, _mm512_maskz_loadu_pd(m, a.inv_ref_length2 + e0)));
+        // s2 = r2 * (1 / (dX dX + dY dY)); lanes past the end divide 1 by 0 (masked out)
+        const __m512d inv = _mm512_div_pd(one, _mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)));
+        _mm512_mask_storeu_pd(a.s2 + e0, m, _mm512_mul_pd(r2, inv));
         store_quads(a.quad + 4 * e0, std::min<std::size_t>(left, 8), _mm512_mul_pd(dx, rx), _mm512_mul_pd(dx, ry),
                     _mm512_mul_pd(dy, rx), _mm512_mul_pd(dy, ry));
     }

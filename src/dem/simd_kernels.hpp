@@ -42,7 +42,7 @@ struct StrainPassArgs {
     const std::uint32_t *I, *J;
     const double *x, *y;
     double L, halfL;  // y period and half of it; (0, inf) when y is not periodic
-    const double *ref_dx, *ref_dy, *inv_ref_length2;
+    const double *ref_dx, *ref_dy;
     double *quad, *s2;
 };
 void strain_pass_avx512(const StrainPassArgs& a, std::size_t lo, std::size_t hi);

@@ -234,6 +234,9 @@ void Simulation::break_bonds() {
     bonds_.j.resize(keep);
     const std::size_t n = p_.size();
     bonds_.index.build(bonds_.i, bonds_.j, n);
+    std::vector<std::uint32_t> ends(bi);
+    ends.insert(ends.end(), bj.begin(), bj.end());
+    volume_ratio_calc_.bonds_removed(bonds_, ends);  // their reference shapes (strain.hpp)
     // A candidate needs no reach, so the list stays valid with the broken pairs in it (contact_search.hpp).
     ContactSearch::add_pairs(bi, bj, contacts_);
     contacts_.index.build(contacts_.i, contacts_.j, n);

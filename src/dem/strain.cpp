@@ -9,50 +9,51 @@
 
 namespace shockdem::dem {
 
-bool StrainShape::update(std::size_t n, const BondList& bonds) {
-    if (n == elements_ && bonds.size() == bonds_ && bonds.ref_dx.data() == bond_data_) return false;
-    const std::size_t nb = bonds.size();
-    inv_ref_length2_.resize(nb);
-    // B = sum dX dX^T per element, in bond order (each element's bonds in increasing index).
-    std::vector<double> b11(n, 0.0), b12(n, 0.0), b22(n, 0.0), count(n, 0.0);
-    for (std::size_t b = 0; b < nb; ++b) {
-        const double dX = bonds.ref_dx[b], dY = bonds.ref_dy[b];
-        inv_ref_length2_[b] = 1.0 / (dX * dX + dY * dY);
-        for (const std::uint32_t k : {bonds.i[b], bonds.j[b]}) {
-            b11[k] += dX * dX;
-            b12[k] += dX * dY;
-            b22[k] += dY * dY;
-            count[k] += 1.0;
-        }
+void StrainShape::take(std::size_t k, const BondList& bonds, const PairIndex& index) {
+    double b11 = 0.0, b12 = 0.0, b22 = 0.0, count = 0.0;
+    for (std::uint32_t q = index.end_start[k]; q < index.end_start[k + 1]; ++q) {
+        const std::uint32_t b = PairIndex::pair_of(index.ends[q]);
+        const double dX = bonds.ref_dx[b], dY = bonds.ref_dy[b];  // the same products from either end
+        b11 += dX * dX;
+        b12 += dX * dY;
+        b22 += dY * dY;
+        count += 1.0;
     }
+    const double detB = b11 * b22 - b12 * b12, tr = b11 + b22;
+    // Bonds that do not span 2D give no deformation gradient: J = 1.
+    inv_detB_[k] = detB > 1e-8 * tr * tr ? 1.0 / detB : 0.0;
+    inv_count_[k] = count > 0.0 ? 1.0 / count : 0.0;
+}
+
+void StrainShape::update(std::size_t n, const BondList& bonds, const PairIndex& index) {
+    if (n == elements_ && bonds.size() == bonds_ && bonds.ref_dx.data() == bond_data_) return;
     inv_detB_.resize(n);
     inv_count_.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-        const double detB = b11[k] * b22[k] - b12[k] * b12[k], tr = b11[k] + b22[k];
-        // Bonds that do not span 2D give no deformation gradient: J = 1.
-        inv_detB_[k] = detB > 1e-8 * tr * tr ? 1.0 / detB : 0.0;
-        inv_count_[k] = count[k] > 0.0 ? 1.0 / count[k] : 0.0;
-    }
+    for (std::size_t k = 0; k < n; ++k) take(k, bonds, index);
     elements_ = n;
-    bonds_ = nb;
+    bonds_ = bonds.size();
     bond_data_ = bonds.ref_dx.data();
-    return true;
+}
+
+void StrainShape::bonds_removed(const BondList& bonds, const PairIndex& index, const std::vector<std::uint32_t>& elements) {
+    if (elements_ == 0 || bonds.ref_dx.data() != bond_data_) return;  // never taken, or another list: update() takes it
+    for (const std::uint32_t k : elements) take(k, bonds, index);
+    bonds_ = bonds.size();
 }
 
 void VolumeRatioCalculator::compute(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J) {
     const std::size_t n = p.size(), nb = bonds.size();
-    const bool fresh = shape_.update(n, bonds);
     const bool own_index = bonds.index.end_start.size() != n + 1 || bonds.index.ends.size() != 2 * nb;
-    if (own_index && (fresh || index_.end_start.size() != n + 1)) index_.build(bonds.i, bonds.j, n);
+    if (own_index) index_.build(bonds.i, bonds.j, n);  // a list without its index (a one-off call): build one
     const PairIndex& index = own_index ? index_ : bonds.index;
+    shape_.update(n, bonds, index);
     quad_.resize(4 * nb);
     s2_.resize(nb);
     J.resize(n);
     const double L = box.periodic_y ? box.Ly() : 0.0;
     const double halfL = box.periodic_y ? 0.5 * L : std::numeric_limits<double>::infinity();
     const detail::StrainPassArgs a{bonds.i.data(), bonds.j.data(), p.x.data(), p.y.data(), L, halfL,
-                                   bonds.ref_dx.data(), bonds.ref_dy.data(), shape_.inv_ref_length2(),
-                                   quad_.data(), s2_.data()};
+                                   bonds.ref_dx.data(), bonds.ref_dy.data(), quad_.data(), s2_.data()};
     const bool simd = detail::simd_bond_pass_available();  // the same bits either way (simd_kernels.hpp)
     constexpr std::size_t kChunk = 256;
     const long nchunks = static_cast<long>((nb + kChunk - 1) / kChunk);
@@ -71,7 +72,7 @@ void VolumeRatioCalculator::compute(const Particles& p, const Box& box, const Bo
             for (std::size_t e = lo; e < hi; ++e) {
                 const std::uint32_t i = a.I[e], j = a.J[e];
                 const double dx = a.x[j] - a.x[i], dy = min_image_y(a.y[j] - a.y[i], L, halfL);
-                strain_products(dx, dy, a.ref_dx[e], a.ref_dy[e], a.inv_ref_length2[e], a.quad + 4 * e, a.s2 + e);
+                strain_products(dx, dy, a.ref_dx[e], a.ref_dy[e], a.quad + 4 * e, a.s2 + e);
             }
         }
         // (the implicit barrier of the loop above: every product is written before it is summed)

@@ -14,15 +14,15 @@
 
 namespace shockdem::dem {
 
-// A bond's products: (dx dX, dx dY, dy dX, dy dY) into quad[0..3] and |dx|^2 / |dX|^2 into s2 (the force pass keeps
-// the four of every bond side by side, 32 bytes a bond, and the fifth in an array of its own: an element reads each of
-// its bonds' products from one line).
-inline void strain_products(double dx, double dy, double dX, double dY, double inv_ref_length2, double* quad, double* s2) {
+// A bond's products: (dx dX, dx dY, dy dX, dy dY) into quad[0..3] and |dx|^2 / |dX|^2 into s2 (the pass keeps the
+// four of every bond side by side, 32 bytes a bond, and the fifth in an array of its own: an element reads each of its
+// bonds' products from one line).
+inline void strain_products(double dx, double dy, double dX, double dY, double* quad, double* s2) {
     quad[0] = dx * dX;
     quad[1] = dx * dY;
     quad[2] = dy * dX;
     quad[3] = dy * dY;
-    *s2 = (dx * dx + dy * dy) * inv_ref_length2;
+    *s2 = (dx * dx + dy * dy) * (1.0 / (dX * dX + dY * dY));
 }
 
 struct StrainSums {  // A = sum dx dX^T and sum s^2 of one element's bonds
@@ -36,17 +36,19 @@ struct StrainSums {  // A = sum dx dX^T and sum s^2 of one element's bonds
     }
 };
 
-// The reference configuration's part of J, kept while the bond list is unchanged: per bond 1 / |dX|^2, per element
-// 1 / det B (0 where its bonds do not span 2D: J = 1) and 1 / (its bond count) (0 without bonds).
+// The reference configuration's part of J, kept while the bond list is unchanged: per element 1 / det B (0 where its
+// bonds do not span 2D: J = 1) and 1 / (its bond count) (0 without bonds), B = sum dX dX^T over its bonds in
+// increasing bond index.
 class StrainShape {
 public:
     // J / mean(s^2) outside [kNonAffineLow, 1 / kNonAffineHigh]: non-affine, use mean(s^2).
     static constexpr double kNonAffineLow = 0.8, kNonAffineHigh = 0.95;
 
     // Up to date for this bond list (taken again when it changed: bonds only ever break, which shortens the list;
-    // a rebuilt list is a new allocation); true when it was taken again.
-    bool update(std::size_t n, const BondList& bonds);
-    const double* inv_ref_length2() const { return inv_ref_length2_.data(); }
+    // a rebuilt list is a new allocation).
+    void update(std::size_t n, const BondList& bonds, const PairIndex& index);
+    // After bonds broke (and the list and its index were compacted): only the elements that lost one are taken again.
+    void bonds_removed(const BondList& bonds, const PairIndex& index, const std::vector<std::uint32_t>& elements);
 
     double volume_ratio(std::size_t k, const StrainSums& a) const {
         double J = inv_detB_[k] != 0.0 ? (a.a11 * a.a22 - a.a12 * a.a21) * inv_detB_[k] : 1.0;
@@ -59,7 +61,8 @@ public:
     }
 
 private:
-    std::vector<double> inv_ref_length2_, inv_detB_, inv_count_;
+    void take(std::size_t k, const BondList& bonds, const PairIndex& index);
+    std::vector<double> inv_detB_, inv_count_;
     std::size_t elements_ = 0, bonds_ = 0;
     const double* bond_data_ = nullptr;  // the bond list the shape was taken from
 };
@@ -71,6 +74,10 @@ private:
 class VolumeRatioCalculator {
 public:
     void compute(const Particles& p, const Box& box, const BondList& bonds, std::vector<double>& J);
+    // The bond list lost bonds of these elements (Simulation::break_bonds; list and index compacted).
+    void bonds_removed(const BondList& bonds, const std::vector<std::uint32_t>& elements) {
+        shape_.bonds_removed(bonds, bonds.index, elements);
+    }
 
 private:
     StrainShape shape_;

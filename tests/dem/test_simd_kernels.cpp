@@ -25,7 +25,7 @@ namespace {
 struct PairData {
     std::vector<double> x, y, vx, vy, radius, lambda, mass, temperature, damping;
     std::vector<std::uint32_t> I, J;
-    std::vector<double> ref_dx, ref_dy, inv_ref_length2;  // reference bond vectors (the strain products)
+    std::vector<double> ref_dx, ref_dy;  // reference bond vectors (the strain products)
 };
 
 // n elements near a strip of height H, random pairs i < j with separations from 0.5 to 1.6 rest lengths (the
@@ -59,7 +59,6 @@ PairData random_pairs(std::size_t n, std::size_t pairs, double d, double H, bool
         const double b = 6.283185307179586 * u(rng);
         p.ref_dx.push_back(l0 * std::cos(b));
         p.ref_dy.push_back(l0 * std::sin(b));
-        p.inv_ref_length2.push_back(1.0 / (p.ref_dx.back() * p.ref_dx.back() + p.ref_dy.back() * p.ref_dy.back()));
     }
     return p;
 }
@@ -106,10 +105,10 @@ void compare_strain(const PairData& p, double H, bool periodic, std::size_t lo, 
     for (std::size_t e = lo; e < hi; ++e) {
         const std::uint32_t i = p.I[e], j = p.J[e];
         const double dx = p.x[j] - p.x[i], dy = dem::min_image_y(p.y[j] - p.y[i], L, halfL);
-        dem::strain_products(dx, dy, p.ref_dx[e], p.ref_dy[e], p.inv_ref_length2[e], q0.data() + 4 * e, s0.data() + e);
+        dem::strain_products(dx, dy, p.ref_dx[e], p.ref_dy[e], q0.data() + 4 * e, s0.data() + e);
     }
     const dem::detail::StrainPassArgs a{p.I.data(), p.J.data(), p.x.data(), p.y.data(), L, halfL, p.ref_dx.data(),
-                                        p.ref_dy.data(), p.inv_ref_length2.data(), q1.data(), s1.data()};
+                                        p.ref_dy.data(), q1.data(), s1.data()};
     dem::detail::strain_pass_avx512(a, lo, hi);
     CHECK(std::memcmp(q0.data(), q1.data(), sizeof(double) * q0.size()) == 0);
     CHECK(std::memcmp(s0.data(), s1.data(), sizeof(double) * s0.size()) == 0);

@@ -237,9 +237,18 @@ TEST_CASE("no bond outlives its break strain: the force pass's gate misses none"
     dem::SimulationParams sp;
     sp.bond_break_strain = 0.02;
     dem::Simulation sim(std::move(c), test::iron_eos(), sp);
+    // A model that asks for J: the stepper's J (its reference shapes updated for the elements that lost a bond) must be
+    // the J a fresh calculation gives from the same bonds.
+    struct JRecorder final : dem::ElementModel {
+        std::vector<double> J;
+        bool wants_volume_ratio() const override { return true; }
+        void advance(const dem::StepContext& ctx, dem::Particles&) override { J.assign(ctx.volume_ratio.begin(), ctx.volume_ratio.end()); }
+    } recorder;
+    sim.set_element_model(&recorder);
     const std::size_t bonds0 = sim.bonds().size();
     const double lim = 1.0 + sp.bond_break_strain;
-    std::size_t survivors_past_limit = 0;
+    std::size_t survivors_past_limit = 0, J_mismatches = 0;
+    std::vector<double> J_fresh;
     for (int k = 0; k < 400; ++k) {
         sim.step();
         const auto& b = sim.bonds();
@@ -249,11 +258,23 @@ TEST_CASE("no bond outlives its break strain: the force pass's gate misses none"
             const double l0 = p.radius[b.i[e]] + p.radius[b.j[e]];
             survivors_past_limit += dx * dx + dy * dy > lim * lim * l0 * l0;
         }
+        if (k % 50 == 49) {
+            // The model's J of the next step is taken after its drift, from the bonds the step starts with (bonds break
+            // at a step's end): the final positions (forces do not move elements) and these bonds. A fresh calculation
+            // from them must give the same J as the stepper's, whose shapes were updated break by break.
+            const dem::BondList bonds_now = sim.bonds();
+            sim.step();
+            dem::compute_volume_ratio(sim.particles(), sim.box(), bonds_now, J_fresh);
+            REQUIRE(J_fresh.size() == recorder.J.size());
+            for (std::size_t i = 0; i < J_fresh.size(); ++i) J_mismatches += J_fresh[i] != recorder.J[i];
+        }
     }
     CHECK(survivors_past_limit == 0);
+    CHECK(J_mismatches == 0);
     // and bonds did break, over many steps (not all in one)
     CHECK(sim.broken_bonds() > static_cast<std::int64_t>(bonds0 / 10));
     CHECK(sim.bonds().size() > 0);
+    sim.set_element_model(nullptr);
 }
 
 TEST_CASE("the least-squares deformation gradient gives J exactly for affine maps and rotations", "[dem][diagnostics]") {
