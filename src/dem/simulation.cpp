@@ -307,11 +307,26 @@ void Simulation::advance(std::int64_t n_steps) {
         if (search_.stale(p_, box_, search_params(false), model_ != nullptr, contacts_)) rebuild_contacts();
         compute_forces();
         if (damped) {
+            // The step's damping work: per element and in total, one pass (the total over the fixed blocks of
+            // block_sum.hpp, each in index order, added in block order: the same for any thread count).
             double* pw = p_.dissipated_power.data();
             double* de = p_.dissipated_energy.data();
+            dissipation_part_.resize(static_cast<std::size_t>(nblk));
+            double* part = dissipation_part_.data();
 #pragma omp parallel for schedule(static) if (par)
-            for (long il = 0; il < nl; ++il) de[il] += pw[il] * dt;
-            dissipated_total_ += block_sum(n, [&](std::size_t i) { return pw[i] * dt; });
+            for (long blk = 0; blk < nblk; ++blk) {
+                const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
+                double s = 0.0;
+                for (std::size_t i = lo; i < hi; ++i) {
+                    const double w = pw[i] * dt;
+                    de[i] += w;
+                    s += w;
+                }
+                part[blk] = s;
+            }
+            double total = 0.0;
+            for (long blk = 0; blk < nblk; ++blk) total += part[blk];
+            dissipated_total_ += total;
         }
         // The piston's work over the step: trapezoid of its power at t and t + dt.
         if (piston) {

@@ -178,6 +178,7 @@ private:
     // Per step, for the element model: J of every element (when it asks).
     VolumeRatioCalculator volume_ratio_calc_;
     std::vector<double> volume_ratio_;
+    std::vector<double> dissipation_part_;  // the step's damping work per block of elements (block_sum.hpp's blocks)
 };
 
 } // namespace shockdem::dem
