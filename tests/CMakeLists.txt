@@ -1,6 +1,6 @@
 # Catch2 (v2) unit tests, mirroring src/. Each directory is one test executable; every TEST_CASE is a CTest test.
 add_library(shockdem_catch_main OBJECT catch_main.cpp)
-target_link_libraries(shockdem_catch_main PUBLIC Catch2::Catch2)
+target_link_libraries(shockdem_catch_main PUBLIC Catch2::Catch2 PRIVATE shockdem_warnings)
 
 # shockdem_add_tests(<name> SOURCES ... LIBS ...)
 function(shockdem_add_tests name)

@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <fmt/format.h>
 #include <fstream>
 #include <random>
 #include <regex>
@@ -23,6 +24,8 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kSource = SHOCKDEM_SOURCE_DIR;
+// Command lines and file names are built with fmt::format: GCC 12 inlines "literal" + std::string temporaries
+// into a memcpy it then flags under -Wrestrict (a false positive of that version's string code).
 constexpr std::uint64_t kSeed = 20261215;
 
 // A valid deck that runs in ~0.05 s: 46 elements, 67 steps.
@@ -142,7 +145,8 @@ TEST_CASE("fuzz: 200 mutated decks end with exit 0, 1 or 2 and one clean line", 
     // The base deck itself must run: the mutants are mutants of a working input.
     {
         std::ofstream(dir / "base.toml") << base;
-        const auto r = run_shockdem_within("run " + (dir / "base.toml").string() + " --quiet --out " + (dir / "o").string(), 60);
+        const auto r =
+            run_shockdem_within(fmt::format("run {} --quiet --out {}", (dir / "base.toml").string(), (dir / "o").string()), 60);
         INFO(r.err);
         REQUIRE(r.exit_code == 0);
     }
@@ -150,15 +154,15 @@ TEST_CASE("fuzz: 200 mutated decks end with exit 0, 1 or 2 and one clean line", 
     for (int k = 0; k < 200; ++k) {
         std::string text = m.mutate(base);
         if (m.pick(3) == 0) text = m.mutate(text);
-        const auto file = dir / ("deck_" + std::to_string(k) + ".toml");
+        const auto file = dir / fmt::format("deck_{}.toml", k);
+        const auto out = dir / fmt::format("o{}", k);
         std::ofstream(file) << text;
         // --max-memory: a mutant that builds millions of elements is refused (exit 2) on any machine, not run.
-        const auto r = run_shockdem_within("run " + file.string() + " --quiet --max-memory 2GiB --out " +
-                                               (dir / ("o" + std::to_string(k))).string(),
-                                           60);
+        const auto r = run_shockdem_within(
+            fmt::format("run {} --quiet --max-memory 2GiB --out {}", file.string(), out.string()), 60);
         check_contract("run", file, text, r);
         if (r.exit_code >= 0 && r.exit_code <= 2) ++exits[r.exit_code];
-        fs::remove_all(dir / ("o" + std::to_string(k)));
+        fs::remove_all(out);
     }
     // The mutants must exercise both paths: some still run, most are rejected.
     CHECK(exits[0] >= 10);
@@ -173,9 +177,9 @@ TEST_CASE("fuzz: 150 mutated material files end with exit 0, 1 or 2 and one clea
     for (int k = 0; k < 150; ++k) {
         std::string text = m.mutate(base);
         if (m.pick(3) == 0) text = m.mutate(text);
-        const auto file = dir / ("material_" + std::to_string(k) + ".toml");
+        const auto file = dir / fmt::format("material_{}.toml", k);
         std::ofstream(file) << text;
-        const auto r = run_shockdem_within("thermo point --p 20 --T 400 --material " + file.string(), 60);
+        const auto r = run_shockdem_within(fmt::format("thermo point --p 20 --T 400 --material {}", file.string()), 60);
         check_contract("thermo point", file, text, r);
         if (r.exit_code >= 0 && r.exit_code <= 2) ++exits[r.exit_code];
     }
