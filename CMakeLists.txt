@@ -15,7 +15,7 @@ option(SHOCKDEM_BUILD_TESTS "Build the Catch2 unit tests" ON)
 find_package(SUNDIALS 6 REQUIRED CONFIG)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(GSL REQUIRED)
-find_package(Threads REQUIRED)  # shockdem hugoniot --jobs
+find_package(Threads REQUIRED)  # --jobs: hugoniot, converge, poly, verify (core/task_pool)
 find_package(OpenMP REQUIRED)  # the mechanics' (and coupling's) loops; --threads
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus 3 REQUIRED CONFIG)

@@ -1,23 +1,25 @@
 # Libraries, one per concept; the CLI links them. Physics libraries know nothing of files or the CLI.
 
-# Units, errors, numerics and the thermodynamics of two-phase materials.
+# Units, errors, the task pool, numerics and the thermodynamics of two-phase materials.
 add_library(shockdem_thermo STATIC
   core/units.cpp
+  core/task_pool.cpp
   numerics/brent_root.cpp
   thermo/phase.cpp
   thermo/two_phase.cpp
   thermo/phase_boundary.cpp
 )
 target_include_directories(shockdem_thermo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shockdem_thermo PUBLIC fmt::fmt GSL::gsl PRIVATE shockdem_warnings)
+target_link_libraries(shockdem_thermo PUBLIC fmt::fmt GSL::gsl Threads::Threads PRIVATE shockdem_warnings)
 
-# The verification harness (check rows, verdicts, runner); the cases live in verification/.
+# The verification harness (check rows, verdicts, runner, progress lines); the cases live in verification/.
 add_library(shockdem_verify STATIC
   verify/check.cpp
   verify/runner.cpp
+  verify/suite_progress.cpp
 )
 target_include_directories(shockdem_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shockdem_verify PUBLIC fmt::fmt PRIVATE shockdem_warnings)
+target_link_libraries(shockdem_verify PUBLIC fmt::fmt PRIVATE shockdem_thermo shockdem_warnings)
 
 # File formats: TOML input, tables, reports.
 add_library(shockdem_io STATIC

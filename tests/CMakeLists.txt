@@ -33,19 +33,19 @@ set_tests_properties(verification:full PROPERTIES LABELS "verification;long" TIM
 add_test(NAME reference:table_fresh COMMAND ${PROJECT_SOURCE_DIR}/verification/reference/check_fresh.sh
          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/reference_table_regenerated.csv)
 set_tests_properties(reference:table_fresh PROPERTIES SKIP_RETURN_CODE 77 LABELS reference TIMEOUT 300)
-shockdem_add_tests(test_core SOURCES core/test_units.cpp LIBS shockdem_thermo)
+shockdem_add_tests(test_core SOURCES core/test_units.cpp core/test_task_pool.cpp LIBS shockdem_thermo)
 shockdem_add_tests(test_thermo
   SOURCES thermo/test_murnaghan.cpp thermo/test_phase.cpp thermo/test_mixture.cpp thermo/test_phase_boundary.cpp
   LIBS shockdem_thermo)
 shockdem_add_tests(test_io SOURCES io/test_toml_reader.cpp io/test_material_file.cpp io/test_table.cpp LIBS shockdem_io)
-shockdem_add_tests(test_verify SOURCES verify/test_check.cpp LIBS shockdem_verify)
+shockdem_add_tests(test_verify SOURCES verify/test_check.cpp verify/test_suite_progress.cpp LIBS shockdem_verification)
 shockdem_add_tests(test_cli SOURCES cli/test_cli_errors.cpp cli/test_cli_thermo.cpp cli/test_cli_verify.cpp LIBS fmt::fmt)
 add_dependencies(test_cli shockdem)
 # Run pipeline (issue 4): decks, HDF5/XDMF output and checkpoints, shock analysis.
 shockdem_add_tests(test_deck SOURCES io/test_deck.cpp LIBS shockdem_io)
 shockdem_add_tests(test_output SOURCES io/test_output.cpp LIBS shockdem_output shockdem_thermo)
 shockdem_add_tests(test_analysis SOURCES analysis/test_fronts.cpp analysis/test_profile_fields.cpp analysis/test_poly_analysis.cpp LIBS shockdem_analysis)
-shockdem_add_tests(test_run SOURCES run/test_progress.cpp LIBS shockdem_run)
+shockdem_add_tests(test_run SOURCES run/test_progress.cpp run/test_parallel_runs.cpp LIBS shockdem_run)
 shockdem_add_tests(test_cli_run SOURCES cli/test_cli_run.cpp cli/test_cli_hugoniot.cpp cli/test_cli_threads.cpp LIBS shockdem_output)
 add_dependencies(test_cli_run shockdem)
 # ParaView 5.11 opens the XDMF of a run (pvpython, headless) and every field at every time step equals the HDF5

@@ -1,7 +1,7 @@
 #pragma once
 // One flyer-plate (or wall) impact of a shipped deck, run in memory through the same runner as `shockdem run` and
-// analysed like `shockdem hugoniot`, cached per (deck, overrides) so the cases of a suite share their runs. The
-// shock cases (shock/shock_runs.hpp) and the transition cases (transition/transition_runs.hpp) both use it.
+// analysed like `shockdem hugoniot`, cached per (deck, overrides) so the cases of a suite share their runs, also
+// when they run at once. The shock cases (shock/shock_runs.hpp) and the transition cases (transition/transition_runs.hpp) both use it.
 #include "analysis/hugoniot.hpp"
 #include "dem/diagnostics.hpp"
 
@@ -22,7 +22,8 @@ struct CachedImpact {
     std::string deck;                // the deck file run
 };
 
-// cases/<deck_name> with `sets` (KEY=VALUE, as --set) and the impact speed; cached on (deck_name, sets, speed).
+// cases/<deck_name> with `sets` (KEY=VALUE, as --set) and the impact speed; cached on (deck_name, sets, speed):
+// run once however many cases ask, also when they ask at the same time (verification/run_cache.hpp).
 const CachedImpact& cached_impact(const std::string& deck_name, double speed_m_s, const std::vector<std::string>& sets);
 
 // The path of a shipped deck, cases/<deck_name>.

@@ -2,8 +2,10 @@
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "core/error.hpp"
+#include "dem/threads.hpp"
 #include "io/table.hpp"
 #include "io/verification_report.hpp"
+#include "numerics/brent_root.hpp"
 #include "verification/registry.hpp"
 
 #include <cstdlib>
@@ -16,9 +18,11 @@ namespace {
 
 struct VerifyArgs {
     bool quick = false;
+    bool quiet = false;
     std::string only;
     std::string report_dir;
     std::string format = "human";
+    std::string jobs;  // empty: one per core
 };
 
 void print_human(const verify::RunSummary& run) {
@@ -44,7 +48,17 @@ void print_human(const verify::RunSummary& run) {
 
 void run_verify(const VerifyArgs& a, CliState& state) {
     const auto cases = verification::all_cases();
-    const auto run = verify::run_cases(cases, a.quick, a.only);
+    verify::RunOptions o;
+    o.quick = a.quick;
+    o.only = a.only;
+    const unsigned jobs = parse_thread_count("--jobs", a.jobs);
+    o.jobs = jobs > 0 ? jobs : static_cast<unsigned>(dem::available_cores());
+    // Each worker's OpenMP loops get the cores divided among the workers (dem/threads.hpp), so cases running at
+    // once never ask for more threads than there are cores.
+    o.on_worker_start = [w = o.jobs] { dem::adopt_threads(static_cast<int>(w)); };
+    o.progress = a.quiet ? nullptr : &std::cerr;
+    numerics::disable_gsl_abort();  // once, before any worker starts: GSL failures come back as return codes
+    const auto run = verify::run_cases(cases, o);
     if (run.cases.empty()) throw InputError(fmt::format("--only: no verification case id contains '{}'", a.only));
     if (a.format == "csv") {
         io::verification_csv_table(run).print(std::cout, io::TableFormat::Csv);
@@ -78,6 +92,9 @@ void add_verify_command(CLI::App& app, CliState& state) {
     c->add_option("--report", args->report_dir, "also write CSV, JSON, figures (PNG) and report.md to this directory");
     c->add_option("--format", args->format, "human (aligned table with numbered notes) or csv")
         ->check(CLI::IsMember({"human", "csv"}));
+    c->add_option("--jobs", args->jobs, "cases (and the runs inside them) run at once, costliest first (default: one "
+                                        "per core); the table is the same for any value");
+    c->add_flag("--quiet", args->quiet, "no progress lines on stderr (case, finished/total, elapsed, ETA)");
     c->callback([args, &state] { run_verify(*args, state); });
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <mutex>
 #include <span>
 
 namespace shockdem::run {
@@ -80,9 +81,14 @@ PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& o
     st.speed_m_s = decks.front().geometry.impact_speed_m_s;
     st.length_m = decks.front().geometry.body_length_m;
     st.width_m = decks.front().geometry.width_m;
+    std::mutex done_lock;
+    std::size_t done = 0;
     for_each_in_parallel(decks.size(), o.jobs, [&](std::size_t i) {
         st.cases[i].result = run_polycrystal(decks[i], o.analysis);
         summarise_case(st.cases[i], o);
+        std::lock_guard<std::mutex> g(done_lock);
+        ++done;
+        if (o.on_case_done) o.on_case_done(st.cases[i], done, decks.size());
     });
     for (int order : orders) {
         PolyOrderSummary s;

@@ -7,10 +7,13 @@
 #include "run/poly_run.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace shockdem::run {
+
+struct PolyCase;
 
 struct PolyStudyOptions {
     std::vector<std::string> sets;  // --set overrides (applied first)
@@ -18,6 +21,8 @@ struct PolyStudyOptions {
     unsigned seeds = 1;             // seeds deck seed, +1, ...
     std::vector<int> orders;        // kinetics orders; empty: the deck's
     unsigned jobs = 1;
+    // Called after each case has run (serialised by a lock; any thread): the case, the cases done and in all.
+    std::function<void(const PolyCase&, std::size_t done, std::size_t total)> on_case_done;
     bool quick = false;             // quick_poly_overrides()
     PolyOptions analysis;
     double pressure_bin_Pa = 0.5e9;  // p-lambda curve bins

@@ -79,10 +79,19 @@ struct DataTable {
     std::vector<std::vector<double>> rows;
 };
 
+// Where a long case says how far it has got while it runs (SuiteProgress, verify/suite_progress.hpp): `done` of
+// `total` steps (e.g. the runs of a study), and what the last one was.
+using ProgressSink = std::function<void(std::size_t done, std::size_t total, const std::string& what)>;
+
 class CaseContext {
 public:
-    CaseContext(std::string case_id, bool quick) : case_id_(std::move(case_id)), quick_(quick) {}
+    CaseContext(std::string case_id, bool quick, ProgressSink progress = {})
+        : case_id_(std::move(case_id)), quick_(quick), progress_(std::move(progress)) {}
     bool quick() const { return quick_; }
+    // A progress line while the case runs (nothing without a sink, e.g. --quiet). Callable from any thread.
+    void progress(std::size_t done, std::size_t total, const std::string& what) const {
+        if (progress_) progress_(done, total, what);
+    }
 
     // PASS if |measured - reference| <= tolerance, else FAIL; `basis` says what the reference is.
     void check(Basis basis, const std::string& id, const std::string& quantity, double measured, double reference,
@@ -105,15 +114,30 @@ public:
 private:
     std::string case_id_;
     bool quick_;
+    ProgressSink progress_;
     std::vector<CheckRow> rows_;
     std::vector<Figure> figures_;
     std::vector<DataTable> tables_;
 };
 
+// A case's rough cost: seconds of one core of the reference machine (the 2-core development VM of
+// docs/verification.md) at the CI size (--quick) and at full size, as measured when the case was last changed
+// substantially. The suite starts the costliest cases first and estimates the time left from these
+// (verify/suite_progress.hpp); no result depends on them.
+struct Cost {
+    double quick_s = 0.0;
+    double full_s = 0.0;
+    double at(bool quick) const { return quick ? quick_s : full_s; }
+};
+
 struct Case {
+    Case() = default;
+    Case(std::string id_, std::string title_, std::function<void(CaseContext&)> run_, Cost cost_ = {})
+        : id(std::move(id_)), title(std::move(title_)), run(std::move(run_)), cost(cost_) {}
     std::string id;     // "thermo.boundary", matched by --only
     std::string title;  // one line for the report
     std::function<void(CaseContext&)> run;
+    Cost cost;          // every registered case declares one (tests/verify/test_suite_progress.cpp)
 };
 
 } // namespace shockdem::verify

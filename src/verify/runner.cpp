@@ -1,12 +1,19 @@
 #include "verify/runner.hpp"
 
+#include "core/task_pool.hpp"
+#include "verify/suite_progress.hpp"
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <map>
-#include <utility>
 #include <exception>
 #include <fmt/format.h>
+#include <map>
+#include <memory>
+#include <numeric>
 #include <sstream>
+#include <thread>
+#include <utility>
 
 namespace shockdem::verify {
 namespace {
@@ -38,23 +45,69 @@ void flag_duplicates(RunSummary& s) {
         }
 }
 
+CaseResult run_one(const Case& c, bool quick, ProgressSink sink) {
+    CaseContext ctx(c.id, quick, std::move(sink));
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+        c.run(ctx);
+    } catch (const std::exception& e) {
+        ctx.fail_with_error(e.what());
+    }
+    // A case that measured nothing has verified nothing.
+    if (ctx.rows().empty()) ctx.fail_with_error("case recorded no checks");
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return CaseResult{c, ctx.rows(), ctx.figures(), ctx.tables(), secs};
+}
+
+int failed_rows(const CaseResult& r) {
+    return static_cast<int>(
+        std::count_if(r.rows.begin(), r.rows.end(), [](const CheckRow& row) { return row.verdict == Verdict::Fail; }));
+}
+
 } // namespace
 
-RunSummary run_cases(const std::vector<Case>& cases, bool quick, const std::string& only) {
-    RunSummary s;
-    for (const auto& c : cases) {
-        if (!selected(c.id, only)) continue;
-        CaseContext ctx(c.id, quick);
-        const auto t0 = std::chrono::steady_clock::now();
-        try {
-            c.run(ctx);
-        } catch (const std::exception& e) {
-            ctx.fail_with_error(e.what());
+RunSummary run_cases(const std::vector<Case>& cases, const RunOptions& o) {
+    std::vector<const Case*> picked;
+    for (const auto& c : cases)
+        if (selected(c.id, o.only)) picked.push_back(&c);
+    // Costliest first, so that the longest case does not start last and leave the other cores idle at the end;
+    // registration order among equal costs.
+    std::vector<std::size_t> order(picked.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    const auto cost = [&](std::size_t k) { return picked[k]->cost.at(o.quick); };
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cost(a) > cost(b); });
+    const unsigned jobs = std::max(1u, o.jobs);
+    std::unique_ptr<SuiteProgress> progress;
+    if (o.progress) {
+        std::vector<std::string> ids;
+        std::vector<double> costs;
+        for (const Case* c : picked) {
+            ids.push_back(c->id);
+            costs.push_back(c->cost.at(o.quick));
         }
-        // A case that measured nothing has verified nothing.
-        if (ctx.rows().empty()) ctx.fail_with_error("case recorded no checks");
-        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        CaseResult r{c, ctx.rows(), ctx.figures(), ctx.tables(), secs};
+        const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+        progress =
+            std::make_unique<SuiteProgress>(*o.progress, std::move(ids), std::move(costs), std::min(jobs, cores));
+    }
+    std::vector<CaseResult> results(picked.size());
+    {
+        TaskPool pool(jobs, o.on_worker_start);
+        for (std::size_t k : order)
+            pool.submit([&, k] {
+                ProgressSink sink;
+                if (progress) {
+                    progress->started(k);
+                    sink = [&progress, k](std::size_t done, std::size_t total, const std::string& what) {
+                        progress->step(k, done, total, what);
+                    };
+                }
+                results[k] = run_one(*picked[k], o.quick, std::move(sink));
+                if (progress) progress->finished(k, results[k].seconds, failed_rows(results[k]));
+            });
+        pool.wait();
+    }
+    RunSummary s;
+    for (auto& r : results) {
         for (const auto& row : r.rows) {
             if (row.verdict == Verdict::Pass) {
                 ++s.passed;
@@ -67,6 +120,13 @@ RunSummary run_cases(const std::vector<Case>& cases, bool quick, const std::stri
     }
     flag_duplicates(s);
     return s;
+}
+
+RunSummary run_cases(const std::vector<Case>& cases, bool quick, const std::string& only) {
+    RunOptions o;
+    o.quick = quick;
+    o.only = only;
+    return run_cases(cases, o);
 }
 
 int RunSummary::validation_passed() const {

@@ -3,6 +3,8 @@
 #include "verify/check.hpp"
 
 #include <array>
+#include <functional>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -13,7 +15,8 @@ struct CaseResult {
     std::vector<CheckRow> rows;
     std::vector<Figure> figures;
     std::vector<DataTable> tables;
-    double seconds = 0.0;
+    double seconds = 0.0;  // wall time from its start to its end (with jobs > 1 it shares the cores, and it may
+                           // wait for a run another case is computing)
 };
 
 struct RunSummary {
@@ -27,7 +30,20 @@ struct RunSummary {
     std::string summary_line() const;
 };
 
-// `only`: empty runs all; otherwise a case runs if its id contains any of the comma-separated patterns.
+struct RunOptions {
+    bool quick = false;
+    std::string only;  // empty runs all; otherwise a case runs if its id contains any of the comma-separated patterns
+    // Cases run at once, on a TaskPool (core/task_pool.hpp) of this many workers; the runs a case starts through
+    // run::for_each_in_parallel share the same workers. The costliest cases (Case::cost) start first. The rows, and
+    // every number in them, are the same for any value: results are kept in registration order and every case is
+    // deterministic (shared runs are computed once, whichever case asks first).
+    unsigned jobs = 1;
+    std::function<void()> on_worker_start;  // runs first on each worker (its OpenMP thread count)
+    std::ostream* progress = nullptr;        // progress lines (verify/suite_progress.hpp); nullptr: none
+};
+
+RunSummary run_cases(const std::vector<Case>& cases, const RunOptions& options);
+// One worker, no progress lines.
 RunSummary run_cases(const std::vector<Case>& cases, bool quick, const std::string& only);
 
 } // namespace shockdem::verify

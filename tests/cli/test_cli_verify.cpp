@@ -4,7 +4,11 @@
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
+#include <regex>
+#include <set>
 #include <sstream>
+#include <string>
+#include <vector>
 
 using shockdem::test::run_shockdem;
 using shockdem::test::slurp;
@@ -81,4 +85,69 @@ TEST_CASE("verify --report writes CSV, JSON, tables, figures and report.md", "[c
     const auto table = slurp((dir / "tables" / "thermo_boundary.csv").string());
     CHECK(table.rfind("T_K,p_GPa\n200,", 0) == 0);
     std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+// The stderr lines of the suite's progress (verify/suite_progress.hpp), and the other stderr lines.
+struct ProgressLines {
+    std::vector<std::string> progress, other;
+};
+ProgressLines split_stderr(const std::string& err) {
+    ProgressLines p;
+    std::stringstream ss(err);
+    std::string line;
+    while (std::getline(ss, line)) (line.rfind("verify [", 0) == 0 ? p.progress : p.other).push_back(line);
+    return p;
+}
+
+} // namespace
+
+TEST_CASE("verify: a progress line per case on stderr, --quiet silences them, stdout keeps only the table",
+          "[cli][verify]") {
+    const auto r = run_shockdem("verify --only thermo --format csv");
+    REQUIRE(r.exit_code == 0);
+    // The cases run: the ids before '/' in the CSV rows.
+    std::set<std::string> cases;
+    std::stringstream rows(r.out);
+    std::string row;
+    std::getline(rows, row);  // header
+    while (std::getline(rows, row)) cases.insert(row.substr(0, row.find('/')));
+    const std::string n = std::to_string(cases.size());
+    REQUIRE(cases.size() > 5);
+    // None of the thermo cases is long enough for a start line: one line each when it finishes.
+    const auto lines = split_stderr(r.err);
+    REQUIRE(lines.progress.size() == cases.size());
+    const std::regex format("verify \\[ ?\\d+/" + n +
+                            R"(\] +\d+:\d\d elapsed, ETA +\d+:\d\d  thermo\.[a-zA-Z0-9_]+ done in \d+\.\d s)");
+    for (const auto& l : lines.progress) CHECK(std::regex_match(l, format));
+    CHECK(lines.progress.back().rfind("verify [" + n + "/" + n + "]", 0) == 0);
+    CHECK(r.out.find("verify [") == std::string::npos);
+    const auto quiet = run_shockdem("verify --only thermo --format csv --quiet");
+    REQUIRE(quiet.exit_code == 0);
+    CHECK(split_stderr(quiet.err).progress.empty());
+    CHECK(quiet.out == r.out);
+    CHECK(split_stderr(quiet.err).other == lines.other);  // the summary line (csv mode), nothing else
+}
+
+// Cases that share cached runs (the quick 1000 m/s coupled plate is asked for by all three transition cases) and
+// cheap ones, run at once: the table is the serial one, byte for byte.
+TEST_CASE("verify --jobs 2 prints the same table as --jobs 1", "[cli][verify]") {
+    const std::string only =
+        "--only thermo.boundary,kinetics.ramp,transition.wave_count,transition.two_jump,transition.jump_conditions --quick";
+    const auto serial = run_shockdem("verify " + only + " --jobs 1 --quiet");
+    const auto parallel = run_shockdem("verify " + only + " --jobs 2 --quiet");
+    REQUIRE(serial.exit_code == 0);
+    CHECK(parallel.exit_code == 0);
+    CHECK(parallel.out == serial.out);
+    CHECK_THAT(serial.out, Catch::Contains("transition.two_jump/"));
+}
+
+TEST_CASE("verify --jobs takes a whole number of threads", "[cli][verify]") {
+    for (const std::string bad : {"0", "-1", "2.5", "x"}) {
+        const auto r = run_shockdem("verify --only thermo --jobs " + bad);
+        CHECK(r.exit_code == 2);
+        CHECK_THAT(r.err, Catch::Contains("--jobs: '" + bad + "' is not a number of threads"));
+        CHECK(r.out.empty());
+    }
 }

@@ -64,8 +64,10 @@ void run_momentum(verify::CaseContext& ctx) {
 } // namespace
 
 void add_dem_energy_momentum_cases(std::vector<verify::Case>& out) {
-    out.push_back({"dem.energy", "DEM: energy conservation (damping off) and second-order convergence in dt", run_energy});
-    out.push_back({"dem.momentum", "DEM: momentum conservation in a damped flyer impact", run_momentum});
+    out.push_back({"dem.energy", "DEM: energy conservation (damping off) and second-order convergence in dt", run_energy,
+                   verify::Cost{.quick_s = 0.5, .full_s = 1.0}});
+    out.push_back({"dem.momentum", "DEM: momentum conservation in a damped flyer impact", run_momentum,
+                   verify::Cost{.quick_s = 0.5, .full_s = 1.0}});
 }
 
 } // namespace shockdem::verification

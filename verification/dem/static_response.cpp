@@ -124,8 +124,10 @@ void run_anisotropy(verify::CaseContext& ctx) {
 } // namespace
 
 void add_dem_static_cases(std::vector<verify::Case>& out) {
-    out.push_back({"dem.static", "DEM: static lattice response vs Murnaghan p(V) (Options A and A')", run_static});
-    out.push_back({"dem.anisotropy", "DEM: Option A' sigma_xx vs lattice orientation at finite strain", run_anisotropy});
+    out.push_back({"dem.static", "DEM: static lattice response vs Murnaghan p(V) (Options A and A')", run_static,
+                   verify::Cost{.quick_s = 0.2, .full_s = 0.2}});
+    out.push_back({"dem.anisotropy", "DEM: Option A' sigma_xx vs lattice orientation at finite strain", run_anisotropy,
+                   verify::Cost{.quick_s = 0.2, .full_s = 0.2}});
 }
 
 } // namespace shockdem::verification

@@ -101,7 +101,8 @@ void run(verify::CaseContext& ctx) {
 } // namespace
 
 void add_dem_wave_speed_cases(std::vector<verify::Case>& out) {
-    out.push_back({"dem.wave_speed", "DEM: small-amplitude longitudinal wave speed at 0 and 30 deg vs analytic c_L", run});
+    out.push_back({"dem.wave_speed", "DEM: small-amplitude longitudinal wave speed at 0 and 30 deg vs analytic c_L", run,
+                   verify::Cost{.quick_s = 0.5, .full_s = 2.3}});
 }
 
 } // namespace shockdem::verification

@@ -111,7 +111,8 @@ void run(verify::CaseContext& ctx) {
 } // namespace
 
 void add_kinetics_ramp_cases(std::vector<verify::Case>& out) {
-    out.push_back({"kinetics.ramp", "branch switch times on a load-unload ramp: CVODE root finding vs GSL", run});
+    out.push_back({"kinetics.ramp", "branch switch times on a load-unload ramp: CVODE root finding vs GSL", run,
+                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
 }
 
 } // namespace shockdem::verification

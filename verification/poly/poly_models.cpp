@@ -3,10 +3,8 @@
 #include "io/deck.hpp"
 #include "run/build_simulation.hpp"
 
+#include <algorithm>
 #include <filesystem>
-#include <fmt/format.h>
-#include <map>
-#include <memory>
 #include <thread>
 
 #ifndef SHOCKDEM_SOURCE_DIR
@@ -25,20 +23,17 @@ dem::PolycrystalParams builder_params(const std::string& name, bool quick, const
     return run::polycrystal_params(io::load_deck(deck_path(name), sets));
 }
 
-const run::PolyStudy& study(const std::string& name, double speed, unsigned seeds, const std::vector<int>& orders,
-                            bool quick) {
-    static std::map<std::string, std::unique_ptr<run::PolyStudy>> cache;
-    const std::string key = fmt::format("{}|{}|{}|{}|{}", name, speed, seeds, orders.size() > 1 ? 12 : orders.front(), quick);
-    auto& slot = cache[key];
-    if (slot) return *slot;
+run::PolyStudy study(const std::string& name, double speed, unsigned seeds, const std::vector<int>& orders, bool quick,
+                     std::function<void(const run::PolyCase&)> on_case_done) {
     run::PolyStudyOptions o;
     o.speed_m_s = speed;
     o.seeds = seeds;
     o.orders = orders;
     o.quick = quick;
-    o.jobs = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
-    slot = std::make_unique<run::PolyStudy>(run::run_poly_study(deck_path(name), o));
-    return *slot;
+    o.jobs = std::max(1u, std::thread::hardware_concurrency());  // inside verify, the task pool's workers bound it
+    if (on_case_done)
+        o.on_case_done = [f = std::move(on_case_done)](const run::PolyCase& c, std::size_t, std::size_t) { f(c); };
+    return run::run_poly_study(deck_path(name), o);
 }
 
 } // namespace shockdem::verification::poly

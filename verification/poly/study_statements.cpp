@@ -3,11 +3,13 @@
 // larger in the coarse-grained model; transformation starts at grain boundaries; the critical pressures of the
 // p-lambda windows (~8 GPa first order, ~10 GPa second order). Quick: the CI-sized models (810 um x 135 um, the
 // decks' grain sizes) with 3 seeds; full: the study's 3240 um x 540 um with 5 seeds (long).
+#include "run/parallel_runs.hpp"
 #include "verification/poly/poly_models.hpp"
 #include "verification/registry.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
+#include <mutex>
 
 namespace shockdem::verification {
 namespace {
@@ -26,8 +28,23 @@ const char* verdict(double mean, double spread, double ref) {
 void run(verify::CaseContext& ctx) {
     const bool quick = ctx.quick();
     const unsigned seeds = quick ? 3 : 5;
-    const auto& coarse = poly::study("poly_coarse", kSpeed, seeds, {1, 2}, quick);
-    const auto& fine = poly::study("poly_fine", kSpeed, seeds, {1}, quick);
+    // Both studies at once: their runs share the suite's workers (core/task_pool.hpp), so that no core waits idle
+    // while the last run of the first study finishes.
+    const std::size_t runs = 3 * seeds;  // coarse: two orders, fine: one
+    std::mutex lock;
+    std::size_t done = 0;
+    const auto progress = [&](const char* name) {
+        return [&, name](const run::PolyCase& c) {
+            std::lock_guard<std::mutex> g(lock);
+            ctx.progress(++done, runs,
+                         fmt::format("{} order {} seed {} done in {:.0f} s", name, c.order, c.seed, c.result.wall_s));
+        };
+    };
+    run::PolyStudy coarse, fine;
+    run::for_each_in_parallel(2, 2, [&](std::size_t i) {
+        if (i == 0) coarse = poly::study("poly_coarse", kSpeed, seeds, {1, 2}, quick, progress("poly_coarse"));
+        else fine = poly::study("poly_fine", kSpeed, seeds, {1}, quick, progress("poly_fine"));
+    });
     const auto& c1 = coarse.orders[0];
     const auto& c2 = coarse.orders[1];
     const auto& f1 = fine.orders[0];
@@ -108,7 +125,7 @@ void run(verify::CaseContext& ctx) {
 
 void add_poly_study_cases(std::vector<verify::Case>& out) {
     out.push_back({"poly.study", "the study's polycrystal statements (roughness, grain size, boundaries first, critical pressures)",
-                   [](verify::CaseContext& c) { run(c); }});
+                   [](verify::CaseContext& c) { run(c); }, verify::Cost{.quick_s = 20.0, .full_s = 720.0}});
 }
 
 } // namespace shockdem::verification

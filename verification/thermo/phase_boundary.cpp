@@ -123,9 +123,12 @@ void boundary_table(verify::CaseContext& ctx) {
 } // namespace
 
 void add_thermo_phase_boundary_cases(std::vector<verify::Case>& out) {
-    out.push_back({"thermo.boundary", "equilibrium boundary at 300 K and static anchors", boundary_at_300K});
-    out.push_back({"thermo.clapeyron", "Clausius-Clapeyron slope vs finite differences of p_eq(T)", clapeyron});
-    out.push_back({"thermo.boundary_table", "boundary T(p) from 200 to 1000 K (table and figure)", boundary_table});
+    out.push_back({"thermo.boundary", "equilibrium boundary at 300 K and static anchors", boundary_at_300K,
+                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+    out.push_back({"thermo.clapeyron", "Clausius-Clapeyron slope vs finite differences of p_eq(T)", clapeyron,
+                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+    out.push_back({"thermo.boundary_table", "boundary T(p) from 200 to 1000 K (table and figure)", boundary_table,
+                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
 }
 
 } // namespace shockdem::verification

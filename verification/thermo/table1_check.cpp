@@ -41,7 +41,8 @@ void run(verify::CaseContext& ctx) {
 } // namespace
 
 void add_thermo_table1_cases(std::vector<verify::Case>& out) {
-    out.push_back({"thermo.table1", "the shipped material file holds the study's Table 1 (as the references type it)", run});
+    out.push_back({"thermo.table1", "the shipped material file holds the study's Table 1 (as the references type it)", run,
+                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
 }
 
 } // namespace shockdem::verification

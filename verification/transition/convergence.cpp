@@ -65,6 +65,10 @@ void convergence(verify::CaseContext& ctx) {
     opt.diameters_m = {9e-6, 4.5e-6, 2.25e-6};
     opt.tau_scaled = false;
     opt.tau_fixed = true;
+    opt.on_run_done = [&ctx](const run::Resolution& r, std::size_t done, std::size_t total, double wall_s) {
+        ctx.progress(done, total,
+                     fmt::format("d = {:g} um, Courant {:g} done in {:.0f} s", r.diameter_m * 1e6, r.courant, wall_s));
+    };
     const run::ConvergenceStudy st = run::convergence_study(transition::flyer_plate_deck(), opt);
     std::vector<std::string> checked = {"up_km_s", "sigma_xx_GPa", "v_over_v0", "us_km_s", "w1_sigma_xx_GPa"};
     if (!ctx.quick()) checked.insert(checked.end(), {"w1_us_km_s", "w2_us_km_s"});
@@ -97,7 +101,7 @@ void convergence(verify::CaseContext& ctx) {
 
 void add_transition_convergence_cases(std::vector<verify::Case>& out) {
     out.push_back({"transition.convergence", "Hugoniot quantities under refinement (tau fixed); P1 extrapolated to d -> 0",
-                   convergence});
+                   convergence, verify::Cost{.quick_s = 10.0, .full_s = 80.0}});
 }
 
 } // namespace shockdem::verification

@@ -59,7 +59,8 @@ void restart_identity(verify::CaseContext& ctx) {
 } // namespace
 
 void add_transition_restart_cases(std::vector<verify::Case>& out) {
-    out.push_back({"transition.restart", "restart with the transition on is bit-identical at a restart point", restart_identity});
+    out.push_back({"transition.restart", "restart with the transition on is bit-identical at a restart point", restart_identity,
+                   verify::Cost{.quick_s = 0.5, .full_s = 0.5}});
 }
 
 } // namespace shockdem::verification

@@ -183,12 +183,18 @@ void energy_ledger(verify::CaseContext& ctx) {
 } // namespace
 
 void add_transition_cases(std::vector<verify::Case>& out) {
-    out.push_back({"transition.shock_threshold", "P1 amplitude of the coupled DEM vs the model's shock threshold", shock_threshold});
-    out.push_back({"transition.wave_count", "one wave below threshold, two between, one above overdrive", wave_count});
-    out.push_back({"transition.jump_conditions", "mass and momentum conservation across every wave", jump_conditions});
-    out.push_back({"transition.two_jump", "final state behind P2 vs the two-jump Rankine-Hugoniot prediction", two_jump});
-    out.push_back({"transition.overdrive", "overdrive: static Rayleigh-line construction and the DEM bracket", overdrive});
-    out.push_back({"transition.energy_ledger", "energy ledger closure with damping and the transition on", energy_ledger});
+    out.push_back({"transition.shock_threshold", "P1 amplitude of the coupled DEM vs the model's shock threshold", shock_threshold,
+                   verify::Cost{.quick_s = 0.5, .full_s = 2.4}});
+    out.push_back({"transition.wave_count", "one wave below threshold, two between, one above overdrive", wave_count,
+                   verify::Cost{.quick_s = 1.0, .full_s = 4.6}});
+    out.push_back({"transition.jump_conditions", "mass and momentum conservation across every wave", jump_conditions,
+                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+    out.push_back({"transition.two_jump", "final state behind P2 vs the two-jump Rankine-Hugoniot prediction", two_jump,
+                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+    out.push_back({"transition.overdrive", "overdrive: static Rayleigh-line construction and the DEM bracket", overdrive,
+                   verify::Cost{.quick_s = 1.0, .full_s = 5.0}});
+    out.push_back({"transition.energy_ledger", "energy ledger closure with damping and the transition on", energy_ledger,
+                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
 }
 
 } // namespace shockdem::verification
