@@ -4,9 +4,9 @@
 // meanwhile waits for that result instead of computing it again. A computation that throws is not retried: every
 // case that asks gets the same exception (the same message the first one got).
 //
-// A computation must not ask the cache for anything itself (it would wait for itself). A thread that waits here
-// does nothing else meanwhile; that cannot deadlock while the computations are single runs, as they are (no loop
-// on the task pool, core/task_pool.hpp, whose bodies could end up waiting for the entry on a frame below).
+// A computation must not ask the cache for anything itself (it would wait for itself), nor run loops on the task
+// pool (core/task_pool.hpp): a thread waiting for its loop's helpers may start a case that waits here for the very
+// entry it holds. The computations cached here are single runs.
 #include <future>
 #include <map>
 #include <memory>

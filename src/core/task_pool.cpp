@@ -6,6 +6,16 @@
 namespace shockdem {
 namespace {
 thread_local TaskPool* g_current = nullptr;
+
+// Runs f; what it throws comes back as the result instead.
+std::exception_ptr call_catching(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (...) {
+        return std::current_exception();
+    }
+    return nullptr;
+}
 } // namespace
 
 TaskPool::TaskPool(unsigned workers, std::function<void()> on_worker_start)
@@ -51,12 +61,7 @@ bool TaskPool::run_one_offer(std::unique_lock<std::mutex>& lock) {
         if (--o->takers_left == 0) offers_.pop_front();
         ++o->running;
         lock.unlock();
-        std::exception_ptr error;
-        try {
-            (*o->loop)();
-        } catch (...) {
-            error = std::current_exception();
-        }
+        const std::exception_ptr error = call_catching(*o->loop);
         lock.lock();
         if (error && !o->error) o->error = error;
         --o->running;
@@ -77,20 +82,29 @@ void TaskPool::share(unsigned helpers, const std::function<void()>& claim_loop) 
         }
         changed_.notify_all();
     }
-    std::exception_ptr own;
-    try {
-        claim_loop();
-    } catch (...) {
-        own = std::current_exception();
-    }
+    const std::exception_ptr own = call_catching(claim_loop);
     std::unique_lock<std::mutex> lock(mutex_);
     o->closed = true;
     offers_.erase(std::remove(offers_.begin(), offers_.end(), o), offers_.end());
-    // Wait for the helpers still in claim_loop, running other loops' offers meanwhile (never a task: see the header).
+    // Wait for the helpers still in claim_loop, doing other work meanwhile, so that no core idles (see the header).
     while (o->running > 0)
-        if (!run_one_offer(lock)) changed_.wait(lock);
+        if (!run_one_offer(lock) && !run_one_task(lock)) changed_.wait(lock);
     if (own) std::rethrow_exception(own);
     if (o->error) std::rethrow_exception(o->error);
+}
+
+bool TaskPool::run_one_task(std::unique_lock<std::mutex>& lock) {
+    if (tasks_.empty()) return false;
+    std::function<void()> task = std::move(tasks_.front());
+    tasks_.pop_front();
+    lock.unlock();
+    const std::exception_ptr error = call_catching(task);
+    task = nullptr;  // its captures go before the task counts as finished
+    lock.lock();
+    if (error && !error_) error_ = error;
+    --unfinished_;
+    changed_.notify_all();
+    return true;
 }
 
 void TaskPool::work() {
@@ -98,24 +112,7 @@ void TaskPool::work() {
     if (on_worker_start_) on_worker_start_();
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
-        if (run_one_offer(lock)) continue;
-        if (!tasks_.empty()) {
-            std::function<void()> task = std::move(tasks_.front());
-            tasks_.pop_front();
-            lock.unlock();
-            std::exception_ptr error;
-            try {
-                task();
-            } catch (...) {
-                error = std::current_exception();
-            }
-            task = nullptr;  // its captures go before the task counts as finished
-            lock.lock();
-            if (error && !error_) error_ = error;
-            --unfinished_;
-            changed_.notify_all();
-            continue;
-        }
+        if (run_one_offer(lock) || run_one_task(lock)) continue;
         if (stopping_) return;
         changed_.wait(lock);
     }

@@ -5,11 +5,12 @@
 // whatever the nesting: the cores are never oversubscribed.
 //
 // Two kinds of work:
-//  - tasks (submit): top-level jobs, started by idle workers in the order submitted (the caller orders them);
+//  - tasks (submit): top-level jobs, started by free workers in the order submitted (the caller orders them);
 //  - shared loops (share): a worker runs a claim loop itself and offers it to up to `helpers` other workers. Offers
-//    go ahead of every queued task, so the jobs already started finish before new ones start. While a worker waits
-//    for the helpers of its own loop, it runs other loops' offers, never a task: a task could wait for something
-//    the suspended job holds (a cache entry it is computing), a loop body must not (run::for_each_in_parallel).
+//    go ahead of every queued task, so the jobs already started finish before new ones start.
+// A worker waiting for the helpers of its own loop does other work meanwhile (offers, then tasks), so no core idles
+// while work is queued. Hence a job must not wait in share() while it holds something a task might wait for: the
+// verification suite's shared runs (verification/run_cache.hpp) are computed without loops on the pool.
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
@@ -51,8 +52,9 @@ private:
         std::exception_ptr error;
     };
     void work();
-    // With the lock held: takes the first open offer and runs it (unlocked). False if there is none.
+    // With the lock held: take the first open offer (the first task) and run it unlocked. False if there is none.
     bool run_one_offer(std::unique_lock<std::mutex>& lock);
+    bool run_one_task(std::unique_lock<std::mutex>& lock);
 
     std::mutex mutex_;
     std::condition_variable changed_;

@@ -15,8 +15,9 @@ struct CaseResult {
     std::vector<CheckRow> rows;
     std::vector<Figure> figures;
     std::vector<DataTable> tables;
-    double seconds = 0.0;  // wall time from its start to its end (with jobs > 1 it shares the cores, and it may
-                           // wait for a run another case is computing)
+    // Wall time from its start to its end. With jobs > 1 the case shares the cores, may wait for a run another case
+    // is computing, and its thread may run other cases while it waits for its own runs: --jobs 1 times it alone.
+    double seconds = 0.0;
 };
 
 struct RunSummary {

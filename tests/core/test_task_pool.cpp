@@ -5,6 +5,8 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -66,21 +68,23 @@ TEST_CASE("task pool: nested loops run on the pool's workers, never more at once
         INFO(workers << " workers");
         std::mutex lock;
         std::set<std::thread::id> pool_threads;
-        TaskPool pool(workers, [&] {
-            std::lock_guard<std::mutex> g(lock);
-            pool_threads.insert(std::this_thread::get_id());
-        });
         Occupancy occ;
         std::vector<std::vector<std::atomic<int>>> runs;
         for (int t = 0; t < 4; ++t) runs.emplace_back(30);
         std::atomic<int> on_pool{0};
-        for (int t = 0; t < 4; ++t)
-            pool.submit([&, t] {
-                on_pool += TaskPool::current() == &pool;
-                // Asks for more helpers than the pool has: the pool's size bounds it.
-                shared_loop(pool, runs[t].size(), 8, runs[t], occ);
+        {
+            TaskPool pool(workers, [&] {
+                std::lock_guard<std::mutex> g(lock);
+                pool_threads.insert(std::this_thread::get_id());
             });
-        pool.wait();
+            for (int t = 0; t < 4; ++t)
+                pool.submit([&, t, p = &pool] {
+                    on_pool += TaskPool::current() == p;
+                    // Asks for more helpers than the pool has: the pool's size bounds it.
+                    shared_loop(*p, runs[t].size(), 8, runs[t], occ);
+                });
+            pool.wait();
+        }  // joined: every worker has started
         CHECK(on_pool == 4);
         for (const auto& loop : runs)
             for (const auto& r : loop) CHECK(r == 1);
@@ -108,4 +112,40 @@ TEST_CASE("task pool: an exception in any copy of a shared loop is rethrown by s
     });
     pool.wait();
     CHECK(caught == 1);
+}
+
+// The owner of a loop whose helper is blocked until another task has run must run that task itself while it waits
+// (a waiting worker that ran only offers would hang here, or the helper would give up after 30 s).
+TEST_CASE("task pool: a worker waiting for its loop's helpers runs queued tasks", "[core][pool]") {
+    TaskPool pool(2);
+    std::mutex lock;
+    std::condition_variable cv;
+    bool helper_entered = false, released = false, timed_out = false;
+    pool.submit([&] {
+        const auto owner = std::this_thread::get_id();
+        std::atomic<int> next{0};
+        const std::function<void()> claim = [&] {
+            for (int i = next++; i < 2; i = next++) {
+                std::unique_lock<std::mutex> g(lock);
+                if (std::this_thread::get_id() == owner) {
+                    // Wait until the other worker is inside this loop, then queue the task that releases it.
+                    timed_out |= !cv.wait_for(g, std::chrono::seconds(30), [&] { return helper_entered; });
+                    pool.submit([&] {
+                        std::lock_guard<std::mutex> r(lock);
+                        released = true;
+                        cv.notify_all();
+                    });
+                } else {
+                    helper_entered = true;
+                    cv.notify_all();
+                    timed_out |= !cv.wait_for(g, std::chrono::seconds(30), [&] { return released; });
+                }
+            }
+        };
+        TaskPool::current()->share(1, claim);
+    });
+    pool.wait();
+    CHECK(helper_entered);
+    CHECK(released);
+    CHECK_FALSE(timed_out);
 }

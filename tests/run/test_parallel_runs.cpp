@@ -16,25 +16,27 @@
 TEST_CASE("for_each_in_parallel inside a pool runs on the pool's workers", "[run][parallel]") {
     std::mutex lock;
     std::set<std::thread::id> workers, used;
-    shockdem::TaskPool pool(2, [&] {
-        std::lock_guard<std::mutex> g(lock);
-        workers.insert(std::this_thread::get_id());
-    });
     std::vector<std::atomic<int>> runs(20);  // 4 x 5, each run once by each of the two tasks
-    for (int task = 0; task < 2; ++task)
-        pool.submit([&] {
-            // Nested: a loop inside a loop, as a study of studies; jobs above the pool's size.
-            shockdem::run::for_each_in_parallel(4, 8, [&](std::size_t outer) {
-                shockdem::run::for_each_in_parallel(5, 8, [&](std::size_t inner) {
-                    {
-                        std::lock_guard<std::mutex> g(lock);
-                        used.insert(std::this_thread::get_id());
-                    }
-                    ++runs[outer * 5 + inner];
+    {
+        shockdem::TaskPool pool(2, [&] {
+            std::lock_guard<std::mutex> g(lock);
+            workers.insert(std::this_thread::get_id());
+        });
+        for (int task = 0; task < 2; ++task)
+            pool.submit([&] {
+                // Nested: a loop inside a loop, as a study of studies; jobs above the pool's size.
+                shockdem::run::for_each_in_parallel(4, 8, [&](std::size_t outer) {
+                    shockdem::run::for_each_in_parallel(5, 8, [&](std::size_t inner) {
+                        {
+                            std::lock_guard<std::mutex> g(lock);
+                            used.insert(std::this_thread::get_id());
+                        }
+                        ++runs[outer * 5 + inner];
+                    });
                 });
             });
-        });
-    pool.wait();
+        pool.wait();
+    }  // joined: every worker has started
     for (const auto& r : runs) CHECK(r == 2);
     std::lock_guard<std::mutex> g(lock);
     CHECK(workers.size() == 2);
