@@ -65,9 +65,9 @@ void run_momentum(verify::CaseContext& ctx) {
 
 void add_dem_energy_momentum_cases(std::vector<verify::Case>& out) {
     out.push_back({"dem.energy", "DEM: energy conservation (damping off) and second-order convergence in dt", run_energy,
-                   verify::Cost{.quick_s = 0.5, .full_s = 1.0}});
+                   verify::Cost{.quick_s = 0.4, .full_s = 0.8}});
     out.push_back({"dem.momentum", "DEM: momentum conservation in a damped flyer impact", run_momentum,
-                   verify::Cost{.quick_s = 0.5, .full_s = 1.0}});
+                   verify::Cost{.quick_s = 0.17, .full_s = 0.4}});
 }
 
 } // namespace shockdem::verification

@@ -115,7 +115,7 @@ void run_mixture_pressure(verify::CaseContext& ctx) {
 void add_dem_mixture_pressure_cases(std::vector<verify::Case>& out) {
     out.push_back({"dem.mixture_pressure",
                    "DEM: lattice sigma_xx of every lambda mixture vs the mixture EOS p_mix(V, lambda) (Option A')",
-                   run_mixture_pressure, verify::Cost{.quick_s = 0.2, .full_s = 0.2}});
+                   run_mixture_pressure, verify::Cost{.quick_s = 0.04, .full_s = 0.05}});
 }
 
 } // namespace shockdem::verification

@@ -125,9 +125,9 @@ void run_anisotropy(verify::CaseContext& ctx) {
 
 void add_dem_static_cases(std::vector<verify::Case>& out) {
     out.push_back({"dem.static", "DEM: static lattice response vs Murnaghan p(V) (Options A and A')", run_static,
-                   verify::Cost{.quick_s = 0.2, .full_s = 0.2}});
+                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
     out.push_back({"dem.anisotropy", "DEM: Option A' sigma_xx vs lattice orientation at finite strain", run_anisotropy,
-                   verify::Cost{.quick_s = 0.2, .full_s = 0.2}});
+                   verify::Cost{.quick_s = 0.02, .full_s = 0.05}});
 }
 
 } // namespace shockdem::verification

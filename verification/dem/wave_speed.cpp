@@ -102,7 +102,7 @@ void run(verify::CaseContext& ctx) {
 
 void add_dem_wave_speed_cases(std::vector<verify::Case>& out) {
     out.push_back({"dem.wave_speed", "DEM: small-amplitude longitudinal wave speed at 0 and 30 deg vs analytic c_L", run,
-                   verify::Cost{.quick_s = 0.5, .full_s = 2.3}});
+                   verify::Cost{.quick_s = 0.25, .full_s = 2.3}});
 }
 
 } // namespace shockdem::verification

@@ -126,10 +126,10 @@ void run(verify::CaseContext& ctx, thermo::KineticsOrder order) {
 void add_kinetics_closed_form_cases(std::vector<verify::Case>& out) {
     out.push_back({"kinetics.closed_form_first", "first-order kinetics at constant p vs closed form, 3 tolerances",
                    [](verify::CaseContext& c) { run(c, thermo::KineticsOrder::First); },
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.05}});
     out.push_back({"kinetics.closed_form_second", "second-order (logistic) kinetics at constant p vs closed form, 3 tolerances",
                    [](verify::CaseContext& c) { run(c, thermo::KineticsOrder::Second); },
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.05}});
 }
 
 } // namespace shockdem::verification

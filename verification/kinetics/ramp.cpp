@@ -112,7 +112,7 @@ void run(verify::CaseContext& ctx) {
 
 void add_kinetics_ramp_cases(std::vector<verify::Case>& out) {
     out.push_back({"kinetics.ramp", "branch switch times on a load-unload ramp: CVODE root finding vs GSL", run,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
 }
 
 } // namespace shockdem::verification

@@ -107,9 +107,9 @@ void heating(verify::CaseContext& ctx) {
 
 void add_kinetics_temperature_cases(std::vector<verify::Case>& out) {
     out.push_back({"kinetics.isentrope", "element temperature at lambda = 0 and 1 vs Eq. 3", isentrope,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
     out.push_back({"kinetics.heating", "constant heating power: dT_irr = q t / c_v", heating,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
 }
 
 } // namespace shockdem::verification

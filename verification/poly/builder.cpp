@@ -151,7 +151,7 @@ void run(verify::CaseContext& ctx) {
 
 void add_poly_builder_cases(std::vector<verify::Case>& out) {
     out.push_back({"poly.builder", "polycrystal builder: validation, overlaps, holes, mass, coverage, orientations, reproducibility",
-                   [](verify::CaseContext& c) { run(c); }, verify::Cost{.quick_s = 3.0, .full_s = 34.0}});
+                   [](verify::CaseContext& c) { run(c); }, verify::Cost{.quick_s = 1.5, .full_s = 34.0}});
 }
 
 } // namespace shockdem::verification

@@ -89,7 +89,7 @@ profile_bin = "27 um"
 
 void add_poly_single_crystal_cases(std::vector<verify::Case>& out) {
     out.push_back({"poly.single_crystal", "one-grain polycrystal set-up into the wall at v vs the coupled flyer plate at 2v",
-                   [](verify::CaseContext& c) { run(c); }, verify::Cost{.quick_s = 0.5, .full_s = 1.0}});
+                   [](verify::CaseContext& c) { run(c); }, verify::Cost{.quick_s = 0.3, .full_s = 1.3}});
 }
 
 } // namespace shockdem::verification

@@ -125,7 +125,7 @@ void run(verify::CaseContext& ctx) {
 
 void add_poly_study_cases(std::vector<verify::Case>& out) {
     out.push_back({"poly.study", "the study's polycrystal statements (roughness, grain size, boundaries first, critical pressures)",
-                   [](verify::CaseContext& c) { run(c); }, verify::Cost{.quick_s = 20.0, .full_s = 720.0}});
+                   [](verify::CaseContext& c) { run(c); }, verify::Cost{.quick_s = 6.0, .full_s = 700.0}});
 }
 
 } // namespace shockdem::verification

@@ -76,7 +76,7 @@ void add_shock_rankine_hugoniot_cases(std::vector<verify::Case>& out) {
     out.push_back({"shock.rankine_hugoniot",
                    "alpha flyer impacts below 13 GPa: measured Us, up, sigma_xx, V/V0 satisfy the RH jump conditions and lie "
                    "on the alpha Murnaghan Hugoniot",
-                   rankine_hugoniot, verify::Cost{.quick_s = 0.5, .full_s = 1.0}});
+                   rankine_hugoniot, verify::Cost{.quick_s = 0.25, .full_s = 1.6}});
 }
 
 } // namespace shockdem::verification

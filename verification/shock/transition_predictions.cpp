@@ -51,7 +51,7 @@ void run(verify::CaseContext& ctx) {
 void add_shock_transition_prediction_cases(std::vector<verify::Case>& out) {
     out.push_back({"shock.transition_predictions",
                    "the DEM-free threshold, two-jump and overdrive predictions vs the independent implementation", run,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
 }
 
 } // namespace shockdem::verification

@@ -184,7 +184,7 @@ void validation(verify::CaseContext& ctx) {
 void add_shock_validation_cases(std::vector<verify::Case>& out) {
     out.push_back({"shock.validation",
                    "simulated alpha Us-up vs the alpha branch of the study's EOS and vs experimental Hugoniot data",
-                   validation, verify::Cost{.quick_s = 0.5, .full_s = 1.0}});
+                   validation, verify::Cost{.quick_s = 0.01, .full_s = 0.6}});
 }
 
 } // namespace shockdem::verification

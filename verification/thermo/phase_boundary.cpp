@@ -124,11 +124,11 @@ void boundary_table(verify::CaseContext& ctx) {
 
 void add_thermo_phase_boundary_cases(std::vector<verify::Case>& out) {
     out.push_back({"thermo.boundary", "equilibrium boundary at 300 K and static anchors", boundary_at_300K,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
     out.push_back({"thermo.clapeyron", "Clausius-Clapeyron slope vs finite differences of p_eq(T)", clapeyron,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
     out.push_back({"thermo.boundary_table", "boundary T(p) from 200 to 1000 K (table and figure)", boundary_table,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
 }
 
 } // namespace shockdem::verification

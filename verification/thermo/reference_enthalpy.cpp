@@ -50,7 +50,7 @@ void run(verify::CaseContext& ctx) {
 
 void add_thermo_reference_enthalpy_cases(std::vector<verify::Case>& out) {
     out.push_back({"thermo.reference_enthalpy", "H0 of epsilon from G_alpha = G_epsilon at 11.15 GPa, 300 K", run,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
 }
 
 } // namespace shockdem::verification

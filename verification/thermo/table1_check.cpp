@@ -42,7 +42,7 @@ void run(verify::CaseContext& ctx) {
 
 void add_thermo_table1_cases(std::vector<verify::Case>& out) {
     out.push_back({"thermo.table1", "the shipped material file holds the study's Table 1 (as the references type it)", run,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
 }
 
 } // namespace shockdem::verification

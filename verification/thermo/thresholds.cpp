@@ -163,13 +163,13 @@ void dG_figure(verify::CaseContext& ctx) {
 
 void add_thermo_threshold_cases(std::vector<verify::Case>& out) {
     out.push_back({"thermo.threshold_isothermal", "threshold pressures at 300 K for dG_f = 13.40, dG_b = -8.24 J/g", isothermal,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
     out.push_back({"thermo.threshold_isentrope", "threshold pressures along the alpha and epsilon isentropes (Eq. 3)", isentropes,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
     out.push_back({"thermo.threshold_energy", "threshold energies for 13.37 and 9.80 GPa at 300 K", energies,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
     out.push_back({"thermo.dG_curves", "dG(p) at 300 K and along the isentropes", dG_figure,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
 }
 
 } // namespace shockdem::verification

@@ -51,7 +51,7 @@ void run(verify::CaseContext& ctx) {
 
 void add_transition_branch_steps_cases(std::vector<verify::Case>& out) {
     out.push_back({"transition.branch_steps", "flyer plate at 1000 m/s: closed-form branch steps vs CVODE on every step",
-                   [](verify::CaseContext& c) { run(c); }, verify::Cost{.quick_s = 1.0, .full_s = 4.5}});
+                   [](verify::CaseContext& c) { run(c); }, verify::Cost{.quick_s = 1.4, .full_s = 4.5}});
 }
 
 } // namespace shockdem::verification

@@ -101,7 +101,7 @@ void convergence(verify::CaseContext& ctx) {
 
 void add_transition_convergence_cases(std::vector<verify::Case>& out) {
     out.push_back({"transition.convergence", "Hugoniot quantities under refinement (tau fixed); P1 extrapolated to d -> 0",
-                   convergence, verify::Cost{.quick_s = 10.0, .full_s = 80.0}});
+                   convergence, verify::Cost{.quick_s = 11.0, .full_s = 60.0}});
 }
 
 } // namespace shockdem::verification

@@ -60,7 +60,7 @@ void restart_identity(verify::CaseContext& ctx) {
 
 void add_transition_restart_cases(std::vector<verify::Case>& out) {
     out.push_back({"transition.restart", "restart with the transition on is bit-identical at a restart point", restart_identity,
-                   verify::Cost{.quick_s = 0.5, .full_s = 0.5}});
+                   verify::Cost{.quick_s = 0.12, .full_s = 0.12}});
 }
 
 } // namespace shockdem::verification

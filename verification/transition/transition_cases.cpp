@@ -184,17 +184,17 @@ void energy_ledger(verify::CaseContext& ctx) {
 
 void add_transition_cases(std::vector<verify::Case>& out) {
     out.push_back({"transition.shock_threshold", "P1 amplitude of the coupled DEM vs the model's shock threshold", shock_threshold,
-                   verify::Cost{.quick_s = 0.5, .full_s = 2.4}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.05}});
     out.push_back({"transition.wave_count", "one wave below threshold, two between, one above overdrive", wave_count,
-                   verify::Cost{.quick_s = 1.0, .full_s = 4.6}});
+                   verify::Cost{.quick_s = 1.3, .full_s = 7.0}});
     out.push_back({"transition.jump_conditions", "mass and momentum conservation across every wave", jump_conditions,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
     out.push_back({"transition.two_jump", "final state behind P2 vs the two-jump Rankine-Hugoniot prediction", two_jump,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
     out.push_back({"transition.overdrive", "overdrive: static Rayleigh-line construction and the DEM bracket", overdrive,
-                   verify::Cost{.quick_s = 1.0, .full_s = 5.0}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 5.0}});
     out.push_back({"transition.energy_ledger", "energy ledger closure with damping and the transition on", energy_ledger,
-                   verify::Cost{.quick_s = 0.1, .full_s = 0.1}});
+                   verify::Cost{.quick_s = 0.01, .full_s = 0.01}});
 }
 
 } // namespace shockdem::verification
