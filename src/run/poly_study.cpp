@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <mutex>
 #include <span>
 
 namespace shockdem::run {
@@ -131,7 +132,14 @@ void summarise_poly_study(PolyStudy& st, const PolyStudyOptions& o) {
 PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& o) {
     PolyStudyPlan plan = plan_poly_study(deck_file, o);
     PolyStudy& st = plan.study;
-    for_each_in_parallel(plan.decks.size(), o.jobs, [&](std::size_t i) { run_poly_case(st.cases[i], plan.decks[i], o); });
+    std::mutex done_lock;
+    std::size_t done = 0;
+    for_each_in_parallel(plan.decks.size(), o.jobs, [&](std::size_t i) {
+        run_poly_case(st.cases[i], plan.decks[i], o);
+        std::lock_guard<std::mutex> g(done_lock);
+        ++done;
+        if (o.on_case_done) o.on_case_done(st.cases[i], done, plan.decks.size());
+    });
     summarise_poly_study(st, o);
     return std::move(plan.study);
 }
