@@ -40,6 +40,20 @@ namespace {
 
 #define SHOCKDEM_TARGET_AVX512 __attribute__((target("avx512f,avx512dq")))
 
+// The first and second elements of the eight pairs from e0 (`left` of them remain): in place, or, fewer than eight
+// left, copied into the tails with element 0 in the lanes past the end (valid, so every gather stays in bounds;
+// those lanes' results are not stored).
+inline void pair_lanes(const std::uint32_t* I, const std::uint32_t* J, std::size_t e0, std::size_t left,
+                       std::uint32_t (&tail_i)[8], std::uint32_t (&tail_j)[8], const std::uint32_t*& pi,
+                       const std::uint32_t*& pj) {
+    pi = I + e0;
+    pj = J + e0;
+    if (left >= 8) return;
+    for (std::size_t k = 0; k < left; ++k) tail_i[k] = pi[k], tail_j[k] = pj[k];
+    pi = tail_i;
+    pj = tail_j;
+}
+
 // v[k] = base[idx[k]], k = 0..7, from scalar loads. Not vgatherdpd: on AMD Zen 4 that instruction is microcoded
 // and measured slower here than the scalar pass (8 gathers per 8 bonds: 29 vs 23 ns per particle-step).
 SHOCKDEM_TARGET_AVX512 inline __m512d gather8(const double* base, const std::uint32_t* idx) {
@@ -127,14 +141,9 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
         unsigned char buf_product[Mixed ? kChunk / 8 : 1], buf_between[Mixed ? kChunk / 8 : 1];
         for (std::size_t q8 = 0; q8 < nblk; ++q8) {  // stage 1: geometry
             const std::size_t e0 = c_begin + 8 * q8, left = c_end - e0;
-            // Lanes past the end: element 0 (valid, so every load stays in bounds), results not stored.
-            const std::uint32_t *pi = a.I + e0, *pj = a.J + e0;
+            const std::uint32_t *pi, *pj;
             std::uint32_t tail_i[8] = {}, tail_j[8] = {};
-            if (left < 8) {
-                for (std::size_t k = 0; k < left; ++k) tail_i[k] = pi[k], tail_j[k] = pj[k];
-                pi = tail_i;
-                pj = tail_j;
-            }
+            pair_lanes(a.I, a.J, e0, left, tail_i, tail_j, pi, pj);
             // dx = x[j] - x[i]; dy = y[j] - y[i]
             const __m512d dx = _mm512_sub_pd(gather8(s.x, pj), gather8(s.x, pi));
             __m512d dy = _mm512_sub_pd(gather8(s.y, pj), gather8(s.y, pi));
@@ -246,13 +255,9 @@ SHOCKDEM_TARGET_AVX512 void strain_pass_avx512_impl(const StrainPassArgs& a, std
     const __m512d one = _mm512_set1_pd(1.0);
     for (std::size_t e0 = lo; e0 < hi; e0 += 8) {
         const std::size_t left = hi - e0;
-        const std::uint32_t *pi = a.I + e0, *pj = a.J + e0;
+        const std::uint32_t *pi, *pj;
         std::uint32_t tail_i[8] = {}, tail_j[8] = {};
-        if (left < 8) {
-            for (std::size_t k = 0; k < left; ++k) tail_i[k] = pi[k], tail_j[k] = pj[k];
-            pi = tail_i;
-            pj = tail_j;
-        }
+        pair_lanes(a.I, a.J, e0, left, tail_i, tail_j, pi, pj);
         const __mmask8 m = left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1u);
         // dx = x[j] - x[i]; dy = min_image_y(y[j] - y[i]); r2 = dx dx + dy dy
         const __m512d dx = _mm512_sub_pd(gather8(a.x, pj), gather8(a.x, pi));

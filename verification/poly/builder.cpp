@@ -163,7 +163,7 @@ void run(verify::CaseContext& ctx) {
 
 void add_poly_builder_cases(std::vector<verify::Case>& out) {
     out.push_back({"poly.builder", "polycrystal builder: validation, overlaps, holes, mass, coverage, orientations, reproducibility",
-                   [](verify::CaseContext& c) { run(c); }, verify::Cost{.quick_s = 0.3, .full_s = 2.0}});
+                   [](verify::CaseContext& c) { run(c); }, verify::Cost{.quick_s = 0.15, .full_s = 2.0}});
 }
 
 } // namespace shockdem::verification

@@ -116,9 +116,9 @@ void run(verify::CaseContext& ctx) {
 void add_poly_convergence_cases(std::vector<verify::Case>& out) {
     out.push_back({"poly.convergence", "the study's polycrystal statements at d = 9 vs 4.5 um (tau fixed) against the seed spread",
                    [](verify::CaseContext& c) { run(c); },
-                   // quick: ~20 s on 2 cores; full: 3 seeds x (25k elements x 3.5k steps + 100k x 7k) at ~5 M
+                   // quick: 15 s of one core (verify --quick --jobs 1 --report); full: 3 seeds x (25k elements x 3.5k steps + 100k x 7k) at ~5 M
                    // element-steps/s of one core (docs/performance.md)
-                   verify::Cost{.quick_s = 35.0, .full_s = 500.0}});
+                   verify::Cost{.quick_s = 15.0, .full_s = 500.0}});
 }
 
 } // namespace shockdem::verification
