@@ -41,7 +41,11 @@ constexpr double kSpeed = 700.0;  // the study's Fig. 6-8
 // distance (0.74 of the spread), and the raw boundary share of the first transformed elements, which is within its
 // spread only because that spread is as large as the mean: boundary elements are a band one element wide, so their
 // share falls with d by construction (30 %, 13 %, 7 % of the quick model at 9, 4.5, 2.25 um) and a check would pass
-// for the wrong reason. Full size: none yet (TODO: from the full study, docs/results/poly-convergence/README.md).
+// for the wrong reason. Full size: none. The full study (docs/results/poly-convergence/coarse_order1, the same
+// runs as this case's full size) has every 9 -> 4.5 um change above half its seed spread at 4.5 um: growth +0.020
+// vs 0.011, irregularity at the common distance +41 vs 17 um, front preference +2.2 vs 2.3 (0.93: the margin rule
+// keeps it out), raw share -0.18 vs 0.011, enrichment -0.27 vs 0.03, critical pressure +1.3 vs 0.3 GPa. What
+// converges there does so between 4.5 and 2.25 um (growth, enrichment, critical pressure), beyond this case's size.
 bool claimed_converged(run::PolyStatement s, bool quick) {
     if (!quick) return false;
     switch (s) {
@@ -68,6 +72,10 @@ void run(verify::CaseContext& ctx) {
     opt.seeds = 3;
     opt.orders = {1};
     opt.jobs = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
+    opt.on_run_done = [&ctx](const run::Resolution& r, int, std::uint64_t seed, std::size_t done, std::size_t total,
+                             double wall_s) {
+        ctx.progress(done, total, fmt::format("d = {:g} um, seed {} done in {:.0f} s", r.diameter_m * 1e6, seed, wall_s));
+    };
     const run::PolyConvergenceStudy st = run::poly_convergence_study(poly::deck_path("poly_coarse"), opt);
     if (st.sweeps.size() != 1 || st.sweeps[0].h.size() != 2) {
         ctx.fail_with_error(fmt::format("expected one diameter sweep over 2 diameters, got {} sweeps", st.sweeps.size()));
