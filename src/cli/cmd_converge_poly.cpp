@@ -261,6 +261,18 @@ void write_summary(const std::filesystem::path& file, const ConvergeArgs& a, con
 
 } // namespace
 
+// A study in which no run reached a single analysed snapshot (every run stopped at once, e.g. a speed beyond the
+// model) has nothing to report: a failed computation (exit 1) naming the speed, not an empty table and exit 0. Called
+// after the tables and files are written, so what the runs said stays on record.
+void refuse_if_no_statement(const run::PolyConvergenceStudy& st) {
+    for (const auto& r : st.rows)
+        for (const auto& v : r.per_seed)
+            for (const double x : v)
+                if (std::isfinite(x)) return;
+    throw SolverError(fmt::format("converge: no run at {} m/s gave any statement (every run stopped before its first "
+                                  "analysed snapshot; see 'ended early')", num(st.speed_m_s)));
+}
+
 void converge_poly_command(const ConvergeArgs& a, double speed, const std::string& command_line) {
     run::PolyConvergenceOptions opt;
     opt.impact_speed_m_s = speed;
@@ -316,7 +328,7 @@ void converge_poly_command(const ConvergeArgs& a, double speed, const std::strin
             for (std::size_t q = 0; q < kPolyStatements; ++q) std::cout << "  " << verdict_sentence(s, q) << '\n';
         }
     }
-    if (a.out.empty()) return;
+    if (a.out.empty()) return refuse_if_no_statement(st);
     {
         std::ofstream f(out / "convergence.csv");
         runs_table(st, true).print(f, io::TableFormat::Csv);
@@ -330,6 +342,7 @@ void converge_poly_command(const ConvergeArgs& a, double speed, const std::strin
     write_summary(out / "summary.md", a, st, opt.seeds, command_line, figures);
     notes << prefix << fmt::format("wrote {}/summary.md (convergence.csv, changes.csv, per_seed.csv{})\n", out.string(),
                                    figures ? ", PNG" : "");
+    refuse_if_no_statement(st);
 }
 
 } // namespace shockdem::cli

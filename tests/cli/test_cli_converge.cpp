@@ -132,6 +132,16 @@ TEST_CASE("converge on a polycrystal: bad options exit 2 with one line naming th
     expect_input_error("converge " + kAlpha + " --speed 500 --out /tmp/x", "--out");
 }
 
+TEST_CASE("converge on a polycrystal where every run stops at once: exit 1 naming the speed", "[cli][converge][poly][errors]") {
+    // At 6000 m/s into the mirror wall the first elements are torn into tension beyond the EOS domain in the first
+    // step (p < -31.7 GPa), so no run reaches an analysed snapshot: an empty table with exit 0 would read as a result.
+    const auto r = run_shockdem("converge " + kCoarse + " --speed 6000 --diameters 9 --seeds 1 --tau fixed --format csv "
+                                "--quiet" + kTinyPoly);
+    INFO(r.err);
+    CHECK(r.exit_code == 1);
+    CHECK(r.err.find("no run at 6000 m/s gave any statement") != std::string::npos);
+}
+
 TEST_CASE("converge on a tiny polycrystal: the statements per d, the CSV header, the files", "[cli][converge][poly]") {
     const auto dir = scratch_dir("cli_converge", "poly");
     const std::string args = "converge " + kCoarse + " --speed 700 --diameters 9,4.5 --seeds 2 --tau fixed --format csv "
