@@ -10,12 +10,15 @@
 
 namespace shockdem::dem::detail {
 
-struct KickDrift {
+// The step's constants and the arrays, for this loop and its AVX-512 twin alike.
+struct KickDriftArgs {
     double hdt, dt, L, ylo, yhi;
+    const double *fx, *fy, *inv_mass;
+    double *vx, *vy, *x, *y;
 };
 
 template <bool Fused>
-double kick_drift(const KickDrift& k, std::size_t lo, std::size_t hi, const double* __restrict fx,
+double kick_drift(const KickDriftArgs& k, std::size_t lo, std::size_t hi, const double* __restrict fx,
                   const double* __restrict fy, const double* __restrict im, double* __restrict vx, double* __restrict vy,
                   double* __restrict x, double* __restrict y) {
     double vmax2 = 0.0;
@@ -38,6 +41,12 @@ double kick_drift(const KickDrift& k, std::size_t lo, std::size_t hi, const doub
         y[i] = yy;
     }
     return vmax2;
+}
+
+// The same over the arrays of `k` (passed on as __restrict parameters, which is what lets the loop vectorise).
+template <bool Fused>
+double kick_drift(const KickDriftArgs& k, std::size_t lo, std::size_t hi) {
+    return kick_drift<Fused>(k, lo, hi, k.fx, k.fy, k.inv_mass, k.vx, k.vy, k.x, k.y);
 }
 
 } // namespace shockdem::dem::detail

@@ -13,6 +13,7 @@
 // gather indices nor a double -> int32 conversion, the two operations the kernel is built around.
 #include "dem/bond_law.hpp"
 #include "dem/force_pass.hpp"
+#include "dem/kick_drift.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -54,14 +55,9 @@ void set_simd_enabled(bool on);
 // The name of the kernel in use: "avx512" or "scalar" (benchmarks print it).
 const char* simd_kernel_name();
 
-// Steps 1 + 2 of velocity Verlet over elements [lo, hi) (Simulation's kick_drift, the same operations): half kick
+// Steps 1 + 2 of velocity Verlet over elements [lo, hi) (kick_drift.hpp's loop, the same operations): half kick
 // with f(t) (Fused: after the previous step's closing half kick), drift, y wrap (L = 0: no wrap). Returns the
 // largest |v|^2. Only call when simd_bond_pass_available().
-struct KickDriftArgs {
-    double hdt, dt, L, ylo, yhi;
-    const double *fx, *fy, *inv_mass;
-    double *vx, *vy, *x, *y;
-};
 template <bool Fused>
 double kick_drift_avx512(const KickDriftArgs& k, std::size_t lo, std::size_t hi);
 

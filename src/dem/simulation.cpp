@@ -268,15 +268,13 @@ void Simulation::advance(std::int64_t n_steps) {
         // same for any thread count.
         double vmax2 = 0.0;
         const long nblk = static_cast<long>((n + kBlock - 1) / kBlock);
-        const detail::KickDrift kd{hdt, dt, per ? L : 0.0, ylo, yhi};
         const detail::KickDriftArgs kds{hdt, dt, per ? L : 0.0, ylo, yhi, fx, fy, im, vx, vy, x, y};
 #pragma omp parallel for schedule(static) reduction(max : vmax2) if (par)
         for (long blk = 0; blk < nblk; ++blk) {
             const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
             double v2;
             if (simd) v2 = k > 0 ? detail::kick_drift_avx512<true>(kds, lo, hi) : detail::kick_drift_avx512<false>(kds, lo, hi);
-            else v2 = k > 0 ? detail::kick_drift<true>(kd, lo, hi, fx, fy, im, vx, vy, x, y)
-                            : detail::kick_drift<false>(kd, lo, hi, fx, fy, im, vx, vy, x, y);
+            else v2 = k > 0 ? detail::kick_drift<true>(kds, lo, hi) : detail::kick_drift<false>(kds, lo, hi);
             vmax2 = std::max(vmax2, v2);
         }
         if (params_.wall.kind == WallKind::Reflecting) {
