@@ -91,6 +91,7 @@ add_library(shockdem_dem STATIC
   dem/diagnostics.cpp
   dem/strain.cpp
   dem/lattice_response.cpp
+  dem/lattice_stability.cpp
   dem/contact_search.cpp
   dem/force_evaluation.cpp
   dem/pair_diagnostics.cpp
@@ -122,6 +123,7 @@ target_link_libraries(shockdem_coupling PUBLIC OpenMP::OpenMP_CXX)
 add_library(shockdem_run STATIC
   run/build_simulation.cpp
   run/runner.cpp
+  run/shock_acceptance.cpp
   run/parallel_runs.cpp
   run/progress.cpp
   run/convergence.cpp

@@ -45,7 +45,7 @@ add_dependencies(test_cli shockdem)
 shockdem_add_tests(test_deck SOURCES io/test_deck.cpp LIBS shockdem_io)
 shockdem_add_tests(test_output SOURCES io/test_output.cpp LIBS shockdem_output shockdem_thermo)
 shockdem_add_tests(test_analysis SOURCES analysis/test_fronts.cpp analysis/test_profile_fields.cpp analysis/test_poly_analysis.cpp LIBS shockdem_analysis)
-shockdem_add_tests(test_run SOURCES run/test_progress.cpp run/test_parallel_runs.cpp LIBS shockdem_run)
+shockdem_add_tests(test_run SOURCES run/test_progress.cpp run/test_parallel_runs.cpp run/test_shock_acceptance.cpp LIBS shockdem_run)
 shockdem_add_tests(test_cli_run SOURCES cli/test_cli_run.cpp cli/test_cli_hugoniot.cpp cli/test_cli_threads.cpp LIBS shockdem_output)
 add_dependencies(test_cli_run shockdem)
 # ParaView 5.11 opens the XDMF of a run (pvpython, headless) and every field at every time step equals the HDF5
@@ -55,7 +55,7 @@ add_test(NAME paraview:xdmf COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_xdmf_cte
 set_tests_properties(paraview:xdmf PROPERTIES LABELS paraview TIMEOUT 300)
 # DEM mechanics (issue 4): bond laws, lattice builders, cell list, stepper.
 shockdem_add_tests(test_dem
-  SOURCES dem/test_bond_law.cpp dem/test_lattice.cpp dem/test_simulation.cpp dem/test_dem_cli.cpp dem/test_heat_conduction.cpp
+  SOURCES dem/test_bond_law.cpp dem/test_lattice.cpp dem/test_lattice_stability.cpp dem/test_simulation.cpp dem/test_dem_cli.cpp dem/test_heat_conduction.cpp
           dem/test_polycrystal.cpp dem/test_contact_search.cpp
   LIBS shockdem_dem fmt::fmt)
 add_dependencies(test_dem shockdem)

@@ -14,6 +14,7 @@ add_library(shockdem_verification STATIC
   impact_runs.cpp
   shock/shock_runs.cpp
   shock/rankine_hugoniot.cpp
+  shock/high_speed.cpp
   shock/validation.cpp
   shock/transition_predictions.cpp
   kinetics/closed_form.cpp

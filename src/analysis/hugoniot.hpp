@@ -31,6 +31,9 @@ struct ShockMeasurement {
     int snapshots_used = 0;
     double t_first_s = 0.0, t_last_s = 0.0;  // the fitted window
     std::string note;              // why fewer waves / snapshots than expected, if so
+    // Set by run::judge_shock (run/shock_acceptance.hpp): empty for a usable Hugoniot row, else why the numbers
+    // are not one (they are kept for inspection, never printed as a row).
+    std::string refused;
 };
 
 struct ShockOptions {

@@ -194,6 +194,11 @@ void converge_command(const ConvergeArgs& a, const std::string& command_line) {
     }
     if (!csv) std::cout << "\nRuns\n";
     runs.print(std::cout, format);
+    // A run whose state `hugoniot` would refuse (run/shock_acceptance.hpp) is still a run of the study, but say so.
+    for (const auto& row : st.rows)
+        if (!row.m.refused.empty() && !row.m.waves.empty())
+            notes << fmt::format("{}note: courant {}, d = {} um: not a Hugoniot state: {}\n", prefix, num(row.res.courant),
+                                 num(row.res.diameter_m / units::um), row.m.refused);
 
     if (csv) {
         // Differences and orders: one CSV block on stderr (lines not starting with '#').

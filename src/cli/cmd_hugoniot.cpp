@@ -146,8 +146,9 @@ std::string speed_key(double v) { return io::format_number(v); }
 // hugoniot.h5: one dataset per table column (attribute units), provenance attributes on /, and per speed the
 // analysed profiles of every snapshot under /profiles/<speed>/<NNNNNN>/ (HDF5 is not thread-safe: only the
 // main thread calls this, after the runs).
-void write_h5(const std::filesystem::path& file, const std::vector<SpeedResult>& results, std::size_t max_waves,
-              const std::string& deck, const std::string& command_line) {
+void write_h5(const std::filesystem::path& file, const std::vector<SpeedResult>& results,
+              const std::vector<SpeedResult>& all_runs, std::size_t max_waves, const std::string& deck,
+              const std::string& command_line) {
     auto f = io::h5::File::create(file);
     f.set_attribute("/", "deck", deck);
     f.set_attribute("/", "command_line", command_line);
@@ -163,10 +164,11 @@ void write_h5(const std::filesystem::path& file, const std::vector<SpeedResult>&
         f.write<double>("/" + cols[i].name, values[i]);
         f.set_attribute("/" + cols[i].name, "units", cols[i].units);
     }
-    for (const auto& r : results) {
+    for (const auto& r : all_runs) {
         const std::string g = "/profiles/" + speed_key(r.speed);
         f.ensure_group(g);
         f.set_attribute(g, "impact_speed_m_s", r.speed);
+        if (!r.m.refused.empty()) f.set_attribute(g, "refused", r.m.refused);
         f.set_attribute(g, "rho0_kg_m3", r.rho0_kg_m3);
         std::vector<double> times;
         for (std::size_t k = 0; k < r.profiles.size(); ++k) {
@@ -244,12 +246,23 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
         if (jobs > 1 && !a.quiet)
             std::cerr << fmt::format("hugoniot: {} m/s done ({}/{}, {:.1f} s): {} wave(s)\n", speeds[i], done,
                                      speeds.size(), out.wall_s, out.m.waves.size());
-        if (!out.m.note.empty()) std::cerr << fmt::format("hugoniot: {} m/s: {}\n", speeds[i], out.m.note);
+        if (!out.m.refused.empty())
+            std::cerr << fmt::format("hugoniot: {} m/s: no row: {}\n", speeds[i], out.m.refused);
+        else if (!out.m.note.empty())
+            std::cerr << fmt::format("hugoniot: {} m/s: {}\n", speeds[i], out.m.note);
     });
 
+    // Refused speeds (run/shock_acceptance.hpp) are not rows: their numbers are no Hugoniot state. Their profiles
+    // stay in hugoniot.h5 (attribute `refused`) for inspection; the command ends with exit 1 naming them.
+    std::vector<SpeedResult> rows;
+    std::vector<std::string> refused;
+    for (const auto& r : results) {
+        if (r.m.refused.empty()) rows.push_back(r);
+        else refused.push_back(io::format_number(r.speed));
+    }
     std::size_t max_waves = 0;
-    for (const auto& r : results) max_waves = std::max(max_waves, r.m.waves.size());
-    const io::Table t = make_table(results, max_waves);
+    for (const auto& r : rows) max_waves = std::max(max_waves, r.m.waves.size());
+    const io::Table t = make_table(rows, max_waves);
     if (!a.out.empty()) {
         const std::filesystem::path out = a.out;
         {
@@ -257,10 +270,16 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
             t.print(csv, io::TableFormat::Csv);
             if (!csv) throw std::runtime_error(fmt::format("{}: cannot write", (out / "hugoniot.csv").string()));
         }
-        write_h5(out / "hugoniot.h5", results, max_waves, a.deck, command_line);
+        write_h5(out / "hugoniot.h5", rows, results, max_waves, a.deck, command_line);
     }
     t.print(std::cout, format);
     if (a.plot) draw_plots(a.out);
+    if (!refused.empty()) {
+        std::string list;
+        for (const auto& v : refused) list += (list.empty() ? "" : ", ") + v;
+        throw std::runtime_error(fmt::format("hugoniot: no row for {} m/s ({} of {} speeds; the reasons are above)", list,
+                                           refused.size(), results.size()));
+    }
 }
 
 } // namespace

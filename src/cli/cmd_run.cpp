@@ -57,6 +57,7 @@ void run_command(const RunArgs& a) {
                                  io::require_finite(m.waves[k].sigma_xx_Pa * 1e-9, "sigma_xx behind the wave"),
                                  io::require_finite(m.waves[k].v_over_v0, "V/V0 behind the wave"), m.snapshots_used, m.t_first_s * 1e6, m.t_last_s * 1e6);
     if (m.waves.empty()) std::cout << "  no shock front found: " << m.note << '\n';
+    else if (!m.refused.empty()) std::cout << "  not a Hugoniot state: " << m.refused << '\n';
     std::cout << fmt::format("  {:.3g} M particle-steps/s, {:.2f} s; output in {}/ (particles.xdmf, timeseries.csv, "
                              "checkpoint.h5)\n",
                              r.particle_steps_per_s * 1e-6, r.wall_s, opt.out_dir.string());

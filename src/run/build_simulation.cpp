@@ -79,6 +79,13 @@ dem::PolycrystalParams polycrystal_params(const io::Deck& d) {
     return pp;
 }
 
+dem::BondLawMaterial bond_law_material(const io::Deck& d) {
+    dem::BondLawMaterial m;
+    m.parent = d.material.initial_phase().eos();  // transition off: the bodies stay in their initial phase
+    if (d.material.transition) m.product = d.material.data.material.product.eos();
+    return m;
+}
+
 BuiltSimulation build_simulation(const io::Deck& d) {
     const thermo::Phase& phase = d.material.initial_phase();
     BuiltSimulation b;
@@ -126,9 +133,7 @@ BuiltSimulation build_simulation(const io::Deck& d) {
         }
         b.analysed_body = 0;
     }
-    dem::BondLawMaterial m;
-    m.parent = phase.eos();  // transition off: the bodies stay in their initial phase
-    if (d.material.transition) m.product = d.material.data.material.product.eos();
+    const dem::BondLawMaterial m = bond_law_material(d);
     try {
         b.sim = std::make_unique<dem::Simulation>(std::move(config), m, simulation_params(d));
     } catch (const InputError& e) {

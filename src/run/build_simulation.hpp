@@ -27,6 +27,8 @@ BuiltSimulation build_simulation(const io::Deck& deck);
 dem::SimulationParams simulation_params(const io::Deck& deck);
 // The polycrystal builder's parameters (setup = "polycrystal"; the body moves at -impact_speed).
 dem::PolycrystalParams polycrystal_params(const io::Deck& deck);
+// The EOS data the deck's bond law is built from: the initial phase, and the product where the transition is on.
+dem::BondLawMaterial bond_law_material(const io::Deck& deck);
 // The transition parameters a deck asks for (defaults from its material file).
 coupling::TransitionParams transition_params(const io::Deck& deck);
 

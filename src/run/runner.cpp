@@ -11,6 +11,7 @@
 #include "run/memory_estimate.hpp"
 #include "run/progress.hpp"
 #include "run/restart_checks.hpp"
+#include "run/shock_acceptance.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -337,7 +338,9 @@ analysis::ShockMeasurement measure_run_shock(const io::Deck& deck, const RunResu
     analysis::ShockOptions so;
     so.rho0_kg_m3 = r.rho0_kg_m3;
     so.t_min_s = 0.1 * deck.run.end_time_s;
-    return analysis::measure_shock(r.analysed_profiles, so);
+    analysis::ShockMeasurement m = analysis::measure_shock(r.analysed_profiles, so);
+    m.refused = judge_shock(deck, m).refused;
+    return m;
 }
 
 MeasuredRun run_and_measure(const io::Deck& deck) {

@@ -114,3 +114,23 @@ TEST_CASE("hugoniot --plot without matplotlib: one line and exit 1, the tables s
     CHECK(std::filesystem::exists(dir / "hugoniot.csv"));
     CHECK(std::filesystem::exists(dir / "hugoniot.h5"));
 }
+
+TEST_CASE("hugoniot refuses a speed whose plateau the lattice cannot hold: no row, the reason, exit 1", "[cli][hugoniot]") {
+    // The study's flyer plate (transition on): at 2900 m/s the plateau (V/V0 0.743) is inside the transformed
+    // lattice's stability limit (V/V0 0.7398, dem/lattice_stability.hpp), at 3000 m/s (0.737) beyond it.
+    const auto dir = scratch("refused");
+    const std::string deck = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/flyer_plate.toml";
+    const auto r = run_shockdem("hugoniot " + deck + kSmall + " --speeds 2900,3000 --format csv --out " + dir.string());
+    CHECK(r.exit_code == 1);
+    CHECK(count_lines(r.out) == 2);  // header and the 2900 m/s row
+    CHECK_THAT(r.out, Catch::Contains("\n2900,1,"));
+    CHECK_THAT(r.out, !Catch::Contains("\n3000,"));
+    CHECK_THAT(r.err, Catch::Contains("3000 m/s: no row: the plateau behind wave 1"));
+    CHECK_THAT(r.err, Catch::Contains("stability limit V/V0 = 0.739"));
+    CHECK_THAT(r.err, Catch::Contains("no row for 3000 m/s (1 of 2 speeds"));
+    // The table file has the same single row; the refused speed's profiles stay in hugoniot.h5 with the reason.
+    CHECK(count_lines(slurp(dir / "hugoniot.csv")) == 2);
+    auto f = shockdem::io::h5::File::open_read(dir / "hugoniot.h5");
+    CHECK_THAT(f.attribute_string("/profiles/3000", "refused"), Catch::Contains("stability limit"));
+    CHECK(f.attribute_int("/", "rows") == 1);
+}

@@ -13,6 +13,7 @@ committed file differs. Needs Debian's python3-mpmath (installed by scripts/dev.
 Table: one value per row, `name,arg,value,unit`; `arg` is the curve abscissa (empty for a scalar). Values are
 rounded to 15 significant digits, so the file is the same for any mpmath version.
 """
+import math
 import sys
 
 import mpmath as mp
@@ -161,6 +162,112 @@ def sigma_xx_uniaxial(f_over_l, angle_deg, a):
     return total / (mp.sqrt(3) / 2 * a)
 
 
+# ---- Linear stability of the uniaxially strained lattice (dem/lattice_stability.hpp's claim, written again) ----
+# Option A' at 30 deg for phase ph: phi(s) = p(a) s / (sqrt3 a), s^2 = 3/4 a^2 + 1/4 (spec §5). Bond b (deformed
+# vector R, length l, rest length c, s = l / c, direction n) contributes K_b = k n n^T + t (I - n n^T) with
+# k = -phi'(s), t = -phi(s) / s, and D(q) = sum over the six bonds of K_b (1 - cos q.R). The state is unstable
+# where the smaller eigenvalue of D is negative for some admissible q. Evaluated at 20 digits; the limit is
+# bisected to 1e-6 in V/V0 and rounded to 6 digits.
+def phi_A1(ph, s):
+    a = mp.sqrt((s ** 2 - mp.mpf(1) / 4) / (mp.mpf(3) / 4))
+    return murnaghan_p(ph, a) * s / (mp.sqrt(3) * a)
+
+
+def lowest_eigenvalue(ph, v, rest, width_rows):
+    """Smallest eigenvalue of D over q for the lattice with rows along y (bonds at 30, 90, 150 deg ...), strained
+    to x-spacing factor v with the y spacing fixed, rest length `rest` (spacing 1). width_rows: periodic width in
+    rows (q_y = 2 pi m / width); None for the infinite lattice."""
+    bonds = []
+    for k in range(6):
+        th = mp.radians(30 + 60 * k)
+        x, y = v * mp.cos(th), mp.sin(th)
+        l = mp.sqrt(x * x + y * y)
+        s = l / rest
+        kl = -mp.diff(lambda z: phi_A1(ph, z), s)
+        kt = -phi_A1(ph, s) / s
+        nx, ny = x / l, y / l
+        bonds.append((x, y, kl * nx * nx + kt * (1 - nx * nx), (kl - kt) * nx * ny, kl * ny * ny + kt * (1 - ny * ny)))
+
+    def eig(qx, qy):
+        a = b = c = 0
+        for (x, y, kxx, kxy, kyy) in bonds:
+            w = 1 - mp.cos(qx * x + qy * y)
+            a += w * kxx
+            b += w * kxy
+            c += w * kyy
+        return (a + c) / 2 - mp.sqrt(((a - c) / 2) ** 2 + b * b)
+
+    # D is periodic over the reciprocal cell; q_x in (0, 2 pi / column spacing) and q_y in [0, 2 pi) cover it
+    # (rows along y). A scan in double precision picks the three lowest grid points off the reciprocal lattice
+    # points (where D = 0 exactly), then golden-section refinement at 20 digits from each.
+    gx = 2 * mp.pi / (mp.sqrt(3) / 2 * v)
+    nx_, ny_ = 192, (int(width_rows) if width_rows else 96)
+    fbonds = [tuple(float(t) for t in bd) for bd in bonds]
+    grid = []
+    for j in range(ny_):
+        qy = float(2 * mp.pi * j / width_rows) if width_rows else float(2 * mp.pi) * j / ny_
+        for i in range(1, nx_):
+            qx = float(gx) * i / nx_
+            a = b = c = 0.0
+            wsum = 0.0
+            for (x, y, kxx, kxy, kyy) in fbonds:
+                w = 1 - math.cos(qx * x + qy * y)
+                wsum += w
+                a += w * kxx
+                b += w * kxy
+                c += w * kyy
+            if wsum < 1e-9:
+                continue
+            grid.append(((a + c) / 2 - math.sqrt(((a - c) / 2) ** 2 + b * b), qx, qy))
+    grid.sort()
+    best = mp.inf
+    step_x, step_y = gx / nx_, (0 if width_rows else 2 * mp.pi / ny_)
+    for (_, qx, qy) in grid[:3]:
+        qx, qy = mp.mpf(qx), mp.mpf(qy)
+        for _ in range(3):
+            qx = golden_min(lambda z: eig(z, qy), qx - step_x, qx + step_x)
+            if step_y:
+                qy = golden_min(lambda z: eig(qx, z), qy - step_y, qy + step_y)
+        best = min(best, eig(qx, qy))
+    return best
+
+
+def golden_min(f, lo, hi, iters=40):
+    g = (mp.sqrt(5) - 1) / 2
+    a, b = lo, hi
+    c, d = b - g * (b - a), a + g * (b - a)
+    fc, fd = f(c), f(d)
+    for _ in range(iters):
+        if fc < fd:
+            b, d, fd = d, c, fc
+            c = b - g * (b - a)
+            fc = f(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + g * (b - a)
+            fd = f(d)
+    return (a + b) / 2
+
+
+def stability_limit(ph, rest, width_rows):
+    """Largest V/V0 (alpha reference) below which the uniaxially strained lattice is unstable: march down in
+    steps of 0.01 from 0.99, then bisect to 1e-6. The threshold -1e-9 of the rest stiffness ignores round-off."""
+    k0 = -mp.diff(lambda z: phi_A1(ph, z), mp.mpf(1))
+    unstable = lambda v: lowest_eigenvalue(ph, v, rest, width_rows) < -mp.mpf("1e-9") * k0
+    hi = mp.mpf("0.99")
+    v = hi - mp.mpf("0.01")
+    while not unstable(v):
+        hi, v = v, v - mp.mpf("0.01")
+    lo = v
+    while hi - lo > mp.mpf("1e-6"):
+        mid = (lo + hi) / 2
+        if unstable(mid):
+            lo = mid
+        else:
+            hi = mid
+    return (lo + hi) / 2
+
+
 def main(out):
     rows = []
 
@@ -274,6 +381,24 @@ def main(out):
         put("A1_sigma_xx_30deg", s30 / GPA, "GPa", a)
     a = mp.mpf("0.93")
     put("A_uniaxial_over_p", sigma_xx_uniaxial(f_over_l_A, 30, a) / murnaghan_p(ALPHA, a), "-", "0.93")
+
+    # The model's own single-wave Hugoniot of the fully transformed flyer lattice (sigma_eps_flyer) from the alpha
+    # state at rest, at the particle velocities of 3000, 4000 and 6000 m/s symmetric impacts.
+    for up in ("1.5", "2.0", "3.0"):
+        u = mp.mpf(up) * 1e3
+        a = root(lambda a: sigma_eps_flyer(a) * (1 - a) - ALPHA["rho0"] * u ** 2, mp.mpf("0.5"), mp.mpf("0.95"),
+                 f"eps flyer hugoniot {up}")
+        put("hugoniot_eps_flyer_v_over_v0", a, "-", up)
+        put("hugoniot_eps_flyer_sigma", sigma_eps_flyer(a) / GPA, "GPa", up)
+        put("hugoniot_eps_flyer_us", u / (1 - a) / 1e3, "km/s", up)
+    # Stability limits of uniaxial strain with rows along y (the study's flyer): alpha (lambda = 0, rest 1) and
+    # the fully transformed lattice in the alpha lattice's width (rest sqrt(V0eps / V0alpha)); the flyer's
+    # periodic width of 3 rows and the infinite lattice.
+    with mp.workdps(20):
+        rest_eps = mp.sqrt(EPS["V0"] / ALPHA["V0"])
+        for label, ph, rest in (("alpha", ALPHA, mp.mpf(1)), ("eps", EPS, rest_eps)):
+            for width, tag in ((3, "3rows"), (None, "bulk")):
+                rows.append((f"stability_limit_{label}_{tag}", "", format(float(stability_limit(ph, rest, width)), ".6f"), "-"))
 
     out.write("# Independent reference values for `shockdem verify` (Liu et al. 2014, Table 1 typed in; mpmath at "
               "40 digits, rounded to 15).\n")
