@@ -45,13 +45,14 @@ ShockMeasurement measure_shock(const std::vector<Profile>& profiles, const Shock
         double u_ahead = 0;
         for (const auto* w : used) u_ahead += w->plateaus[0].up_m_s;
         s.us_m_s = s.fit.speed - u_ahead / static_cast<double>(used.size());
-        double up = 0, sig = 0, rho = 0, pr = 0, lam = 0, T = 0;
+        double up = 0, sig = 0, rho = 0, pr = 0, lam = 0, T = 0, dev = 0;
         for (std::size_t q = used.size() - tail; q < used.size(); ++q) {
             const auto& pl = used[q]->plateaus;
             up += pl[k + 1].up_m_s - pl[0].up_m_s;
             sig += pl[k + 1].sigma_xx_Pa - pl[0].sigma_xx_Pa;
             rho += pl[k + 1].density_kg_m3;
             pr += pl[k + 1].pressure_Pa;
+            dev += pl[k + 1].sigma_xx_Pa - pl[k + 1].pressure_Pa;
             lam += pl[k + 1].lambda;
             T += pl[k + 1].temperature_K;
         }
@@ -60,6 +61,7 @@ ShockMeasurement measure_shock(const std::vector<Profile>& profiles, const Shock
         s.sigma_xx_Pa = sig / nt;
         s.v_over_v0 = opt.rho0_kg_m3 / (rho / nt);
         s.pressure_Pa = pr / nt;
+        s.deviator_Pa = dev / nt;
         s.lambda = lam / nt;
         s.temperature_K = T / nt;
         m.waves.push_back(s);

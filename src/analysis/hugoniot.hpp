@@ -18,6 +18,9 @@ struct WaveState {
     double sigma_xx_Pa = 0.0;   // plateau sigma_xx behind the wave (compression positive)
     double v_over_v0 = 1.0;     // rho0 / plateau density
     double pressure_Pa = 0.0;   // plateau EOS pressure
+    // sigma_xx - p on the plateau (both absolute): the lattice's deviatoric stress along the load, which the
+    // hydrodynamic picture (sigma_xx = p) does not have (docs/shock-analysis.md).
+    double deviator_Pa = 0.0;
     // Plateau epsilon mass fraction and temperature behind the wave: absolute values (not jumps from the state
     // ahead, unlike up and sigma_xx), since the phase and T of the shocked state are what a Hugoniot table lists.
     double lambda = 0.0;

@@ -93,18 +93,22 @@ struct Column {
 };
 
 std::vector<Column> table_columns(std::size_t max_waves) {
-    std::vector<Column> c = {{"impact_m_s", "m/s"},  {"waves", "1"},     {"up_km_s", "km/s"}, {"sigma_xx_GPa", "GPa"},
-                             {"v_over_v0", "1"},     {"us_km_s", "km/s"}, {"lambda", "1"},     {"T_K", "K"}};
+    std::vector<Column> c = {{"impact_m_s", "m/s"}, {"waves", "1"},     {"up_km_s", "km/s"}, {"sigma_xx_GPa", "GPa"},
+                             {"v_over_v0", "1"},    {"us_km_s", "km/s"}, {"lambda", "1"},     {"T_K", "K"},
+                             {"deviator_GPa", "GPa"}};
     for (std::size_t k = 1; k <= max_waves; ++k)
         for (const Column& q : std::vector<Column>{{"us_km_s", "km/s"},
                                                    {"up_km_s", "km/s"},
                                                    {"sigma_xx_GPa", "GPa"},
                                                    {"v_over_v0", "1"},
                                                    {"lambda", "1"},
-                                                   {"T_K", "K"}})
+                                                   {"T_K", "K"},
+                                                   {"deviator_GPa", "GPa"}})
             c.push_back({fmt::format("w{}_{}", k, q.name), q.units});
     return c;
 }
+// Columns of the final state and of each wave in table_columns (the row's first two are impact_m_s and waves).
+constexpr std::size_t kFinalColumns = 9, kWaveColumns = 7;
 
 // One row as numbers (NaN where a speed has fewer waves than the table) in table_columns order.
 std::vector<double> row_values(const SpeedResult& r, std::size_t max_waves) {
@@ -118,6 +122,9 @@ std::vector<double> row_values(const SpeedResult& r, std::size_t max_waves) {
         if (!us_first) v.push_back(s ? s->us_m_s * 1e-3 : nan);
         v.push_back(s ? s->lambda : nan);
         v.push_back(s ? s->temperature_K : nan);
+        // sigma_xx - p of the plateau, both absolute (sigma_xx_Pa is the jump from the state ahead, which is at
+        // rest and unstressed for wave 1 and for the final state measured from rest)
+        v.push_back(s ? s->deviator_Pa * 1e-9 : nan);
     };
     state(r.m.waves.empty() ? nullptr : &r.m.final_state, false);
     for (std::size_t k = 0; k < max_waves; ++k) state(k < r.m.waves.size() ? &r.m.waves[k] : nullptr, true);
@@ -133,7 +140,7 @@ io::Table make_table(const std::vector<SpeedResult>& results, std::size_t max_wa
         std::vector<std::string> cells = {io::format_number(r.speed), std::to_string(r.m.waves.size())};
         for (std::size_t i = 2; i < v.size(); ++i) {
             // A wave this speed does not have is an empty cell; an unmeasured final state is "nan".
-            const bool missing_wave = i >= 8 && (i - 8) / 6 >= r.m.waves.size();
+            const bool missing_wave = i >= kFinalColumns && (i - kFinalColumns) / kWaveColumns >= r.m.waves.size();
             cells.push_back(missing_wave ? "" : io::format_number(v[i]));
         }
         t.add_row(std::move(cells));

@@ -46,7 +46,8 @@ TEST_CASE("hugoniot --out writes hugoniot.csv and hugoniot.h5 with units and per
     REQUIRE(std::getline(lines, header));
     const auto cols = split(header);
     for (const char* c : {"impact_m_s", "waves", "up_km_s", "sigma_xx_GPa", "v_over_v0", "us_km_s", "lambda", "T_K",
-                          "w1_us_km_s", "w1_up_km_s", "w1_sigma_xx_GPa", "w1_v_over_v0", "w1_lambda", "w1_T_K"})
+                          "deviator_GPa", "w1_us_km_s", "w1_up_km_s", "w1_sigma_xx_GPa", "w1_v_over_v0", "w1_lambda",
+                          "w1_T_K", "w1_deviator_GPa"})
         CHECK(std::find(cols.begin(), cols.end(), c) != cols.end());
     CHECK(count_lines(csv) == 3);
 
@@ -57,6 +58,13 @@ TEST_CASE("hugoniot --out writes hugoniot.csv and hugoniot.h5 with units and per
     CHECK(f.attribute_string("/sigma_xx_GPa", "units") == "GPa");
     CHECK(f.attribute_string("/T_K", "units") == "K");
     CHECK(f.attribute_string("/w1_lambda", "units") == "1");
+    CHECK(f.attribute_string("/w1_deviator_GPa", "units") == "GPa");
+    // Option A' is calibrated so that uniaxial strain in this orientation has sigma_xx = p (spec §5): the alpha
+    // plateau's deviator is zero up to the ringing of the bins (a few 1e-3 of sigma_xx, 2 % allowed).
+    const auto dev = f.read<double>("/w1_deviator_GPa");
+    const auto sig = f.read<double>("/w1_sigma_xx_GPa");
+    REQUIRE(dev.size() == 2);
+    for (std::size_t k = 0; k < 2; ++k) CHECK(std::abs(dev[k]) < 0.02 * sig[k]);
     const auto impact = f.read<double>("/impact_m_s");
     REQUIRE(impact.size() == 2);
     CHECK(impact[0] == 300.0);

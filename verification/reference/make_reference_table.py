@@ -365,6 +365,21 @@ def main(out):
     put("two_jump_u500_sigma", sigma_eps_flyer(a2) / GPA, "GPa")
     put("two_jump_u500_v_over_v0", a2, "-")
     put("two_jump_u500_us2_lab", (u1 + U * a1) / 1e3, "km/s")
+    # The same two jumps onto the hydrodynamic curve (sigma_xx = p: the eps Murnaghan pressure at V = a V0alpha, no
+    # deviator), at u = 500 and 800 m/s (1000 and 1600 m/s impacts); and onto the lattice curve at 800 m/s.
+    def p_eps_hydro(a):
+        return murnaghan_p(EPS, a * ALPHA["V0"] / EPS["V0"])
+
+    for u in ("500", "800"):
+        u2 = mp.mpf(u)
+        for tag, curve in (("hydro", p_eps_hydro), ("lattice", sigma_eps_flyer)):
+            if tag == "lattice" and u == "500":
+                continue  # the two_jump_u500_* rows above
+            rhs = ALPHA["rho0"] * (u2 - u1) ** 2
+            a2 = root(lambda a: (curve(a) - s1) * (a1 - a) - rhs, mp.mpf("0.6"), a1 - mp.mpf("1e-9"), f"two-jump {tag}")
+            U = (u2 - u1) / (a1 - a2)
+            put(f"two_jump_{tag}_u{u}_sigma", curve(a2) / GPA, "GPa")
+            put(f"two_jump_{tag}_u{u}_us2_lab", (u1 + U * a1) / 1e3, "km/s")
     slope = s1 / (1 - a1)
     ao = root(lambda a: sigma_eps_flyer(a) - slope * (1 - a), mp.mpf("0.55"), a1 - mp.mpf("1e-6"), "overdrive")
     so = sigma_eps_flyer(ao)

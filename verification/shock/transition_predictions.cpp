@@ -40,6 +40,23 @@ void run(verify::CaseContext& ctx) {
     put("two_jump_sigma", "two jumps to u = 500 m/s: sigma_xx behind P2", s.sigma2 * 1e-9, "two_jump_u500_sigma", "GPa");
     put("two_jump_v_over_v0", "two jumps to u = 500 m/s: V/V0 behind P2", s.a2, "two_jump_u500_v_over_v0", "-");
     put("two_jump_us2", "two jumps to u = 500 m/s: P2 speed in the lab", s.us2_lab * 1e-3, "two_jump_u500_us2_lab", "km/s");
+    for (double u : {500.0, 800.0}) {
+        using transition::FinalCurve;
+        for (FinalCurve fc : {FinalCurve::Hydrodynamic, FinalCurve::Lattice}) {
+            if (fc == FinalCurve::Lattice && u == 500.0) continue;  // the rows above
+            const char* tag = fc == FinalCurve::Lattice ? "lattice" : "hydro";
+            const auto j = transition::two_jump(curves, th.sigma_Pa, u, fc);
+            const std::string what = fc == FinalCurve::Lattice ? "the transformed lattice's curve"
+                                                               : "the hydrodynamic curve (sigma_xx = p_eps)";
+            const std::string key = fmt::format("two_jump_{}_u{:.0f}", tag, u);
+            ctx.check(Basis::Independent, key + "_sigma",
+                      fmt::format("two jumps to u = {:.0f} m/s on {}: sigma_xx behind P2", u, what), j.sigma2 * 1e-9,
+                      reference::value(key + "_sigma"), Tolerance::relative_to_reference(kRel), "GPa", kReference);
+            ctx.check(Basis::Independent, key + "_us2",
+                      fmt::format("two jumps to u = {:.0f} m/s on {}: P2 speed in the lab", u, what), j.us2_lab * 1e-3,
+                      reference::value(key + "_us2_lab"), Tolerance::relative_to_reference(kRel), "km/s", kReference);
+        }
+    }
     const auto od = transition::overdrive(curves, th.sigma_Pa);
     put("overdrive_sigma", "overdrive: sigma_xx where the Rayleigh line through P1 meets the transformed curve",
         od.sigma_Pa * 1e-9, "overdrive_sigma", "GPa");

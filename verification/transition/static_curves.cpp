@@ -31,6 +31,8 @@ double FlyerCurves::sigma_eps(double a) const {
     return B0e * (std::pow(ae, -beta_e) - 1.0) * a / ae;
 }
 
+double FlyerCurves::pressure_eps(double a) const { return B0e * (std::pow(a * V0a / V0e, -beta_e) - 1.0); }
+
 double FlyerCurves::heat_alpha_J_kg(double a) const {
     // integral_a^1 B0 (x^-beta - 1) dx = B0 [(1 - a^(1 - beta)) / (1 - beta) - (1 - a)], times V0 per mass.
     const double cold = B0a * ((1.0 - std::pow(a, 1.0 - beta_a)) / (1.0 - beta_a) - (1.0 - a)) * V0a;
@@ -58,7 +60,8 @@ ThresholdState shock_threshold(const thermo::TwoPhaseMaterial& m, const FlyerCur
     return s;
 }
 
-TwoJumpState two_jump(const FlyerCurves& c, double sigma1, double u2) {
+TwoJumpState two_jump(const FlyerCurves& c, double sigma1, double u2, FinalCurve curve) {
+    const auto sigma2_of = [&](double a) { return curve == FinalCurve::Lattice ? c.sigma_eps(a) : c.pressure_eps(a); };
     TwoJumpState s{};
     const auto a1 = numerics::brent_root([&](double a) { return c.sigma_alpha(a) - sigma1; }, 0.6, 1.0, {0.0, 1e-14});
     if (!a1) throw SolverError(fmt::format("two-jump: no alpha state at {} GPa", sigma1 * 1e-9));
@@ -68,11 +71,11 @@ TwoJumpState two_jump(const FlyerCurves& c, double sigma1, double u2) {
     // Second jump in Lagrangian form: mass U (a1 - a2) = u2 - u1, momentum sigma2 - sigma1 = rho0 U (u2 - u1),
     // so (sigma_eps(a2) - sigma1)(a1 - a2) = rho0 (u2 - u1)^2.
     const double rhs = c.rho0 * (u2 - s.u1) * (u2 - s.u1);
-    const auto a2 = numerics::brent_root([&](double a) { return (c.sigma_eps(a) - sigma1) * (s.a1 - a) - rhs; }, 0.6,
+    const auto a2 = numerics::brent_root([&](double a) { return (sigma2_of(a) - sigma1) * (s.a1 - a) - rhs; }, 0.6,
                                          s.a1 - 1e-9, {0.0, 1e-14});
     if (!a2) throw SolverError(fmt::format("two-jump: no eps state reached with up = {} m/s", u2));
     s.a2 = *a2;
-    s.sigma2 = c.sigma_eps(s.a2);
+    s.sigma2 = sigma2_of(s.a2);
     const double U = (u2 - s.u1) / (s.a1 - s.a2);  // Lagrangian speed (relative to the initial material)
     s.us2_lab = s.u1 + U * s.a1;                    // lab speed: material ahead moves at u1 with density rho0 / a1
     return s;

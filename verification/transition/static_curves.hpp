@@ -12,6 +12,9 @@
 //    the lattice's sigma_xx = (F/l) sqrt3 a / h, so sigma_eps(a) = p_eps(a_e) a / a_e with
 //    a_e^2 = [(3/4 a^2 + 1/4)/a* - 1/4] / (3/4). Not the eps EOS pressure at V = a V0alpha: the isotropic radius
 //    change under lateral constraint leaves a deviatoric stress (sigma_xx > p).
+//  * pressure_eps(a): the hydrodynamic picture of the same state (sigma_xx = p, no deviator): the eps Murnaghan
+//    pressure at V = a V0alpha, p_eps = B0e [(a V0alpha / V0eps)^-beta_e - 1]. The 1D hydrodynamic model of the
+//    study's equations has its P2 on this curve (issue 18, item 5).
 //  * the shock heating of the Rankine-Hugoniot jump: e = sigma (V0 - V)/2 - integral_V^V0 sigma dV (the energy
 //    the jump gives beyond the cold curve, which the damped lattice turns into heat), dT_irr = e / c_v.
 #include "thermo/two_phase.hpp"
@@ -23,6 +26,7 @@ struct FlyerCurves {
     explicit FlyerCurves(const thermo::TwoPhaseMaterial& m);
     double sigma_alpha(double a) const;
     double sigma_eps(double a) const;
+    double pressure_eps(double a) const;
     double heat_alpha_J_kg(double a) const;       // Rankine-Hugoniot heat of a jump from rest to a on sigma_alpha
     double temperature_alpha(double a) const;     // T_r (Eq. 3) + heat / c_v behind such a jump
 };
@@ -37,7 +41,9 @@ ThresholdState shock_threshold(const thermo::TwoPhaseMaterial& m, const FlyerCur
 struct TwoJumpState {
     double a1, u1, sigma1, a2, sigma2, us2_lab;
 };
-TwoJumpState two_jump(const FlyerCurves& c, double sigma1_Pa, double u2_m_s);
+// Final curve: the transformed lattice's sigma_eps (the DEM model), or the hydrodynamic pressure_eps.
+enum class FinalCurve { Lattice, Hydrodynamic };
+TwoJumpState two_jump(const FlyerCurves& c, double sigma1_Pa, double u2_m_s, FinalCurve curve = FinalCurve::Lattice);
 
 // Overdrive: the eps state on the Rayleigh line from rest through state 1 (the transformation wave as fast as the
 // first wave). Returns the final state and the symmetric-impact speed 2 u that reaches it.

@@ -132,6 +132,27 @@ void two_jump(verify::CaseContext& ctx) {
     ctx.check(verify::Basis::Analytic, "final_lambda", "epsilon fraction behind P2", f.lambda, 1.0, Tolerance::absolute(0.01), "-",
               "first-order kinetics above the reverse threshold completes the transformation; 0.01: the plateau "
               "average reaches into the relaxation zone behind P2 (lambda = 1 - exp(-t/tau))");
+    // The lattice's deviatoric stress behind P2 (issue 18, item 5): the isotropic radius change under the plate's
+    // lateral constraint leaves sigma_xx above the EOS pressure; at the measured V/V0 the closed forms give
+    // sigma_eps(a) - p_eps(a). 2 %: the plateau averages of sigma_xx and p are each good to ~0.1 %.
+    const double dev_pred = curves.sigma_eps(f.v_over_v0) - curves.pressure_eps(f.v_over_v0);
+    ctx.check(verify::Basis::Analytic, "final_deviator", "sigma_xx - p behind P2 (the lattice's deviator)",
+              f.deviator_Pa * 1e-9, dev_pred * 1e-9, Tolerance::relative_to_reference(0.02), "GPa",
+              fmt::format("sigma_eps(a) - p_eps(a) at the measured V/V0 = {:.5f} (static_curves.hpp)", f.v_over_v0));
+    // What the deviator does to P2: the DEM's P2 speed and final sigma_xx next to the two-jump predictions on the
+    // lattice's curve (the model's own) and on the hydrodynamic curve (sigma_xx = p: a 1D hydrodynamic solution
+    // of the study's equations). Shown, not checked: the model is not expected to be hydrodynamic.
+    const auto hyd = transition::two_jump(curves, th.sigma_Pa, 0.5 * kTwoWaves, transition::FinalCurve::Hydrodynamic);
+    const auto& p2 = imp.m.waves[1];
+    const double p2_lab = p2.us_m_s;  // relative to the target at rest: the lab speed
+    ctx.table({"p2_vs_hydrodynamic",
+               fmt::format("P2 at {:.0f} m/s; source 0 = the DEM (cases/flyer_plate.toml), 1 = two jumps onto the "
+                           "lattice's curve, 2 = two jumps onto the hydrodynamic curve (sigma_xx = p)",
+                           kTwoWaves),
+               {"source", "p2_speed_km_s", "final_sigma_xx_GPa", "deviator_GPa"},
+               {{0.0, p2_lab * 1e-3, f.sigma_xx_Pa * 1e-9, f.deviator_Pa * 1e-9},
+                {1.0, s.us2_lab * 1e-3, s.sigma2 * 1e-9, (s.sigma2 - curves.pressure_eps(s.a2)) * 1e-9},
+                {2.0, hyd.us2_lab * 1e-3, hyd.sigma2 * 1e-9, 0.0}}});
 }
 
 void overdrive(verify::CaseContext& ctx) {
