@@ -49,8 +49,12 @@ WaveProfile find_fronts(const Profile& p, const FrontOptions& opt) {
             flat[i] = (c - a) < opt.flat_fraction * range;
         }
     }
-    // Runs of flat bins, scanned from the right (ahead) to the left (behind).
-    std::vector<Plateau> runs;
+    // Runs of flat bins, scanned from the right (ahead) to the left (behind), as bin ranges [first, last].
+    struct Run {
+        int first, last;
+        double up_mean;
+    };
+    std::vector<Run> runs;
     for (int i = n - 1; i >= 0;) {
         if (!flat[i]) {
             --i;
@@ -59,45 +63,53 @@ WaveProfile find_fronts(const Profile& p, const FrontOptions& opt) {
         int j = i;
         while (j - 1 >= 0 && flat[j - 1]) --j;
         if (i - j + 1 >= opt.min_plateau_bins) {
-            Plateau pl;
-            pl.x_left = b[j].x;
-            pl.x_right = b[i].x;
-            pl.bins = i - j + 1;
-            for (int k = j; k <= i; ++k) {
-                pl.up_m_s += b[k].up;
-                pl.sigma_xx_Pa += b[k].s;
-                pl.density_kg_m3 += b[k].rho;
-                pl.pressure_Pa += b[k].p;
-                pl.lambda += b[k].lambda;
-                pl.temperature_K += b[k].T;
-            }
-            pl.up_m_s /= pl.bins;
-            pl.sigma_xx_Pa /= pl.bins;
-            pl.density_kg_m3 /= pl.bins;
-            pl.pressure_Pa /= pl.bins;
-            pl.lambda /= pl.bins;
-            pl.temperature_K /= pl.bins;
-            runs.push_back(pl);
+            double u = 0;
+            for (int k = j; k <= i; ++k) u += b[k].up;
+            runs.push_back({j, i, u / (i - j + 1)});
         }
         i = j - 1;
     }
-    // Merge neighbours with nearly equal levels (bin-weighted means), keeping the extent of both.
+    // Merge neighbours with nearly equal levels (ringing behind a front), keeping the bins of both.
+    std::vector<std::vector<int>> members;
+    std::vector<double> level;  // bin-weighted mean velocity of each merged plateau (the merge test)
     for (const auto& r : runs) {
-        if (!w.plateaus.empty() && std::abs(r.up_m_s - w.plateaus.back().up_m_s) < opt.merge_fraction * range) {
-            Plateau& q = w.plateaus.back();
-            const double a = q.bins, c = r.bins;
-            auto mix = [&](double u, double v) { return (a * u + c * v) / (a + c); };
-            q.up_m_s = mix(q.up_m_s, r.up_m_s);
-            q.sigma_xx_Pa = mix(q.sigma_xx_Pa, r.sigma_xx_Pa);
-            q.density_kg_m3 = mix(q.density_kg_m3, r.density_kg_m3);
-            q.pressure_Pa = mix(q.pressure_Pa, r.pressure_Pa);
-            q.lambda = mix(q.lambda, r.lambda);
-            q.temperature_K = mix(q.temperature_K, r.temperature_K);
-            q.bins += r.bins;
-            q.x_left = r.x_left;
-            continue;
+        const int nb = r.last - r.first + 1;
+        if (!members.empty() && std::abs(r.up_mean - level.back()) < opt.merge_fraction * range) {
+            const double a = static_cast<double>(members.back().size()), c = nb;
+            level.back() = (a * level.back() + c * r.up_mean) / (a + c);
+        } else {
+            members.emplace_back();
+            level.push_back(r.up_mean);
         }
-        w.plateaus.push_back(r);
+        for (int k = r.first; k <= r.last; ++k) members.back().push_back(k);
+    }
+    // Each plateau's state: the MEDIAN of its bins, field by field. A flat run reaches a few bins into the gentle
+    // top of a spread front (a transformation wave's ramp: at 900 m/s the bins at 449.5, 448.5, 444.8 m/s below a
+    // 450.0 m/s plateau pass the flatness test), which drags a mean off the plateau (-0.6 % in u there); the median
+    // is the plateau's own level as long as fewer than half its bins are such a tail.
+    std::vector<double> buf;
+    auto median = [&](const std::vector<int>& idx, double Bin::*field) {
+        buf.clear();
+        for (int k : idx) buf.push_back(b[k].*field);
+        const std::size_t m = buf.size() / 2;
+        std::nth_element(buf.begin(), buf.begin() + static_cast<long>(m), buf.end());
+        if (buf.size() % 2 == 1) return buf[m];
+        const double hi = buf[m];
+        return 0.5 * (hi + *std::max_element(buf.begin(), buf.begin() + static_cast<long>(m)));
+    };
+    for (const auto& idx : members) {
+        Plateau pl;
+        const auto [lo, hi] = std::minmax_element(idx.begin(), idx.end());
+        pl.x_left = b[*lo].x;
+        pl.x_right = b[*hi].x;
+        pl.bins = static_cast<int>(idx.size());
+        pl.up_m_s = median(idx, &Bin::up);
+        pl.sigma_xx_Pa = median(idx, &Bin::s);
+        pl.density_kg_m3 = median(idx, &Bin::rho);
+        pl.pressure_Pa = median(idx, &Bin::p);
+        pl.lambda = median(idx, &Bin::lambda);
+        pl.temperature_K = median(idx, &Bin::T);
+        w.plateaus.push_back(pl);
     }
     // The ahead state must touch the right end; otherwise the leading wave has left the body (reflected).
     if (w.plateaus.empty()) return w;
