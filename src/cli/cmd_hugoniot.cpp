@@ -14,6 +14,7 @@
 #include "run/memory_estimate.hpp"
 #include "run/parallel_runs.hpp"
 #include "run/runner.hpp"
+#include "run/shock_acceptance.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -267,6 +268,11 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
         if (r.m.refused.empty()) rows.push_back(r);
         else refused.push_back(io::format_number(r.speed));
     }
+    std::vector<run::HugoniotPoint> points;
+    for (const auto& r : rows) points.push_back({r.speed, r.m.final_state.sigma_xx_Pa, r.m.final_state.v_over_v0});
+    const std::vector<std::string> out_of_order = run::hugoniot_order_violations(points);
+    for (const auto& o : out_of_order)
+        std::cerr << fmt::format("hugoniot: rows out of Hugoniot order (sigma_xx must rise and V/V0 fall with v): {}\n", o);
     std::size_t max_waves = 0;
     for (const auto& r : rows) max_waves = std::max(max_waves, r.m.waves.size());
     const io::Table t = make_table(rows, max_waves);
@@ -281,6 +287,8 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
     }
     t.print(std::cout, format);
     if (a.plot) draw_plots(a.out);
+    if (!out_of_order.empty())
+        throw std::runtime_error(fmt::format("hugoniot: {} pair(s) of rows out of Hugoniot order (above)", out_of_order.size()));
     if (!refused.empty()) {
         std::string list;
         for (const auto& v : refused) list += (list.empty() ? "" : ", ") + v;

@@ -107,4 +107,16 @@ ShockVerdict judge_shock(const io::Deck& deck, const analysis::ShockMeasurement&
     return v;
 }
 
+std::vector<std::string> hugoniot_order_violations(std::vector<HugoniotPoint> rows) {
+    std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.speed_m_s < b.speed_m_s; });
+    std::vector<std::string> out;
+    for (std::size_t k = 1; k < rows.size(); ++k) {
+        const auto &lo = rows[k - 1], &hi = rows[k];
+        if (hi.speed_m_s > lo.speed_m_s && !(hi.sigma_xx_Pa > lo.sigma_xx_Pa && hi.v_over_v0 < lo.v_over_v0))
+            out.push_back(fmt::format("{:g} and {:g} m/s (sigma_xx {:.4g} -> {:.4g} GPa, V/V0 {:.5f} -> {:.5f})", lo.speed_m_s,
+                                      hi.speed_m_s, lo.sigma_xx_Pa * 1e-9, hi.sigma_xx_Pa * 1e-9, lo.v_over_v0, hi.v_over_v0));
+    }
+    return out;
+}
+
 } // namespace shockdem::run

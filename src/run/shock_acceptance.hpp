@@ -16,6 +16,7 @@
 #include "io/deck.hpp"
 
 #include <string>
+#include <vector>
 
 namespace shockdem::run {
 
@@ -26,5 +27,12 @@ struct ShockVerdict {
 };
 
 ShockVerdict judge_shock(const io::Deck& deck, const analysis::ShockMeasurement& m);
+
+// Across rows: along a Hugoniot sigma_xx rises and V/V0 falls with the impact speed, so two rows out of that order
+// cannot both be states of the material. One line per neighbouring pair (in speed order) that breaks it.
+struct HugoniotPoint {
+    double speed_m_s, sigma_xx_Pa, v_over_v0;
+};
+std::vector<std::string> hugoniot_order_violations(std::vector<HugoniotPoint> rows);
 
 } // namespace shockdem::run

@@ -63,3 +63,13 @@ TEST_CASE("judge_shock refuses a plateau beyond the lattice's stability limit, w
     CHECK_THAT(v.refused, Catch::Contains("beyond the lattice's stability limit V/V0 = 0.739"));
     CHECK(v.stability_limit_v_over_v0 == Approx(0.7398).margin(2e-3));
 }
+
+TEST_CASE("hugoniot_order_violations names the neighbouring rows out of Hugoniot order", "[run][acceptance]") {
+    // The issue-18 rows before the refusals: 3000 m/s at 63.2 GPa, 4000 m/s at 80.2 GPa but V/V0 0.780 > 0.7385.
+    const std::vector<run::HugoniotPoint> rows = {{4000, 80.18e9, 0.780028}, {2900, 64.23e9, 0.742451}, {3000, 63.20e9, 0.738495}};
+    const auto v = run::hugoniot_order_violations(rows);
+    REQUIRE(v.size() == 2);
+    CHECK_THAT(v[0], Catch::StartsWith("2900 and 3000 m/s (sigma_xx 64.23 -> 63.2 GPa"));
+    CHECK_THAT(v[1], Catch::StartsWith("3000 and 4000 m/s"));
+    CHECK(run::hugoniot_order_violations({{2800, 61.2e9, 0.748}, {2900, 64.2e9, 0.742}}).empty());
+}
