@@ -12,6 +12,7 @@ add_library(shockdem_verification STATIC
   dem/static_response.cpp
   dem/mixture_pressure.cpp
   impact_runs.cpp
+  experiment_data.cpp
   shock/shock_runs.cpp
   shock/rankine_hugoniot.cpp
   shock/high_speed.cpp
@@ -26,6 +27,7 @@ add_library(shockdem_verification STATIC
   transition/restart.cpp
   transition/branch_steps.cpp
   transition/convergence.cpp
+  transition/experiment.cpp
   poly/poly_models.cpp
   poly/builder.cpp
   poly/single_crystal.cpp

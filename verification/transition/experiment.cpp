@@ -1,0 +1,135 @@
+// transition.experiment: the study's coupled flyer plate (cases/flyer_plate.toml) against the experimental Hugoniot
+// points of data/iron_hugoniot_experiments.csv (LASL 1980, Brown, Fritz & Hixson 2000), issue 18 item 4: "say plainly
+// what the study's material gives". REPORT rows (the model is not expected to match: its Hugoniot is the Murnaghan
+// cold curves of Table 1, no thermal pressure, a soft eps EOS and the lattice's deviator), per source: the mean of
+// the model's effective Us (sigma_xx / (rho0 up), the Rayleigh-line speed experimental tables list) and of sigma_xx at
+// the points' particle velocities, against the mean of the points, with the mean and rms deviation per point in the
+// note. The model's Hugoniot: symmetric impacts at v = 2 up, each row only if `hugoniot` would give it
+// (run/shock_acceptance.hpp), linearly interpolated in up; points beyond the last given row are counted, not
+// compared (above ~ up = 1.45 km/s the lattice cannot hold the plateau: docs/mechanics.md, "Lattice stability").
+#include "verification/experiment_data.hpp"
+#include "verification/registry.hpp"
+#include "verification/transition/transition_runs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <map>
+
+namespace shockdem::verification {
+namespace {
+
+struct ModelPoint {
+    double up_km_s, us_km_s, sigma_GPa;
+};
+
+double interpolate(const std::vector<ModelPoint>& c, double up, double ModelPoint::*field) {
+    auto hi = std::lower_bound(c.begin(), c.end(), up, [](const ModelPoint& p, double u) { return p.up_km_s < u; });
+    if (hi == c.begin()) return (*hi).*field;
+    if (hi == c.end()) return c.back().*field;
+    const auto lo = hi - 1;
+    const double w = (up - lo->up_km_s) / (hi->up_km_s - lo->up_km_s);
+    return (*lo).*field + w * ((*hi).*field - (*lo).*field);
+}
+
+void experiment(verify::CaseContext& ctx) {
+    std::vector<Experiment> exp;
+    try {
+        exp = load_experiments(experiments_file());
+    } catch (const std::exception& e) {
+        ctx.fail_missing_reference(verify::Basis::Experiment, "data", e.what());
+        return;
+    }
+    // The model's Hugoniot from 1100 m/s (up 0.55 km/s, below the lowest point) in steps of 100 m/s (quick: 400).
+    std::vector<ModelPoint> model;
+    std::string refused;
+    const double step = ctx.quick() ? 400.0 : 100.0;
+    for (double v = 1100.0; v <= 3000.0 + 1e-9; v += step) {
+        const auto& imp = transition::impact(v, ctx.quick());
+        if (!imp.m.refused.empty() || imp.m.waves.empty()) {
+            refused += fmt::format("{}{:.0f}", refused.empty() ? "" : ", ", v);
+            continue;
+        }
+        const auto& f = imp.m.final_state;
+        model.push_back({f.up_m_s * 1e-3, f.us_m_s * 1e-3, f.sigma_xx_Pa * 1e-9});
+    }
+    if (model.size() < 2) {
+        ctx.fail_with_error(fmt::format("fewer than two model rows between 1100 and 3000 m/s (refused: {})", refused));
+        return;
+    }
+    const double up_max = model.back().up_km_s;
+    struct Stats {
+        int n = 0, beyond = 0;
+        double us_model = 0, us_exp = 0, s_model = 0, s_exp = 0, dus = 0, dus2 = 0, ds = 0, ds2 = 0;
+    };
+    std::map<std::string, Stats> by_source;
+    verify::DataTable pts{"experiment_deviation",
+                          "experimental points within the model's range: up, Us and P of the point, the model's effective Us "
+                          "and sigma_xx at that up, deviations in %",
+                          {"up_km_s", "us_exp_km_s", "p_exp_GPa", "us_model_km_s", "sigma_model_GPa", "dus_pct", "dsigma_pct"},
+                          {}};
+    for (const auto& e : exp) {
+        Stats& s = by_source[e.source];
+        if (e.up_km_s < model.front().up_km_s || e.up_km_s > up_max) {
+            ++s.beyond;
+            continue;
+        }
+        const double us = interpolate(model, e.up_km_s, &ModelPoint::us_km_s);
+        const double sg = interpolate(model, e.up_km_s, &ModelPoint::sigma_GPa);
+        const double dus = 100.0 * (us - e.us_km_s) / e.us_km_s, ds = 100.0 * (sg - e.p_GPa) / e.p_GPa;
+        ++s.n;
+        s.us_model += us;
+        s.us_exp += e.us_km_s;
+        s.s_model += sg;
+        s.s_exp += e.p_GPa;
+        s.dus += dus;
+        s.dus2 += dus * dus;
+        s.ds += ds;
+        s.ds2 += ds * ds;
+        pts.rows.push_back({e.up_km_s, e.us_km_s, e.p_GPa, us, sg, dus, ds});
+    }
+    ctx.table(pts);
+    int k = 0;
+    for (const auto& [source, s] : by_source) {
+        const std::string id = fmt::format("source{}", ++k);
+        if (s.n == 0) {
+            ctx.report(id + "/beyond", fmt::format("points of {} beyond the model's range (up > {:.3f} km/s)", source, up_max),
+                       s.beyond, 0.0, "points", "no model row there to compare with (rows refused: " + refused + " m/s)");
+            continue;
+        }
+        const double n = s.n;
+        const std::string note =
+            fmt::format("{}: {} points within the model's rows (up {:.2f}-{:.2f} km/s); per point mean {:+.1f} %, rms {:.1f} % in Us; mean {:+.1f} %, "
+                        "rms {:.1f} % in sigma_xx; {} more points beyond the model's last row (up {:.3f} km/s; refused: {} "
+                        "m/s)",
+                        source, s.n, model.front().up_km_s, up_max, s.dus / n, std::sqrt(s.dus2 / n), s.ds / n,
+                        std::sqrt(s.ds2 / n), s.beyond, up_max, refused);
+        ctx.report(id + "/us", fmt::format("mean effective Us: the study's model vs {} ({} points)", source, s.n),
+                   s.us_model / n, s.us_exp / n, "km/s", note);
+        ctx.report(id + "/sigma", fmt::format("mean sigma_xx: the study's model vs {} ({} points)", source, s.n),
+                   s.s_model / n, s.s_exp / n, "GPa", note);
+    }
+    verify::Series mod{"the study's model (cases/flyer_plate.toml)", {}, {}, "line"};
+    for (const auto& m : model) {
+        mod.x.push_back(m.up_km_s);
+        mod.y.push_back(m.us_km_s);
+    }
+    verify::Series ex{"experiments (LASL 1980, Brown et al. 2000)", {}, {}, "markers"};
+    for (const auto& e : exp) {
+        ex.x.push_back(e.up_km_s);
+        ex.y.push_back(e.us_km_s);
+    }
+    ctx.figure({"transition_us_up_experiment", "Us-up: the study's coupled model against experiment", "u_p (km/s)",
+                "effective U_s (km/s)", {mod, ex},
+                fmt::format("Effective (Rayleigh-line) Us of the model's final state; rows refused at {} m/s.", refused)});
+}
+
+} // namespace
+
+void add_transition_experiment_cases(std::vector<verify::Case>& out) {
+    out.push_back({"transition.experiment",
+                   "the study's coupled flyer-plate Hugoniot against the experimental points, per source (REPORT)", experiment,
+                   verify::Cost{.quick_s = 3.0, .full_s = 40.0}});
+}
+
+} // namespace shockdem::verification
