@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fmt/format.h>
+#include <map>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -141,4 +143,42 @@ TEST_CASE("hugoniot refuses a speed whose plateau the lattice cannot hold: no ro
     auto f = shockdem::io::h5::File::open_read(dir / "hugoniot.h5");
     CHECK_THAT(f.attribute_string("/profiles/3000", "refused"), Catch::Contains("stability limit"));
     CHECK(f.attribute_int("/", "rows") == 1);
+}
+
+TEST_CASE("hugoniot 100-6000 m/s on the study's plates: every speed a usable row or a refusal with its reason",
+          "[cli][hugoniot]") {
+    // Issue 18: impacts of 100-6000 m/s on cases/flyer_plate.toml each give a row a shock physicist can use or are
+    // refused. The CI plates (1.5 mm into 2.5 mm, 0.45 us; ~20 s for the 60 speeds on 2 cores): short plates also
+    // refuse some two-wave speeds (too little time for the waves to separate), which is the point of the test:
+    // nothing unusable is printed as a row.
+    const std::string deck = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/flyer_plate.toml";
+    const auto r = run_shockdem("hugoniot " + deck +
+                                " --set geometry.flyer_length=1500um --set geometry.target_length=2500um "
+                                "--set run.end_time=0.45us --set run.snapshot_interval=25ns --speeds 100:6000:100 "
+                                "--format csv --quiet --jobs 2");
+    CHECK(r.exit_code == 1);
+    std::istringstream rows(r.out);
+    std::string line;
+    REQUIRE(std::getline(rows, line));  // header
+    std::map<int, double> up_of;        // speed -> final up [km/s]
+    while (std::getline(rows, line)) {
+        const auto c = split(line);
+        REQUIRE(c.size() > 3);
+        up_of[std::stoi(c[0])] = std::stod(c[2]);
+    }
+    for (int v = 100; v <= 6000; v += 100) {
+        const bool row = up_of.count(v) == 1;
+        const std::string refusal = fmt::format("hugoniot: {} m/s: no row: ", v);
+        const auto at = r.err.find(refusal);
+        INFO(v << " m/s");
+        CHECK(row != (at != std::string::npos));  // exactly one of the two
+        if (row) CHECK(up_of[v] * 1e3 == Approx(0.5 * v).epsilon(5e-3));
+        if (v >= 3000) {
+            CHECK_FALSE(row);
+            // The reason names the lattice's stability limit: the plateau's own, or the model's Hugoniot state's.
+            if (at != std::string::npos) CHECK(r.err.substr(at, r.err.find('\n', at) - at).find("stability limit") != std::string::npos);
+        }
+    }
+    // Below the transition and well inside the stability limit the rows are there.
+    for (int v : {100, 600, 1000, 2000, 2800}) CHECK(up_of.count(v) == 1);
 }
