@@ -27,6 +27,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #ifndef SHOCKDEM_SOURCE_DIR
@@ -82,6 +83,7 @@ unsigned parse_jobs(const std::string& text) {
 
 struct SpeedResult {
     double speed = 0.0;
+    std::optional<double> melt_onset_Pa;  // the material file's hugoniot_melt_onset
     double rho0_kg_m3 = 0.0;
     analysis::ShockMeasurement m;
     std::vector<analysis::Profile> profiles;  // kept only for --out
@@ -96,7 +98,7 @@ struct Column {
 std::vector<Column> table_columns(std::size_t max_waves) {
     std::vector<Column> c = {{"impact_m_s", "m/s"}, {"waves", "1"},     {"up_km_s", "km/s"}, {"sigma_xx_GPa", "GPa"},
                              {"v_over_v0", "1"},    {"us_km_s", "km/s"}, {"lambda", "1"},     {"T_K", "K"},
-                             {"deviator_GPa", "GPa"}};
+                             {"deviator_GPa", "GPa"}, {"above_melt_onset", "1"}};
     for (std::size_t k = 1; k <= max_waves; ++k)
         for (const Column& q : std::vector<Column>{{"us_km_s", "km/s"},
                                                    {"up_km_s", "km/s"},
@@ -109,7 +111,7 @@ std::vector<Column> table_columns(std::size_t max_waves) {
     return c;
 }
 // Columns of the final state and of each wave in table_columns (the row's first two are impact_m_s and waves).
-constexpr std::size_t kFinalColumns = 9, kWaveColumns = 7;
+constexpr std::size_t kFinalColumns = 10, kWaveColumns = 7;
 
 // One row as numbers (NaN where a speed has fewer waves than the table) in table_columns order.
 std::vector<double> row_values(const SpeedResult& r, std::size_t max_waves) {
@@ -128,6 +130,9 @@ std::vector<double> row_values(const SpeedResult& r, std::size_t max_waves) {
         v.push_back(s ? s->deviator_Pa * 1e-9 : nan);
     };
     state(r.m.waves.empty() ? nullptr : &r.m.final_state, false);
+    // 1 where the row's sigma_xx is at or above the material's melt onset on its Hugoniot (the model has no melt),
+    // 0 below it, NaN (an empty cell in the CSV) when the material file gives no onset.
+    v.push_back(r.melt_onset_Pa ? (r.m.final_state.sigma_xx_Pa >= *r.melt_onset_Pa ? 1.0 : 0.0) : nan);
     for (std::size_t k = 0; k < max_waves; ++k) state(k < r.m.waves.size() ? &r.m.waves[k] : nullptr, true);
     return v;
 }
@@ -142,7 +147,8 @@ io::Table make_table(const std::vector<SpeedResult>& results, std::size_t max_wa
         for (std::size_t i = 2; i < v.size(); ++i) {
             // A wave this speed does not have is an empty cell; an unmeasured final state is "nan".
             const bool missing_wave = i >= kFinalColumns && (i - kFinalColumns) / kWaveColumns >= r.m.waves.size();
-            cells.push_back(missing_wave ? "" : io::format_number(v[i]));
+            const bool no_melt_onset = i == kFinalColumns - 1 && !r.melt_onset_Pa;
+            cells.push_back(missing_wave || no_melt_onset ? "" : io::format_number(v[i]));
         }
         t.add_row(std::move(cells));
     }
@@ -245,6 +251,7 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
         const run::RunResult r = run::run_deck(decks[i], opt);
         SpeedResult& out = results[i];
         out.speed = speeds[i];
+        out.melt_onset_Pa = decks[i].material.data.hugoniot_melt_onset_Pa;
         out.rho0_kg_m3 = r.rho0_kg_m3;
         out.m = run::measure_run_shock(decks[i], r);
         if (keep_profiles) out.profiles = r.analysed_profiles;
@@ -268,6 +275,12 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
         if (r.m.refused.empty()) rows.push_back(r);
         else refused.push_back(io::format_number(r.speed));
     }
+    for (const auto& r : rows)
+        if (r.melt_onset_Pa && r.m.final_state.sigma_xx_Pa >= *r.melt_onset_Pa)
+            std::cerr << fmt::format("hugoniot: {} m/s: sigma_xx = {:.4g} GPa is above the material's melt onset on its "
+                                     "Hugoniot ({:.4g} GPa, material file key hugoniot_melt_onset); the model has no melt "
+                                     "(column above_melt_onset = 1)\n",
+                                     io::format_number(r.speed), r.m.final_state.sigma_xx_Pa * 1e-9, *r.melt_onset_Pa * 1e-9);
     std::vector<run::HugoniotPoint> points;
     for (const auto& r : rows) points.push_back({r.speed, r.m.final_state.sigma_xx_Pa, r.m.final_state.v_over_v0});
     const std::vector<std::string> out_of_order = run::hugoniot_order_violations(points);

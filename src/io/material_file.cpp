@@ -72,6 +72,12 @@ MaterialFile load(TomlDocument doc) {
     m.T0_K = in_range(mat, "reference_temperature", mat.quantity("reference_temperature", Dimension::Temperature),
                       kTemperature, "reference temperature");
     note_source(out, mat, "reference_temperature");
+    if (const auto melt = mat.optional_quantity("hugoniot_melt_onset", Dimension::Pressure)) {
+        require(std::isfinite(*melt) && *melt > 0.0 && *melt < 1e13, mat, "hugoniot_melt_onset",
+                "must be a stress in (0, 10000) GPa");
+        out.hugoniot_melt_onset_Pa = *melt;
+        note_source(out, mat, "hugoniot_melt_onset");
+    }
     const std::string parent_name = mat.string("parent_phase");
     const std::string product_name = mat.string("product_phase");
     require(parent_name != product_name, mat, "product_phase", "must differ from parent_phase");

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,6 +21,9 @@ struct MaterialFile {
     std::vector<std::string> derivations;           // one line each, e.g. "H0(epsilon) = 168.995 J/g derived from ..."
     std::map<std::string, std::string> sources;     // dotted key -> the source the file gives for that number
     std::vector<std::string> normalised;            // "key = value" lines, sorted (checkpoint fingerprints)
+    // [material] hugoniot_melt_onset: the stress at which the real material starts to melt on its Hugoniot. Not part
+    // of the model (which has no melt): `hugoniot` flags rows above it. Absent: no flag.
+    std::optional<double> hugoniot_melt_onset_Pa;
 };
 
 MaterialFile load_material_file(const std::filesystem::path& file);

@@ -4,11 +4,13 @@
 #include "run_cli.hpp"
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <map>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 using shockdem::test::count_lines;
@@ -48,7 +50,7 @@ TEST_CASE("hugoniot --out writes hugoniot.csv and hugoniot.h5 with units and per
     REQUIRE(std::getline(lines, header));
     const auto cols = split(header);
     for (const char* c : {"impact_m_s", "waves", "up_km_s", "sigma_xx_GPa", "v_over_v0", "us_km_s", "lambda", "T_K",
-                          "deviator_GPa", "w1_us_km_s", "w1_up_km_s", "w1_sigma_xx_GPa", "w1_v_over_v0", "w1_lambda",
+                          "deviator_GPa", "above_melt_onset", "w1_us_km_s", "w1_up_km_s", "w1_sigma_xx_GPa", "w1_v_over_v0", "w1_lambda",
                           "w1_T_K", "w1_deviator_GPa"})
         CHECK(std::find(cols.begin(), cols.end(), c) != cols.end());
     CHECK(count_lines(csv) == 3);
@@ -181,4 +183,38 @@ TEST_CASE("hugoniot 100-6000 m/s on the study's plates: every speed a usable row
     }
     // Below the transition and well inside the stability limit the rows are there.
     for (int v : {100, 600, 1000, 2000, 2800}) CHECK(up_of.count(v) == 1);
+}
+
+TEST_CASE("hugoniot flags rows above the material's melt onset on its Hugoniot", "[cli][hugoniot]") {
+    // iron.toml's onset is 225 GPa, far above these rows: 0. A copy with the onset at 10 GPa puts the 600 m/s row
+    // (11.8 GPa) above it: 1 and one stderr line; the model itself is unchanged (same numbers otherwise).
+    const auto dir = scratch("melt");
+    std::filesystem::create_directories(dir);
+    std::string iron = slurp(std::filesystem::path(SHOCKDEM_SOURCE_DIR) / "materials" / "iron.toml");
+    const auto at = iron.find("\"225 GPa\"");
+    REQUIRE(at != std::string::npos);
+    iron.replace(at, 9, "\"10 GPa\"");
+    {
+        std::ofstream f(dir / "iron10.toml");
+        f << iron;
+    }
+    const std::string speeds = " --speeds 300,600 --format csv";
+    const auto shipped = run_shockdem("hugoniot " + kFlyer + kSmall + speeds);
+    const auto low = run_shockdem("hugoniot " + kFlyer + kSmall + speeds + " --set material.file=" + (dir / "iron10.toml").string());
+    REQUIRE(shipped.exit_code == 0);
+    REQUIRE(low.exit_code == 0);
+    auto melt_column = [](const std::string& csv) {
+        std::istringstream in(csv);
+        std::string line;
+        std::getline(in, line);
+        const auto head = split(line);
+        const auto col = static_cast<std::size_t>(std::find(head.begin(), head.end(), "above_melt_onset") - head.begin());
+        std::vector<std::string> v;
+        while (std::getline(in, line)) v.push_back(split(line).at(col));
+        return v;
+    };
+    CHECK(melt_column(shipped.out) == std::vector<std::string>{"0", "0"});
+    CHECK(melt_column(low.out) == std::vector<std::string>{"0", "1"});
+    CHECK(count_lines(low.err) == 1);
+    CHECK_THAT(low.err, Catch::Contains("600 m/s: sigma_xx = 11.78 GPa is above the material's melt onset"));
 }

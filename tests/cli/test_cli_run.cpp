@@ -161,7 +161,7 @@ TEST_CASE("hugoniot prints the issue's columns, one row per speed", "[cli][hugon
     INFO(r.err);
     REQUIRE(r.exit_code == 0);
     CHECK_THAT(r.out, Catch::StartsWith("impact_m_s,waves,up_km_s,sigma_xx_GPa,v_over_v0,us_km_s,lambda,T_K,deviator_GPa,"
-                                        "w1_us_km_s,w1_up_km_s,w1_sigma_xx_GPa,w1_v_over_v0,w1_lambda,w1_T_K,"
+                                        "above_melt_onset,w1_us_km_s,w1_up_km_s,w1_sigma_xx_GPa,w1_v_over_v0,w1_lambda,w1_T_K,"
                                         "w1_deviator_GPa\n"));
     CHECK(count_lines(r.out) == 3);
     // Symmetric impact of equal plates: the target moves at v/2 behind the shock (momentum conservation); the
