@@ -6,6 +6,7 @@ add_library(shockdem_thermo STATIC
   core/task_pool.cpp
   numerics/brent_root.cpp
   thermo/phase.cpp
+  thermo/mie_gruneisen.cpp
   thermo/two_phase.cpp
   thermo/phase_boundary.cpp
 )

@@ -7,6 +7,7 @@ add_library(shockdem_verification STATIC
   thermo/reference_enthalpy.cpp
   thermo/phase_boundary.cpp
   thermo/thresholds.cpp
+  thermo/mie_gruneisen.cpp
   dem/energy_momentum.cpp
   dem/wave_speed.cpp
   dem/static_response.cpp

@@ -53,7 +53,7 @@ void run_point(const PointArgs& a) {
     const double dG = m.gibbs_difference(p, T);
     io::Table t({"phase", "p_GPa", "T_K", "V_cm3_g", "H_J_g", "S_J_gK", "G_J_g", "Tr_K", "dG_J_g"});
     for (const thermo::Phase* ph : {&m.parent, &m.product})
-        t.add_row({ph->data().name, format_number(a.p_GPa), format_number(T), format_number(ph->volume(p) / units::cm3_per_g, 8),
+        t.add_row({ph->data().name, format_number(a.p_GPa), format_number(T), format_number((ph->thermal().model == thermo::ThermalModel::MieGruneisen ? ph->gibbs_volume(p, T) : ph->volume(p)) / units::cm3_per_g, 8),
                    format_number(ph->enthalpy(p, T) / J_per_g, 8), format_number(ph->entropy(p, T) / units::J_per_gK, 8),
                    format_number(ph->gibbs(p, T) / J_per_g, 8), format_number(ph->isentrope_temperature(p), 8),
                    format_number(dG / J_per_g, 8)});

@@ -78,6 +78,20 @@ MaterialFile load(TomlDocument doc) {
         out.hugoniot_melt_onset_Pa = *melt;
         note_source(out, mat, "hugoniot_melt_onset");
     }
+    // The free energy of both phases: the study's Eqs. 9-10 (default) or Mie-Grueneisen (thermo/mie_gruneisen.hpp).
+    thermo::PhaseThermal thermal;
+    if (const auto tp_name = mat.optional_string("thermal_pressure")) {
+        require(*tp_name == "none" || *tp_name == "mie-gruneisen", mat, "thermal_pressure",
+                fmt::format("must be \"none\" (the study's Eqs. 9-10) or \"mie-gruneisen\", got \"{}\"", *tp_name));
+        if (*tp_name == "mie-gruneisen") thermal.model = thermo::ThermalModel::MieGruneisen;
+    }
+    if (const auto q = mat.optional_integer("gruneisen_exponent")) {
+        require(thermal.model == thermo::ThermalModel::MieGruneisen, mat, "gruneisen_exponent",
+                "only with thermal_pressure = \"mie-gruneisen\"");
+        require(*q == -1 || *q == 1, mat, "gruneisen_exponent",
+                "must be -1 (Gamma = gamma0 V0/V, the study's Eq. 3) or 1 (rho Gamma = rho0 gamma0)");
+        thermal.q = static_cast<double>(*q);
+    }
     const std::string parent_name = mat.string("parent_phase");
     const std::string product_name = mat.string("product_phase");
     require(parent_name != product_name, mat, "product_phase", "must differ from parent_phase");
@@ -96,7 +110,7 @@ MaterialFile load(TomlDocument doc) {
     parent.H0_J_kg = in_range(tp, "enthalpy_H0", tp.quantity("enthalpy_H0", Dimension::SpecificEnergy), kEnthalpy,
                               "enthalpy H0");
     note_source(out, tp, "enthalpy_H0");
-    m.parent = thermo::Phase(parent, m.T0_K);
+    m.parent = thermo::Phase(parent, m.T0_K, thermal);
     const auto H0_given = tq.optional_quantity("enthalpy_H0", Dimension::SpecificEnergy);
     const auto eq = tq.table("enthalpy_H0_from_equilibrium");
     if (H0_given && eq)
@@ -125,7 +139,7 @@ MaterialFile load(TomlDocument doc) {
         throw InputError(fmt::format("{}: missing enthalpy_H0 (or an [{}.enthalpy_H0_from_equilibrium] table)",
                                      out.file, tq.path()));
     }
-    m.product = thermo::Phase(product, m.T0_K);
+    m.product = thermo::Phase(product, m.T0_K, thermal);
 
     // Thresholds: energies, or critical pressures at a temperature.
     const TomlTable tr = root.require_table("transition");

@@ -25,8 +25,22 @@ ElementModel::GibbsParameters ElementModel::gibbs_parameters(const thermo::Phase
             eos.beta * eos.V0_m3_kg * eos.B0_Pa / (eos.beta - 1.0)};
 }
 
+namespace {
+// The element engine evaluates the study's Eqs. 9-10 in closed form (and tables of them); the Mie-Grueneisen free
+// energy is not wired into it yet (issue 18, item 2): refuse rather than silently use the other model.
+const thermo::TwoPhaseMaterial& require_study_thermodynamics(const thermo::TwoPhaseMaterial& m) {
+    if (m.parent.thermal().model != thermo::ThermalModel::StudyEqs9_10 ||
+        m.product.thermal().model != thermo::ThermalModel::StudyEqs9_10)
+        throw InputError(fmt::format("material '{}': thermal_pressure = \"mie-gruneisen\" is available to `shockdem thermo` "
+                                     "and the verification only; the element engine, `element` and the DEM do not use it "
+                                     "yet (issue 18)",
+                                     m.name));
+    return m;
+}
+} // namespace
+
 ElementModel::ElementModel(const thermo::TwoPhaseMaterial& material, thermo::KineticsOrder order, double T_initial_K)
-    : material_(material), order_(order), second_(order == thermo::KineticsOrder::Second),
+    : material_(require_study_thermodynamics(material)), order_(order), second_(order == thermo::KineticsOrder::Second),
       bounds_(LambdaBounds::for_order(order)), T_initial_(T_initial_K), T0_data_(material.T0_K),
       dG_f_(material.thresholds.dG_forward_J_kg), dG_b_(material.thresholds.dG_reverse_J_kg),
       parent_(thermo::PhaseThermalParameters::of(material.parent)),

@@ -87,6 +87,12 @@ dem::BondLawMaterial bond_law_material(const io::Deck& d) {
 }
 
 BuiltSimulation build_simulation(const io::Deck& d) {
+    // The DEM forces and the element engine use the study's cold model; a Mie-Grueneisen material would be
+    // silently half-used (issue 18, item 2, not wired into the DEM yet).
+    if (d.material.data.material.parent.thermal().model != thermo::ThermalModel::StudyEqs9_10)
+        throw InputError(fmt::format("{}: the material's thermal_pressure = \"mie-gruneisen\" is not used by the DEM yet "
+                                     "(available to `shockdem thermo` and the verification; issue 18)",
+                                     d.where("material.file")));
     const thermo::Phase& phase = d.material.initial_phase();
     BuiltSimulation b;
     b.rho0_kg_m3 = phase.data().rho0_kg_m3;

@@ -4,11 +4,20 @@
 
 namespace shockdem::thermo {
 
-Phase::Phase(PhaseData data, double T0_K)
+Phase::Phase(PhaseData data, double T0_K, PhaseThermal thermal)
     : data_(std::move(data)), T0_(T0_K),
-      eos_(MurnaghanEos::from_bulk_modulus(data_.rho0_kg_m3, data_.KT_Pa, data_.beta)) {}
+      eos_(MurnaghanEos::from_bulk_modulus(data_.rho0_kg_m3, data_.KT_Pa, data_.beta)), thermal_(thermal) {}
+
+MieGruneisenParameters Phase::mie_gruneisen() const {
+    return {eos_, data_.gamma0, data_.cv_J_kgK, data_.H0_J_kg, data_.S0_J_kgK, T0_, thermal_.q};
+}
+
+namespace {
+bool mg(const PhaseThermal& t) { return t.model == ThermalModel::MieGruneisen; }
+} // namespace
 
 double Phase::enthalpy(double p, double T) const {
+    if (mg(thermal_)) return mg_state_at_pressure(mie_gruneisen(), p, T).H();
     const double x = eos_.x(p);
     const double b = data_.beta;
     return data_.H0_J_kg + data_.cv_J_kgK * (T - T0_) -
@@ -17,20 +26,27 @@ double Phase::enthalpy(double p, double T) const {
 }
 
 double Phase::entropy(double p, double T) const {
+    if (mg(thermal_)) return mg_state_at_pressure(mie_gruneisen(), p, T).S_J_kgK;
     const double x = eos_.x(p);
     return data_.S0_J_kgK + data_.cv_J_kgK * std::log(T / T0_) -
            data_.gamma0 * data_.cv_J_kgK * (std::pow(x, 1.0 / data_.beta) - 1.0);
 }
 
-double Phase::gibbs(double p, double T) const { return enthalpy(p, T) - T * entropy(p, T); }
+double Phase::gibbs(double p, double T) const {
+    if (mg(thermal_)) return mg_state_at_pressure(mie_gruneisen(), p, T).G();
+    return enthalpy(p, T) - T * entropy(p, T);
+}
 
 double Phase::gibbs_volume(double p, double T) const {
+    if (mg(thermal_)) return mg_state_at_pressure(mie_gruneisen(), p, T).V_m3_kg;
     const double x = eos_.x(p);
     const double b = data_.beta;
     return eos_.volume(p) + (T - T0_) * data_.gamma0 * data_.cv_J_kgK * std::pow(x, 1.0 / b - 1.0) / (b * eos_.B0_Pa);
 }
 
 double Phase::isentrope_temperature(double p) const {
+    // q = -1 (and the study's model): Eq. 3 itself; q = +1: the Mie-Grueneisen isentrope at the curve's V(p).
+    if (mg(thermal_) && thermal_.q != -1.0) return mg_isentrope_temperature(mie_gruneisen(), eos_.volume(p));
     return T0_ * std::exp(data_.gamma0 * (std::pow(eos_.x(p), 1.0 / data_.beta) - 1.0));
 }
 

@@ -9,6 +9,7 @@
 // Note dG/dp = V_M(p) + (T - T0) gamma0 cv x^(1/beta - 1) / (beta B0): at T != T0 the model's Gibbs energy
 // implies a thermal expansion on top of the isothermal Murnaghan volume V_M. gibbs_volume() returns it, so the
 // Clausius-Clapeyron identity can be checked exactly.
+#include "thermo/mie_gruneisen.hpp"
 #include "thermo/murnaghan.hpp"
 
 #include <string>
@@ -26,20 +27,33 @@ struct PhaseData {
     double beta = 0.0;         // Murnaghan exponent dK/dp
 };
 
+// Which free energy the phase's H, S, G come from: the study's Eqs. 9-10 (default), or the Mie-Grueneisen free
+// energy of mie_gruneisen.hpp (material file `thermal_pressure = "mie-gruneisen"`), whose Grueneisen exponent q
+// (Gamma = gamma0 (V/V0)^q) is -1 for the study's Eq. 3 or +1 for rho Gamma = const.
+enum class ThermalModel { StudyEqs9_10, MieGruneisen };
+struct PhaseThermal {
+    ThermalModel model = ThermalModel::StudyEqs9_10;
+    double q = -1.0;
+};
+
 class Phase {
 public:
     Phase() = default;
-    Phase(PhaseData data, double T0_K);
+    Phase(PhaseData data, double T0_K, PhaseThermal thermal = {});
 
     const PhaseData& data() const { return data_; }
     const MurnaghanEos& eos() const { return eos_; }
     double T0() const { return T0_; }
+    const PhaseThermal& thermal() const { return thermal_; }
+    // The Mie-Grueneisen parameters of this phase (valid whatever the model: built from the same data).
+    MieGruneisenParameters mie_gruneisen() const;
 
     double volume(double p_Pa) const { return eos_.volume(p_Pa); }
     double enthalpy(double p_Pa, double T_K) const;
     double entropy(double p_Pa, double T_K) const;
     double gibbs(double p_Pa, double T_K) const;
-    // dG/dp at fixed T, the volume the Gibbs energy implies (equals volume(p) at T = T0).
+    // dG/dp at fixed T, the volume the Gibbs energy implies (the study's model: equals volume(p) at T = T0;
+    // Mie-Grueneisen: V(p, T) of its EOS, equal to volume(p) on the isentrope).
     double gibbs_volume(double p_Pa, double T_K) const;
     double isentrope_temperature(double p_Pa) const;
 
@@ -47,6 +61,7 @@ private:
     PhaseData data_;
     double T0_ = 0.0;
     MurnaghanEos eos_;
+    PhaseThermal thermal_;
 };
 
 } // namespace shockdem::thermo

@@ -82,7 +82,7 @@ double reference_enthalpy_for_equilibrium(const Phase& known, PhaseData unknown,
     const double target = known.gibbs(p, T);
     auto f = [&](double H0) {
         unknown.H0_J_kg = H0;
-        return Phase(unknown, T0_K).gibbs(p, T) - target;
+        return Phase(unknown, T0_K, known.thermal()).gibbs(p, T) - target;
     };
     // G is H0 + (terms independent of H0), so +-100 MJ/kg brackets any physical value by a wide margin.
     const double lo = -1.0e8, hi = 1.0e8;

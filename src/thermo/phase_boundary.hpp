@@ -24,7 +24,7 @@ double clapeyron_slope_K_per_Pa(const TwoPhaseMaterial& m, double p_Pa, double T
 // The same with the isothermal Murnaghan volumes: equal to the exact slope only at T = T0.
 double clapeyron_slope_murnaghan_K_per_Pa(const TwoPhaseMaterial& m, double p_Pa, double T_K);
 
-// H0 of `unknown` (its other data given) for which G_known(p, T) = G_unknown(p, T).
+// H0 of `unknown` (its other data given, and known's thermal model) for which G_known(p, T) = G_unknown(p, T).
 double reference_enthalpy_for_equilibrium(const Phase& known, PhaseData unknown, double T0_K, double p_Pa, double T_K);
 
 // The bracket every pressure search uses: from the pressure below which the product phase would be the less

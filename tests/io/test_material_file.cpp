@@ -97,3 +97,25 @@ TEST_CASE("thresholds given as critical pressures are converted to energies", "[
           Approx(13.37e9).margin(1e3));
     CHECK(mf.derivations.size() == 3);
 }
+
+TEST_CASE("thermal_pressure selects the Mie-Grueneisen free energy; bad values name the key", "[io][material]") {
+    const std::string base = shipped_iron();
+    const std::string mg = replace(base, "reference_temperature =", "thermal_pressure = \"mie-gruneisen\"\nreference_temperature =");
+    const auto mf = io::load_material_string(mg, "mg.toml");
+    CHECK(mf.material.parent.thermal().model == thermo::ThermalModel::MieGruneisen);
+    CHECK(mf.material.product.thermal().model == thermo::ThermalModel::MieGruneisen);
+    CHECK(mf.material.parent.thermal().q == -1.0);
+    // H0(eps) is derived with the same free energy (verification/reference: 170.11738 J/g).
+    CHECK(mf.material.product.data().H0_J_kg == Approx(170.11738e3).epsilon(1e-7));
+    const auto q1 = io::load_material_string(replace(mg, "reference_temperature =", "gruneisen_exponent = 1\nreference_temperature ="),
+                                             "mg1.toml");
+    CHECK(q1.material.parent.thermal().q == 1.0);
+    CHECK_THAT(error_of(replace(base, "reference_temperature =", "thermal_pressure = \"mg\"\nreference_temperature =")),
+               Catch::Contains("thermal_pressure") && Catch::Contains("mie-gruneisen"));
+    CHECK_THAT(error_of(replace(base, "reference_temperature =", "gruneisen_exponent = 1\nreference_temperature =")),
+               Catch::Contains("gruneisen_exponent") && Catch::Contains("only with"));
+    CHECK_THAT(error_of(replace(mg, "reference_temperature =", "gruneisen_exponent = 2\nreference_temperature =")),
+               Catch::Contains("gruneisen_exponent") && Catch::Contains("-1"));
+    // The default stays the study's Eqs. 9-10.
+    CHECK(io::load_material_string(base, "iron.toml").material.parent.thermal().model == thermo::ThermalModel::StudyEqs9_10);
+}

@@ -268,6 +268,64 @@ def stability_limit(ph, rest, width_rows):
     return (lo + hi) / 2
 
 
+# ---- The Mie-Grueneisen option (thermo/mie_gruneisen.hpp, written again from its free energy) ----
+# F(V, T) = H0 + E_c(V) - T S0 + c_v [(T - T_r(V)) - T ln(T/T_r(V))], E_c = integral_V^V0 p_c dV (by quadrature
+# here, not the closed form), T_r(V) = T0 exp(gamma0 (V0/V - 1)) (Eq. 3, Gamma = gamma0 V0/V). By hand,
+# p = -dF/dV = p_c(V) - c_v (dT_r/dV)(1 - T/T_r) = p_c + gamma0 V0 / V^2 c_v (T - T_r), and E = F + T S with
+# S = S0 + c_v ln(T/T_r). V(p, T) by a bracketing root finder, G = F + p V.
+def mg_Tr(ph, V):
+    return T0 * mp.exp(ph["gamma0"] * (ph["V0"] / V - 1))
+
+
+def mg_Ec(ph, V):
+    return mp.quad(lambda x: murnaghan_p(ph, x / ph["V0"]), [V, ph["V0"]])
+
+
+def mg_F(ph, V, T, H0):
+    Tr = mg_Tr(ph, V)
+    return H0 + mg_Ec(ph, V) - T * ph["S0"] + ph["cv"] * ((T - Tr) - T * mp.log(T / Tr))
+
+
+def mg_p(ph, V, T):
+    return murnaghan_p(ph, V / ph["V0"]) + ph["gamma0"] * ph["V0"] / V ** 2 * ph["cv"] * (T - mg_Tr(ph, V))
+
+
+def mg_root(f, lo, hi, what):
+    """Bisection to 1e-22 relative (the quadratures carry ~1e-25): enough for 15 printed digits."""
+    flo, fhi = f(lo), f(hi)
+    if flo * fhi > 0:
+        raise ValueError(f"{what}: no sign change in [{lo}, {hi}]")
+    for _ in range(200):
+        mid = (lo + hi) / 2
+        fm = f(mid)
+        if (fm < 0) == (flo < 0):
+            lo, flo = mid, fm
+        else:
+            hi = mid
+        if hi - lo < abs(mid) * mp.mpf("1e-22"):
+            break
+    return (lo + hi) / 2
+
+
+def mg_G(ph, p, T, H0):
+    V0 = ph["V0"]
+    a = mg_root(lambda a: mg_p(ph, a * V0, T) - p, mp.mpf("0.5"), mp.mpf("1.2"), "mg volume")
+    return mg_F(ph, a * V0, T, H0) + p * a * V0
+
+
+def mg_dG(p, T, H0_eps):
+    return mg_G(ALPHA, p, T, ALPHA["H0"]) - mg_G(EPS, p, T, H0_eps)
+
+
+def mg_hugoniot(ph, a):
+    """(p, T) of the jump from rest to V = a V0: E(V, T) - E(V0, T0) = p(V, T) (V0 - V)/2, one equation in T."""
+    V0, V = ph["V0"], a * ph["V0"]
+    Ec, Tr = mg_Ec(ph, V), mg_Tr(ph, V)
+    energy = lambda T: Ec + ph["cv"] * (T - Tr)  # E - H0
+    T = mg_root(lambda T: energy(T) - mg_p(ph, V, T) * (V0 - V) / 2, mp.mpf(1), mp.mpf(20000), "mg hugoniot")
+    return mg_p(ph, V, T), T
+
+
 def main(out):
     rows = []
 
@@ -406,6 +464,23 @@ def main(out):
         put("hugoniot_eps_flyer_v_over_v0", a, "-", up)
         put("hugoniot_eps_flyer_sigma", sigma_eps_flyer(a) / GPA, "GPa", up)
         put("hugoniot_eps_flyer_us", u / (1 - a) / 1e3, "km/s", up)
+    # The Mie-Grueneisen option (q = -1): H0(eps) from the same 11.15 GPa / 300 K condition, the boundary, the
+    # isothermal thresholds at 300 K, the alpha Hugoniot with its thermal pressure, and the shock threshold on it.
+    with mp.workdps(30):
+        h0 = mg_root(lambda h: -mg_dG(P_EQ_STUDY, T0, h), mp.mpf("1e5"), mp.mpf("3e5"), "mg H0 eps")
+        put("mg_H0_epsilon", h0 / 1e3, "J/g")
+        for T in (300, 600, 800):
+            put("mg_p_eq", mg_root(lambda p: mg_dG(p, T, h0), mp.mpf(2) * GPA, 20 * GPA, f"mg p_eq {T}") / GPA, "GPa", str(T))
+        put("mg_threshold_forward_300K", mg_root(lambda p: mg_dG(p, T0, h0) - DG_F, 5 * GPA, 30 * GPA, "mg pf") / GPA, "GPa")
+        put("mg_threshold_reverse_300K", mg_root(lambda p: mg_dG(p, T0, h0) - DG_B, 1 * GPA, 30 * GPA, "mg pb") / GPA, "GPa")
+        for a in ("0.95", "0.9", "0.85", "0.8"):
+            pH, TH = mg_hugoniot(ALPHA, mp.mpf(a))
+            put("mg_hugoniot_alpha_p", pH / GPA, "GPa", a)
+            put("mg_hugoniot_alpha_T", TH, "K", a)
+        a_thr = mg_root(lambda a: DG_F - mg_dG(*mg_hugoniot(ALPHA, a), h0), mp.mpf("0.9"), mp.mpf("0.97"), "mg shock thr")
+        put("mg_shock_threshold_sigma", mg_hugoniot(ALPHA, a_thr)[0] / GPA, "GPa")
+        put("mg_shock_threshold_v_over_v0", a_thr, "-")
+
     # Stability limits of uniaxial strain with rows along y (the study's flyer): alpha (lambda = 0, rest 1) and
     # the fully transformed lattice in the alpha lattice's width (rest sqrt(V0eps / V0alpha)); the flyer's
     # periodic width of 3 rows and the infinite lattice.

@@ -1,0 +1,73 @@
+#include "thermo/mie_gruneisen.hpp"
+
+#include "core/error.hpp"
+#include "numerics/brent_root.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace shockdem::thermo {
+
+double mg_isentrope_temperature(const MieGruneisenParameters& m, double V) {
+    const double a = V / m.cold.V0_m3_kg;
+    // q = -1 exactly: the study's Eq. 3 in its own arithmetic (gamma0 (V0/V - 1)).
+    if (m.q == -1.0) return m.T0_K * std::exp(m.gamma0 * (m.cold.V0_m3_kg / V - 1.0));
+    return m.T0_K * std::exp(m.gamma0 * (1.0 - std::pow(a, m.q)) / m.q);
+}
+
+double mg_cold_energy(const MieGruneisenParameters& m, double V) {
+    const double a = V / m.cold.V0_m3_kg, b = m.cold.beta;
+    return m.cold.B0_Pa * m.cold.V0_m3_kg * ((std::pow(a, 1.0 - b) - 1.0) / (b - 1.0) - (1.0 - a));
+}
+
+namespace {
+// Gamma(V) / V = gamma0 a^q / V.
+double gamma_over_V(const MieGruneisenParameters& m, double V) {
+    return m.gamma0 * std::pow(V / m.cold.V0_m3_kg, m.q) / V;
+}
+} // namespace
+
+double mg_pressure(const MieGruneisenParameters& m, double V, double T) {
+    return m.cold.pressure(V) + gamma_over_V(m, V) * m.cv_J_kgK * (T - mg_isentrope_temperature(m, V));
+}
+
+MieGruneisenState mg_state_at_volume(const MieGruneisenParameters& m, double V, double T) {
+    const double Tr = mg_isentrope_temperature(m, V);
+    const double Ec = mg_cold_energy(m, V);
+    MieGruneisenState s;
+    s.V_m3_kg = V;
+    s.T_K = T;
+    s.p_Pa = m.cold.pressure(V) + gamma_over_V(m, V) * m.cv_J_kgK * (T - Tr);
+    s.S_J_kgK = m.S0_J_kgK + m.cv_J_kgK * std::log(T / Tr);
+    s.E_J_kg = m.H0_J_kg + Ec + m.cv_J_kgK * (T - Tr);
+    s.F_J_kg = m.H0_J_kg + Ec - T * m.S0_J_kgK + m.cv_J_kgK * ((T - Tr) - T * std::log(T / Tr));
+    return s;
+}
+
+MieGruneisenState mg_state_at_pressure(const MieGruneisenParameters& m, double p, double T) {
+    const double V0 = m.cold.V0_m3_kg;
+    auto f = [&](double a) { return mg_pressure(m, a * V0, T) - p; };
+    const auto a = numerics::brent_root(f, 0.3, 2.0, {0.0, 1e-15});
+    if (!a)
+        throw SolverError(fmt::format("Mie-Grueneisen: no volume in [0.3, 2] V0 gives p = {:.6g} GPa at T = {:.6g} K",
+                                      p * 1e-9, T));
+    MieGruneisenState s = mg_state_at_volume(m, *a * V0, T);
+    s.p_Pa = p;  // exact by construction (the root is to 1e-15 in V/V0)
+    return s;
+}
+
+MieGruneisenJump mg_hugoniot_from_rest(const MieGruneisenParameters& m, double a) {
+    const double V0 = m.cold.V0_m3_kg, V = a * V0;
+    const double gv = gamma_over_V(m, V), Ec = mg_cold_energy(m, V);
+    const double den = 1.0 - 0.5 * gv * (V0 - V);
+    if (!(den > 0.0))
+        throw SolverError(fmt::format("Mie-Grueneisen Hugoniot: V/V0 = {:.4g} is beyond the limiting compression "
+                                      "(Gamma/V (V0 - V)/2 = {:.4g} >= 1)",
+                                      a, 1.0 - den));
+    MieGruneisenJump j;
+    j.p_Pa = (m.cold.pressure(V) - gv * Ec) / den;
+    j.T_K = mg_isentrope_temperature(m, V) + (0.5 * j.p_Pa * (V0 - V) - Ec) / m.cv_J_kgK;
+    return j;
+}
+
+} // namespace shockdem::thermo
