@@ -96,6 +96,7 @@ add_library(shockdem_dem STATIC
   dem/force_evaluation.cpp
   dem/pair_diagnostics.cpp
   dem/model_work.cpp
+  dem/plastic_relaxation.cpp
   dem/simulation.cpp
   dem/simd_kernels.cpp
   dem/threads.cpp

@@ -76,6 +76,7 @@ void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particl
     const detail::GatherOut gout{p.fx.data(), p.fy.data(), p.dissipated_power.data(), p.heat_power.data()};
     const double l0_u = 2.0 * s.uniform_radius, inv_l0sq_u = s.uniform_radius > 0.0 ? 1.0 / (l0_u * l0_u) : 0.0;
     const bool par = n >= min_parallel_elements();  // below, one thread runs the same passes (same result)
+    const bool plastic = s.bonds.plastic();
     std::visit(
         [&](const auto& law) {
             with_terms([&](const auto& damping, const auto& conduction) {
@@ -94,7 +95,13 @@ void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particl
                     }
 #pragma omp parallel if (par)
                     {
-                        if (table) detail::bond_pass_avx512<D, C>(simd);
+                        // Plastic rest lengths: the scalar pass (the AVX-512 kernel serves the default law's
+                        // unmixed table only, and Option A, the law plastic relaxation is meant for, has none).
+                        if (plastic)
+                            detail::pair_pass<false, true>(nb, s.bonds.i.data(), s.bonds.j.data(), s.bonds.damping.data(),
+                                                           damping, conduction, l0_u, inv_l0sq_u, psi, st, bset.r,
+                                                           s.bonds.rest_factor.data());
+                        else if (table) detail::bond_pass_avx512<D, C>(simd);
                         else detail::pair_pass<false>(nb, s.bonds.i.data(), s.bonds.j.data(), s.bonds.damping.data(),
                                                       damping, conduction, l0_u, inv_l0sq_u, psi, st, bset.r);
                         detail::pair_pass<true>(nc, s.contacts.i.data(), s.contacts.j.data(), nullptr, damping, conduction,

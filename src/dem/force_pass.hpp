@@ -42,10 +42,13 @@ struct PairPassOut {  // per-pair results; power / heat only with their terms
 // Psi: psi(q, i, j) -> the law's psi for the pair (the caller picks the law and the lambda rule).
 // l0_u > 0: every element has radius l0_u / 2 (and 1 / l0^2 = inv_l0sq_u, no division).
 // damping: per-pair coefficients (bonds); nullptr: c from the masses (contacts).
-template <bool CompressionOnly, class Damping, class Conduction, class Psi>
+// Plastic (bonds under plastic relaxation only): the rest length is l0 = (r_i + r_j) rest_factor[e] (or l0_u
+// rest_factor[e]) and q = r2 / l0^2; without it the loop is the default model's, instruction for instruction.
+template <bool CompressionOnly, bool Plastic = false, class Damping, class Conduction, class Psi>
 void pair_pass(std::size_t npairs, const std::uint32_t* I, const std::uint32_t* J, const double* damping,
                const Damping& dmp, const Conduction& cond, double l0_u, double inv_l0sq_u, const Psi& psi,
-               const PairPassState& state, PairPassOut out) {
+               const PairPassState& state, PairPassOut out, const double* rest_factor = nullptr) {
+    static_assert(!(Plastic && CompressionOnly), "plastic rest lengths are a bond property");
     // Local copies: the stores into out.g cannot alias them, so they stay in registers across the loop.
     const PairPassState s = state;
     const bool uniform = l0_u > 0.0;
@@ -58,9 +61,10 @@ void pair_pass(std::size_t npairs, const std::uint32_t* I, const std::uint32_t* 
         const double dx = s.x[j] - s.x[i];
         const double dy = min_image_y(s.y[j] - s.y[i], s.L, s.halfL);
         const double r2 = dx * dx + dy * dy;
-        const double l0 = uniform ? l0_u : s.radius[i] + s.radius[j];
+        double l0 = uniform ? l0_u : s.radius[i] + s.radius[j];
+        if constexpr (Plastic) l0 *= rest_factor[e];
         const double l0sq = l0 * l0;
-        const double q = uniform ? r2 * inv_l0sq_u : r2 / l0sq;
+        const double q = (uniform && !Plastic) ? r2 * inv_l0sq_u : r2 / l0sq;
         if constexpr (!CompressionOnly) qmax = std::max(qmax, q);
         double c = 0.0, dvx = 0.0, dvy = 0.0;
         if constexpr (Damping::enabled) {

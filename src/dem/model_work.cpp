@@ -91,12 +91,15 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                         .f_over_r;
                 e = h * l0sq * phi_e;
             };
-            auto pair_change = [&](bool compression_only, std::uint32_t i, std::uint32_t j) {
+            // xi: the bond's plastic rest-length factor (1 for contacts and without plastic relaxation); the model
+            // changes radii and lambda, not xi.
+            auto pair_change = [&](bool compression_only, std::uint32_t i, std::uint32_t j, double xi) {
                 const double dx = x[j] - x[i], dy = box.min_image_dy(y[j] - y[i]);
                 const double r2 = dx * dx + dy * dy;
                 double e1, f1, e0, f0;
-                energy_force(compression_only, r2, rad[i] + rad[j], 0.5 * (lam[i] + lam[j]), e1, f1);
-                energy_force(compression_only, r2, rad_seen[i] + rad_seen[j], 0.5 * (lam_seen[i] + lam_seen[j]), e0, f0);
+                energy_force(compression_only, r2, (rad[i] + rad[j]) * xi, 0.5 * (lam[i] + lam[j]), e1, f1);
+                energy_force(compression_only, r2, (rad_seen[i] + rad_seen[j]) * xi, 0.5 * (lam_seen[i] + lam_seen[j]),
+                             e0, f0);
                 // force on j = f_over_r (dx, dy), on i the opposite: the kick term is (dt/2) df (d . (v_j - v_i))
                 const double dvd = dx * (vx[j] - vx[i]) + dy * (vy[j] - vy[i]);
                 return e1 - e0 + hdt * (f1 - f0) * dvd;
@@ -106,7 +109,7 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
             // elements are visited, in pair order.
             auto sum_pairs = [&](bool compression_only, const std::vector<std::uint32_t>& pi,
                                  const std::vector<std::uint32_t>& pj, const std::vector<std::uint32_t>& start,
-                                 std::uint8_t first_flag) {
+                                 std::uint8_t first_flag, const double* rest_factor) {
                 constexpr std::size_t kChunks = 64;
                 std::array<double, kChunks> part{};
                 const std::size_t np = pi.size(), per = (np + kChunks - 1) / kChunks;
@@ -121,7 +124,8 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                             const bool ci = flags_[i] & kChanged;
                             const std::size_t e = std::min<std::size_t>(start[i + 1], b_hi);
                             for (std::size_t b = std::max<std::size_t>(start[i], b_lo); b < e; ++b)
-                                if (ci || (flags_[pj[b]] & kChanged)) s += pair_change(compression_only, pi[b], pj[b]);
+                                if (ci || (flags_[pj[b]] & kChanged))
+                                    s += pair_change(compression_only, pi[b], pj[b], rest_factor ? rest_factor[b] : 1.0);
                         }
                     }
                     part[c] = s;
@@ -130,8 +134,9 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                 for (const double v : part) total += v;
                 return total;
             };
-            dU += sum_pairs(false, bonds.i, bonds.j, bonds.index.start, kFirstOfChangedBond);
-            dU += sum_pairs(true, contacts.i, contacts.j, contacts.index.start, kFirstOfChangedContact);
+            dU += sum_pairs(false, bonds.i, bonds.j, bonds.index.start, kFirstOfChangedBond,
+                            bonds.plastic() ? bonds.rest_factor.data() : nullptr);
+            dU += sum_pairs(true, contacts.i, contacts.j, contacts.index.start, kFirstOfChangedContact, nullptr);
             if (wall.kind == WallKind::Mirror) {
                 for (const std::uint32_t i : contacts.wall) {
                     if (!(flag[i] & kChanged)) continue;

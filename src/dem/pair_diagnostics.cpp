@@ -10,10 +10,11 @@ namespace shockdem::dem {
 namespace {
 
 // visit(i, j, pair) for every pair of one list (touching contacts only), with the pair kernel's force and energy.
-// Bonds read their stored damping coefficient, contacts take it from their masses.
+// Bonds read their stored damping coefficient, contacts take it from their masses. rest_factor (bonds under plastic
+// relaxation, else nullptr): the rest length is (r_i + r_j) rest_factor[b].
 template <bool CompressionOnly, class Law, class Damping, class List, class Visit>
 void for_each_pair(const Law& law, const Damping& damping, double h, const Particles& p, const Box& box,
-                   const List& list, const double* bond_damping, Visit&& visit) {
+                   const List& list, const double* bond_damping, Visit&& visit, const double* rest_factor = nullptr) {
     const double L = box.periodic_y ? box.Ly() : 0.0;
     const double halfL = box.periodic_y ? 0.5 * L : std::numeric_limits<double>::infinity();
     const std::size_t n = p.size();
@@ -25,7 +26,9 @@ void for_each_pair(const Law& law, const Damping& damping, double h, const Parti
             double c = 0.0;
             if constexpr (Damping::enabled) c = CompressionOnly ? damping.of_masses(p.mass[i], p.mass[j]) : bond_damping[b];
             const auto r = evaluate_pair_with_energy<CompressionOnly>(law, damping, h, dx, dy, p.vx[j] - p.vx[i],
-                                                                      p.vy[j] - p.vy[i], p.radius[i] + p.radius[j],
+                                                                      p.vy[j] - p.vy[i],
+                                                                      rest_factor ? (p.radius[i] + p.radius[j]) * rest_factor[b]
+                                                                                  : p.radius[i] + p.radius[j],
                                                                       0.5 * (p.lambda[i] + p.lambda[j]), c);
             if (!r.touching) continue;
             visit(i, j, dx, dy, r);
@@ -40,7 +43,8 @@ double pair_potential_energy(const BondLaw& law, double h, const Particles& p, c
     std::visit(
         [&](const auto& l) {
             const auto add = [&](std::size_t, std::uint32_t, double, double, const PairEvaluation& r) { e += r.energy; };
-            for_each_pair<false>(l, NoDamping{}, h, p, s.box, s.bonds, nullptr, add);
+            for_each_pair<false>(l, NoDamping{}, h, p, s.box, s.bonds, nullptr, add,
+                                 s.bonds.plastic() ? s.bonds.rest_factor.data() : nullptr);
             for_each_pair<true>(l, NoDamping{}, h, p, s.box, s.contacts, nullptr, add);
             if (s.wall.kind == WallKind::Mirror) e += mirror_wall_virial(l, NoDamping{}, h, s.contacts.wall, s.wall.x, p, nullptr);
         },
@@ -66,7 +70,8 @@ void pair_virial_sums(const BondLaw& law, const ForceTerms& terms, const Particl
             wxy[i] += xy;
             wxy[j] += xy;
         };
-        for_each_pair<false>(l, damping, h, p, s.box, s.bonds, s.bonds.damping.data(), add);
+        for_each_pair<false>(l, damping, h, p, s.box, s.bonds, s.bonds.damping.data(), add,
+                             s.bonds.plastic() ? s.bonds.rest_factor.data() : nullptr);
         for_each_pair<true>(l, damping, h, p, s.box, s.contacts, nullptr, add);
         if (s.wall.kind == WallKind::Mirror) mirror_wall_virial(l, damping, h, s.contacts.wall, s.wall.x, p, &wxx);
     };

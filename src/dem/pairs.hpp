@@ -70,9 +70,19 @@ struct BondList {
     std::vector<std::uint32_t> i, j;  // i < j, sorted by (i, j) for locality
     std::vector<double> damping;      // c_n [N s/m]: damping fraction * pair's critical damping 2 sqrt(k0 m_ij)
     std::vector<double> ref_dx, ref_dy;  // x_j - x_i in the reference (initial) configuration, minimum image [m]
+    // Plastic relaxation (plastic_relaxation.hpp) only, else both empty: the bond's plastic log-stretch e_b and its
+    // rest-length factor xi_b = exp(e_b); the rest length is l0 = (r_i + r_j) xi_b. Empty: l0 = r_i + r_j (the
+    // default model; every pass then runs its unchanged code).
+    std::vector<double> plastic_strain, rest_factor;
     PairIndex index;                     // derived (Simulation keeps it current)
     std::size_t size() const { return i.size(); }
-    void clear() { i.clear(); j.clear(); damping.clear(); ref_dx.clear(); ref_dy.clear(); }
+    bool plastic() const { return !rest_factor.empty(); }
+    // xi_b of bond b (1 without plastic relaxation).
+    double rest_factor_of(std::size_t b) const { return rest_factor.empty() ? 1.0 : rest_factor[b]; }
+    void clear() {
+        i.clear(); j.clear(); damping.clear(); ref_dx.clear(); ref_dy.clear();
+        plastic_strain.clear(); rest_factor.clear();
+    }
 };
 
 struct ContactList {

@@ -61,6 +61,22 @@ Simulation::Simulation(Configuration config, const BondLawMaterial& material, co
         dt_ = params.courant * diameter_ / c_L_;
     }
     sort_bonds();
+    if (params.plastic.enabled) {
+        const PlasticParams& pl = params.plastic;
+        if (!(pl.flow_stress >= 0.0) || !std::isfinite(pl.flow_stress))
+            throw InputError(fmt::format("simulation: flow stress {} Pa must be >= 0", pl.flow_stress));
+        // The explicit update is stable for t_r above ~ dt times the bonds' stiffening (plastic_relaxation.hpp).
+        if (!(pl.relaxation_time >= 2.0 * dt_) || !std::isfinite(pl.relaxation_time))
+            throw InputError(fmt::format("simulation: plastic relaxation time {:.4g} s must be at least 2 dt = {:.4g} s "
+                                         "(the explicit update's stability; 10 dt or more advised)",
+                                         pl.relaxation_time, 2.0 * dt_));
+        bonds_.plastic_strain.assign(bonds_.size(), 0.0);
+        bonds_.rest_factor.assign(bonds_.size(), 1.0);
+        plastic_ = PlasticRelaxation(pl, lattice_shear_modulus(law_));
+    } else {
+        bonds_.plastic_strain.clear();
+        bonds_.rest_factor.clear();
+    }
     k0_ = thickness_ * bond_rest_stiffness(law_);
     for (std::size_t b = 0; b < bonds_.size(); ++b) {
         const double mi = p_.mass[bonds_.i[b]], mj = p_.mass[bonds_.j[b]];
@@ -145,6 +161,9 @@ void Simulation::state_restored() {
     const std::size_t nb = bonds_.i.size();
     if (bonds_.j.size() != nb || bonds_.damping.size() != nb || bonds_.ref_dx.size() != nb || bonds_.ref_dy.size() != nb)
         throw InputError("checkpoint: bond arrays of different lengths");
+    const std::size_t npl = params_.plastic.enabled ? nb : 0;
+    if (bonds_.plastic_strain.size() != npl || bonds_.rest_factor.size() != npl)
+        throw InputError("checkpoint: plastic bond arrays do not match the bonds (or plastic relaxation is off)");
     for (std::size_t b = 0; b < nb; ++b)
         if (bonds_.i[b] >= n || bonds_.j[b] >= n) throw InputError("checkpoint: bond index out of range");
     if (contacts_.i.size() != contacts_.j.size() || contacts_.radius_ref.size() != n || contacts_.x_ref.size() != n ||
@@ -200,7 +219,7 @@ void Simulation::break_bonds() {
     const auto broken = [&](std::size_t b) {
         const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
         const double dx = p_.x[j] - p_.x[i], dy = box_.min_image_dy(p_.y[j] - p_.y[i]);
-        const double l0 = p_.radius[i] + p_.radius[j];
+        const double l0 = bonds_.plastic() ? (p_.radius[i] + p_.radius[j]) * bonds_.rest_factor[b] : p_.radius[i] + p_.radius[j];
         return dx * dx + dy * dy > lim2 * l0 * l0;
     };
     // Most steps break nothing. The force pass's largest q = (l / l0)^2 says so without a pass (its q and the test's
@@ -226,10 +245,18 @@ void Simulation::break_bonds() {
         bonds_.damping[keep] = bonds_.damping[b];
         bonds_.ref_dx[keep] = bonds_.ref_dx[b];
         bonds_.ref_dy[keep] = bonds_.ref_dy[b];
+        if (bonds_.plastic()) {
+            bonds_.plastic_strain[keep] = bonds_.plastic_strain[b];
+            bonds_.rest_factor[keep] = bonds_.rest_factor[b];
+        }
         ++keep;
     }
     broken_bonds_ += static_cast<std::int64_t>(nb - keep);
     for (auto* v : {&bonds_.damping, &bonds_.ref_dx, &bonds_.ref_dy}) v->resize(keep);
+    if (bonds_.plastic()) {
+        bonds_.plastic_strain.resize(keep);
+        bonds_.rest_factor.resize(keep);
+    }
     bonds_.i.resize(keep);
     bonds_.j.resize(keep);
     const std::size_t n = p_.size();
@@ -263,6 +290,7 @@ void Simulation::advance(std::int64_t n_steps) {
     const bool par = n >= min_parallel_elements();  // below, one thread (same result either way)
     const bool simd = detail::simd_bond_pass_available();  // the same bits either way (simd_kernels.hpp)
     const bool wants_J = model_ && model_->wants_volume_ratio();
+    const bool plastic = params_.plastic.enabled;
     for (std::int64_t k = 0; k < n_steps; ++k) {
         // 1 + 2: kick and drift, over fixed blocks of elements. The largest speed is a max reduction: exact, so the
         // same for any thread count.
@@ -303,8 +331,24 @@ void Simulation::advance(std::int64_t n_steps) {
         }
         // 4 + 5: contacts and forces at t + dt (the gather overwrites every force)
         if (search_.stale(p_, box_, search_params(false), model_ != nullptr, contacts_)) rebuild_contacts();
+        if (plastic) {  // 4b: at these positions (J computed again only where the model did not ask for it)
+            if (!wants_J) volume_ratio_calc_.compute(p_, box_, bonds_, volume_ratio_);
+            plastic_.apply(law_, material_, mixed_, thickness_, dt_, p_, box_, bonds_, contacts_, volume_ratio_,
+                           plastic_heat_);
+        }
         compute_forces();
-        if (damped) {
+        if (plastic) {
+            // the released energy as this step's heating power, on the damping's path (below, and the coupling's)
+            double* pw = p_.dissipated_power.data();
+            const double* q = plastic_heat_.data();
+            const double inv_dt = 1.0 / dt;
+#pragma omp parallel for schedule(static) if (par)
+            for (long il = 0; il < nl; ++il) {
+                const std::size_t i = static_cast<std::size_t>(il);
+                pw[i] = (damped ? pw[i] : 0.0) + q[i] * inv_dt;
+            }
+        }
+        if (damped || plastic) {
             // The step's damping work: per element and in total, one pass (the total over the fixed blocks of
             // block_sum.hpp, each in index order, added in block order: the same for any thread count).
             double* pw = p_.dissipated_power.data();

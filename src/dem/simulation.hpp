@@ -12,6 +12,8 @@
 //      (model_work.hpp)
 //   4. contacts    rebuild the candidate list (contact_search.hpp) when a non-candidate pair may have come into touch
 //                  since the last build (per-element margins, pairs.hpp)
+//   4b. plastic    (option, plastic_relaxation.hpp) the bonds' rest lengths relax toward the hydrostatic state at
+//                  fixed positions; the released energy is heat (added to this step's dissipated_power)
 //   5. forces      (force_evaluation.hpp) bonds (tension + compression) + contacts (compression only) + mirror wall,
 //                  central damping f = -c_n v_n with v_n from the half-step velocities; dissipated power per element;
 //                  heat conduction per touching pair from the temperatures (heat_conduction.hpp), if enabled
@@ -42,6 +44,7 @@
 #include "dem/force_evaluation.hpp"
 #include "dem/geometry/lattice.hpp"
 #include "dem/model_work.hpp"
+#include "dem/plastic_relaxation.hpp"
 #include "dem/strain.hpp"
 
 #include <cstdint>
@@ -63,6 +66,8 @@ struct SimulationParams {
     // > 0: heat conduction between touching elements through Particles::temperature (heat_conduction.hpp),
     // written to Particles::heat_power at every force evaluation [W/(m K)].
     double thermal_conductivity_W_mK = 0.0;
+    // Plastic relaxation of the lattice stress through per-bond rest lengths (plastic_relaxation.hpp); default off.
+    PlasticParams plastic;
 };
 
 
@@ -94,6 +99,8 @@ public:
     const BondLawMaterial& material() const { return material_; }
     const SimulationParams& params() const { return params_; }
     std::int64_t broken_bonds() const { return broken_bonds_; }
+    // The plastic relaxation (its per-element tau and mean stress of the last step); meaningful when enabled.
+    const PlasticRelaxation& plastic_relaxation() const { return plastic_; }
 
     // Non-owning; nullptr removes it.
     void set_element_model(ElementModel* m) {
@@ -126,6 +133,9 @@ public:
         v("particles/heat_power", p_.heat_power);
         v("bonds/i", bonds_.i); v("bonds/j", bonds_.j); v("bonds/damping", bonds_.damping);
         v("bonds/ref_dx", bonds_.ref_dx); v("bonds/ref_dy", bonds_.ref_dy);
+        if (params_.plastic.enabled) {  // absent from a default checkpoint (its file is unchanged)
+            v("bonds/plastic_strain", bonds_.plastic_strain); v("bonds/rest_factor", bonds_.rest_factor);
+        }
         v("contacts/i", contacts_.i); v("contacts/j", contacts_.j);
         v("contacts/wall", contacts_.wall); v("contacts/radius_ref", contacts_.radius_ref);
         v("contacts/travel", contacts_.travel); v("contacts/builds", contacts_.builds);
@@ -173,6 +183,8 @@ private:
     ContactSearch search_;
     ForceEvaluation forces_;
     ModelWorkLedger ledger_;
+    PlasticRelaxation plastic_;
+    std::vector<double> plastic_heat_;  // per element, the step's released plastic energy [J]
     double uniform_radius_ = 0.0;  // > 0: all elements share this radius and no model can change it
     bool mixed_ = false;  // evaluate the product phase (a model is set or some lambda != 0)
     // Per step, for the element model: J of every element (when it asks).

@@ -1,0 +1,90 @@
+#pragma once
+// Plastic relaxation of the lattice's stress through per-bond rest lengths (an option; off by default).
+//
+// Why: a lattice of central bonds in uniaxial shock strain holds a deviatoric stress a real crystal would relieve by
+// flowing, and beyond V/V0 ~ 0.74 that uniaxial state is linearly unstable (docs/mechanics.md, "Lattice stability").
+// Here each bond b = (i, j) carries a plastic log-stretch e_b; its rest length is l0_b = (r_i + r_j) exp(e_b)
+// (BondList::plastic_strain, rest_factor). A Maxwell / Perzyna rule relaxes e_b at fixed positions once per step.
+//
+// Per element i (positions at t + dt, rest lengths of the previous step):
+//   sigma_i = 1/(h A_i) sum_pairs 1/2 F l n n^T     elastic bond and touching-contact forces (compression positive),
+//                                                   A_i = cell_area_i J_i, as the diagnostics (diagnostics.hpp)
+//   m_i = (sxx + syy)/2,  s_i = sigma_i - m_i I,  tau_i = sqrt(((sxx - syy)/2)^2 + sxy^2)   (2D max shear stress)
+//   f_i = tau_i > k ? 1 - k / tau_i : 0,  k = Y/2   (Tresca in 2D: flow where the max shear exceeds half of Y)
+//   D_i = f_i [ s_i + (m_i - p_i) I ] / (2 G t_r)   p_i = the EOS pressure at J_i and lambda_i (element_pressure)
+// and per bond, with its current direction n and the mean of its ends' rates,
+//   e_b -= dt n^T ((D_i + D_j)/2) n
+// so a bond along the most compressive direction gets a SHORTER rest length (it unloads), one across it a longer one.
+// G = (sqrt3/4) |phi'(1)| is the small-strain shear modulus of the triangular central-force lattice (Lame mu =
+// lambda = sqrt3 k / (4 h), k = h |phi'(1)| the rest bond stiffness; Option A: G = K0/2), t_r the relaxation time:
+// a deviator decays as exp(-t / t_r) at small strain.
+//
+// The mean term (m - p): relaxing the deviator alone does not give the hydrodynamic state. A lattice held in
+// uniaxial strain has its bonds at fixed, non-60-degree directions; the deviator vanishes on a one-parameter family
+// of rest lengths, and the deviator-only rule lands on one whose pressure is ABOVE the EOS: Option A, iron alpha,
+// relaxed at fixed uniaxial strain V/V0 = 0.9 / 0.8 / 0.74: sigma = 22.57 / 65.08 / 109.7 GPa against p_Murnaghan =
+// 22.06 / 61.77 / 101.4 (+2.3 / +5.4 / +8.2 %; also measured in tests/dem/test_plastic_relaxation.cpp). The three
+// conditions sigma = p(J) I fix the three rest lengths of the homogeneous lattice, so the rule relaxes the whole
+// sigma - p(J) I; the mean part acts only while the element flows (f > 0), so an element below the flow stress keeps
+// its elastic response. (`mean_to_eos = false` gives the deviator-only rule, for that comparison.)
+//
+// Energy: a rest-length change at fixed positions changes the pair energy; that change, and the O(dt) term of the
+// closing half kick using the new force (model_work.hpp's ledger, the same two terms), is the plastic work released
+// as heat. Each bond's released energy is split half to each end, returned per element as a heat (J) that the
+// Simulation adds to dissipated_power / dissipated_energy (the damping's path, so the transition coupling heats with
+// it), keeping kinetic + potential + dissipated - piston - model work closed.
+//
+// Explicit and stable: the deviator decays at rate 1/t_r, the mean mismatch at about (K/G)/t_r = 2/t_r (Option A),
+// both times the stiffening of compressed bonds (about 4.5 at V/V0 = 0.7); t_r >= 2 dt is enforced, >= 10 dt advised.
+// Determinism: per-pair values in a parallel pass, per-element sums over each element's pairs in PairIndex order,
+// per-bond updates from per-element rates: the same bits for any thread count.
+#include "dem/bond_law.hpp"
+#include "dem/box.hpp"
+#include "dem/pairs.hpp"
+#include "dem/particles.hpp"
+
+#include <span>
+#include <vector>
+
+namespace shockdem::dem {
+
+struct PlasticParams {
+    bool enabled = false;
+    double flow_stress = 0.0;       // Y [Pa], >= 0: flow where the max shear stress tau exceeds Y/2
+    double relaxation_time = 1e-9;  // t_r [s], >= 2 dt
+    bool mean_to_eos = true;        // relax sigma - p(J) I (true) or the deviator alone (false; see above)
+};
+
+// The small-strain shear modulus of the triangular lattice of `law` [Pa]: (sqrt3/4) |phi'(1)|.
+double lattice_shear_modulus(const BondLaw& law);
+
+class PlasticRelaxation {
+public:
+    PlasticRelaxation() = default;
+    PlasticRelaxation(const PlasticParams& params, double shear_modulus) : params_(params), G_(shear_modulus) {}
+
+    // One update of every bond's plastic strain at fixed positions (velocities at t + dt/2 for the kick term).
+    // mixed: the law is evaluated at the pairs' mean lambda (else the parent phase), as the force pass does. J: every
+    // element's volume ratio at these positions. heat (sized here): the energy released per element in this update
+    // [J] (may be negative for an element whose mean stress is raised toward its EOS). Returns their sum.
+    double apply(const BondLaw& law, const BondLawMaterial& material, bool mixed, double h, double dt,
+                 const Particles& p, const Box& box, BondList& bonds, const ContactList& contacts,
+                 std::span<const double> J, std::vector<double>& heat);
+
+    const PlasticParams& params() const { return params_; }
+    double shear_modulus() const { return G_; }
+    // Per element, from the last apply(): the max shear stress tau [Pa] and the mean stress m [Pa] of the virial.
+    const std::vector<double>& tau() const { return tau_; }
+    const std::vector<double>& mean_stress() const { return mean_; }
+
+private:
+    PlasticParams params_;
+    double G_ = 0.0;
+    // scratch (not state: every apply() writes them anew)
+    std::vector<double> bw_, cw_;                // per bond / contact 1/2 F l n n^T as (xx, yy, xy) triples [N m]
+    std::vector<double> dxx_, dyy_, dxy_;        // per element plastic rate D [1/s]
+    std::vector<double> released_;               // per bond released energy [J]
+    std::vector<double> tau_, mean_;
+};
+
+} // namespace shockdem::dem
