@@ -270,6 +270,23 @@ void read_bond_law(const TomlTable& root, BondLawDeck& b) {
             throw InputError(fmt::format("{}: tensile break strain must be in (0, 1), got {}", t.where("break_strain"), *s));
         b.break_strain = *s;
     }
+    b.plastic_relaxation = t.optional_boolean("plastic_relaxation").value_or(false);
+    if (!b.plastic_relaxation) {
+        for (const char* key : {"flow_stress", "relaxation_time"})
+            if (t.has(key))
+                throw InputError(fmt::format("{}: '{}' applies to plastic_relaxation = true only", t.where(key), key));
+        return;
+    }
+    if (auto y = t.optional_quantity("flow_stress", Dimension::Pressure)) {
+        if (!std::isfinite(*y) || *y < 0.0 || *y > 1.0e12)
+            throw InputError(fmt::format("{}: flow stress must be in [0, 1000 GPa], got {} Pa", t.where("flow_stress"), *y));
+        b.flow_stress_Pa = *y;
+    }
+    if (auto tr = t.optional_quantity("relaxation_time", Dimension::Time)) {
+        if (!std::isfinite(*tr) || *tr <= 0.0 || *tr > 1.0)
+            throw InputError(fmt::format("{}: relaxation time must be in (0, 1 s], got {} s", t.where("relaxation_time"), *tr));
+        b.relaxation_time_s = *tr;
+    }
 }
 
 void read_boundary(const TomlTable& root, const GeometryDeck& g, BoundaryDeck& b) {
@@ -388,7 +405,7 @@ Deck load_deck_string(std::string_view text, const std::string& display_name, co
     for (const char* key : {"run.end_time", "run.snapshot_interval", "run.courant", "geometry.element_diameter",
                             "geometry.width", "geometry.impact_speed", "boundary.piston_speed", "geometry.flyer_length",
                             "geometry.target_length", "geometry.body_length", "geometry.lattice_angle_deg",
-                            "geometry.thickness", "bond_law.model"})
+                            "geometry.thickness", "bond_law.model", "bond_law.relaxation_time", "bond_law.flow_stress"})
         d.locations[key] = doc.where(key);
     d.fingerprint_lines = doc.normalised_lines(kRestartMayChange);
     for (const auto& line : d.material.data.normalised) d.fingerprint_lines.push_back("material.file:" + line);

@@ -79,6 +79,10 @@ struct BondLawDeck {
     CalibrationOrientation calibration = CalibrationOrientation::RowsAlongY;
     double damping_ratio = 0.0;             // c_n as a fraction of the pair's critical damping
     std::optional<double> break_strain;     // tensile bond strain at which a bond becomes a contact; absent: off
+    // Plastic relaxation of the lattice stress through per-bond rest lengths (dem/plastic_relaxation.hpp)
+    bool plastic_relaxation = false;
+    double flow_stress_Pa = 0.0;            // Y: flow where the max shear stress exceeds Y/2
+    double relaxation_time_s = 1e-9;        // t_r
 };
 
 struct BoundaryDeck {

@@ -17,6 +17,8 @@ namespace {
     else if (what.find("angle") != std::string::npos) key = "geometry.lattice_angle_deg";
     else if (what.find("bond law") != std::string::npos || what.find("bond table") != std::string::npos) key = "bond_law.model";
     else if (what.find("thickness") != std::string::npos) key = "geometry.thickness";
+    else if (what.find("relaxation time") != std::string::npos) key = "bond_law.relaxation_time";
+    else if (what.find("flow stress") != std::string::npos) key = "bond_law.flow_stress";
     throw InputError(fmt::format("{}: {}", d.where(key), what));
 }
 
@@ -30,6 +32,9 @@ dem::SimulationParams simulation_params(const io::Deck& d) {
     p.damping_fraction = d.bond_law.damping_ratio;
     p.courant = d.run.courant;
     p.bond_break_strain = d.bond_law.break_strain.value_or(0.0);
+    p.plastic.enabled = d.bond_law.plastic_relaxation;
+    p.plastic.flow_stress = d.bond_law.flow_stress_Pa;
+    p.plastic.relaxation_time = d.bond_law.relaxation_time_s;
     if (d.material.transition)
         p.thermal_conductivity_W_mK =
             d.transition.thermal_conductivity_W_mK.value_or(d.material.data.material.thermal_conductivity_W_mK);
