@@ -33,11 +33,12 @@ double PlasticRelaxation::apply(const BondLaw& law_v, const BondLawMaterial& mat
     bw_.resize(3 * nb);
     cw_.resize(3 * nc);
     dxx_.resize(n);
-    dyy_.resize(n);
     dxy_.resize(n);
     tau_.resize(n);
     mean_.resize(n);
     released_.resize(nb);
+    work_.resize(nb);
+    dmm_.resize(n);
     heat.resize(n);
     const double* x = p.x.data();
     const double* y = p.y.data();
@@ -97,51 +98,69 @@ double PlasticRelaxation::apply(const BondLaw& law_v, const BondLawMaterial& mat
                     const double flow = tau > k_flow ? 1.0 - k_flow / tau : 0.0;
                     const double mm = mean_to_eos && flow > 0.0 ? m - element_pressure(material, J[i], lam[i]) : 0.0;
                     const double c = flow * rate;
-                    dxx_[i] = c * (d + mm);
-                    dyy_[i] = c * (-d + mm);
+                    dxx_[i] = c * d;  // the deviatoric rate: D_dev = c (d, sxy; sxy, -d)
                     dxy_[i] = c * sxy;
+                    dmm_[i] = c * mm;  // the mean part's rate
+                    // the plastic work of the deviatoric part, V s:D_dev dt = V c 2 tau^2 dt >= 0: the element's heat
+                    heat[i] = dt * A * c * 2.0 * tau * tau;
                 }
-                // 3. per bond: e -= dt n^T D_mean n at fixed positions; the released energy (pair energy before
-                //    minus after, and the closing half kick's term, model_work.hpp)
+                // 3. per bond: e -= dt n^T D n at fixed positions, the deviatoric part first, then the mean part.
+                //    The energy each changes: the pair energy after minus before, and the closing half kick's
+                //    term (model_work.hpp). The deviatoric part's is released as heat; the mean part's is the
+                //    model's correction toward the EOS (either sign) and is booked as model work.
 #pragma omp for schedule(static)
                 for (long bl = 0; bl < nbl; ++bl) {
                     const std::size_t b = static_cast<std::size_t>(bl);
                     const std::uint32_t i = bonds.i[b], j = bonds.j[b];
                     const double dx = x[j] - x[i], dy = box.min_image_dy(y[j] - y[i]);
                     const double r2 = dx * dx + dy * dy;
-                    const double nd = 0.5 * ((dxx_[i] + dxx_[j]) * dx * dx + (dyy_[i] + dyy_[j]) * dy * dy +
-                                             2.0 * (dxy_[i] + dxy_[j]) * dx * dy) / r2;
-                    if (nd == 0.0) {
-                        released_[b] = 0.0;
-                        continue;
-                    }
+                    // n^T D_dev n with D_dev = (a, c; c, -a): a (nx^2 - ny^2) + 2 c nx ny
+                    const double n_dev = 0.5 * ((dxx_[i] + dxx_[j]) * (dx * dx - dy * dy) +
+                                                2.0 * (dxy_[i] + dxy_[j]) * dx * dy) / r2;
+                    const double n_mean = 0.5 * (dmm_[i] + dmm_[j]);
+                    released_[b] = 0.0;
+                    work_[b] = 0.0;
+                    if (n_dev == 0.0 && n_mean == 0.0) continue;
                     const double lm = pair_lambda(i, j), base = r[i] + r[j], l = std::sqrt(r2);
-                    const double l0_old = base * xi[b];
-                    e_pl[b] -= dt * nd;
-                    xi[b] = std::exp(e_pl[b]);
-                    const double l0_new = base * xi[b];
-                    const double u_old = h * l0_old * l0_old * law.energy(l / l0_old, lm);
-                    const double u_new = h * l0_new * l0_new * law.energy(l / l0_new, lm);
-                    const double f_old = h * law.psi(r2 / (l0_old * l0_old), lm);
-                    const double f_new = h * law.psi(r2 / (l0_new * l0_new), lm);
                     const double dvd = dx * (vx[j] - vx[i]) + dy * (vy[j] - vy[i]);
-                    released_[b] = -(u_new - u_old + hdt * (f_new - f_old) * dvd);
-                }
-                // 4. per element: half of each of its bonds' released energy
-#pragma omp for schedule(static)
-                for (long il = 0; il < nl; ++il) {
-                    const std::size_t i = static_cast<std::size_t>(il);
-                    double q = 0.0;
-                    for (std::uint32_t k = bonds.index.end_start[i]; k < bonds.index.end_start[i + 1]; ++k)
-                        q += 0.5 * released_[PairIndex::pair_of(bonds.index.ends[k])];
-                    heat[i] = q;
+                    const auto energy_force = [&](double l0, double& u, double& f) {
+                        u = h * l0 * l0 * law.energy(l / l0, lm);
+                        f = h * law.psi(r2 / (l0 * l0), lm);
+                    };
+                    double u0, f0;
+                    energy_force(base * xi[b], u0, f0);
+                    if (n_dev != 0.0) {
+                        e_pl[b] -= dt * n_dev;
+                        xi[b] = std::exp(e_pl[b]);
+                        double u1, f1;
+                        energy_force(base * xi[b], u1, f1);
+                        released_[b] = -(u1 - u0 + hdt * (f1 - f0) * dvd);
+                        u0 = u1;
+                        f0 = f1;
+                    }
+                    if (n_mean != 0.0) {
+                        e_pl[b] -= dt * n_mean;
+                        xi[b] = std::exp(e_pl[b]);
+                        double u1, f1;
+                        energy_force(base * xi[b], u1, f1);
+                        work_[b] = u1 - u0 + hdt * (f1 - f0) * dvd;
+                    }
                 }
             }
         },
         law_v);
-    double total = 0.0;  // serial, in element order: the same for any thread count (a diagnostic)
-    for (std::size_t i = 0; i < n; ++i) total += heat[i];
-    return total;
+    // The model work: the mean part's, and what the deviatoric part changed in the pair energies beyond the heat
+    // booked (serial sums in bond / element order: the same for any thread count).
+    double released = 0.0, work = 0.0, booked = 0.0;
+    for (std::size_t b = 0; b < nb; ++b) {
+        released += released_[b];
+        work += work_[b];
+    }
+    for (std::size_t i = 0; i < n; ++i) booked += heat[i];
+    heat_total_ += booked;
+    released_total_ += released;
+    mean_work_total_ += work;
+    return work + (booked - released);
 }
 
 } // namespace shockdem::dem

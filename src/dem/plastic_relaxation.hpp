@@ -29,10 +29,17 @@
 // its elastic response. (`mean_to_eos = false` gives the deviator-only rule, for that comparison.)
 //
 // Energy: a rest-length change at fixed positions changes the pair energy; that change, and the O(dt) term of the
-// closing half kick using the new force (model_work.hpp's ledger, the same two terms), is the plastic work released
-// as heat. Each bond's released energy is split half to each end, returned per element as a heat (J) that the
-// Simulation adds to dissipated_power / dissipated_energy (the damping's path, so the transition coupling heats with
-// it), keeping kinetic + potential + dissipated - piston - model work closed.
+// closing half kick using the new force (model_work.hpp's ledger, the same two terms), is booked so that kinetic +
+// potential + dissipated - piston - model work stays closed. Each bond's update is applied in two parts, the
+// deviatoric one first, then the mean one.
+//  - Heat: each element's plastic work of the deviatoric part, V_i s_i:D_i dt = V_i c_i 2 tau_i^2 dt >= 0 (V_i = h A_i),
+//    the continuum's sigma:D_p; the Simulation adds it to dissipated_power / dissipated_energy (the damping's path,
+//    so the transition coupling heats with it).
+//  - Model work (Totals::model_work, as the element model's radius changes): the rest, i.e. the mean part's change of
+//    the pair energies (of either sign: it raises the stored energy where the lattice's mean stress is below p(J)),
+//    and the difference between the deviatoric part's exact pair-energy change and the heat booked. The exact change
+//    is not local heat: d U_b / d e_b = -(2 U_b + F_b l_b) at fixed positions, and split half to each bond's ends it
+//    left elements of a transformed 1000 m/s plateau with negative heat, cooled below 0 K (measured at 403-423 ns).
 //
 // Explicit and stable: the deviator decays at rate 1/t_r, the mean mismatch at about (K/G)/t_r = 2/t_r (Option A),
 // both times the stiffening of compressed bonds (about 4.5 at V/V0 = 0.7); t_r >= 2 dt is enforced, >= 10 dt advised.
@@ -65,8 +72,8 @@ public:
 
     // One update of every bond's plastic strain at fixed positions (velocities at t + dt/2 for the kick term).
     // mixed: the law is evaluated at the pairs' mean lambda (else the parent phase), as the force pass does. J: every
-    // element's volume ratio at these positions. heat (sized here): the energy released per element in this update
-    // [J] (may be negative for an element whose mean stress is raised toward its EOS). Returns their sum.
+    // element's volume ratio at these positions. heat (sized here): the energy the deviatoric part released per
+    // element in this update [J]. Returns the work of the mean part (the change of the pair energies it caused) [J].
     double apply(const BondLaw& law, const BondLawMaterial& material, bool mixed, double h, double dt,
                  const Particles& p, const Box& box, BondList& bonds, const ContactList& contacts,
                  std::span<const double> J, std::vector<double>& heat);
@@ -76,15 +83,21 @@ public:
     // Per element, from the last apply(): the max shear stress tau [Pa] and the mean stress m [Pa] of the virial.
     const std::vector<double>& tau() const { return tau_; }
     const std::vector<double>& mean_stress() const { return mean_; }
+    // Accumulated since construction (diagnostics, not state): the heat booked, the energy the deviatoric part
+    // released from the pair energies, the mean part's work [J].
+    double heat_total() const { return heat_total_; }
+    double released_total() const { return released_total_; }
+    double mean_work_total() const { return mean_work_total_; }
 
 private:
     PlasticParams params_;
     double G_ = 0.0;
     // scratch (not state: every apply() writes them anew)
     std::vector<double> bw_, cw_;                // per bond / contact 1/2 F l n n^T as (xx, yy, xy) triples [N m]
-    std::vector<double> dxx_, dyy_, dxy_;        // per element plastic rate D [1/s]
-    std::vector<double> released_;               // per bond released energy [J]
+    std::vector<double> dxx_, dxy_, dmm_;        // per element plastic rate: deviatoric (xx = -yy, xy), mean [1/s]
+    std::vector<double> released_, work_;        // per bond: heat released, model work of the mean part [J]
     std::vector<double> tau_, mean_;
+    double heat_total_ = 0.0, released_total_ = 0.0, mean_work_total_ = 0.0;
 };
 
 } // namespace shockdem::dem

@@ -333,8 +333,8 @@ void Simulation::advance(std::int64_t n_steps) {
         if (search_.stale(p_, box_, search_params(false), model_ != nullptr, contacts_)) rebuild_contacts();
         if (plastic) {  // 4b: at these positions (J computed again only where the model did not ask for it)
             if (!wants_J) volume_ratio_calc_.compute(p_, box_, bonds_, volume_ratio_);
-            plastic_.apply(law_, material_, mixed_, thickness_, dt_, p_, box_, bonds_, contacts_, volume_ratio_,
-                           plastic_heat_);
+            model_work_ += plastic_.apply(law_, material_, mixed_, thickness_, dt_, p_, box_, bonds_, contacts_,
+                                          volume_ratio_, plastic_heat_);
         }
         compute_forces();
         if (plastic) {
