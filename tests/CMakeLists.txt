@@ -59,6 +59,8 @@ shockdem_add_tests(test_dem
           dem/test_polycrystal.cpp dem/test_contact_search.cpp
   LIBS shockdem_dem fmt::fmt)
 add_dependencies(test_dem shockdem)
+# Plastic relaxation of the lattice stress (dem/plastic_relaxation.hpp): steady states, energy, threads, restart, deck.
+shockdem_add_tests(test_plastic_relaxation SOURCES dem/test_plastic_relaxation.cpp LIBS shockdem_run)
 # The energy ledger's pair-energy table against the bond laws (issue 11).
 shockdem_add_tests(test_pair_energy_table SOURCES dem/test_pair_energy_table.cpp LIBS shockdem_dem)
 # The SIMD bond pass against the scalar one, bit for bit (issue 11).

@@ -38,12 +38,11 @@ double PlasticRelaxation::apply(const BondLaw& law_v, const BondLawMaterial& mat
     mean_.resize(n);
     released_.resize(nb);
     work_.resize(nb);
+    df_.resize(nb);
     dmm_.resize(n);
     heat.resize(n);
     const double* x = p.x.data();
     const double* y = p.y.data();
-    const double* vx = p.vx.data();
-    const double* vy = p.vy.data();
     const double* r = p.radius.data();
     const double* lam = p.lambda.data();
     double* e_pl = bonds.plastic_strain.data();
@@ -51,7 +50,6 @@ double PlasticRelaxation::apply(const BondLaw& law_v, const BondLawMaterial& mat
     const double k_flow = 0.5 * params_.flow_stress;
     const double rate = 1.0 / (2.0 * G_ * params_.relaxation_time);
     const bool mean_to_eos = params_.mean_to_eos;
-    const double hdt = 0.5 * dt;
     std::visit(
         [&](const auto& law) {
             const auto pair_lambda = [&](std::uint32_t i, std::uint32_t j) { return mixed ? 0.5 * (lam[i] + lam[j]) : 0.0; };
@@ -120,21 +118,22 @@ double PlasticRelaxation::apply(const BondLaw& law_v, const BondLawMaterial& mat
                     const double n_mean = 0.5 * (dmm_[i] + dmm_[j]);
                     released_[b] = 0.0;
                     work_[b] = 0.0;
+                    df_[b] = 0.0;
                     if (n_dev == 0.0 && n_mean == 0.0) continue;
                     const double lm = pair_lambda(i, j), base = r[i] + r[j], l = std::sqrt(r2);
-                    const double dvd = dx * (vx[j] - vx[i]) + dy * (vy[j] - vy[i]);
                     const auto energy_force = [&](double l0, double& u, double& f) {
                         u = h * l0 * l0 * law.energy(l / l0, lm);
                         f = h * law.psi(r2 / (l0 * l0), lm);
                     };
-                    double u0, f0;
+                    double u0, f0, f_start;
                     energy_force(base * xi[b], u0, f0);
+                    f_start = f0;
                     if (n_dev != 0.0) {
                         e_pl[b] -= dt * n_dev;
                         xi[b] = std::exp(e_pl[b]);
                         double u1, f1;
                         energy_force(base * xi[b], u1, f1);
-                        released_[b] = -(u1 - u0 + hdt * (f1 - f0) * dvd);
+                        released_[b] = u0 - u1;
                         u0 = u1;
                         f0 = f1;
                     }
@@ -143,8 +142,10 @@ double PlasticRelaxation::apply(const BondLaw& law_v, const BondLawMaterial& mat
                         xi[b] = std::exp(e_pl[b]);
                         double u1, f1;
                         energy_force(base * xi[b], u1, f1);
-                        work_[b] = u1 - u0 + hdt * (f1 - f0) * dvd;
+                        work_[b] = u1 - u0;
+                        f0 = f1;
                     }
+                    df_[b] = f0 - f_start;  // the change of the bond's F / l (kick_work)
                 }
             }
         },
@@ -161,6 +162,39 @@ double PlasticRelaxation::apply(const BondLaw& law_v, const BondLawMaterial& mat
     released_total_ += released;
     mean_work_total_ += work;
     return work + (booked - released);
+}
+
+} // namespace shockdem::dem
+
+namespace shockdem::dem {
+
+double PlasticRelaxation::kick_work(const Particles& p, const Box& box, const BondList& bonds,
+                                    const std::vector<double>& inv_mass, double dt) const {
+    const std::size_t n = p.size();
+    const double hdt = 0.5 * dt;
+    const double* x = p.x.data();
+    const double* y = p.y.data();
+    // Per element in index order, its bonds in PairIndex order: the same sum for any thread count (serial).
+    double w = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (inv_mass[i] == 0.0) continue;  // a driven element: no kick
+        double gx = 0.0, gy = 0.0;  // the change of the force on i
+        for (std::uint32_t k = bonds.index.end_start[i]; k < bonds.index.end_start[i + 1]; ++k) {
+            const std::uint32_t end = bonds.index.ends[k], b = PairIndex::pair_of(end);
+            if (df_[b] == 0.0) continue;
+            const std::uint32_t bi = bonds.i[b], bj = bonds.j[b];
+            const double dx = x[bj] - x[bi], dy = box.min_image_dy(y[bj] - y[bi]);
+            const double sign = PairIndex::is_second(end) ? 1.0 : -1.0;  // the force on j is (F / l)(dx, dy)
+            gx += sign * df_[b] * dx;
+            gy += sign * df_[b] * dy;
+        }
+        if (gx == 0.0 && gy == 0.0) continue;
+        const double im = inv_mass[i], m = 1.0 / im;
+        const double ux1 = p.vx[i] + hdt * p.fx[i] * im, uy1 = p.vy[i] + hdt * p.fy[i] * im;
+        const double ux0 = p.vx[i] + hdt * (p.fx[i] - gx) * im, uy0 = p.vy[i] + hdt * (p.fy[i] - gy) * im;
+        w += 0.5 * m * ((ux1 * ux1 + uy1 * uy1) - (ux0 * ux0 + uy0 * uy0));
+    }
+    return w;
 }
 
 } // namespace shockdem::dem

@@ -28,8 +28,9 @@
 // sigma - p(J) I; the mean part acts only while the element flows (f > 0), so an element below the flow stress keeps
 // its elastic response. (`mean_to_eos = false` gives the deviator-only rule, for that comparison.)
 //
-// Energy: a rest-length change at fixed positions changes the pair energy; that change, and the O(dt) term of the
-// closing half kick using the new force (model_work.hpp's ledger, the same two terms), is booked so that kinetic +
+// Energy: a rest-length change at fixed positions changes the pair energy; that change, and what the closing half
+// kick gains by using the new force (kick_work(), exact per element: the ledger's linear term hdt v.dF of
+// model_work.hpp missed its quadratic part, 6e-3 of the impact energy in an undamped Y = 0 impact), is booked so that kinetic +
 // potential + dissipated - piston - model work stays closed. Each bond's update is applied in two parts, the
 // deviatoric one first, then the mean one.
 //  - Heat: each element's plastic work of the deviatoric part, V_i s_i:D_i dt = V_i c_i 2 tau_i^2 dt >= 0 (V_i = h A_i),
@@ -78,6 +79,14 @@ public:
                  const Particles& p, const Box& box, BondList& bonds, const ContactList& contacts,
                  std::span<const double> J, std::vector<double>& heat);
 
+    // After the force evaluation that follows apply() (forces at the new rest lengths, velocities still at t + dt/2):
+    // the kinetic energy the closing half kick gains because its force is the new one and not the old,
+    // sum_i m/2 (|v + dt/2 F1 / m|^2 - |v + dt/2 (F1 - dF) / m|^2), exactly (dF: apply()'s change of the bond
+    // forces). Part of the model work: the balance closes with it as it does without the option. inv_mass: 0 for a
+    // driven element.
+    double kick_work(const Particles& p, const Box& box, const BondList& bonds, const std::vector<double>& inv_mass,
+                     double dt) const;
+
     const PlasticParams& params() const { return params_; }
     double shear_modulus() const { return G_; }
     // Per element, from the last apply(): the max shear stress tau [Pa] and the mean stress m [Pa] of the virial.
@@ -95,7 +104,8 @@ private:
     // scratch (not state: every apply() writes them anew)
     std::vector<double> bw_, cw_;                // per bond / contact 1/2 F l n n^T as (xx, yy, xy) triples [N m]
     std::vector<double> dxx_, dxy_, dmm_;        // per element plastic rate: deviatoric (xx = -yy, xy), mean [1/s]
-    std::vector<double> released_, work_;        // per bond: heat released, model work of the mean part [J]
+    std::vector<double> released_, work_;        // per bond: pair energy released by the deviatoric part, the mean part's change [J]
+    std::vector<double> df_;                     // per bond: the change of F / l in the last apply() [N/m]
     std::vector<double> tau_, mean_;
     double heat_total_ = 0.0, released_total_ = 0.0, mean_work_total_ = 0.0;
 };

@@ -338,6 +338,7 @@ void Simulation::advance(std::int64_t n_steps) {
         }
         compute_forces();
         if (plastic) {
+            model_work_ += plastic_.kick_work(p_, box_, bonds_, inv_mass_, dt_);
             // the released energy as this step's heating power, on the damping's path (below, and the coupling's)
             double* pw = p_.dissipated_power.data();
             const double* q = plastic_heat_.data();
