@@ -272,7 +272,7 @@ void read_bond_law(const TomlTable& root, BondLawDeck& b) {
     }
     b.plastic_relaxation = t.optional_boolean("plastic_relaxation").value_or(false);
     if (!b.plastic_relaxation) {
-        for (const char* key : {"flow_stress", "relaxation_time"})
+        for (const char* key : {"flow_stress", "relaxation_time", "relax_mean_to_eos"})
             if (t.has(key))
                 throw InputError(fmt::format("{}: '{}' applies to plastic_relaxation = true only", t.where(key), key));
         return;
@@ -287,6 +287,7 @@ void read_bond_law(const TomlTable& root, BondLawDeck& b) {
             throw InputError(fmt::format("{}: relaxation time must be in (0, 1 s], got {} s", t.where("relaxation_time"), *tr));
         b.relaxation_time_s = *tr;
     }
+    b.relax_mean_to_eos = t.optional_boolean("relax_mean_to_eos").value_or(true);
 }
 
 void read_boundary(const TomlTable& root, const GeometryDeck& g, BoundaryDeck& b) {

@@ -83,6 +83,7 @@ struct BondLawDeck {
     bool plastic_relaxation = false;
     double flow_stress_Pa = 0.0;            // Y: flow where the max shear stress exceeds Y/2
     double relaxation_time_s = 1e-9;        // t_r
+    bool relax_mean_to_eos = true;          // relax sigma - p(J) I (true) or the deviator alone
 };
 
 struct BoundaryDeck {

@@ -35,6 +35,7 @@ dem::SimulationParams simulation_params(const io::Deck& d) {
     p.plastic.enabled = d.bond_law.plastic_relaxation;
     p.plastic.flow_stress = d.bond_law.flow_stress_Pa;
     p.plastic.relaxation_time = d.bond_law.relaxation_time_s;
+    p.plastic.mean_to_eos = d.bond_law.relax_mean_to_eos;
     if (d.material.transition)
         p.thermal_conductivity_W_mK =
             d.transition.thermal_conductivity_W_mK.value_or(d.material.data.material.thermal_conductivity_W_mK);
