@@ -91,15 +91,16 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                         .f_over_r;
                 e = h * l0sq * phi_e;
             };
-            // xi: the bond's plastic rest-length factor (1 for contacts and without plastic relaxation); the model
+            // xi (bonds under plastic relaxation, else nullptr): the bonds' plastic rest-length factors; the model
             // changes radii and lambda, not xi.
-            auto pair_change = [&](bool compression_only, std::uint32_t i, std::uint32_t j, double xi) {
+            auto pair_change = [&](bool compression_only, std::uint32_t i, std::uint32_t j, const double* xi,
+                                   std::size_t b) {
                 const double dx = x[j] - x[i], dy = box.min_image_dy(y[j] - y[i]);
                 const double r2 = dx * dx + dy * dy;
                 double e1, f1, e0, f0;
-                energy_force(compression_only, r2, (rad[i] + rad[j]) * xi, 0.5 * (lam[i] + lam[j]), e1, f1);
-                energy_force(compression_only, r2, (rad_seen[i] + rad_seen[j]) * xi, 0.5 * (lam_seen[i] + lam_seen[j]),
-                             e0, f0);
+                const double l1 = rad[i] + rad[j], l0 = rad_seen[i] + rad_seen[j];
+                energy_force(compression_only, r2, xi ? l1 * xi[b] : l1, 0.5 * (lam[i] + lam[j]), e1, f1);
+                energy_force(compression_only, r2, xi ? l0 * xi[b] : l0, 0.5 * (lam_seen[i] + lam_seen[j]), e0, f0);
                 // force on j = f_over_r (dx, dy), on i the opposite: the kick term is (dt/2) df (d . (v_j - v_i))
                 const double dvd = dx * (vx[j] - vx[i]) + dy * (vy[j] - vy[i]);
                 return e1 - e0 + hdt * (f1 - f0) * dvd;
@@ -125,7 +126,7 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                             const std::size_t e = std::min<std::size_t>(start[i + 1], b_hi);
                             for (std::size_t b = std::max<std::size_t>(start[i], b_lo); b < e; ++b)
                                 if (ci || (flags_[pj[b]] & kChanged))
-                                    s += pair_change(compression_only, pi[b], pj[b], rest_factor ? rest_factor[b] : 1.0);
+                                    s += pair_change(compression_only, pi[b], pj[b], rest_factor, b);
                         }
                     }
                     part[c] = s;
