@@ -29,9 +29,12 @@
 // its elastic response. (`mean_to_eos = false` gives the deviator-only rule, for that comparison.)
 //
 // Energy: a rest-length change at fixed positions changes the pair energy; that change, and what the closing half
-// kick gains by using the new force (kick_work(), exact per element: the ledger's linear term hdt v.dF of
-// model_work.hpp missed its quadratic part, 6e-3 of the impact energy in an undamped Y = 0 impact), is booked so that kinetic +
-// potential + dissipated - piston - model work stays closed. Each bond's update is applied in two parts, the
+// kick gains by using the new force (kick_work(), exact per element; with the ledger's linear estimate hdt v.dF of
+// model_work.hpp instead, an undamped 1000 m/s impact with Y = 1 GPa closed to 3.1e-5 of the impact energy, exactly
+// to 9.4e-6), is booked so that kinetic + potential + dissipated - piston - model work stays closed. What is left is
+// velocity Verlet's own error, which no longer telescopes when the potential changes every step: O(dt^2), 1.25e-2
+// (courant 0.1) / 3.0e-3 (0.05) of the impact energy undamped with Y = 0; with the study's damping 0.1 the damping's
+// first-order estimate dominates either way (2.3e-4 with and without the option). Each bond's update is applied in two parts, the
 // deviatoric one first, then the mean one.
 //  - Heat: each element's plastic work of the deviatoric part, V_i s_i:D_i dt = V_i c_i 2 tau_i^2 dt >= 0 (V_i = h A_i),
 //    the continuum's sigma:D_p; the Simulation adds it to dissipated_power / dissipated_energy (the damping's path,
@@ -42,7 +45,11 @@
 //    is not local heat: d U_b / d e_b = -(2 U_b + F_b l_b) at fixed positions, and split half to each bond's ends it
 //    left elements of a transformed 1000 m/s plateau with negative heat, cooled below 0 K (measured at 403-423 ns).
 //
-// Explicit and stable: the deviator decays at rate 1/t_r, the mean mismatch at about (K/G)/t_r = 2/t_r (Option A),
+// Not stable as a model with Y = 0 (measured, docs/mechanics.md "Plastic relaxation"): behind the transformation
+// wave of a 1000 m/s flyer an element-to-element pattern of J grows at a rate ~ 1/t_r (independent of dt) and breaks
+// the plateau by 0.5 us; without the mean term, or with Y = 1 GPa, that plateau stays uniform.
+//
+// Explicit: the deviator decays at rate 1/t_r, the mean mismatch at about (K/G)/t_r = 2/t_r (Option A),
 // both times the stiffening of compressed bonds (about 4.5 at V/V0 = 0.7); t_r >= 2 dt is enforced, >= 10 dt advised.
 // Determinism: per-pair values in a parallel pass, per-element sums over each element's pairs in PairIndex order,
 // per-bond updates from per-element rates: the same bits for any thread count.
