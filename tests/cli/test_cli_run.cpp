@@ -180,7 +180,7 @@ TEST_CASE("hugoniot prints the issue's columns, one row per speed", "[cli][hugon
     }
 }
 
-TEST_CASE("run refuses a Mie-Grueneisen material (not wired into the DEM yet): one line, exit 2; thermo uses it", "[cli][run]") {
+TEST_CASE("run refuses a Mie-Grueneisen material (not wired into the DEM yet): one line, exit 2, and thermo uses it", "[cli][run]") {
     const auto dir = shockdem::test::scratch_dir("test_cli_run", "mie_gruneisen");
     std::filesystem::create_directories(dir);
     std::string iron = shockdem::test::slurp(std::filesystem::path(kSource) / "materials" / "iron.toml");

@@ -98,7 +98,7 @@ TEST_CASE("thresholds given as critical pressures are converted to energies", "[
     CHECK(mf.derivations.size() == 3);
 }
 
-TEST_CASE("thermal_pressure selects the Mie-Grueneisen free energy; bad values name the key", "[io][material]") {
+TEST_CASE("thermal_pressure selects the Mie-Grueneisen free energy, bad values name the key", "[io][material]") {
     const std::string base = shipped_iron();
     const std::string mg = replace(base, "reference_temperature =", "thermal_pressure = \"mie-gruneisen\"\nreference_temperature =");
     const auto mf = io::load_material_string(mg, "mg.toml");
