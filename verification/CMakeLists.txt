@@ -29,6 +29,7 @@ add_library(shockdem_verification STATIC
   transition/branch_steps.cpp
   transition/convergence.cpp
   transition/experiment.cpp
+  transition/relaxed.cpp
   poly/poly_models.cpp
   poly/builder.cpp
   poly/single_crystal.cpp

@@ -22,6 +22,7 @@ std::vector<verify::Case> all_cases() {
     add_shock_transition_prediction_cases(out);
     add_transition_cases(out);
     add_transition_experiment_cases(out);
+    add_transition_relaxed_cases(out);
     add_transition_restart_cases(out);
     add_transition_branch_steps_cases(out);
     add_transition_convergence_cases(out);

@@ -56,8 +56,11 @@ ShockVerdict judge_shock(const io::Deck& deck, const analysis::ShockMeasurement&
     const dem::StabilityWavevectors q{deck.geometry.width_m / deck.geometry.element_diameter_m, 96};
     const double angle = deck.geometry.lattice_angle_deg;
     auto limit_at = [&](double lam) { return dem::uniaxial_stability_limit(law, mat, angle, lam, 0.5, q); };
-    // 3 first: a plateau the lattice cannot hold is the cause whatever else the numbers show.
-    for (std::size_t k = 0; k < m.waves.size(); ++k) {
+    // 3 first: a plateau the lattice cannot hold is the cause whatever else the numbers show. Not with plastic
+    // relaxation: the limit is the elastic lattice's, and a relaxed lattice's rest lengths are not that lattice's
+    // (its plateaus are judged by tests 1 and 2 alone).
+    const bool elastic_lattice = !deck.bond_law.plastic_relaxation;
+    for (std::size_t k = 0; elastic_lattice && k < m.waves.size(); ++k) {
         const auto& w = m.waves[k];
         const double lam = std::clamp(w.lambda, 0.0, 1.0);
         if (dem::plateau_stability(law, mat, angle, w.v_over_v0, lam, q).stable) continue;
@@ -85,7 +88,7 @@ ShockVerdict judge_shock(const io::Deck& deck, const analysis::ShockMeasurement&
     }
     // 2. Jump conditions wave by wave.
     if (v.refused.empty()) v.refused = jump_misfit(m, rho0);
-    if (v.refused.empty() || !(v.expected_up_m_s > 0.0)) return v;
+    if (v.refused.empty() || !(v.expected_up_m_s > 0.0) || !elastic_lattice) return v;
     // Refused: say whether the state the impact asks for is one the lattice can hold. The model's own single-wave
     // Hugoniot (the static lattice response in the plateau's geometry, fully transformed where the transition is
     // on, analysis::shock_state_on_curve) at the expected particle velocity, against the stability limit.

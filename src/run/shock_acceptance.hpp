@@ -11,7 +11,8 @@
 //     plateau's V/V0 at its lambda with the periodic width fixed, has no unstable lattice wave
 //     (dem/lattice_stability.hpp). The study's lattice loses stability at V/V0 ~ 0.74 (~ 60 GPa, >= 3000 m/s):
 //     beyond it the plateau breaks up (docs/mechanics.md, "Lattice stability").
-// Polycrystal decks are not screened (their plateaus are not one lattice); piston decks skip test 1.
+// Polycrystal decks are not screened (their plateaus are not one lattice); piston decks skip test 1; decks with
+// plastic relaxation skip test 3 (the limit is the elastic lattice's).
 #include "analysis/hugoniot.hpp"
 #include "io/deck.hpp"
 

@@ -1,0 +1,61 @@
+// transition.relaxed: the lattice's deviator relaxed (cases/flyer_plate_relaxed.toml: the study's plates and
+// material with Option A and [bond_law] plastic_relaxation, flow stress 0, deviator-only rule; dem/plastic_relaxation
+// .hpp) against the hydrodynamic picture sigma_xx = p (issue 18, item 5). At 1000 and 1600 m/s: P2's speed and the
+// final sigma_xx against the two-jump onto the hydrodynamic curve (the eps Murnaghan pressure at V, static_curves.hpp)
+// from the MEASURED P1 state (like for like: the P2 speed depends on P1's amplitude, 2.4 % per 0.27 GPa); the
+// residual deviator and the default deck's P2 are shown (REPORT). Tolerance 2 %: the issue's requirement for P2.
+#include "verification/impact_runs.hpp"
+#include "verification/registry.hpp"
+#include "verification/study_material.hpp"
+#include "verification/transition/static_curves.hpp"
+#include "verification/transition/transition_runs.hpp"
+
+#include "run/runner.hpp"
+
+#include <fmt/format.h>
+
+namespace shockdem::verification {
+namespace {
+
+using verify::Basis;
+using verify::Tolerance;
+
+void relaxed(verify::CaseContext& ctx) {
+    const transition::FlyerCurves curves(study_iron().material);
+    for (double v : {1000.0, 1600.0}) {
+        const std::string id = fmt::format("v{:.0f}", v);
+        const auto& imp = cached_impact("flyer_plate_relaxed.toml", v,
+                                        ctx.quick() ? run::quick_plate_overrides() : std::vector<std::string>{});
+        if (imp.m.waves.size() != 2) {
+            ctx.fail_with_error(fmt::format("{} m/s (relaxed deck): expected two waves, found {} ({}{})", v,
+                                            imp.m.waves.size(), imp.m.note, imp.m.refused.empty() ? "" : "; " + imp.m.refused));
+            continue;
+        }
+        const auto& p1 = imp.m.waves[0];
+        const auto& p2 = imp.m.waves[1];
+        const auto hyd = transition::two_jump(curves, p1.sigma_xx_Pa, 0.5 * v, transition::FinalCurve::Hydrodynamic);
+        const std::string note = fmt::format("two jumps onto the hydrodynamic curve (sigma_xx = p_eps) from the measured P1 "
+                                             "({:.4g} GPa); {} elements, {} snapshots",
+                                             p1.sigma_xx_Pa * 1e-9, imp.particles, imp.m.snapshots_used);
+        ctx.check(Basis::Analytic, id + "/p2_speed", "P2 speed (lab) vs the hydrodynamic two-jump", p2.us_m_s * 1e-3,
+                  hyd.us2_lab * 1e-3, Tolerance::relative_to_reference(0.02), "km/s", note);
+        ctx.check(Basis::Analytic, id + "/final_sigma", "sigma_xx behind P2 vs the hydrodynamic two-jump",
+                  imp.m.final_state.sigma_xx_Pa * 1e-9, hyd.sigma2 * 1e-9, Tolerance::relative_to_reference(0.02), "GPa",
+                  note);
+        ctx.report(id + "/p2_vs_issue", "P2 speed vs the issue's 1D hydrodynamic solution", p2.us_m_s * 1e-3,
+                   v == 1000.0 ? 2.65 : 4.24, "km/s",
+                   fmt::format("issue 18 item 5; the default deck (cases/flyer_plate.toml, deviator ~2.46 GPa) runs P2 at "
+                               "{} km/s; residual sigma_xx - p here {:.3f} GPa",
+                               v == 1000.0 ? "3.01" : "4.45", imp.m.final_state.deviator_Pa * 1e-9));
+    }
+}
+
+} // namespace
+
+void add_transition_relaxed_cases(std::vector<verify::Case>& out) {
+    out.push_back({"transition.relaxed",
+                   "deviator relaxed (flyer_plate_relaxed.toml): P2 speed and final sigma_xx vs the hydrodynamic two-jump",
+                   relaxed, verify::Cost{.quick_s = 3.0, .full_s = 14.0}});
+}
+
+} // namespace shockdem::verification
