@@ -9,6 +9,7 @@
 #include "run_cli.hpp"
 
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -130,14 +131,19 @@ TEST_CASE("a deck over 64 KiB checkpoints and restarts", "[cli][hardening][resta
 
 TEST_CASE("SIGTERM mid-run writes a checkpoint that restarts bit-identically", "[cli][hardening][signal]") {
     const auto dir = scratch("sigterm");
-    // The shipped deck at full size to 3 us: ~3 s of stepping on one core here, so the signal at 0.6 s lands
-    // mid-run (a signal that arrives while the deck is still being built is acted on after the first steps).
+    // The shipped deck at full size to 3 us: ~3 s of stepping on one core here. The signal is sent 0.3 s after the
+    // run's first snapshot exists, so it lands mid-run however long the process takes to start on a loaded machine
+    // (a fixed 0.6 s after launch once arrived before the handler was installed under a loaded `ctest -j2`, and the
+    // default action killed the process). The shell waits for the run and leaves its exit status in status.txt.
     const std::string deck = kFlyer + " --quiet --set run.checkpoint_every=0 --set run.end_time=3us";
     const std::string a = (dir / "continuous").string(), b = (dir / "killed").string();
-    const std::string kill_cmd = "timeout --preserve-status -s TERM 0.6 '" + std::string(SHOCKDEM_BINARY) + "' run " + deck +
-                                 " --out " + b + " >/dev/null 2>" + (dir / "err.txt").string();
-    const int status = std::system(kill_cmd.c_str());
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const std::string status_file = (dir / "status.txt").string();
+    const std::string kill_cmd = fmt::format(
+        "'{}' run {} --out {} >/dev/null 2>{} & pid=$!; n=0; while [ ! -e '{}/particles_000000.h5' ] && [ $n -lt 600 ]; "
+        "do sleep 0.05; n=$((n+1)); done; sleep 0.3; kill -TERM $pid; wait $pid; echo $? > '{}'",
+        SHOCKDEM_BINARY, deck, b, (dir / "err.txt").string(), b, status_file);
+    REQUIRE(std::system(kill_cmd.c_str()) == 0);  // std::system runs it with /bin/sh
+    const int code = std::stoi(slurp(status_file));
     const std::string err = slurp((dir / "err.txt").string());
     INFO(err);
     REQUIRE(code == 128 + SIGTERM);
