@@ -74,7 +74,10 @@ WaveProfile find_fronts(const Profile& p, const FrontOptions& opt) {
     std::vector<double> level;  // bin-weighted mean velocity of each merged plateau (the merge test)
     for (const auto& r : runs) {
         const int nb = r.last - r.first + 1;
-        if (!members.empty() && std::abs(r.up_mean - level.back()) < opt.merge_fraction * range) {
+        // Ahead of the first front there is no ringing to merge: a run joins the undisturbed (rightmost) plateau only
+        // at its own flatness, so a weak precursor (an elastic wave of a few per cent of the jump) stays a wave.
+        const double merge = members.size() == 1 ? opt.flat_fraction : opt.merge_fraction;
+        if (!members.empty() && std::abs(r.up_mean - level.back()) < merge * range) {
             const double a = static_cast<double>(members.back().size()), c = nb;
             level.back() = (a * level.back() + c * r.up_mean) / (a + c);
         } else {

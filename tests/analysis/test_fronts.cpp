@@ -125,3 +125,19 @@ TEST_CASE("Rayleigh state on a static curve", "[analysis][hugoniot]") {
     CHECK(r.v_over_v0 == Approx(1.0 - 300.0 / std::sqrt(M / rho0)).epsilon(1e-9));
     CHECK(r.sigma_Pa == Approx(rho0 * r.us_m_s * 300.0).epsilon(1e-9));
 }
+
+TEST_CASE("a weak precursor ahead of the main wave is a wave, not part of the undisturbed state", "[analysis][fronts]") {
+    // An elastic precursor of 7 % of the jump (35 of 500 m/s) at 2400 um ahead of P1 at 1500 um and P2 at 800 um.
+    // Before issue 18 any run within 15 % of the range merged into the plateau ahead of it, the undisturbed one
+    // included, which moved the reference state and put every up ~3 % low; ahead of the first front only the
+    // flatness tolerance (6 %) merges now.
+    const WaveProfile w = find_fronts(synthetic(1e-7, {0.0, 35.0, 330.0, 500.0}, {2400e-6, 1500e-6, 800e-6}));
+    REQUIRE(w.waves() == 3);
+    CHECK(w.plateaus[0].up_m_s == Approx(0.0).margin(1e-6));
+    CHECK(w.plateaus[1].up_m_s == Approx(35.0).epsilon(1e-6));
+    CHECK(w.plateaus[3].up_m_s == Approx(500.0).epsilon(1e-6));
+    CHECK(w.fronts[0].x_m == Approx(2400e-6).margin(0.1 * kBin));
+    // Ringing behind a front (a level within 15 % of the range of the plateau ahead) still merges.
+    const WaveProfile r = find_fronts(synthetic(1e-7, {0.0, 500.0, 470.0}, {1500e-6, 800e-6}));
+    CHECK(r.waves() == 1);
+}

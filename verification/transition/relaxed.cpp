@@ -3,7 +3,8 @@
 // .hpp) against the hydrodynamic picture sigma_xx = p (issue 18, item 5). At 1000 and 1600 m/s: P2's speed and the
 // final sigma_xx against the two-jump onto the hydrodynamic curve (the eps Murnaghan pressure at V, static_curves.hpp)
 // from the MEASURED P1 state (like for like: the P2 speed depends on P1's amplitude, 2.4 % per 0.27 GPa); the
-// residual deviator and the default deck's P2 are shown (REPORT). Tolerance 2 %: the issue's requirement for P2.
+// residual deviator and the default deck's P2 are shown (REPORT), and where P2 lands with iron's flow stress
+// (cases/flyer_plate_flow_stress.toml, REPORT). Tolerance 2 %: the issue's requirement for P2.
 #include "verification/impact_runs.hpp"
 #include "verification/registry.hpp"
 #include "verification/study_material.hpp"
@@ -48,6 +49,27 @@ void relaxed(verify::CaseContext& ctx) {
                                "{} km/s; residual sigma_xx - p here {:.3f} GPa",
                                v == 1000.0 ? "3.01" : "4.45", imp.m.final_state.deviator_Pa * 1e-9));
     }
+    // With iron's flow stress (cases/flyer_plate_flow_stress.toml: the exact rule, Y = 1 GPa): where P2 lands, shown
+    // next to the hydrodynamic two-jump from the measured P1 (not checked: the lattice keeps a deviator of ~Y/2 there,
+    // which the hydrodynamic curve lacks), and the residual deviator next to Y/2 (2D Tresca: sigma_xx - sigma_yy = Y).
+    for (double v : {1000.0, 1600.0}) {
+        const std::string id = fmt::format("flow_stress_v{:.0f}", v);
+        const auto& imp = cached_impact("flyer_plate_flow_stress.toml", v,
+                                        ctx.quick() ? run::quick_plate_overrides() : std::vector<std::string>{});
+        if (imp.m.waves.size() != 2) {
+            ctx.fail_with_error(fmt::format("{} m/s (flow-stress deck): expected two waves, found {} ({}{})", v,
+                                            imp.m.waves.size(), imp.m.note, imp.m.refused.empty() ? "" : "; " + imp.m.refused));
+            continue;
+        }
+        const auto& p1 = imp.m.waves[0];
+        const auto hyd = transition::two_jump(curves, p1.sigma_xx_Pa, 0.5 * v, transition::FinalCurve::Hydrodynamic);
+        ctx.report(id + "/p2_speed", "P2 speed with Y = 1 GPa vs the hydrodynamic two-jump from the measured P1",
+                   imp.m.waves[1].us_m_s * 1e-3, hyd.us2_lab * 1e-3, "km/s",
+                   fmt::format("P1 {:.4g} GPa; the issue's 1D hydro solution: {} km/s; the default deck: {} km/s",
+                               p1.sigma_xx_Pa * 1e-9, v == 1000.0 ? "2.65" : "4.24", v == 1000.0 ? "3.01" : "4.45"));
+        ctx.report(id + "/deviator", "sigma_xx - p behind P2 with Y = 1 GPa vs Y/2", imp.m.final_state.deviator_Pa * 1e-9,
+                   0.5, "GPa", "2D Tresca with the mean relaxed to the EOS: sigma_xx - p = Y/2 in uniaxial strain");
+    }
 }
 
 } // namespace
@@ -55,7 +77,7 @@ void relaxed(verify::CaseContext& ctx) {
 void add_transition_relaxed_cases(std::vector<verify::Case>& out) {
     out.push_back({"transition.relaxed",
                    "deviator relaxed (flyer_plate_relaxed.toml): P2 speed and final sigma_xx vs the hydrodynamic two-jump",
-                   relaxed, verify::Cost{.quick_s = 3.0, .full_s = 14.0}});
+                   relaxed, verify::Cost{.quick_s = 6.0, .full_s = 28.0}});
 }
 
 } // namespace shockdem::verification
