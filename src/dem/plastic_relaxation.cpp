@@ -128,23 +128,19 @@ double PlasticRelaxation::apply(const BondLaw& law_v, const BondLawMaterial& mat
                     double u0, f0, f_start;
                     energy_force(base * xi[b], u0, f0);
                     f_start = f0;
-                    if (n_dev != 0.0) {
-                        e_pl[b] -= dt * n_dev;
+                    // One part of the update: e_b -= dt * rate; returns the pair energy's change and moves (u0, f0).
+                    const auto step_part = [&](double rate) {
+                        e_pl[b] -= dt * rate;
                         xi[b] = std::exp(e_pl[b]);
                         double u1, f1;
                         energy_force(base * xi[b], u1, f1);
-                        released_[b] = u0 - u1;
+                        const double du = u1 - u0;
                         u0 = u1;
                         f0 = f1;
-                    }
-                    if (n_mean != 0.0) {
-                        e_pl[b] -= dt * n_mean;
-                        xi[b] = std::exp(e_pl[b]);
-                        double u1, f1;
-                        energy_force(base * xi[b], u1, f1);
-                        work_[b] = u1 - u0;
-                        f0 = f1;
-                    }
+                        return du;
+                    };
+                    if (n_dev != 0.0) released_[b] = -step_part(n_dev);
+                    if (n_mean != 0.0) work_[b] = step_part(n_mean);
                     df_[b] = f0 - f_start;  // the change of the bond's F / l (kick_work)
                 }
             }

@@ -21,17 +21,22 @@ namespace {
 using verify::Basis;
 using verify::Tolerance;
 
+// The deck's impact at v (the CI plates with --quick) if it shows the two waves, else a FAIL row and nullptr.
+const CachedImpact* two_wave_impact(verify::CaseContext& ctx, const char* deck, double v) {
+    const auto& imp = cached_impact(deck, v, ctx.quick() ? run::quick_plate_overrides() : std::vector<std::string>{});
+    if (imp.m.waves.size() == 2) return &imp;
+    ctx.fail_with_error(fmt::format("{} m/s ({}): expected two waves, found {} ({}{})", v, deck, imp.m.waves.size(),
+                                    imp.m.note, imp.m.refused.empty() ? "" : "; " + imp.m.refused));
+    return nullptr;
+}
+
 void relaxed(verify::CaseContext& ctx) {
     const transition::FlyerCurves curves(study_iron().material);
     for (double v : {1000.0, 1600.0}) {
         const std::string id = fmt::format("v{:.0f}", v);
-        const auto& imp = cached_impact("flyer_plate_relaxed.toml", v,
-                                        ctx.quick() ? run::quick_plate_overrides() : std::vector<std::string>{});
-        if (imp.m.waves.size() != 2) {
-            ctx.fail_with_error(fmt::format("{} m/s (relaxed deck): expected two waves, found {} ({}{})", v,
-                                            imp.m.waves.size(), imp.m.note, imp.m.refused.empty() ? "" : "; " + imp.m.refused));
-            continue;
-        }
+        const CachedImpact* found = two_wave_impact(ctx, "flyer_plate_relaxed.toml", v);
+        if (!found) continue;
+        const auto& imp = *found;
         const auto& p1 = imp.m.waves[0];
         const auto& p2 = imp.m.waves[1];
         const auto hyd = transition::two_jump(curves, p1.sigma_xx_Pa, 0.5 * v, transition::FinalCurve::Hydrodynamic);
@@ -54,13 +59,9 @@ void relaxed(verify::CaseContext& ctx) {
     // which the hydrodynamic curve lacks), and the residual deviator next to Y/2 (2D Tresca: sigma_xx - sigma_yy = Y).
     for (double v : {1000.0, 1600.0}) {
         const std::string id = fmt::format("flow_stress_v{:.0f}", v);
-        const auto& imp = cached_impact("flyer_plate_flow_stress.toml", v,
-                                        ctx.quick() ? run::quick_plate_overrides() : std::vector<std::string>{});
-        if (imp.m.waves.size() != 2) {
-            ctx.fail_with_error(fmt::format("{} m/s (flow-stress deck): expected two waves, found {} ({}{})", v,
-                                            imp.m.waves.size(), imp.m.note, imp.m.refused.empty() ? "" : "; " + imp.m.refused));
-            continue;
-        }
+        const CachedImpact* found = two_wave_impact(ctx, "flyer_plate_flow_stress.toml", v);
+        if (!found) continue;
+        const auto& imp = *found;
         const auto& p1 = imp.m.waves[0];
         const auto hyd = transition::two_jump(curves, p1.sigma_xx_Pa, 0.5 * v, transition::FinalCurve::Hydrodynamic);
         ctx.report(id + "/p2_speed", "P2 speed with Y = 1 GPa vs the hydrodynamic two-jump from the measured P1",
