@@ -241,17 +241,33 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
     std::vector<SpeedResult> results(speeds.size());
     std::atomic<std::size_t> finished{0};
     std::mutex log;
-    // Speeds are taken in order; after a failure no new one starts, and the error reported (the lowest failing
-    // speed) does not depend on --jobs (run::for_each_in_parallel).
+    // Speeds are taken in order. A run that fails as a computation is its speed's refusal (below); any other failure
+    // (bad input) stops the sweep: no new speed starts, and the error reported (the lowest failing speed) does not
+    // depend on --jobs (run::for_each_in_parallel).
     run::for_each_in_parallel(speeds.size(), jobs, [&](std::size_t i) {
         const auto t0 = std::chrono::steady_clock::now();
         run::RunOptions opt;  // in memory: no files (no HDF5 from worker threads)
         // With several runs at once their progress lines would interleave: one line per finished speed instead.
         opt.quiet = a.quiet || jobs > 1;
-        const run::RunResult r = run::run_deck(decks[i], opt);
         SpeedResult& out = results[i];
         out.speed = speeds[i];
         out.melt_onset_Pa = decks[i].material.data.hugoniot_melt_onset_Pa;
+        // A run that fails as a computation (the watchdog, an element's state beyond its model) is that speed's
+        // refusal, not the sweep's end: the other speeds' rows are still given. Bad input still stops everything.
+        run::RunResult r;
+        try {
+            r = run::run_deck(decks[i], opt);
+        } catch (const SolverError& e) {
+            out.m.refused = fmt::format("the run failed: {}", e.what());
+            out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const std::size_t done = ++finished;
+            std::lock_guard<std::mutex> lock(log);
+            if (jobs > 1 && !a.quiet)
+                std::cerr << fmt::format("hugoniot: {} m/s done ({}/{}, {:.1f} s): the run failed\n", speeds[i], done,
+                                         speeds.size(), out.wall_s);
+            std::cerr << fmt::format("hugoniot: {} m/s: no row: {}\n", speeds[i], out.m.refused);
+            return;
+        }
         out.rho0_kg_m3 = r.rho0_kg_m3;
         out.m = run::measure_run_shock(decks[i], r);
         if (keep_profiles) out.profiles = r.analysed_profiles;

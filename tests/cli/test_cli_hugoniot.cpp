@@ -218,3 +218,19 @@ TEST_CASE("hugoniot flags rows above the material's melt onset on its Hugoniot",
     CHECK(count_lines(low.err) == 1);
     CHECK_THAT(low.err, Catch::Contains("600 m/s: sigma_xx = 11.78 GPa is above the material's melt onset"));
 }
+
+TEST_CASE("hugoniot: a run that fails as a computation is its speed's refusal, the other rows are still given",
+          "[cli][hugoniot]") {
+    // cases/flyer_plate_flow_stress.toml (Y = 1 GPa) holds 3000 m/s; at 4500 m/s an element inverts at ~380 ns (the
+    // transformed, relaxed lattice collapses: docs/mechanics.md, "Plastic relaxation"). Before, the whole sweep
+    // stopped there with that one message.
+    const std::string deck = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/flyer_plate_flow_stress.toml";
+    const auto r = run_shockdem("hugoniot " + deck +
+                                " --set run.end_time=0.4us --set run.snapshot_interval=25ns --speeds 3000,4500 --format csv "
+                                "--quiet --jobs 2");
+    CHECK(r.exit_code == 1);
+    CHECK(count_lines(r.out) == 2);
+    CHECK_THAT(r.out, Catch::Contains("\n3000,1,"));
+    CHECK_THAT(r.err, Catch::Contains("4500 m/s: no row: the run failed: transition:"));
+    CHECK_THAT(r.err, Catch::Contains("no row for 4500 m/s (1 of 2 speeds"));
+}
