@@ -255,28 +255,25 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
         // A run that fails as a computation (the watchdog, an element's state beyond its model) is that speed's
         // refusal, not the sweep's end: the other speeds' rows are still given. Bad input still stops everything.
         run::RunResult r;
+        bool run_failed = false;
         try {
             r = run::run_deck(decks[i], opt);
         } catch (const SolverError& e) {
             out.m.refused = fmt::format("the run failed: {}", e.what());
-            out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            const std::size_t done = ++finished;
-            std::lock_guard<std::mutex> lock(log);
-            if (jobs > 1 && !a.quiet)
-                std::cerr << fmt::format("hugoniot: {} m/s done ({}/{}, {:.1f} s): the run failed\n", speeds[i], done,
-                                         speeds.size(), out.wall_s);
-            std::cerr << fmt::format("hugoniot: {} m/s: no row: {}\n", speeds[i], out.m.refused);
-            return;
+            run_failed = true;
         }
-        out.rho0_kg_m3 = r.rho0_kg_m3;
-        out.m = run::measure_run_shock(decks[i], r);
-        if (keep_profiles) out.profiles = r.analysed_profiles;
+        if (!run_failed) {
+            out.rho0_kg_m3 = r.rho0_kg_m3;
+            out.m = run::measure_run_shock(decks[i], r);
+            if (keep_profiles) out.profiles = r.analysed_profiles;
+        }
         out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::size_t done = ++finished;
         std::lock_guard<std::mutex> lock(log);
         if (jobs > 1 && !a.quiet)
-            std::cerr << fmt::format("hugoniot: {} m/s done ({}/{}, {:.1f} s): {} wave(s)\n", speeds[i], done,
-                                     speeds.size(), out.wall_s, out.m.waves.size());
+            std::cerr << fmt::format("hugoniot: {} m/s done ({}/{}, {:.1f} s): {}\n", speeds[i], done, speeds.size(),
+                                     out.wall_s,
+                                     run_failed ? std::string("the run failed") : fmt::format("{} wave(s)", out.m.waves.size()));
         if (!out.m.refused.empty())
             std::cerr << fmt::format("hugoniot: {} m/s: no row: {}\n", speeds[i], out.m.refused);
         else if (!out.m.note.empty())

@@ -53,6 +53,16 @@ double PlasticRelaxation::apply(const BondLaw& law_v, const BondLawMaterial& mat
     std::visit(
         [&](const auto& law) {
             const auto pair_lambda = [&](std::uint32_t i, std::uint32_t j) { return mixed ? 0.5 * (lam[i] + lam[j]) : 0.0; };
+            // 1/2 F l n n^T = 1/2 (F / l) (dx, dy)(dx, dy)^T of one pair's elastic force, as (xx, yy, xy) into out;
+            // a contact (compression only) pushes only while it overlaps.
+            const auto pair_virial = [&](std::uint32_t i, std::uint32_t j, double l0, bool compression_only, double* out) {
+                const double dx = x[j] - x[i], dy = box.min_image_dy(y[j] - y[i]);
+                const double r2 = dx * dx + dy * dy;
+                const double f = compression_only && !(r2 < l0 * l0) ? 0.0 : 0.5 * h * law.psi(r2 / (l0 * l0), pair_lambda(i, j));
+                out[0] = f * dx * dx;
+                out[1] = f * dy * dy;
+                out[2] = f * dx * dy;
+            };
 #pragma omp parallel if (par)
             {
                 // 1. per pair: 1/2 F l n n^T = 1/2 (F / l) (dx, dy)(dx, dy)^T of the elastic force (no damping)
@@ -60,23 +70,13 @@ double PlasticRelaxation::apply(const BondLaw& law_v, const BondLawMaterial& mat
                 for (long bl = 0; bl < nbl; ++bl) {
                     const std::size_t b = static_cast<std::size_t>(bl);
                     const std::uint32_t i = bonds.i[b], j = bonds.j[b];
-                    const double dx = x[j] - x[i], dy = box.min_image_dy(y[j] - y[i]);
-                    const double l0 = (r[i] + r[j]) * xi[b];
-                    const double f = 0.5 * h * law.psi((dx * dx + dy * dy) / (l0 * l0), pair_lambda(i, j));
-                    bw_[3 * b] = f * dx * dx;
-                    bw_[3 * b + 1] = f * dy * dy;
-                    bw_[3 * b + 2] = f * dx * dy;
+                    pair_virial(i, j, (r[i] + r[j]) * xi[b], false, &bw_[3 * b]);
                 }
 #pragma omp for schedule(static)
                 for (long cl = 0; cl < ncl; ++cl) {
                     const std::size_t c = static_cast<std::size_t>(cl);
                     const std::uint32_t i = contacts.i[c], j = contacts.j[c];
-                    const double dx = x[j] - x[i], dy = box.min_image_dy(y[j] - y[i]);
-                    const double l0 = r[i] + r[j], r2 = dx * dx + dy * dy;
-                    const double f = r2 < l0 * l0 ? 0.5 * h * law.psi(r2 / (l0 * l0), pair_lambda(i, j)) : 0.0;
-                    cw_[3 * c] = f * dx * dx;
-                    cw_[3 * c + 1] = f * dy * dy;
-                    cw_[3 * c + 2] = f * dx * dy;
+                    pair_virial(i, j, r[i] + r[j], true, &cw_[3 * c]);
                 }
                 // 2. per element: virial stress, max shear, the flow rate D (barrier: the omp for above)
 #pragma omp for schedule(static)
