@@ -24,7 +24,9 @@
 //    force is not central): in a homogeneous lattice it is exactly p_th I, so sigma = cold lattice stress + p_th.
 //  - Pressure p_i from the mixture EOS at the element's specific volume V_i = J_i V0_parent and lambda_i
 //    (thermo::mixture_pressure). In uniaxial strain along the calibration direction of Option A', p_i equals
-//    sigma_xx by construction.
+//    sigma_xx by construction. With a thermal pressure, p_i adds the element's thermal pressure (the p_th the forces
+//    carry, Particles::thermal_pressure): p_i = p_cold(J_i, lambda_i) + p_th,i is then the element's EOS pressure,
+//    the same thing sigma adds the thermal virial for (without it, sigma_xx - p read p_th as a deviator).
 #include "dem/bond_law.hpp"
 #include "dem/box.hpp"
 #include "dem/pairs.hpp"
@@ -38,7 +40,7 @@ namespace shockdem::dem {
 struct ElementDiagnostics {
     std::vector<double> sxx, syy, sxy;  // [Pa], compression positive
     std::vector<double> J;              // current / reference area
-    std::vector<double> pressure;       // [Pa] from the EOS at J
+    std::vector<double> pressure;       // [Pa] from the EOS at J (cold curve + the element's thermal pressure)
 };
 
 struct Totals {

@@ -461,7 +461,7 @@ ElementDiagnostics Simulation::element_diagnostics() const {
         d.sxx[i] /= A;
         d.syy[i] /= A;
         d.sxy[i] /= A;
-        d.pressure[i] = element_pressure(material_, d.J[i], p_.lambda[i]);
+        d.pressure[i] = element_pressure(material_, d.J[i], p_.lambda[i]) + (thermal_ ? p_.thermal_pressure[i] : 0.0);
     }
     return d;
 }

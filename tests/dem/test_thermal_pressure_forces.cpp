@@ -316,9 +316,10 @@ TEST_CASE("stepper: without applies_thermal_pressure() the thermal pressure is n
     CHECK_FALSE(same(base, on));
 }
 
-TEST_CASE("stepper: the diagnostics' stress of a lattice at rest is the thermal pressure", "[dem][thermal_pressure]") {
+TEST_CASE("stepper: the diagnostics' stress and pressure of a lattice at rest are the thermal pressure", "[dem][thermal_pressure]") {
     // At rest length the pair forces vanish, so sigma_xx = sigma_yy = p_th from the thermal virial alone (round-off:
-    // 1e-12); without the model the stress is 0.
+    // 1e-12); without the model the stress is 0. The element pressure is the cold curve at J = 1 (0) plus p_th, so
+    // sigma_xx - p (the Hugoniot's deviator column) is 0, not p_th (the diagnostics once left p_th out of p).
     dem::Simulation sim = strip_simulation(20, 6);
     ConstantThermalPressure m;
     std::fill(sim.particles().thermal_pressure.begin(), sim.particles().thermal_pressure.end(), kP);
@@ -330,7 +331,10 @@ TEST_CASE("stepper: the diagnostics' stress of a lattice at rest is the thermal 
     CHECK(d.sxx[mid] == Approx(kP).epsilon(1e-12));
     CHECK(d.syy[mid] == Approx(kP).epsilon(1e-12));
     CHECK(std::abs(d.sxy[mid]) < 1e-12 * kP);
+    CHECK(d.pressure[mid] == Approx(kP).epsilon(1e-12));
+    CHECK(std::abs(d.sxx[mid] - d.pressure[mid]) < 1e-12 * kP);
     sim.set_element_model(nullptr);
+    CHECK(std::abs(sim.element_diagnostics().pressure[mid]) < 1e-6 * kP);  // no model: the cold curve at J = 1
 }
 
 TEST_CASE("stepper: thermal-pressure runs have the same bits for 1 and 2 threads", "[dem][thermal_pressure][threads]") {
