@@ -89,7 +89,7 @@ public:
     // costs one log; outside it both phases are evaluated directly. tests/kinetics check both against
     // thermo::Phase::gibbs.
     double gibbs_difference(double p_Pa, double T_K) const {
-        if (mg_) return thermo::mg_gibbs(mg_a_, p_Pa, T_K) - thermo::mg_gibbs(mg_e_, p_Pa, T_K);
+        if (mg_) return thermo::mg_gibbs_continued(mg_a_, p_Pa, T_K) - thermo::mg_gibbs_continued(mg_e_, p_Pa, T_K);
         const double lnT = std::log(T_K / T0_data_);
         if (tables_.gibbs.contains(p_Pa)) {
             const auto ab = tables_.gibbs(p_Pa);
@@ -120,11 +120,15 @@ public:
     // The same, also handing back the temperature it was evaluated at (callers that need both pay once).
     double driving_force(double p_Pa, double lambda, double dT_irr_K, double& T_K) const {
         if (mg_) {
-            // One solve gives T and both phases' volumes at (p, T).
+            // One solve gives T and both phases' volumes at (p, T); a phase of zero weight with no stable state there
+            // (V = NaN: past its spinodal) has its Gibbs energy continued from the spinodal (mg_gibbs_continued).
             const auto s = thermo::mg_element_at_pressure(mg_a_, mg_e_, p_Pa, lambda, dT_irr_K);
             T_K = s.converged ? s.T_K : std::numeric_limits<double>::quiet_NaN();
             if (!s.converged) return T_K;
-            return thermo::mg_gibbs_at(mg_a_, s.V_parent, s.T_K, p_Pa) - thermo::mg_gibbs_at(mg_e_, s.V_product, s.T_K, p_Pa);
+            const auto G = [&](const thermo::MieGruneisenParameters& m, double V) {
+                return std::isfinite(V) ? thermo::mg_gibbs_at(m, V, s.T_K, p_Pa) : thermo::mg_gibbs_continued(m, p_Pa, s.T_K);
+            };
+            return G(mg_a_, s.V_parent) - G(mg_e_, s.V_product);
         }
         T_K = temperature(p_Pa, lambda, dT_irr_K);
         return gibbs_difference(p_Pa, T_K);

@@ -1,7 +1,11 @@
 #include "thermo/mie_gruneisen_element.hpp"
 
+#include "numerics/brent_root.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <functional>
 #include <limits>
 
 namespace shockdem::thermo {
@@ -76,6 +80,105 @@ bool apply_step(const MieGruneisenParameters& a, const MieGruneisenParameters& e
     return done;
 }
 
+// The bracketed solves behind the Newton ones, for the states where those fail: a hot phase near its spinodal. A
+// thermal pressure that does not fall with expansion (q = 1: rho Gamma = const) lifts the isotherm's minimum (the
+// spinodal, dp/dV = 0 at fixed T, which the Vinet curve has and Murnaghan's reaches only at infinite volume), so at
+// high T an isotherm p(V) has a loop and a Newton started from the cold volume can step past its minimum. Slow
+// (a march in V and GSL Brent) and only reached where the Newton fails, so the Newton's results keep their bits.
+constexpr double kMarch = 1.05;  // the march's factor in V (~8 evaluations from V0 to 1.5 V0)
+
+struct StableBranch {
+    double V = kNaN;          // the volume on the stable branch (dp/dV < 0) at (p, T); NaN: none
+    double V_spinodal = kNaN;  // where there is none because the isotherm's minimum lies above p: that minimum's V
+};
+double brent_or_nan(const std::function<double(double)>& f, double lo, double hi) {
+    try {
+        const auto r = numerics::brent_root(f, lo, hi, {0.0, 1e-14, 200});
+        return r ? *r : kNaN;
+    } catch (const std::exception&) {
+        return kNaN;
+    }
+}
+// From the cold curve's volume at p, march in V (a factor 1.05 a step) toward the root: up where the thermal pressure
+// is positive there (T > T_r), down where it is negative (T < T_r: with q = -1 a compressed isentrope is hot), until p
+// is crossed (then Brent in the last interval: one crossing, since dp/dV < 0 up to it) or dp/dV turns non-negative
+// first (the isotherm's minimum above p, or its maximum below: no stable state at (p, T); that extremum's volume by
+// Brent on dp/dV). Inside 0.2 .. 3 V0, as the Newton.
+StableBranch stable_branch(const MieGruneisenParameters& m, double p, double T) {
+    StableBranch out;
+    const double V_min = 0.2 * m.cold.V0_m3_kg, V_max = 3.0 * m.cold.V0_m3_kg;
+    double V_a = std::clamp(cold_start(m, p), V_min, V_max);
+    const PhaseEval e0 = evaluate(m, V_a, T);
+    if (!std::isfinite(e0.p) || !(e0.dp_dV < 0.0)) return out;
+    if (e0.p == p) {
+        out.V = V_a;
+        return out;
+    }
+    const bool up = e0.p > p;  // p(V) falls with V on the stable branch: the root is at larger V
+    const auto past = [&](double pv) { return up ? pv <= p : pv >= p; };
+    for (int k = 0; k < 200; ++k) {
+        const double V = up ? V_a * kMarch : V_a / kMarch;
+        if (V > V_max * kMarch || V < V_min / kMarch) return out;
+        const PhaseEval ev = evaluate(m, V, T);
+        if (!std::isfinite(ev.p)) return out;
+        const double lo = std::min(V_a, V), hi = std::max(V_a, V);
+        if (past(ev.p)) {
+            out.V = brent_or_nan([&](double x) { return evaluate(m, x, T).p - p; }, lo, hi);
+            return out;
+        }
+        if (!(ev.dp_dV < 0.0)) {
+            out.V_spinodal = brent_or_nan([&](double x) { return evaluate(m, x, T).dp_dV; }, lo, hi);
+            return out;
+        }
+        V_a = V;
+    }
+    return out;
+}
+
+// The element at (p, lambda, dT) by Brent on T: the energy row
+//   R(T) = c0 (T - T_ra(V_a(p, T))) + c1 (T - T_re(V_e(p, T))) - (c0 + c1) dT
+// with each present phase's volume on its stable branch. R rises with T (T_r falls as the volume grows with T at
+// fixed p), so one root; R(T) < 0 at T = dT. A phase of zero weight that has no stable state keeps V = NaN (it does
+// not exist at (p, T): ElementModel continues its Gibbs energy, mg_gibbs_continued).
+MgElementState solve_at_pressure_bracketed(const MieGruneisenParameters& a, const MieGruneisenParameters& e, double p,
+                                           double lambda, double dT) {
+    const double c0 = (1.0 - lambda) * a.cv_J_kgK, c1 = lambda * e.cv_J_kgK, cmix = c0 + c1;
+    const auto R = [&](double T) {
+        double r = -cmix * dT;
+        if (c0 > 0.0) {
+            const double Va = stable_branch(a, p, T).V;
+            if (!std::isfinite(Va)) return kNaN;
+            r += c0 * (T - mg_isentrope_temperature(a, Va));
+        }
+        if (c1 > 0.0) {
+            const double Ve = stable_branch(e, p, T).V;
+            if (!std::isfinite(Ve)) return kNaN;
+            r += c1 * (T - mg_isentrope_temperature(e, Ve));
+        }
+        return r;
+    };
+    double T_lo = std::max(dT, 1.0);
+    double R_lo = R(T_lo);
+    if (!(R_lo < 0.0)) return {};
+    // Double T until R > 0; where a present phase stops existing first (R = NaN), bisect toward that edge.
+    double T_hi = 2.0 * T_lo, T_nan = kNaN;
+    for (int k = 0; k < 80; ++k) {
+        const double r = R(T_hi);
+        if (r > 0.0) break;
+        if (std::isnan(r)) {
+            T_nan = T_hi;
+            T_hi = 0.5 * (T_lo + T_nan);
+        } else {
+            T_lo = T_hi;
+            T_hi = std::isnan(T_nan) ? 2.0 * T_hi : 0.5 * (T_hi + T_nan);
+        }
+        if (T_hi > 1e6 || k == 79) return {};
+    }
+    const double T = brent_or_nan(R, T_lo, T_hi);
+    if (!std::isfinite(T)) return {};
+    return {p, T, stable_branch(a, p, T).V, stable_branch(e, p, T).V, 0, true};
+}
+
 // The element at (p, lambda, dT): a 3 x 3 Newton in (V_a, V_e, T) on
 //   p_a(V_a, T) = p,   p_e(V_e, T) = p,   c0 (T - T_ra(V_a)) + c1 (T - T_re(V_e)) = (c0 + c1) dT,
 // c_k = w_k c_vk (a pure phase: the other's weight is 0, its volume still solved at (p, T) for dG).
@@ -114,6 +217,8 @@ MgPhasePoint mg_phase_at(const MieGruneisenParameters& m, double p, double T) {
         V = Vn;
         if (std::abs(step) <= kStepTol * m.cold.V0_m3_kg) return point_of(V, evaluate(m, V, T));
     }
+    const double Vb = stable_branch(m, p, T).V;  // the bracketed solve (a hot isotherm with a loop)
+    if (std::isfinite(Vb)) return point_of(Vb, evaluate(m, Vb, T));
     MgPhasePoint fail;
     fail.V_m3_kg = kNaN;
     return fail;
@@ -147,8 +252,23 @@ double mg_entropy(const MieGruneisenParameters& m, double p, double T) {
 MgElementState mg_element_at_pressure(const MieGruneisenParameters& a, const MieGruneisenParameters& e, double p,
                                       double lambda, double dT) {
     if (!(lambda >= 0.0 && lambda <= 1.0)) return {};
-    return solve_at_pressure(a, e, p, lambda, dT);
+    const MgElementState s = solve_at_pressure(a, e, p, lambda, dT);
+    return s.converged ? s : solve_at_pressure_bracketed(a, e, p, lambda, dT);
 }
+
+double mg_gibbs_continued(const MieGruneisenParameters& m, double p, double T) {
+    const MgPhasePoint pt = mg_phase_at(m, p, T);
+    if (pt.ok()) return mg_gibbs_at(m, pt.V_m3_kg, T, p);
+    const double Vs = stable_branch(m, p, T).V_spinodal;
+    return std::isfinite(Vs) ? mg_gibbs_at(m, Vs, T, p) : kNaN;
+}
+
+namespace {
+MgElementState mixed_at_volume_newton(const MieGruneisenParameters& a, const MieGruneisenParameters& e, double V,
+                                      double lambda, double dT, double p_guess);
+MgElementState mixed_at_volume_bracketed(const MieGruneisenParameters& a, const MieGruneisenParameters& e, double V,
+                                         double lambda, double dT, double p_guess);
+} // namespace
 
 MgElementState mg_element_at_volume(const MieGruneisenParameters& a, const MieGruneisenParameters& e, double V,
                                     double lambda, double dT, double p_guess) {
@@ -161,7 +281,16 @@ MgElementState mg_element_at_volume(const MieGruneisenParameters& a, const MieGr
     }
     // A 3 x 3 Newton in (V_a, V_e, T) on
     //   w0 V_a + w1 V_e = V,   p_a(V_a, T) = p_e(V_e, T),   c0 (T - T_ra(V_a)) + c1 (T - T_re(V_e)) = c_mix dT,
-    // from both phases' cold volumes at p_guess scaled to V (Cramer's rule: the system is small and well scaled).
+    // from both phases' cold volumes at p_guess scaled to V (Cramer's rule: the system is small and well scaled);
+    // where it fails (a hot phase near its spinodal), Brent on p.
+    const MgElementState s = mixed_at_volume_newton(a, e, V, lambda, dT, p_guess);
+    return s.converged ? s : mixed_at_volume_bracketed(a, e, V, lambda, dT, p_guess);
+}
+
+namespace {
+
+MgElementState mixed_at_volume_newton(const MieGruneisenParameters& a, const MieGruneisenParameters& e, double V,
+                                      double lambda, double dT, double p_guess) {
     const double w0 = 1.0 - lambda, w1 = lambda;
     const double c0 = w0 * a.cv_J_kgK, c1 = w1 * e.cv_J_kgK, cmix = c0 + c1;
     const double pg = std::isfinite(p_guess) ? p_guess : 0.0;
@@ -196,5 +325,49 @@ MgElementState mg_element_at_volume(const MieGruneisenParameters& a, const MieGr
     }
     return {};
 }
+
+// The mixed element at (V, lambda, dT) by Brent on p: g(p) = w0 V_a + w1 V_e - V with the phases' volumes of the
+// element at (p, lambda, dT) (mg_element_at_pressure: its Newton, or its bracketed solve). g falls with p. From
+// p_guess the bracket grows in steps that double (1 GPa first); where a phase stops existing on the way (p below its
+// isotherm's minimum) the step is halved toward that edge. No state (an empty result) where V lies beyond every
+// volume the mixture reaches while both phases exist.
+MgElementState mixed_at_volume_bracketed(const MieGruneisenParameters& a, const MieGruneisenParameters& e, double V,
+                                         double lambda, double dT, double p_guess) {
+    const double w0 = 1.0 - lambda, w1 = lambda;
+    const auto g = [&](double p) {
+        const MgElementState st = mg_element_at_pressure(a, e, p, lambda, dT);
+        if (!st.converged || !std::isfinite(st.V_parent) || !std::isfinite(st.V_product)) return kNaN;
+        return w0 * st.V_parent + w1 * st.V_product - V;
+    };
+    double p0 = std::isfinite(p_guess) ? p_guess : 0.0;
+    double g0 = g(p0);
+    for (int k = 0; std::isnan(g0) && k < 40; ++k) g0 = g(p0 += 1e9);  // up into the range where both phases exist
+    if (std::isnan(g0)) return {};
+    const bool up = g0 > 0.0;  // the volume at p0 is too large: the root lies at higher p
+    double p_far = p0, step = 1e9, p_edge = kNaN;
+    for (int k = 0;; ++k) {
+        if (k == 100) return {};
+        const double p1 = up ? p_far + step : p_far - step;
+        const double g1 = g(p1);
+        if (std::isnan(g1)) {
+            if (up) return {};
+            p_edge = p1;  // below p_far's side a phase has ceased to exist: halve toward that edge
+            step *= 0.5;
+            if (step < 1e-6 * std::max(1e9, std::abs(p_far))) return {};
+            continue;
+        }
+        if (up ? g1 <= 0.0 : g1 >= 0.0) {
+            const double lo = std::min(p_far, p1), hi = std::max(p_far, p1);
+            const double p = brent_or_nan(g, lo, hi);
+            if (!std::isfinite(p)) return {};
+            const MgElementState st = mg_element_at_pressure(a, e, p, lambda, dT);
+            return {p, st.T_K, st.V_parent, st.V_product, 0, st.converged};
+        }
+        p_far = p1;
+        if (std::isnan(p_edge)) step *= 2.0;
+    }
+}
+
+} // namespace
 
 } // namespace shockdem::thermo

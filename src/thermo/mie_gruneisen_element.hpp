@@ -29,7 +29,9 @@ struct MgPhasePoint {
     double dTr_dV = 0.0;    // dT_r/dV = -T_r Gamma / V
     bool ok() const { return V_m3_kg > 0.0; }
 };
-// V(p, T) by Newton from the cold curve's volume (2-4 steps to 1e-14 V0); V = NaN where it fails.
+// V(p, T) by Newton from the cold curve's volume (2-4 steps to 1e-14 V0), on the isotherm's stable branch (dp/dV < 0);
+// where the Newton fails, a bracketed search (a march in V and Brent); V = NaN where the phase has no mechanically
+// stable state at (p, T) (p below the isotherm's minimum: a hot phase past its spinodal).
 MgPhasePoint mg_phase_at(const MieGruneisenParameters& m, double p_Pa, double T_K);
 // The thermal pressure (Gamma/V) c_v dT of a pure phase.
 double mg_thermal_pressure(const MieGruneisenParameters& m, double V_m3_kg, double dT_K);
@@ -46,7 +48,14 @@ struct MgElementState {
     int iterations = 0;
     bool converged = false;
 };
-// The element at (p, lambda, dT): its temperature.
+// G continued past the phase's existence: at (p, T) where the phase has no stable state (p below its isotherm's minimum
+// p_s at V_s), G_s + V_s (p - p_s) = F(V_s, T) + p V_s, the tangent of G(p) at the end of its curve (dG/dp = V): C1 in
+// p where the phase stops existing. The kinetics' dG of an element whose absent phase (zero weight) is past its
+// spinodal (the hot impact seam at >= 4 km/s): a modelling choice, documented in docs/model.md §2a. NaN where even
+// that cannot be found (p above the range, 0.2 V0).
+double mg_gibbs_continued(const MieGruneisenParameters& m, double p_Pa, double T_K);
+// The element at (p, lambda, dT): its temperature (Newton; where it fails, Brent on T with each phase's volume on its
+// stable branch). A phase of zero weight with no stable state at the (p, T) found has V = NaN.
 MgElementState mg_element_at_pressure(const MieGruneisenParameters& parent, const MieGruneisenParameters& product,
                                       double p_Pa, double lambda, double dT_K);
 // The element at (V, lambda, dT): its pressure and temperature (Newton on p from p_guess_Pa).
