@@ -234,12 +234,15 @@ TEST_CASE("MG element: a mixed element at (V, lambda, dT) near a phase's spinoda
     const auto e = hot_epsilon();
     auto a = alpha();
     a.q = 1.0;
-    for (double J : {1.05, 1.15, 1.19}) {
-        for (double dT : {500.0, 1394.5}) {
-            const double lambda = 0.27, V = J * a.cold.V0_m3_kg;
-            const auto s = thermo::mg_element_at_volume(a, e, V, lambda, dT, -8.8e9);
-            INFO("J = " << J << ", dT = " << dT);
-            if (J < 1.1) REQUIRE(s.converged);  // well inside the mixture's reach
+    // (lambda 0.6, J 1.25, dT 1000 K from p_guess 0: the Newton fails there and Brent on p finds p = -12.69 GPa.)
+    struct Case { double lambda, J, dT, p_guess; };
+    for (const Case c : {Case{0.27, 1.05, 500.0, -8.8e9}, Case{0.27, 1.05, 1394.5, -8.8e9}, Case{0.27, 1.15, 500.0, -8.8e9},
+                         Case{0.27, 1.19, 1394.5, -8.8e9}, Case{0.6, 1.25, 1000.0, 0.0}}) {
+        {
+            const double lambda = c.lambda, J = c.J, dT = c.dT, V = J * a.cold.V0_m3_kg;
+            const auto s = thermo::mg_element_at_volume(a, e, V, lambda, dT, c.p_guess);
+            INFO("lambda = " << lambda << ", J = " << J << ", dT = " << dT);
+            if (J < 1.1 || lambda == 0.6) REQUIRE(s.converged);  // inside the mixture's reach
             if (!s.converged) continue;
             CHECK((1 - lambda) * s.V_parent + lambda * s.V_product == Approx(V).epsilon(1e-10));
             CHECK(thermo::mg_pressure(a, s.V_parent, s.T_K) == Approx(s.p_Pa).margin(1e-6 * 1e9));
