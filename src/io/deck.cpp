@@ -171,7 +171,12 @@ void read_geometry(const TomlTable& root, GeometryDeck& g) {
         for (auto [key, len] : {std::pair{"flyer_length", g.flyer_length_m}, std::pair{"target_length", g.target_length_m}})
             if (len < 2.0 * g.element_diameter_m)
                 throw InputError(fmt::format("{}: {} um is shorter than two element diameters", t.where(key), len * 1e6));
+        // The flyer-target interface: "contact" (the study's: compression-only contacts) or "bonded" (welded from the
+        // start: the interface pairs are bonds; docs/mechanics.md "Bonded interface").
+        g.bonded_interface = choice<bool>(t, "interface", {{"contact", false}, {"bonded", true}}, false);
     } else {
+        if (t.has("interface"))
+            throw InputError(fmt::format("{}: 'interface' applies to setup = \"flyer_plate\" only", t.where("interface")));
         g.body_length_m = in_range(t, "body_length", required_positive(t, "body_length", Dimension::Length, "body length"),
                                    kExtent, "body length");
         if (g.body_length_m < 2.0 * g.element_diameter_m)

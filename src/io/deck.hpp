@@ -60,6 +60,7 @@ struct GeometryDeck {
     double width_m = 0.0;            // periodic extent along y
     double flyer_length_m = 0.0;     // flyer_plate only
     double target_length_m = 0.0;    // flyer_plate only
+    bool bonded_interface = false;   // flyer_plate only: interface = "bonded" (welded) or "contact" (the study's)
     double body_length_m = 0.0;      // rigid_wall only
     double impact_speed_m_s = 0.0;   // flyer speed (flyer_plate) or body speed toward the wall (rigid_wall)
 };

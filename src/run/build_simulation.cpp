@@ -119,6 +119,7 @@ BuiltSimulation build_simulation(const io::Deck& d) {
         fp.thickness = d.geometry.thickness_m;
         fp.density = b.rho0_kg_m3;
         fp.temperature_K = T0;
+        fp.bonded_interface = d.geometry.bonded_interface;
         try {
             config = dem::build_flyer_plate(fp);
         } catch (const InputError& e) {

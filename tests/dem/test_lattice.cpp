@@ -60,6 +60,31 @@ TEST_CASE("the study's flyer plate has 821 columns x 3 rows per plate and cell-a
     CHECK(best == Approx(d).epsilon(1e-12));
 }
 
+TEST_CASE("a bonded flyer-plate interface adds the interface pairs as bonds at rest length, nothing else", "[dem][lattice]") {
+    dem::FlyerPlateParams fp;
+    fp.density = 7870.0;
+    fp.flyer_length = 90e-6;
+    fp.target_length = 180e-6;
+    const auto contact = dem::build_flyer_plate(fp);
+    fp.bonded_interface = true;
+    const auto bonded = dem::build_flyer_plate(fp);
+    const auto& p = bonded.particles;
+    REQUIRE(p.size() == contact.particles.size());
+    CHECK(p.x == contact.particles.x);
+    CHECK(p.vx == contact.particles.vx);
+    // Rows along y: each of the 3 sites of the flyer's last column touches 2 sites of the target's first column.
+    REQUIRE(bonded.bonds.size() == contact.bonds.size() + 6);
+    std::size_t across = 0;
+    for (std::size_t b = 0; b < bonded.bonds.size(); ++b) {
+        const auto i = bonded.bonds.i[b], j = bonded.bonds.j[b];
+        if (p.body[i] == p.body[j]) continue;
+        ++across;
+        CHECK(std::hypot(bonded.bonds.ref_dx[b], bonded.bonds.ref_dy[b]) == Approx(9e-6).epsilon(1e-12));
+        CHECK(p.body[i] == 0);  // the flyer's elements come first (ids ascending)
+    }
+    CHECK(across == 6);
+}
+
 TEST_CASE("the wall set-up moves one body left and starts d/2 from the wall", "[dem][lattice]") {
     dem::WallImpactParams wp;
     wp.density = 7870.0;

@@ -159,6 +159,19 @@ TEST_CASE("boundary and set-up combinations are checked", "[deck][errors]") {
     expect_error(deck_text(), "missing key 'boundary.piston_speed'", {"boundary.left=piston"});
 }
 
+TEST_CASE("the flyer plate's interface is contact (the study's) unless the deck bonds it", "[deck]") {
+    CHECK_FALSE(load(deck_text()).geometry.bonded_interface);
+    CHECK_FALSE(load(deck_text("interface = \"contact\"\n")).geometry.bonded_interface);
+    CHECK(load(deck_text("interface = \"bonded\"\n")).geometry.bonded_interface);
+    expect_error(deck_text("interface = \"welded\"\n"), "test.toml:10:13: key 'geometry.interface': unknown value 'welded' (one of: contact, bonded)");
+    try {
+        io::load_deck(kCases / "wall_alpha.toml", {"geometry.interface=bonded"});
+        FAIL("no InputError");
+    } catch (const InputError& e) {
+        CHECK_THAT(e.what(), Catch::Contains("'interface' applies to setup = \"flyer_plate\" only"));
+    }
+}
+
 TEST_CASE("the shipped polycrystal decks are the study's models 1 and 2", "[deck][grains]") {
     const io::Deck c = io::load_deck(kCases / "poly_coarse.toml");
     const io::Deck f = io::load_deck(kCases / "poly_fine.toml");

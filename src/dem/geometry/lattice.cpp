@@ -112,7 +112,7 @@ std::size_t add_lattice_rectangle(Configuration& c, const LatticeRectangle& r) {
     return p.size() - before;
 }
 
-void form_bonds(Configuration& c, double tolerance) {
+void form_bonds(Configuration& c, double tolerance, bool across_bodies) {
     struct B { std::uint32_t i, j; double dx, dy; };
     std::vector<B> list;
     const auto& p = c.particles;
@@ -124,7 +124,7 @@ void form_bonds(Configuration& c, double tolerance) {
                                      "neighbours through two periodic images",
                                      c.box.Ly(), 4.0 * rmax));
     for_each_close_pair(p, c.box, 2.0 * rmax * tolerance, [&](std::uint32_t i, std::uint32_t j, double dx, double dy) {
-        if (p.body[i] != p.body[j]) return;
+        if (p.body[i] != p.body[j] && !across_bodies) return;
         const double rc = (p.radius[i] + p.radius[j]) * (1.0 + tolerance);
         if (dx * dx + dy * dy < rc * rc) list.push_back({i, j, dx, dy});
     });
@@ -197,7 +197,7 @@ Configuration build_flyer_plate(const FlyerPlateParams& q) {
         tg.x0 = last_even + 0.5 * q.diameter;
     }
     add_lattice_rectangle(c, tg);
-    form_bonds(c);
+    form_bonds(c, 1e-6, q.bonded_interface);
     return c;
 }
 

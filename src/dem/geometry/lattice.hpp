@@ -51,12 +51,15 @@ std::size_t add_lattice_rectangle(Configuration& c, const LatticeRectangle& r);
 
 // Forms bonds between every pair of one body closer than (r_i + r_j)(1 + tolerance), using a cell list and
 // periodic images in y; fills BondList i, j, ref_dx, ref_dy (sorted by i, j). Replaces existing bonds.
-void form_bonds(Configuration& c, double tolerance = 1e-6);
+// across_bodies: also bond touching elements of different bodies (the flyer plate's bonded interface).
+void form_bonds(Configuration& c, double tolerance = 1e-6, bool across_bodies = false);
 
 // The study's flyer-plate set-up (spec §4.1): flyer [0, flyer_length) moving at +impact_speed in x, target
 // [flyer_length, flyer_length + target_length) at rest, both `width` high, periodic in y, free in x,
 // lattice angle 30 (rows along y). The target continues the flyer's lattice (one column spacing apart), so the
 // interface pairs sit at their rest length: in contact but force-free. Bodies: flyer 0, target 1.
+// bonded_interface: those interface pairs are bonds from the start (a welded interface, deck `geometry.interface =
+// "bonded"`; docs/mechanics.md "Bonded interface") instead of contacts (the study's set-up, the default).
 // Defaults: 6400 um x 27 um each, d = 9 um, 821 columns x 3 rows = 2463 elements per plate.
 struct FlyerPlateParams {
     double flyer_length = 6400e-6;
@@ -68,6 +71,7 @@ struct FlyerPlateParams {
     double thickness = 0.0;       // h; 0 means h = d (spec §1 default)
     double density = 0.0;         // rho0 [kg/m^3], required
     double temperature_K = 300.0;
+    bool bonded_interface = false;
 };
 Configuration build_flyer_plate(const FlyerPlateParams& p);
 
