@@ -21,6 +21,30 @@ ShockMeasurement measure_shock(const std::vector<Profile>& profiles, const Shock
         m.note = "no snapshot shows a wave running into undisturbed material";
         return m;
     }
+    // Once the leading wave reaches the body's far face, the face moves off (a free face at about twice the particle
+    // velocity) and the rightmost plateau is no longer the state at rest: the snapshots from there on are left out.
+    // The state at rest is the earliest valid snapshot's (the wave has just started); a later one keeps it within
+    // the plateau flatness (flat_fraction of its own velocity range).
+    {
+        const double u_rest = valid.front().plateaus.front().up_m_s;
+        std::size_t keep = valid.size();
+        for (std::size_t k = 0; k < valid.size(); ++k) {
+            double lo = u_rest, hi = u_rest;
+            for (const auto& pl : valid[k].plateaus) {
+                lo = std::min(lo, pl.up_m_s);
+                hi = std::max(hi, pl.up_m_s);
+            }
+            if (std::abs(valid[k].plateaus.front().up_m_s - u_rest) > opt.fronts.flat_fraction * (hi - lo)) {
+                keep = k;
+                break;
+            }
+        }
+        if (keep < valid.size()) {
+            m.snapshots_past_far_face = static_cast<int>(valid.size() - keep);
+            valid.resize(keep);
+        }
+        if (valid.empty()) return m;
+    }
     const std::size_t n_waves = valid.back().waves();
     std::vector<const WaveProfile*> used;
     for (const auto& w : valid)

@@ -32,6 +32,9 @@ struct ShockMeasurement {
     std::vector<WaveState> waves;  // 1 = leading wave
     WaveState final_state;         // behind all waves (us_m_s: the single wave's speed, or the Rayleigh-line speed)
     int snapshots_used = 0;
+    // Snapshots left out at the end because the leading wave had reached the body's far face (the state ahead no longer
+    // at rest): the row is measured before that; 0 when the run ended first.
+    int snapshots_past_far_face = 0;
     double t_first_s = 0.0, t_last_s = 0.0;  // the fitted window
     std::string note;              // why fewer waves / snapshots than expected, if so
     // Set by run::judge_shock (run/shock_acceptance.hpp): empty for a usable Hugoniot row, else why the numbers
@@ -47,7 +50,9 @@ struct ShockOptions {
     int min_snapshots = 3;
 };
 
-// Waves are counted in the latest snapshot with a valid undisturbed state ahead; each wave's speed is fitted
+// Waves are counted in the latest snapshot with a valid undisturbed state ahead (the state at rest of the earliest
+// snapshot after t_min: later snapshots whose state ahead moves, the leading wave having reached the body's far face,
+// are left out and counted); each wave's speed is fitted
 // over the snapshots that show that many waves; plateau states are averaged over the last third of those.
 ShockMeasurement measure_shock(const std::vector<Profile>& profiles, const ShockOptions& opt);
 

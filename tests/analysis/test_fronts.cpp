@@ -100,6 +100,34 @@ TEST_CASE("wave speeds by a linear fit over snapshots, plateau states", "[analys
     CHECK(m.final_state.us_m_s == Approx(5000.0).epsilon(1e-6));
 }
 
+TEST_CASE("snapshots after the wave reaches the body's far face are left out, not read as a new wave", "[analysis][hugoniot]") {
+    // One wave (Us 5200 m/s, up 100 m/s) in a 3000 um body; from t = 0.48 us on (front past 2500 um) the far face
+    // region moves off at 2 up (a free face) and the rest ahead of the wave is gone: those snapshots are counted as
+    // left out and the row is the wave's, from the snapshots before.
+    const double us = 5200.0;
+    std::vector<Profile> series;
+    int past = 0;
+    for (int k = 0; k <= 16; ++k) {
+        const double t = 40e-9 * k, xf = 100e-6 + us * t;
+        if (xf < 2500e-6) {
+            series.push_back(synthetic(t, {0.0, 100.0}, {xf}));
+        } else {
+            series.push_back(synthetic(t, {200.0, 100.0}, {2600e-6}));  // released far face ahead of the plateau
+            ++past;
+        }
+    }
+    REQUIRE(past >= 3);
+    ShockOptions opt;
+    opt.rho0_kg_m3 = 7870.0;
+    opt.t_min_s = 50e-9;
+    const ShockMeasurement m = measure_shock(series, opt);
+    REQUIRE(m.waves.size() == 1);
+    CHECK(m.snapshots_past_far_face == past);
+    CHECK(m.waves[0].us_m_s == Approx(us).epsilon(5e-3));
+    CHECK(m.final_state.up_m_s == Approx(100.0).epsilon(1e-6));
+    CHECK(m.note.empty());
+}
+
 TEST_CASE("wave speed is measured relative to moving undisturbed material (wall impact)", "[analysis][hugoniot]") {
     // A block moving at -500 m/s stopped by a wall: the material behind the front is at rest, the front moves
     // right at 4700 m/s in the lab, i.e. 5200 m/s into the material ahead.
