@@ -1,6 +1,7 @@
-// transition.experiment and transition.experiment_modern: the coupled flyer plate of the study's deck
-// (cases/flyer_plate.toml) and of the modern iron's (cases/flyer_plate_modern.toml: Vinet eps, thermal pressure on;
-// issue 18 item 3) against the experimental Hugoniot
+// transition.experiment, transition.experiment_modern and transition.experiment_modern_flow: the coupled flyer plate
+// of the study's deck (cases/flyer_plate.toml), of the modern iron's (cases/flyer_plate_modern.toml: Vinet eps,
+// thermal pressure on; issue 18 item 3) and of the modern iron in a flowing lattice with a bonded interface
+// (cases/flyer_plate_modern_flow.toml, the whole range) against the experimental Hugoniot
 // points of data/iron_hugoniot_experiments.csv (LASL 1980, Brown, Fritz & Hixson 2000), issue 18 item 4: "say plainly
 // what the study's material gives". REPORT rows (the model is not expected to match: its Hugoniot is the Murnaghan
 // cold curves of Table 1, no thermal pressure, a soft eps EOS and the lattice's deviator), per source: the mean of
@@ -19,6 +20,8 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <map>
+#include <string>
+#include <vector>
 
 namespace shockdem::verification {
 namespace {
@@ -36,10 +39,16 @@ double interpolate(const std::vector<ModelPoint>& c, double up, double ModelPoin
     return (*lo).*field + w * ((*hi).*field - (*lo).*field);
 }
 
+// How one deck's Hugoniot is sampled: speeds from 1100 m/s (up 0.55 km/s, below the lowest point) to v_max in steps
+// of step_full (quick: step_quick), with the deck's plates (quick: run::quick_plate_overrides()) or `plates` in both.
+struct Sampling {
+    double v_max, step_full, step_quick = 400.0;
+    std::vector<std::string> plates;  // empty: the deck's own plates (quick: the quick plates)
+};
+
 // One deck's Hugoniot against the data; `label` names the model in rows and figures, `tag` the figure and table ids.
-// Speeds from 1100 m/s to v_max in steps of `step` (quick: 400 m/s).
-void experiment_of(verify::CaseContext& ctx, const char* deck, const char* label, const char* tag, double v_max,
-                   double step_full) {
+void experiment_of(verify::CaseContext& ctx, const char* deck, const char* label, const char* tag, const Sampling& sm) {
+    const double v_max = sm.v_max;
     std::vector<Experiment> exp;
     try {
         exp = load_experiments(experiments_file());
@@ -47,15 +56,16 @@ void experiment_of(verify::CaseContext& ctx, const char* deck, const char* label
         ctx.fail_missing_reference(verify::Basis::Experiment, "data", e.what());
         return;
     }
-    // The model's Hugoniot from 1100 m/s (up 0.55 km/s, below the lowest point) in steps of 100 m/s (quick: 400).
     std::vector<ModelPoint> model;
     std::string refused;
-    const double step = ctx.quick() ? 400.0 : step_full;
+    const double step = ctx.quick() ? sm.step_quick : sm.step_full;
+    const std::vector<std::string> plates =
+        !sm.plates.empty() ? sm.plates : ctx.quick() ? run::quick_plate_overrides() : std::vector<std::string>{};
     for (double v = 1100.0; v <= v_max + 1e-9; v += step) {
         // A run that fails as a computation is that speed's refusal, as in `hugoniot` (the other speeds still count).
         const CachedImpact* found = nullptr;
         try {
-            found = &cached_impact(deck, v, ctx.quick() ? run::quick_plate_overrides() : std::vector<std::string>{});
+            found = &cached_impact(deck, v, plates);
         } catch (const SolverError&) {
         }
         if (!found || !found->m.refused.empty() || found->m.waves.empty()) {
@@ -76,6 +86,8 @@ void experiment_of(verify::CaseContext& ctx, const char* deck, const char* label
         DeviationStats dev;
     };
     std::map<std::string, Stats> by_source;
+    DeviationStats all;  // every point within the model's rows, both sources
+    int beyond_all = 0;
     verify::DataTable pts{fmt::format("experiment_deviation{}", tag),
                           "experimental points within the model's range: up, Us and P of the point, the model's effective Us "
                           "and sigma_xx at that up, deviations in %",
@@ -85,11 +97,13 @@ void experiment_of(verify::CaseContext& ctx, const char* deck, const char* label
         Stats& s = by_source[e.source];
         if (e.up_km_s < model.front().up_km_s || e.up_km_s > up_max) {
             ++s.beyond;
+            ++beyond_all;
             continue;
         }
         const double us = interpolate(model, e.up_km_s, &ModelPoint::us_km_s);
         const double sg = interpolate(model, e.up_km_s, &ModelPoint::sigma_GPa);
         const auto [dus, ds] = s.dev.add(us, sg, e);
+        all.add(us, sg, e);
         s.us_model += us;
         s.us_exp += e.us_km_s;
         s.s_model += sg;
@@ -117,6 +131,14 @@ void experiment_of(verify::CaseContext& ctx, const char* deck, const char* label
         ctx.report(id + "/sigma", fmt::format("mean sigma_xx: {} vs {} ({} points)", label, source, s.dev.n),
                    s.s_model / n, s.s_exp / n, "GPa", note);
     }
+    // Issue 18's goal for the modern iron: <= 3 % rms in effective Us over all points at up 0.57-2.97 km/s. A REPORT
+    // row (the rms against the goal, and how many points the model's rows cover), not a pass/fail.
+    if (all.n > 0)
+        ctx.report("all/us_rms", fmt::format("rms deviation of the effective Us over every point within the model's rows, {}", label),
+               all.rms_us(), 3.0, "%",
+               fmt::format("{} of {} points within the model's rows (up {:.2f}-{:.2f} km/s), mean {:+.1f} %; sigma_xx rms "
+                           "{:.1f} %; the reference is issue 18's goal (<= 3 % over all points at up 0.57-2.97 km/s)",
+                           all.n, all.n + beyond_all, model.front().up_km_s, up_max, all.mean_us(), all.rms_p()));
     verify::Series mod{fmt::format("{} (cases/{})", label, deck), {}, {}, "line"};
     for (const auto& m : model) {
         mod.x.push_back(m.up_km_s);
@@ -135,9 +157,20 @@ void experiment_of(verify::CaseContext& ctx, const char* deck, const char* label
 // The study's deck to 3000 m/s (every speed above is refused: shock.high_speed); the modern iron's to 3700 m/s (up
 // 1.85 km/s: docs/results/flyer_modern has every speed to 6000 m/s, refused from 3200 m/s on, most runs above 3800
 // m/s failing in the broken lattice), each refusal counted, the points beyond counted.
-void experiment(verify::CaseContext& ctx) { experiment_of(ctx, "flyer_plate.toml", "the study's model", "", 3000.0, 100.0); }
+void experiment(verify::CaseContext& ctx) { experiment_of(ctx, "flyer_plate.toml", "the study's model", "", {3000.0, 100.0, 400.0, {}}); }
 void experiment_modern(verify::CaseContext& ctx) {
-    experiment_of(ctx, "flyer_plate_modern.toml", "the modern iron", "_modern", 3700.0, 200.0);
+    experiment_of(ctx, "flyer_plate_modern.toml", "the modern iron", "_modern", {3700.0, 200.0, 400.0, {}});
+}
+// The modern iron in a lattice that flows above Y = 1 GPa with a bonded interface (cases/flyer_plate_modern_flow.toml)
+// over its range, 1100-5800 m/s in steps of 470 (quick: 1175) m/s (up 0.55-2.9 km/s: 5900 and 6000 m/s break up,
+// docs/results/flyer_modern_flow/README.md). Plates of 3200 um for 0.35 us in both sizes: the shock (Us <= 8.44 km/s)
+// stays inside the target and the flyer's rear release has not started (3200 um / 8.44 km/s = 0.38 us), and the rows
+// agree with the full 6400 um plates' (the README).
+void experiment_modern_flow(verify::CaseContext& ctx) {
+    experiment_of(ctx, "flyer_plate_modern_flow.toml", "the modern iron, flowing lattice", "_modern_flow",
+                  {5800.0, 470.0, 1175.0,
+                   {"geometry.flyer_length=3200um", "geometry.target_length=3200um", "run.end_time=0.35us",
+                    "run.snapshot_interval=25ns"}});
 }
 
 } // namespace
@@ -150,6 +183,10 @@ void add_transition_experiment_cases(std::vector<verify::Case>& out) {
                    "the modern iron's coupled flyer-plate Hugoniot (cases/flyer_plate_modern.toml) against the experimental "
                    "points, per source (REPORT)",
                    experiment_modern, verify::Cost{.quick_s = 8.0, .full_s = 150.0}});
+    out.push_back({"transition.experiment_modern_flow",
+                   "the modern iron in a lattice flowing above Y = 1 GPa, bonded interface "
+                   "(cases/flyer_plate_modern_flow.toml), against every experimental point, per source (REPORT)",
+                   experiment_modern_flow, verify::Cost{.quick_s = 80.0, .full_s = 180.0}});
 }
 
 } // namespace shockdem::verification
