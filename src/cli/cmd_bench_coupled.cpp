@@ -37,6 +37,9 @@ struct BenchCoupledArgs {
 run::RunResult run_variant(const io::Deck& base, bool transition, bool conduction) {
     io::Deck d = base;
     d.material.transition = transition;
+    // The baseline of a Mie-Grueneisen deck is its cold lattice: the same bond laws (calibrated on the cold curves),
+    // no element model, so no thermal-pressure forces either (`run` refuses that as a physics run).
+    d.cold_mechanics_baseline = !transition;
     if (!conduction) d.transition.thermal_conductivity_W_mK = 0.0;
     run::RunOptions opt;
     opt.quiet = true;

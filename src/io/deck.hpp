@@ -123,6 +123,9 @@ struct Deck {
     // ..."), without the keys a restart may change (kRestartMayChange): a checkpoint stores it and its hash, and
     // a restart under another deck names the first differing key.
     std::vector<std::string> fingerprint_lines;
+    // Not from the file: a mechanics-only run of a Mie-Grueneisen material (the cold lattice, no element model, no
+    // temperatures), which `run` refuses; `bench coupled` sets it for its transition-off baseline.
+    bool cold_mechanics_baseline = false;
 };
 
 // Keys a restart may change (run length and output cadence; not the physics).

@@ -98,7 +98,8 @@ BuiltSimulation build_simulation(const io::Deck& d) {
     // refused by thermo::Phase, so a non-Murnaghan phase always comes with the Mie-Grueneisen coupling.
     // A Mie-Grueneisen material's thermal pressure is the coupling's (it carries the temperatures): without the
     // transition's element model the DEM would silently use the cold curve alone.
-    if (d.material.data.material.parent.thermal().model != thermo::ThermalModel::StudyEqs9_10 && !d.material.transition)
+    if (d.material.data.material.parent.thermal().model != thermo::ThermalModel::StudyEqs9_10 && !d.material.transition &&
+        !d.cold_mechanics_baseline)
         throw InputError(fmt::format("{}: the material's thermal_pressure = \"mie-gruneisen\" needs the element model "
                                      "(a [transition] section): without it the DEM has no temperatures",
                                      d.where("material.file")));

@@ -257,3 +257,26 @@ TEST_CASE("run takes a material with a Vinet phase, and Option A refuses it", "[
     CHECK(count_lines(a.err) == 1);
     CHECK_THAT(a.err, Catch::Contains("murnaghan_hydrostatic") && Catch::Contains("'vinet'"));
 }
+
+TEST_CASE("bench coupled takes a Mie-Grueneisen deck: its baseline is the cold lattice", "[cli][bench][mie_gruneisen]") {
+    // cases/flyer_plate_modern.toml (thermal pressure on, which `run` refuses without the transition): the transition-off
+    // baseline runs the cold lattice alone; the coupled stepping costs more than it (the element engine's solves).
+    const auto r = run_shockdem("bench coupled --deck " + kSource + "/cases/flyer_plate_modern.toml --set geometry.flyer_length=90um "
+                                "--set geometry.target_length=180um --set run.end_time=20ns --set run.snapshot_interval=10ns "
+                                "--threads 1 --format csv");
+    REQUIRE(r.exit_code == 0);
+    std::istringstream in(r.out);
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    REQUIRE(header.rfind("particles,steps,setup_s,stepping_on_s,stepping_off_s", 0) == 0);
+    std::vector<double> v;
+    std::stringstream ss(row);
+    for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
+    REQUIRE(v.size() > 7);
+    CHECK(v[0] == 102);                           // 11 + 23 columns x 3 rows
+    CHECK(v[3] > 0.0);
+    CHECK(v[4] > 0.0);
+    CHECK(v[7] > 1.0);                            // cost_ratio: the coupled step is dearer than the lattice alone
+    CHECK(std::isfinite(v[7]));
+}
