@@ -77,6 +77,8 @@ TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material,
     p_end_.assign(n, 0.0);
     q_.assign(n, 0.0);
     lambda_start_.assign(n, 0.0);
+    dT_pred_.assign(mg_ ? n : 0, 0.0);
+    T_pred_.assign(mg_ ? n : 0, 0.0);
 }
 
 double TransitionCoupling::cold_pressure(double J, double lambda, double p_guess) const {
@@ -225,10 +227,15 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
             thermal_work += w;
             if (!(J > 0.0) || !std::isfinite(J)) fail(i, p, t1, p.pressure[i], "the element is inverted (J <= 0)");
             const double li = p.lambda[i];
-            const double dT_pred = dT_start[i] + q_[i] * ctx.dt / engine_->model().cv(li);
+            // The engine's own arithmetic for an element at rest on its branch (kinetics_engine.cpp: dT0 + q (t1 - t0) /
+            // c_v), so that step 5 can tell a prediction that came true to the bit.
+            const double dT_pred = q_[i] == 0.0 ? dT_start[i]
+                                                : dT_start[i] + q_[i] * (plan.t1_s - plan.t0_s) / engine_->model().cv(li);
             const auto st = mg_state(J, li, dT_pred, p.pressure[i]);
             if (!st.converged || !std::isfinite(st.p_Pa)) fail(i, p, t1, st.p_Pa, "the Mie-Grueneisen state did not converge");
             p_end_[i] = st.p_Pa;
+            dT_pred_[i] = dT_pred;
+            T_pred_[i] = st.T_K;
             continue;
         }
         // A pure phase's pressure is a function of J alone (closed form), so an element whose J has not changed by
@@ -288,11 +295,16 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
         if (mg_) {
             // p and T at the step end's (V, lambda, dT_irr); the engine's p_end is its value when lambda did not move
             // and the heating was as predicted (dT_irr = dT_start + q dt / c_v), which keeps CVODE's history.
-            const auto st = mg_state(J_[i], li, dT[i], pi);
-            if (!st.converged || !std::isfinite(st.p_Pa) || !(st.T_K > 0.0))
-                fail(i, p, t1, st.p_Pa, "the Mie-Grueneisen state did not converge");
-            pi = st.p_Pa;
-            p.temperature[i] = st.T_K;
+            // Unchanged inputs (lambda did not move, dT_irr as predicted to the bit): step 2's state is this one.
+            if (moved || dT[i] != dT_pred_[i]) {
+                const auto st = mg_state(J_[i], li, dT[i], pi);
+                if (!st.converged || !std::isfinite(st.p_Pa) || !(st.T_K > 0.0))
+                    fail(i, p, t1, st.p_Pa, "the Mie-Grueneisen state did not converge");
+                pi = st.p_Pa;
+                p.temperature[i] = st.T_K;
+            } else {
+                p.temperature[i] = T_pred_[i];
+            }
             // A pure phase's thermal pressure in closed form (its cold part is exactly the lattice's curve); a mixture's
             // is its pressure less the cold mixture pressure the lattice's mixed laws are calibrated on.
             p.thermal_pressure[i] =

@@ -153,6 +153,9 @@ private:
     std::span<const double> J_, heating_;
     std::vector<double> p_start_, p_end_, q_;
     std::vector<double> lambda_start_;  // lambda at the step's start (the engine advances Particles::lambda in place)
+    // Mie-Grueneisen: step 2's predicted dT_irr and the temperature of its state (step 5 reuses the state when lambda
+    // did not move and the engine's dT_irr is the prediction to the bit: the same solve with the same inputs).
+    std::vector<double> dT_pred_, T_pred_;
     // Per-element caches of advance() (see there); NaN entries mean "none". Reset on restore.
     std::vector<double> J_last_, p_J_last_, dT_last_;
     std::vector<BlockOutput> block_out_;

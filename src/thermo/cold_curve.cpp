@@ -78,6 +78,17 @@ double ColdCurve::energy(double V) const {
     return 0.0;
 }
 
+void ColdCurve::pressure_and_modulus(double V, double& p, double& K) const {
+    if (form != ColdCurveForm::Vinet) {
+        p = pressure(V);
+        K = bulk_modulus_at_volume(V);
+        return;
+    }
+    const double eta = eta_of(*this), f = std::cbrt(V / V0_m3_kg), e = std::exp(eta * (1.0 - f));
+    p = 3.0 * K0_Pa * (1.0 - f) / (f * f) * e;
+    K = K0_Pa / (f * f) * e * (2.0 + (eta - 1.0) * f - eta * f * f);
+}
+
 double ColdCurve::bulk_modulus_at_volume(double V) const {
     const double a = V / V0_m3_kg;
     switch (form) {

@@ -56,6 +56,8 @@ struct ColdCurve {
     double pressure_at_ratio(double V_over_V0) const;
     double energy(double V_m3_kg) const;                  // integral_V^V0 p dV'
     double bulk_modulus_at_volume(double V_m3_kg) const;  // -V dp/dV
+    // Both at once (one cube root and one exponential for Vinet), each with the arithmetic of the two above.
+    void pressure_and_modulus(double V_m3_kg, double& p_Pa, double& K_Pa) const;
     double volume(double p_Pa) const;                     // SolverError where p is not on the K > 0 branch
     // The least pressure the curve reaches (Murnaghan: -B0, approached as V -> infinity; Vinet, BM3: at the spinodal).
     double min_pressure() const;

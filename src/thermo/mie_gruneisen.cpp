@@ -8,27 +8,10 @@
 
 namespace shockdem::thermo {
 
-double mg_isentrope_temperature(const MieGruneisenParameters& m, double V) {
-    const double a = V / m.cold.V0_m3_kg;
-    // q = -1 exactly: the study's Eq. 3 in its own arithmetic (gamma0 (V0/V - 1)).
-    if (m.q == -1.0) return m.T0_K * std::exp(m.gamma0 * (m.cold.V0_m3_kg / V - 1.0));
-    // (1 - a^q)/q = -expm1(q ln a)/q, accurate for small |q|, with the limit -ln a at q = 0 (T_r = T0 a^-gamma0).
-    const double la = std::log(a);
-    const double g = m.q == 0.0 ? -la : -std::expm1(m.q * la) / m.q;
-    return m.T0_K * std::exp(m.gamma0 * g);
-}
-
 double mg_cold_energy(const MieGruneisenParameters& m, double V) { return m.cold.energy(V); }
 
-namespace {
-// Gamma(V) / V = gamma0 a^q / V.
-double gamma_over_V(const MieGruneisenParameters& m, double V) {
-    return m.gamma0 * std::pow(V / m.cold.V0_m3_kg, m.q) / V;
-}
-} // namespace
-
 double mg_pressure(const MieGruneisenParameters& m, double V, double T) {
-    return m.cold.pressure(V) + gamma_over_V(m, V) * m.cv_J_kgK * (T - mg_isentrope_temperature(m, V));
+    return m.cold.pressure(V) + mg_gamma_over_V(m, V) * m.cv_J_kgK * (T - mg_isentrope_temperature(m, V));
 }
 
 MieGruneisenState mg_state_at_volume(const MieGruneisenParameters& m, double V, double T) {
@@ -37,7 +20,7 @@ MieGruneisenState mg_state_at_volume(const MieGruneisenParameters& m, double V, 
     MieGruneisenState s;
     s.V_m3_kg = V;
     s.T_K = T;
-    s.p_Pa = m.cold.pressure(V) + gamma_over_V(m, V) * m.cv_J_kgK * (T - Tr);
+    s.p_Pa = m.cold.pressure(V) + mg_gamma_over_V(m, V) * m.cv_J_kgK * (T - Tr);
     s.S_J_kgK = m.S0_J_kgK + m.cv_J_kgK * std::log(T / Tr);
     s.E_J_kg = m.H0_J_kg + Ec + m.cv_J_kgK * (T - Tr);
     s.F_J_kg = m.H0_J_kg + Ec - T * m.S0_J_kgK + m.cv_J_kgK * ((T - Tr) - T * std::log(T / Tr));
@@ -69,7 +52,7 @@ MieGruneisenState mg_state_at_pressure(const MieGruneisenParameters& m, double p
 
 MieGruneisenJump mg_hugoniot_centred(const MieGruneisenParameters& m, double Vi, double Ei, double V) {
     // Ex = E_c + (H0 - E_i): the energy above the initial state on the isentrope (from rest: H0 - E_i = 0 exactly).
-    const double gv = gamma_over_V(m, V), Ex = mg_cold_energy(m, V) + (m.H0_J_kg - Ei);
+    const double gv = mg_gamma_over_V(m, V), Ex = mg_cold_energy(m, V) + (m.H0_J_kg - Ei);
     const double den = 1.0 - 0.5 * gv * (Vi - V);
     if (!(den > 0.0))
         throw SolverError(fmt::format("Mie-Grueneisen Hugoniot: V/V0 = {:.4g} is beyond the limiting compression "

@@ -24,6 +24,8 @@
 // thermal pressure, so their Gibbs energy implies a thermal expansion the EOS lacks (phase.hpp).
 #include "thermo/cold_curve.hpp"
 
+#include <cmath>
+
 namespace shockdem::thermo {
 
 struct MieGruneisenParameters {
@@ -39,7 +41,25 @@ struct MieGruneisenState {
     double G() const { return F_J_kg + p_Pa * V_m3_kg; }
 };
 
-double mg_isentrope_temperature(const MieGruneisenParameters& m, double V_m3_kg);  // T_r(V)
+// Gamma(V) / V = gamma0 a^q / V, a = V / V0: no power for q = -1 (gamma0 V0 / V^2, the study's Eq. 3), 0 and 1
+// (rho Gamma = const: gamma0 / V0). Inline: the element solves evaluate it several times per element-step.
+inline double mg_gamma_over_V(const MieGruneisenParameters& m, double V) {
+    if (m.q == -1.0) return m.gamma0 * m.cold.V0_m3_kg / (V * V);
+    if (m.q == 1.0) return m.gamma0 / m.cold.V0_m3_kg;
+    if (m.q == 0.0) return m.gamma0 / V;
+    return m.gamma0 * std::pow(V / m.cold.V0_m3_kg, m.q) / V;
+}
+// T_r(V) = T0 exp(gamma0 (1 - a^q) / q), the isentrope through (V0, T0): q = -1 in the study's Eq. 3 arithmetic
+// (gamma0 (V0/V - 1)), q = 1 as gamma0 (1 - a) (one exponential), q = 0 as the limit T0 a^-gamma0, any other q with
+// (1 - a^q)/q = -expm1(q ln a)/q (accurate for small |q|).
+inline double mg_isentrope_temperature(const MieGruneisenParameters& m, double V) {
+    if (m.q == -1.0) return m.T0_K * std::exp(m.gamma0 * (m.cold.V0_m3_kg / V - 1.0));
+    const double a = V / m.cold.V0_m3_kg;
+    if (m.q == 1.0) return m.T0_K * std::exp(m.gamma0 * (1.0 - a));
+    const double la = std::log(a);
+    const double g = m.q == 0.0 ? -la : -std::expm1(m.q * la) / m.q;
+    return m.T0_K * std::exp(m.gamma0 * g);
+}
 double mg_cold_energy(const MieGruneisenParameters& m, double V_m3_kg);            // E_c(V)
 double mg_pressure(const MieGruneisenParameters& m, double V_m3_kg, double T_K);   // p(V, T)
 MieGruneisenState mg_state_at_volume(const MieGruneisenParameters& m, double V_m3_kg, double T_K);

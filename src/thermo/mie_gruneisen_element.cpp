@@ -14,11 +14,6 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMaxIterations = 40;
 
-// Gamma/V = gamma0 a^q / V (q = -1: gamma0 V0 / V^2, no power).
-double gamma_over_V(const MieGruneisenParameters& m, double V) {
-    if (m.q == -1.0) return m.gamma0 * m.cold.V0_m3_kg / (V * V);
-    return m.gamma0 * std::pow(V / m.cold.V0_m3_kg, m.q) / V;
-}
 // The cold curve's p_c(V) and dp_c/dV (Murnaghan with one power: r = (V0/V)^K0', p = (K0/K0') (r - 1),
 // dp/dV = -K0 r / V; the other forms through ColdCurve).
 void cold_curve(const MieGruneisenParameters& m, double V, double& pc, double& dpc_dV) {
@@ -28,8 +23,9 @@ void cold_curve(const MieGruneisenParameters& m, double V, double& pc, double& d
         dpc_dV = -m.cold.K0_Pa * r / V;
         return;
     }
-    pc = m.cold.pressure(V);
-    dpc_dV = -m.cold.bulk_modulus_at_volume(V) / V;
+    double K = 0.0;
+    m.cold.pressure_and_modulus(V, pc, K);
+    dpc_dV = -K / V;
 }
 // A start for the Newton solves in V: the Murnaghan curve with the cold curve's K0 and K0' at p (the curve itself for a
 // Murnaghan phase; within a few per cent of a Vinet or BM3 one to ~100 GPa), clamped into its domain.
@@ -50,7 +46,7 @@ struct PhaseEval {
 PhaseEval evaluate(const MieGruneisenParameters& m, double V, double T) {
     double pc = 0.0, dpc = 0.0;
     cold_curve(m, V, pc, dpc);
-    const double gv = gamma_over_V(m, V);
+    const double gv = mg_gamma_over_V(m, V);
     const double Tr = mg_isentrope_temperature(m, V);
     PhaseEval e;
     e.Tr = Tr;
@@ -224,7 +220,7 @@ MgPhasePoint mg_phase_at(const MieGruneisenParameters& m, double p, double T) {
     return fail;
 }
 double mg_thermal_pressure(const MieGruneisenParameters& m, double V, double dT) {
-    return gamma_over_V(m, V) * m.cv_J_kgK * dT;
+    return mg_gamma_over_V(m, V) * m.cv_J_kgK * dT;
 }
 
 double mg_gibbs_at(const MieGruneisenParameters& m, double V, double T, double p) {
