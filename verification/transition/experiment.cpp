@@ -163,14 +163,14 @@ void experiment_modern(verify::CaseContext& ctx) {
 }
 // The modern iron in a lattice that flows above Y = 1 GPa with a bonded interface (cases/flyer_plate_modern_flow.toml)
 // over its range, 1100-5800 m/s in steps of 470 (quick: 1175) m/s (up 0.55-2.9 km/s: 5900 and 6000 m/s break up,
-// docs/results/flyer_modern_flow/README.md). Plates of 3200 um for 0.35 us in both sizes: the shock (Us <= 8.44 km/s)
-// stays inside the target and the flyer's rear release has not started (3200 um / 8.44 km/s = 0.38 us), and the rows
-// agree with the full 6400 um plates' (the README).
+// docs/results/flyer_modern_flow/README.md). Plates of 2400 um for 0.27 us in both sizes: the shock (Us <= 8.44 km/s)
+// stays inside the target and the flyer's rear release has not started (2400 um / 8.44 km/s = 0.28 us), and the rows
+// agree with the full 6400 um plates' (sigma_xx to 1e-4, the fitted Us to 0.2 %: the README).
 void experiment_modern_flow(verify::CaseContext& ctx) {
     experiment_of(ctx, "flyer_plate_modern_flow.toml", "the modern iron, flowing lattice", "_modern_flow",
                   {5800.0, 470.0, 1175.0,
-                   {"geometry.flyer_length=3200um", "geometry.target_length=3200um", "run.end_time=0.35us",
-                    "run.snapshot_interval=25ns"}});
+                   {"geometry.flyer_length=2400um", "geometry.target_length=2400um", "run.end_time=0.27us",
+                    "run.snapshot_interval=15ns"}});
 }
 
 } // namespace
@@ -186,7 +186,7 @@ void add_transition_experiment_cases(std::vector<verify::Case>& out) {
     out.push_back({"transition.experiment_modern_flow",
                    "the modern iron in a lattice flowing above Y = 1 GPa, bonded interface "
                    "(cases/flyer_plate_modern_flow.toml), against every experimental point, per source (REPORT)",
-                   experiment_modern_flow, verify::Cost{.quick_s = 80.0, .full_s = 180.0}});
+                   experiment_modern_flow, verify::Cost{.quick_s = 40.0, .full_s = 90.0}});
 }
 
 } // namespace shockdem::verification
