@@ -3,6 +3,7 @@
 #include "core/error.hpp"
 
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 #include <gsl/gsl_errno.h>
 
@@ -51,6 +52,15 @@ std::optional<double> brent_root(const std::function<double(double)>& f, double 
         throw SolverError(fmt::format("GSL Brent solver did not converge in {} iterations in [{}, {}]", tol.max_iterations,
                                       lo, hi));
     return r.root;
+}
+
+double brent_root_or_nan(const std::function<double(double)>& f, double lo, double hi, RootTolerance tol) {
+    try {
+        const auto r = brent_root(f, lo, hi, tol);
+        return r ? *r : std::numeric_limits<double>::quiet_NaN();
+    } catch (const SolverError&) {
+        return std::numeric_limits<double>::quiet_NaN();
+    }
 }
 
 } // namespace shockdem::numerics

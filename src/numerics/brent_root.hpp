@@ -50,5 +50,8 @@ private:
 // Root of f in [lo, hi]. Returns nullopt when f(lo) and f(hi) have the same sign (or either is not finite),
 // so the caller can say in its own terms what was not bracketed. Throws SolverError if GSL fails to converge.
 std::optional<double> brent_root(const std::function<double(double)>& f, double lo, double hi, RootTolerance tol);
+// The same for exception-free callers (the Mie-Grueneisen solves, which answer NaN for a state they cannot solve):
+// NaN where brent_root gives no root or throws.
+double brent_root_or_nan(const std::function<double(double)>& f, double lo, double hi, RootTolerance tol);
 
 } // namespace shockdem::numerics

@@ -1,9 +1,12 @@
 #include "thermo/mie_gruneisen.hpp"
 
 #include "core/error.hpp"
+#include "thermo/mie_gruneisen_isotherm.hpp"
 #include "numerics/brent_root.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 
 namespace shockdem::thermo {
@@ -41,13 +44,50 @@ MieGruneisenState mg_state_at_pressure(const MieGruneisenParameters& m, double p
             lo *= 0.97;
         }
     }
-    const auto a = numerics::brent_root(f, lo, hi, {0.0, 1e-15});
+    auto a = numerics::brent_root(f, lo, hi, {0.0, 1e-15});
+    if (!a) {
+        // A hot isotherm with a loop above p at both ends of the bracket: its stable branch.
+        const double Vs = mg_stable_volume(m, p, T).V;
+        if (std::isfinite(Vs)) a = Vs / V0;
+    }
     if (!a)
-        throw SolverError(fmt::format("Mie-Grueneisen: no volume in [0.3, 2] V0 (Brent, or a march down from 2 V0) gives p = {:.6g} GPa at T = {:.6g} K",
+        throw SolverError(fmt::format("Mie-Grueneisen: no stable volume in [0.2, 3] V0 gives p = {:.6g} GPa at T = {:.6g} K "
+                                      "(the isotherm's minimum lies above p: a hot phase past its spinodal)",
                                       p * 1e-9, T));
     MieGruneisenState s = mg_state_at_volume(m, *a * V0, T);
     s.p_Pa = p;  // exact by construction (the root is to 1e-15 in V/V0)
     return s;
+}
+
+MgStableVolume mg_stable_volume(const MieGruneisenParameters& m, double p, double T) {
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN(), kMarch = 1.05;
+    MgStableVolume out{kNaN, kNaN};
+    const double V_min = 0.2 * m.cold.V0_m3_kg, V_max = 3.0 * m.cold.V0_m3_kg;
+    double V_a = std::clamp(isotherm::cold_start(m, p), V_min, V_max);
+    const isotherm::PhaseEval e0 = isotherm::evaluate(m, V_a, T);
+    if (!std::isfinite(e0.p) || !(e0.dp_dV < 0.0)) return out;
+    if (e0.p == p) {
+        out.V = V_a;
+        return out;
+    }
+    const bool up = e0.p > p;  // p(V) falls with V on the stable branch: the root is at larger V
+    for (int k = 0; k < 200; ++k) {
+        const double V = up ? V_a * kMarch : V_a / kMarch;
+        if (V > V_max * kMarch || V < V_min / kMarch) return out;
+        const isotherm::PhaseEval ev = isotherm::evaluate(m, V, T);
+        if (!std::isfinite(ev.p)) return out;
+        const double lo = std::min(V_a, V), hi = std::max(V_a, V);
+        if (up ? ev.p <= p : ev.p >= p) {
+            out.V = numerics::brent_root_or_nan([&](double x) { return isotherm::evaluate(m, x, T).p - p; }, lo, hi, {0.0, 1e-14, 200});
+            return out;
+        }
+        if (!(ev.dp_dV < 0.0)) {
+            out.V_spinodal = numerics::brent_root_or_nan([&](double x) { return isotherm::evaluate(m, x, T).dp_dV; }, lo, hi, {0.0, 1e-14, 200});
+            return out;
+        }
+        V_a = V;
+    }
+    return out;
 }
 
 MieGruneisenJump mg_hugoniot_centred(const MieGruneisenParameters& m, double Vi, double Ei, double V) {

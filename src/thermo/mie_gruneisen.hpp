@@ -63,8 +63,21 @@ inline double mg_isentrope_temperature(const MieGruneisenParameters& m, double V
 double mg_cold_energy(const MieGruneisenParameters& m, double V_m3_kg);            // E_c(V)
 double mg_pressure(const MieGruneisenParameters& m, double V_m3_kg, double T_K);   // p(V, T)
 MieGruneisenState mg_state_at_volume(const MieGruneisenParameters& m, double V_m3_kg, double T_K);
+// The volume at (p, T) on the stable branch (dp/dV < 0) of the isotherm. A thermal pressure that does not fall with
+// expansion (q = 1: rho Gamma = const) lifts the isotherm's minimum (the spinodal, dp/dV = 0 at fixed T, which the Vinet
+// curve has and Murnaghan's reaches only at infinite volume), so a hot isotherm p(V) has a loop and no stable state
+// below its minimum. From the cold curve's volume at p, a march in V (a factor 1.05 a step: up where the thermal
+// pressure is positive there, down where it is negative) until p is crossed (then GSL Brent in that interval: one
+// crossing, dp/dV < 0 up to it) or dp/dV turns non-negative first (V = NaN; V_spinodal: that extremum by Brent on dp/dV).
+// Inside 0.2 .. 3 V0.
+struct MgStableVolume {
+    double V = 0.0;           // [m^3/kg]; NaN: no stable state at (p, T)
+    double V_spinodal = 0.0;  // NaN unless V is: the isotherm's extremum that bounds the stable branch
+};
+MgStableVolume mg_stable_volume(const MieGruneisenParameters& m, double p_Pa, double T_K);
 // The state at (p, T): V from p(V, T) = p (GSL Brent on V/V0 in [0.3, 2], or below the first sign change marching down
-// from 2 where that does not bracket); SolverError if p is not reached there.
+// from 2 where that does not bracket; where neither brackets, the stable branch of mg_stable_volume); SolverError if the
+// phase has no stable state at (p, T).
 MieGruneisenState mg_state_at_pressure(const MieGruneisenParameters& m, double p_Pa, double T_K);
 
 // The Rankine-Hugoniot state from rest (V0, T0, p = 0) at V = a V0: E - H0 = p (V0 - V) / 2 with E(V, p) from the

@@ -1,62 +1,30 @@
 #include "thermo/mie_gruneisen_element.hpp"
 
+#include "thermo/mie_gruneisen_isotherm.hpp"
+
 #include "numerics/brent_root.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <functional>
 #include <limits>
 
 namespace shockdem::thermo {
 namespace {
 
+using isotherm::cold_start;
+using isotherm::evaluate;
+using isotherm::PhaseEval;
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMaxIterations = 40;
 
-// The cold curve's p_c(V) and dp_c/dV (Murnaghan with one power: r = (V0/V)^K0', p = (K0/K0') (r - 1),
-// dp/dV = -K0 r / V; the other forms through ColdCurve).
-void cold_curve(const MieGruneisenParameters& m, double V, double& pc, double& dpc_dV) {
-    if (m.cold.form == ColdCurveForm::Murnaghan) {
-        const double r = std::pow(m.cold.V0_m3_kg / V, m.cold.K0_prime);
-        pc = m.cold.K0_Pa / m.cold.K0_prime * (r - 1.0);
-        dpc_dV = -m.cold.K0_Pa * r / V;
-        return;
-    }
-    double K = 0.0;
-    m.cold.pressure_and_modulus(V, pc, K);
-    dpc_dV = -K / V;
-}
-// A start for the Newton solves in V: the Murnaghan curve with the cold curve's K0 and K0' at p (the curve itself for a
-// Murnaghan phase; within a few per cent of a Vinet or BM3 one to ~100 GPa), clamped into its domain.
-double cold_start(const MieGruneisenParameters& m, double p) {
-    const double x = std::max(1.0 + m.cold.K0_prime * p / m.cold.K0_Pa, 0.1);
-    return m.cold.V0_m3_kg * std::pow(x, -1.0 / m.cold.K0_prime);
-}
 // A safeguarded Newton update of V: at most a factor 1.3 per step, inside 0.2 .. 3 V0.
 double guarded(const MieGruneisenParameters& m, double V, double Vn) {
     Vn = std::clamp(Vn, V / 1.3, V * 1.3);
     return std::clamp(Vn, 0.2 * m.cold.V0_m3_kg, 3.0 * m.cold.V0_m3_kg);
 }
 
-// One phase at (V, T): p and the derivatives (one power and one exponential for q = -1).
-struct PhaseEval {
-    double p, dp_dV, dp_dT, Tr, dTr_dV;
-};
-PhaseEval evaluate(const MieGruneisenParameters& m, double V, double T) {
-    double pc = 0.0, dpc = 0.0;
-    cold_curve(m, V, pc, dpc);
-    const double gv = mg_gamma_over_V(m, V);
-    const double Tr = mg_isentrope_temperature(m, V);
-    PhaseEval e;
-    e.Tr = Tr;
-    e.dTr_dV = -Tr * gv;
-    e.dp_dT = gv * m.cv_J_kgK;
-    e.p = pc + e.dp_dT * (T - Tr);
-    // d(Gamma/V)/dV = (q - 1) (Gamma/V) / V
-    e.dp_dV = dpc + m.cv_J_kgK * (gv * (m.q - 1.0) / V * (T - Tr) - gv * e.dTr_dV);
-    return e;
-}
 MgPhasePoint point_of(double V, const PhaseEval& e) { return {V, e.dp_dV, e.dp_dT, e.Tr, e.dTr_dV}; }
 
 // Newton in V converges quadratically: once a step is below 1e-10 V0 the error left is ~ step^2 |f''/f'| / 2 ~ 1e-20 V0,
@@ -76,59 +44,11 @@ bool apply_step(const MieGruneisenParameters& a, const MieGruneisenParameters& e
     return done;
 }
 
-// The bracketed solves behind the Newton ones, for the states where those fail: a hot phase near its spinodal. A
-// thermal pressure that does not fall with expansion (q = 1: rho Gamma = const) lifts the isotherm's minimum (the
-// spinodal, dp/dV = 0 at fixed T, which the Vinet curve has and Murnaghan's reaches only at infinite volume), so at
-// high T an isotherm p(V) has a loop and a Newton started from the cold volume can step past its minimum. Slow
-// (a march in V and GSL Brent) and only reached where the Newton fails, so the Newton's results keep their bits.
-constexpr double kMarch = 1.05;  // the march's factor in V (~8 evaluations from V0 to 1.5 V0)
-
-struct StableBranch {
-    double V = kNaN;          // the volume on the stable branch (dp/dV < 0) at (p, T); NaN: none
-    double V_spinodal = kNaN;  // where there is none because the isotherm's minimum lies above p: that minimum's V
-};
+// The bracketed solves behind the Newton ones, for the states where those fail: a hot phase near its spinodal
+// (mg_stable_volume, mie_gruneisen.hpp). Slow and only reached where the Newton fails, so the Newton's results keep
+// their bits.
 double brent_or_nan(const std::function<double(double)>& f, double lo, double hi) {
-    try {
-        const auto r = numerics::brent_root(f, lo, hi, {0.0, 1e-14, 200});
-        return r ? *r : kNaN;
-    } catch (const std::exception&) {
-        return kNaN;
-    }
-}
-// From the cold curve's volume at p, march in V (a factor 1.05 a step) toward the root: up where the thermal pressure
-// is positive there (T > T_r), down where it is negative (T < T_r: with q = -1 a compressed isentrope is hot), until p
-// is crossed (then Brent in the last interval: one crossing, since dp/dV < 0 up to it) or dp/dV turns non-negative
-// first (the isotherm's minimum above p, or its maximum below: no stable state at (p, T); that extremum's volume by
-// Brent on dp/dV). Inside 0.2 .. 3 V0, as the Newton.
-StableBranch stable_branch(const MieGruneisenParameters& m, double p, double T) {
-    StableBranch out;
-    const double V_min = 0.2 * m.cold.V0_m3_kg, V_max = 3.0 * m.cold.V0_m3_kg;
-    double V_a = std::clamp(cold_start(m, p), V_min, V_max);
-    const PhaseEval e0 = evaluate(m, V_a, T);
-    if (!std::isfinite(e0.p) || !(e0.dp_dV < 0.0)) return out;
-    if (e0.p == p) {
-        out.V = V_a;
-        return out;
-    }
-    const bool up = e0.p > p;  // p(V) falls with V on the stable branch: the root is at larger V
-    const auto past = [&](double pv) { return up ? pv <= p : pv >= p; };
-    for (int k = 0; k < 200; ++k) {
-        const double V = up ? V_a * kMarch : V_a / kMarch;
-        if (V > V_max * kMarch || V < V_min / kMarch) return out;
-        const PhaseEval ev = evaluate(m, V, T);
-        if (!std::isfinite(ev.p)) return out;
-        const double lo = std::min(V_a, V), hi = std::max(V_a, V);
-        if (past(ev.p)) {
-            out.V = brent_or_nan([&](double x) { return evaluate(m, x, T).p - p; }, lo, hi);
-            return out;
-        }
-        if (!(ev.dp_dV < 0.0)) {
-            out.V_spinodal = brent_or_nan([&](double x) { return evaluate(m, x, T).dp_dV; }, lo, hi);
-            return out;
-        }
-        V_a = V;
-    }
-    return out;
+    return numerics::brent_root_or_nan(f, lo, hi, {0.0, 1e-14, 200});
 }
 
 // The element at (p, lambda, dT) by Brent on T: the energy row
@@ -142,12 +62,12 @@ MgElementState solve_at_pressure_bracketed(const MieGruneisenParameters& a, cons
     const auto R = [&](double T) {
         double r = -cmix * dT;
         if (c0 > 0.0) {
-            const double Va = stable_branch(a, p, T).V;
+            const double Va = mg_stable_volume(a, p, T).V;
             if (!std::isfinite(Va)) return kNaN;
             r += c0 * (T - mg_isentrope_temperature(a, Va));
         }
         if (c1 > 0.0) {
-            const double Ve = stable_branch(e, p, T).V;
+            const double Ve = mg_stable_volume(e, p, T).V;
             if (!std::isfinite(Ve)) return kNaN;
             r += c1 * (T - mg_isentrope_temperature(e, Ve));
         }
@@ -172,7 +92,7 @@ MgElementState solve_at_pressure_bracketed(const MieGruneisenParameters& a, cons
     }
     const double T = brent_or_nan(R, T_lo, T_hi);
     if (!std::isfinite(T)) return {};
-    return {p, T, stable_branch(a, p, T).V, stable_branch(e, p, T).V, 0, true};
+    return {p, T, mg_stable_volume(a, p, T).V, mg_stable_volume(e, p, T).V, 0, true};
 }
 
 // The element at (p, lambda, dT): a 3 x 3 Newton in (V_a, V_e, T) on
@@ -213,7 +133,7 @@ MgPhasePoint mg_phase_at(const MieGruneisenParameters& m, double p, double T) {
         V = Vn;
         if (std::abs(step) <= kStepTol * m.cold.V0_m3_kg) return point_of(V, evaluate(m, V, T));
     }
-    const double Vb = stable_branch(m, p, T).V;  // the bracketed solve (a hot isotherm with a loop)
+    const double Vb = mg_stable_volume(m, p, T).V;  // the bracketed solve (a hot isotherm with a loop)
     if (std::isfinite(Vb)) return point_of(Vb, evaluate(m, Vb, T));
     MgPhasePoint fail;
     fail.V_m3_kg = kNaN;
@@ -255,7 +175,7 @@ MgElementState mg_element_at_pressure(const MieGruneisenParameters& a, const Mie
 double mg_gibbs_continued(const MieGruneisenParameters& m, double p, double T) {
     const MgPhasePoint pt = mg_phase_at(m, p, T);
     if (pt.ok()) return mg_gibbs_at(m, pt.V_m3_kg, T, p);
-    const double Vs = stable_branch(m, p, T).V_spinodal;
+    const double Vs = mg_stable_volume(m, p, T).V_spinodal;
     return std::isfinite(Vs) ? mg_gibbs_at(m, Vs, T, p) : kNaN;
 }
 

@@ -1,6 +1,7 @@
 // An element's state in the Mie-Grueneisen model (thermo/mie_gruneisen_element.hpp): each solve is checked against the
 // equations that define it (residuals formed here from mie_gruneisen.hpp's closed forms, not from the solver), the
 // pure phases against closed forms, and the energy equation c_v d(dT) = -p_th dV against the entropy.
+#include "core/error.hpp"
 #include "iron_data.hpp"
 #include "thermo/mie_gruneisen_element.hpp"
 #include "thermo/phase.hpp"
@@ -189,6 +190,21 @@ TEST_CASE("MG element: a hot phase's volume at (p, T) is on the stable branch of
     }
     CHECK(std::isfinite(scan(m, p, 5000.0).V_root));  // the cases above include both kinds
     CHECK(std::isnan(scan(m, p, 8000.0).V_root));
+}
+
+TEST_CASE("MG phase: the state at (p, T) of a hot isotherm with a loop is on its stable branch, or refused",
+          "[thermo][mie_gruneisen]") {
+    // mg_state_at_pressure (thermo point, the boundary searches) brackets in [0.3, 2] V0; at 5000 K both ends lie
+    // above 22.86 GPa (the loop), so it takes the stable branch; at 8000 K the phase has no stable state: SolverError.
+    const auto m = hot_epsilon();
+    const double p = 22.8553e9;
+    const auto ref = scan(m, p, 5000.0);
+    REQUIRE(std::isfinite(ref.V_root));
+    const auto st = thermo::mg_state_at_pressure(m, p, 5000.0);
+    CHECK(st.V_m3_kg == Approx(ref.V_root).epsilon(1e-8));
+    CHECK(thermo::mg_pressure(m, st.V_m3_kg, 5000.0) == Approx(p).epsilon(1e-10));
+    CHECK(st.V_m3_kg == Approx(thermo::mg_phase_at(m, p, 5000.0).V_m3_kg).epsilon(1e-12));
+    CHECK_THROWS_AS(thermo::mg_state_at_pressure(m, p, 8000.0), SolverError);
 }
 
 TEST_CASE("MG element: G continued past the spinodal joins G(p) with its slope at the end of the curve",
