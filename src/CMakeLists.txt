@@ -55,6 +55,7 @@ add_library(shockdem_analysis STATIC
   analysis/profile.cpp
   analysis/fronts.cpp
   analysis/hugoniot.cpp
+  analysis/free_surface.cpp
   analysis/poly/front_line.cpp
   analysis/poly/boundary_statistics.cpp
   analysis/poly/pressure_lambda.cpp

@@ -20,6 +20,7 @@ add_library(shockdem_verification STATIC
   shock/high_speed.cpp
   shock/mie_gruneisen.cpp
   shock/validation.cpp
+  shock/free_surface.cpp
   shock/transition_predictions.cpp
   kinetics/closed_form.cpp
   kinetics/ramp.cpp

@@ -37,6 +37,7 @@ const CachedImpact& cached_impact(const std::string& deck_name, double speed, co
         imp.impact_kinetic_J = r.initial.kinetic;
         imp.transformed_fraction = r.transformed_fraction;
         imp.deck = deck.file;
+        imp.surface = r.surface;
         return imp;
     });
 }

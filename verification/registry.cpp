@@ -18,6 +18,7 @@ std::vector<verify::Case> all_cases() {
     add_dem_static_cases(out);
     add_dem_mixture_pressure_cases(out);
     add_shock_rankine_hugoniot_cases(out);
+    add_shock_free_surface_cases(out);
     add_shock_high_speed_cases(out);
     add_shock_mie_gruneisen_cases(out);
     add_shock_validation_cases(out);

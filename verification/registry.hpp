@@ -23,6 +23,7 @@ void add_dem_wave_speed_cases(std::vector<verify::Case>& out);
 void add_dem_static_cases(std::vector<verify::Case>& out);
 void add_dem_mixture_pressure_cases(std::vector<verify::Case>& out);
 void add_shock_rankine_hugoniot_cases(std::vector<verify::Case>& out);
+void add_shock_free_surface_cases(std::vector<verify::Case>& out);
 void add_shock_high_speed_cases(std::vector<verify::Case>& out);
 void add_shock_mie_gruneisen_cases(std::vector<verify::Case>& out);
 void add_shock_validation_cases(std::vector<verify::Case>& out);

@@ -346,6 +346,7 @@ void read_run(const TomlTable& root, const GeometryDeck& g, RunDeck& r) {
         return *v;
     };
     r.timeseries_every_steps = count("timeseries_every", r.timeseries_every_steps, 1);
+    r.surface_every_steps = count("surface_every", r.surface_every_steps, 1);
     r.checkpoint_every_steps = count("checkpoint_every", r.checkpoint_every_steps, 0);
     r.progress_every_s = count("progress_every_seconds", r.progress_every_s, 1);
     r.profile_bin_m = optional_positive(t, "profile_bin", Dimension::Length, "profile bin width").value_or(3.0 * g.element_diameter_m);
@@ -374,7 +375,7 @@ std::string Deck::where(const std::string& dotted) const {
 }
 
 const std::set<std::string> kRestartMayChange = {"title", "run.end_time", "run.snapshot_interval", "run.timeseries_every",
-                                                  "run.checkpoint_every", "run.progress_every_seconds"};
+                                                  "run.checkpoint_every", "run.progress_every_seconds", "run.surface_every"};
 
 std::string_view setup_name(SetupKind k) {
     return k == SetupKind::FlyerPlate ? "flyer_plate" : k == SetupKind::RigidWall ? "rigid_wall" : "polycrystal";

@@ -98,6 +98,7 @@ struct RunDeck {
     double courant = 0.1;             // dt = courant * d / c_L (Verlet limit of the linear lattice: 0.866)
     double snapshot_interval_s = 0.0; // particle snapshot + profile cadence
     long long timeseries_every_steps = 50;
+    long long surface_every_steps = 5;     // surface_velocity.csv cadence (rear free face, issue 19)
     long long checkpoint_every_steps = 0;  // 0: only at the end
     double profile_bin_m = 0.0;       // default: 3 element diameters
     long long progress_every_s = 2;   // seconds between progress lines (runs longer than that)

@@ -29,6 +29,8 @@ namespace {
 // is what the model conserves. model_work_J is the pair-energy change the transition causes by changing radii and
 // lambda at fixed positions; transformation_enthalpy_J (sum m (H_eps - H_alpha) dlambda), heat_conducted_J and
 // heating_J are bookkeeping of the element model, not terms of that sum (the study adds no latent heat to T).
+// surface_velocity.csv: the rear free face (analysis/free_surface.hpp), every run.surface_every steps and the last.
+const std::vector<std::string> kSurfaceColumns = {"step", "t_ns", "u_fs_m_s", "x_face_m"};
 const std::vector<std::string> kSeriesColumns = {
     "step",           "time_s",      "kinetic_J",         "potential_J",      "dissipated_J",
     "piston_work_J",  "model_work_J", "total_energy_J",   "px_kg_m_s",        "py_kg_m_s",
@@ -175,6 +177,8 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     check_memory(estimate_memory(deck), 1.0, deck.where("geometry.element_diameter"));
     BuiltSimulation built = build_simulation(deck);
     dem::Simulation& sim = *built.sim;
+    // The rear free face, from the built (initial) configuration, before a restart moves the elements.
+    const analysis::FreeSurfaceProbe face(sim.particles(), built.analysed_body, 0.51 * deck.geometry.element_diameter_m);
     RunCounters counters;
     const std::size_t n_particles = sim.particles().size();
     const double deck_dt = sim.dt();
@@ -215,13 +219,13 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
 
     const bool files = !opt.out_dir.empty();
     std::unique_ptr<io::SnapshotSeries> series;
-    std::unique_ptr<io::TimeSeriesWriter> ts;
+    std::unique_ptr<io::TimeSeriesWriter> ts, surface;
     const std::filesystem::path ckpt = opt.out_dir / "checkpoint.h5";
     if (files) {
         create_output_dir(opt.out_dir);
         write_deck_copy(deck, opt.out_dir);
         series = std::make_unique<io::SnapshotSeries>(opt.out_dir, "particles");
-        const auto ts_file = opt.out_dir / "timeseries.csv";
+        const auto ts_file = opt.out_dir / "timeseries.csv", sf_file = opt.out_dir / "surface_velocity.csv";
         if (opt.restart_from) {
             // Re-index the earlier run's snapshots when they are in this directory (else start a new index).
             if (std::filesystem::exists(series->file_of(0))) {
@@ -235,8 +239,13 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
                 std::filesystem::exists(ts_file)
                     ? io::TimeSeriesWriter::resume(ts_file, kSeriesColumns, sim.step_index(), deck.run.timeseries_every_steps)
                     : io::TimeSeriesWriter(ts_file, kSeriesColumns));
+            surface = std::make_unique<io::TimeSeriesWriter>(
+                std::filesystem::exists(sf_file)
+                    ? io::TimeSeriesWriter::resume(sf_file, kSurfaceColumns, sim.step_index(), deck.run.surface_every_steps)
+                    : io::TimeSeriesWriter(sf_file, kSurfaceColumns));
         } else {
             ts = std::make_unique<io::TimeSeriesWriter>(ts_file, kSeriesColumns);
+            surface = std::make_unique<io::TimeSeriesWriter>(sf_file, kSurfaceColumns);
         }
     }
     // Index into the schedule of the next snapshot to take: the first scheduled step after the current one
@@ -256,8 +265,14 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         ++taken;
     };
     const dem::StabilityWatchdog watchdog(sim, deck.run.end_time_s);
+    auto sample_face = [&] {
+        const analysis::FreeSurfaceSample s = face.sample(sim.particles(), sim.time());
+        res.surface.push_back(s);
+        if (surface) surface->append({static_cast<double>(sim.step_index()), s.t_s * 1e9, s.u_m_s, s.x_m});
+    };
     if (!opt.restart_from) {
         if (ts) ts->append(series_row(sim, built.coupling.get(), sim.totals()));
+        sample_face();
         take_snapshot();
     }
 
@@ -269,12 +284,14 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     }
     const std::int64_t first_step = sim.step_index();
     const std::int64_t ts_every = deck.run.timeseries_every_steps, ck_every = deck.run.checkpoint_every_steps;
+    const std::int64_t sf_every = deck.run.surface_every_steps;
     bool checkpoint_current = false;
     while (sim.step_index() < n_total) {
         const std::int64_t s = sim.step_index();
         std::int64_t next = n_total;
         if (next_snapshot < snaps.size()) next = std::min(next, snaps[next_snapshot]);
         next = std::min(next, (s / ts_every + 1) * ts_every);
+        next = std::min(next, (s / sf_every + 1) * sf_every);
         if (ck_every > 0) next = std::min(next, (s / ck_every + 1) * ck_every);
         // Keep progress lines coming on long stretches without events.
         next = std::min(next, s + std::max<std::int64_t>(1, 2000000 / static_cast<std::int64_t>(std::max<std::size_t>(1, n_particles))));
@@ -291,6 +308,7 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
             watchdog.check_energy(sim, t);
             if (ts) ts->append(series_row(sim, built.coupling.get(), t));
         }
+        if (now % sf_every == 0 || now == n_total) sample_face();
         const bool snapshot_now = next_snapshot < snaps.size() && now == snaps[next_snapshot];
         if (snapshot_now) take_snapshot();
         const int sig = signals ? SignalGuard::pending() : 0;

@@ -8,6 +8,7 @@
 //   <out>/deck.toml                              the deck as run (with the --set overrides noted)
 // A run continued with restart_from is bit-identical to an uninterrupted one.
 #include "analysis/hugoniot.hpp"
+#include "analysis/free_surface.hpp"
 #include "analysis/profile.hpp"
 #include "coupling/transition_coupling.hpp"
 #include "dem/diagnostics.hpp"
@@ -38,7 +39,9 @@ struct RunOptions {
 
 struct RunResult {
     std::vector<analysis::Profile> analysed_profiles;  // one per snapshot, the analysed body only
-    dem::Totals initial, final;
+    // The analysed body's rear free face every run.surface_every steps (analysis/free_surface.hpp; this invocation's
+    // samples: a restart's record continues in surface_velocity.csv).
+    std::vector<analysis::FreeSurfaceSample> surface;    dem::Totals initial, final;
     std::int64_t steps = 0;          // steps taken by this invocation
     std::int64_t final_step = 0;
     double dt_s = 0.0;

@@ -3,6 +3,7 @@
 #include "io/hdf5_file.hpp"
 #include "run_cli.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
@@ -89,8 +90,30 @@ TEST_CASE("run writes snapshots, XDMF, profiles, time series and a checkpoint", 
     REQUIRE(r.exit_code == 0);
     CHECK(r.err.empty());  // --quiet
     for (const char* f : {"particles.xdmf", "particles_000000.h5", "particles_000003.h5", "timeseries.csv", "checkpoint.h5",
-                          "deck.toml"})
+                          "deck.toml", "surface_velocity.csv"})
         CHECK(std::filesystem::exists(dir / f));
+    // The free-face record: a row every 5 steps (run.surface_every) from step 0 and the last step; the shock (Us ~ 4.9
+    // km/s) has not reached the 400 um target's face by 30 ns, so the face is still at rest.
+    {
+        std::istringstream sv(slurp((dir / "surface_velocity.csv").string()));
+        std::string line;
+        std::getline(sv, line);
+        CHECK(line == "step,t_ns,u_fs_m_s,x_face_m");
+        int rows = 0;
+        double u_max = 0.0;
+        while (std::getline(sv, line)) {
+            ++rows;
+            std::stringstream cells(line);
+            std::string step, t, u;
+            std::getline(cells, step, ',');
+            std::getline(cells, t, ',');
+            std::getline(cells, u, ',');
+            if (rows == 1) CHECK(step == "0");
+            u_max = std::max(u_max, std::abs(std::stod(u)));
+        }
+        CHECK(rows > 20);
+        CHECK(u_max < 1e-3);
+    }
     CHECK_FALSE(std::filesystem::exists(dir / "particles_000004.h5"));  // 0, 10, 20, 30 ns
     auto f = shockdem::io::h5::File::open_read(dir / "particles_000003.h5");
     const auto ids = f.read<std::int64_t>("/particles/id");
@@ -148,6 +171,7 @@ void check_restart_bit_identical(const std::string& name, const std::string& dec
     // The time series (written %.17g) of the restarted directory equals the continuous one line for line, and
     // so does the XDMF index (the snapshots before the checkpoint are re-indexed from their files).
     CHECK(slurp(a + "/timeseries.csv") == slurp(b + "/timeseries.csv"));
+    CHECK(slurp(a + "/surface_velocity.csv") == slurp(b + "/surface_velocity.csv"));  // the free-face record too
     CHECK(slurp(a + "/particles.xdmf") == slurp(b + "/particles.xdmf"));
     if (std::system("command -v h5diff >/dev/null 2>&1") == 0) {
         // Whole last snapshot, every dataset, exact comparison.
