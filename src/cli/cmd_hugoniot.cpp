@@ -87,6 +87,7 @@ struct SpeedResult {
     double rho0_kg_m3 = 0.0;
     analysis::ShockMeasurement m;
     std::vector<analysis::Profile> profiles;  // kept only for --out
+    std::vector<analysis::FreeSurfaceSample> surface;  // the rear free face's record, kept only for --out
     double wall_s = 0.0;
 };
 
@@ -157,7 +158,8 @@ io::Table make_table(const std::vector<SpeedResult>& results, std::size_t max_wa
 
 std::string speed_key(double v) { return io::format_number(v); }
 
-// hugoniot.h5: one dataset per table column (attribute units), provenance attributes on /, and per speed the
+// hugoniot.h5: one dataset per table column (attribute units), provenance attributes on /, per speed the rear free
+// face's record under /surface/<speed>/ (t_ns, u_fs_m_s, x_face_m), and per speed the
 // analysed profiles of every snapshot under /profiles/<speed>/<NNNNNN>/ (HDF5 is not thread-safe: only the
 // main thread calls this, after the runs).
 void write_h5(const std::filesystem::path& file, const std::vector<SpeedResult>& results,
@@ -201,6 +203,22 @@ void write_h5(const std::filesystem::path& file, const std::vector<SpeedResult>&
         }
         f.write<double>(g + "/time_s", times);
         f.set_attribute(g + "/time_s", "units", std::string("s"));
+        // The rear free face (surface_velocity.csv of `run`): /surface/<speed>/{t_ns, u_fs_m_s, x_face_m}.
+        if (!r.surface.empty()) {
+            const std::string sg = "/surface/" + speed_key(r.speed);
+            f.ensure_group("/surface");
+            f.ensure_group(sg);
+            std::vector<double> t, u, x;
+            for (const auto& s : r.surface) {
+                t.push_back(s.t_s * 1e9);
+                u.push_back(s.u_m_s);
+                x.push_back(s.x_m);
+            }
+            f.write<double>(sg + "/t_ns", t);
+            f.write<double>(sg + "/u_fs_m_s", u);
+            f.write<double>(sg + "/x_face_m", x);
+            f.set_attribute(sg, "impact_speed_m_s", r.speed);
+        }
     }
     f.close();
 }
@@ -214,6 +232,7 @@ void draw_plots(const std::filesystem::path& out) {
     const std::string kept = fmt::format("the tables are in {}", out.string());
     run_python_script("--plot", "plot_hugoniot.py", {(out / "hugoniot.csv").string(), out.string(), "--experiments", data}, kept);
     run_python_script("--plot", "plot_profiles.py", {(out / "hugoniot.h5").string(), out.string()}, kept);
+    run_python_script("--plot", "plot_surface.py", {(out / "hugoniot.h5").string(), (out / "surface_velocity.png").string()}, kept);
 }
 
 void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
@@ -265,7 +284,10 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
         if (!run_failed) {
             out.rho0_kg_m3 = r.rho0_kg_m3;
             out.m = run::measure_run_shock(decks[i], r);
-            if (keep_profiles) out.profiles = r.analysed_profiles;
+            if (keep_profiles) {
+                out.profiles = r.analysed_profiles;
+                out.surface = r.surface;
+            }
         }
         out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::size_t done = ++finished;

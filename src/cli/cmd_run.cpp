@@ -3,6 +3,7 @@
 #include "analysis/hugoniot.hpp"
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
+#include "core/error.hpp"
 #include "io/deck.hpp"
 #include "io/table.hpp"
 #include "run/runner.hpp"
@@ -20,12 +21,16 @@ struct RunArgs {
     std::vector<std::string> sets;
     std::string restart;
     bool quiet = false;
+    bool plot = false;
     ThreadsOption threads;
 };
 
 void run_command(const RunArgs& a) {
     a.threads.apply();
     const io::Deck deck = io::load_deck(a.deck, a.sets);
+    if (a.plot && !python_has_matplotlib())
+        throw InputError(fmt::format("--plot: '{}' cannot import matplotlib (install python3-matplotlib or set SHOCKDEM_PYTHON)",
+                                     python_interpreter()));
     run::RunOptions opt;
     opt.out_dir = a.out.empty() ? std::filesystem::path("out") / std::filesystem::path(a.deck).stem() : std::filesystem::path(a.out);
     if (!a.restart.empty()) opt.restart_from = a.restart;
@@ -61,6 +66,11 @@ void run_command(const RunArgs& a) {
     std::cout << fmt::format("  {:.3g} M particle-steps/s, {:.2f} s; output in {}/ (particles.xdmf, timeseries.csv, "
                              "checkpoint.h5)\n",
                              r.particle_steps_per_s * 1e-6, r.wall_s, opt.out_dir.string());
+    if (a.plot) {
+        const std::string dir = opt.out_dir.string(), kept = fmt::format("the run's files are in {}", dir);
+        run_python_script("--plot", "plot_profiles.py", {dir, dir}, kept);
+        run_python_script("--plot", "plot_surface.py", {dir, (opt.out_dir / "surface_velocity.png").string()}, kept);
+    }
 }
 
 } // namespace
@@ -76,6 +86,8 @@ void add_run_command(CLI::App& app, CliState& state) {
         ->allow_extra_args(false);
     c->add_option("--restart", a->restart, "continue from this checkpoint (checkpoint.h5 of an earlier run of the deck)");
     c->add_flag("--quiet", a->quiet, "no progress line on stderr");
+    c->add_flag("--plot", a->plot, "draw the analysed body's wave profiles (profiles.png) and its rear free-surface "
+                                   "velocity (surface_velocity.png) in the output directory (needs matplotlib)");
     add_max_memory_option(*c);
     a->threads.add_to(*c);
     c->callback([a, &state] {

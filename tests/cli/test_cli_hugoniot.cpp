@@ -91,6 +91,14 @@ TEST_CASE("hugoniot --out writes hugoniot.csv and hugoniot.h5 with units and per
     const auto x = f.read<double>("/profiles/600/000003/x_m");
     for (const char* c : {"count", "up_m_s", "sigma_xx_Pa", "density_kg_m3", "pressure_Pa", "lambda", "temperature_K"})
         CHECK(f.read<double>(std::string("/profiles/600/000003/") + c).size() == x.size());
+    // Per speed: the rear free face's record (run.surface_every = 5 steps from step 0, and the last step).
+    const auto ts = f.read<double>("/surface/600/t_ns"), us = f.read<double>("/surface/600/u_fs_m_s"),
+               xs = f.read<double>("/surface/600/x_face_m");
+    CHECK(ts.size() > 100);
+    CHECK(us.size() == ts.size());
+    CHECK(xs.size() == ts.size());
+    CHECK(ts.front() == 0.0);
+    CHECK(ts.back() == Approx(120.0).margin(0.2));
 }
 
 TEST_CASE("hugoniot --jobs 1 and --jobs 2 give byte-identical CSV", "[cli][hugoniot]") {
