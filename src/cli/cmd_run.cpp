@@ -3,7 +3,6 @@
 #include "analysis/hugoniot.hpp"
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
-#include "core/error.hpp"
 #include "io/deck.hpp"
 #include "io/table.hpp"
 #include "run/runner.hpp"
@@ -11,6 +10,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <iostream>
+#include <stdexcept>
 
 namespace shockdem::cli {
 namespace {
@@ -28,9 +28,6 @@ struct RunArgs {
 void run_command(const RunArgs& a) {
     a.threads.apply();
     const io::Deck deck = io::load_deck(a.deck, a.sets);
-    if (a.plot && !python_has_matplotlib())
-        throw InputError(fmt::format("--plot: '{}' cannot import matplotlib (install python3-matplotlib or set SHOCKDEM_PYTHON)",
-                                     python_interpreter()));
     run::RunOptions opt;
     opt.out_dir = a.out.empty() ? std::filesystem::path("out") / std::filesystem::path(a.deck).stem() : std::filesystem::path(a.out);
     if (!a.restart.empty()) opt.restart_from = a.restart;
@@ -67,7 +64,12 @@ void run_command(const RunArgs& a) {
                              "checkpoint.h5)\n",
                              r.particle_steps_per_s * 1e-6, r.wall_s, opt.out_dir.string());
     if (a.plot) {
+        // As hugoniot --plot: the run's files are written first; a missing matplotlib is exit 1 naming where they are.
         const std::string dir = opt.out_dir.string(), kept = fmt::format("the run's files are in {}", dir);
+        if (!python_has_matplotlib())
+            throw std::runtime_error(fmt::format("--plot: '{}' cannot import matplotlib (install python3-matplotlib or set "
+                                                 "SHOCKDEM_PYTHON); {}",
+                                                 python_interpreter(), kept));
         run_python_script("--plot", "plot_profiles.py", {dir, dir}, kept);
         run_python_script("--plot", "plot_surface.py", {dir, (opt.out_dir / "surface_velocity.png").string()}, kept);
     }

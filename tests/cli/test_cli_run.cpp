@@ -304,3 +304,17 @@ TEST_CASE("bench coupled takes a Mie-Grueneisen deck: its baseline is the cold l
     CHECK(v[7] > 1.0);                            // cost_ratio: the coupled step is dearer than the lattice alone
     CHECK(std::isfinite(v[7]));
 }
+
+TEST_CASE("run --plot without matplotlib: one line and exit 1, the run's files still written", "[cli][run]") {
+    const auto dir = scratch("noplot");
+    // An interpreter that cannot import anything stands in for a Python without matplotlib.
+    ::setenv("SHOCKDEM_PYTHON", "/bin/false", 1);
+    const auto r = run_shockdem("run " + kFlyer + kSmall + " --set run.end_time=20ns --out " + dir.string() + " --plot");
+    ::unsetenv("SHOCKDEM_PYTHON");
+    CHECK(r.exit_code == 1);
+    CHECK(count_lines(r.err) == 1);
+    CHECK_THAT(r.err, Catch::Contains("matplotlib"));
+    CHECK_THAT(r.err, Catch::Contains(dir.string()));
+    CHECK(std::filesystem::exists(dir / "surface_velocity.csv"));
+    CHECK(std::filesystem::exists(dir / "checkpoint.h5"));
+}
