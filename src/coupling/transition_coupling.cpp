@@ -93,6 +93,14 @@ thermo::MgElementState TransitionCoupling::mg_state(double J, double lambda, dou
                                         lambda, dT, p_guess);
 }
 
+namespace {
+// An element at (V, lambda, dT_irr) with no Mie-Grueneisen state (thermo/mie_gruneisen_element.hpp: the Newton and the
+// bracketed solve both found none).
+constexpr const char* kNoMgState = "no Mie-Grueneisen state at its volume: a phase it holds is past its spinodal there (a "
+                                   "hot phase whose thermal pressure exceeds what its cold curve holds in tension, or a "
+                                   "mixture stretched beyond every volume it reaches; docs/model.md §2a)";
+} // namespace
+
 thermo::MixturePressureResult TransitionCoupling::mixed_pressure(double V_m3_kg, double lambda, double p_start_Pa) const {
     return thermo::mixture_pressure_newton(parent_phase_, product_phase_, V_m3_kg, lambda, p_start_Pa,
                                            [this](double pr, double& Va, double& Vb) {
@@ -232,7 +240,7 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
             const double dT_pred = q_[i] == 0.0 ? dT_start[i]
                                                 : dT_start[i] + q_[i] * (plan.t1_s - plan.t0_s) / engine_->model().cv(li);
             const auto st = mg_state(J, li, dT_pred, p.pressure[i]);
-            if (!st.converged || !std::isfinite(st.p_Pa)) fail(i, p, t1, st.p_Pa, "the Mie-Grueneisen state did not converge");
+            if (!st.converged || !std::isfinite(st.p_Pa)) fail(i, p, t1, st.p_Pa, kNoMgState);
             p_end_[i] = st.p_Pa;
             dT_pred_[i] = dT_pred;
             T_pred_[i] = st.T_K;
@@ -299,7 +307,7 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
             if (moved || dT[i] != dT_pred_[i]) {
                 const auto st = mg_state(J_[i], li, dT[i], pi);
                 if (!st.converged || !std::isfinite(st.p_Pa) || !(st.T_K > 0.0))
-                    fail(i, p, t1, st.p_Pa, "the Mie-Grueneisen state did not converge");
+                    fail(i, p, t1, st.p_Pa, kNoMgState);
                 pi = st.p_Pa;
                 p.temperature[i] = st.T_K;
             } else {

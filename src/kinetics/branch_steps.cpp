@@ -111,8 +111,7 @@ void KineticsEngine::branch_steps(std::size_t i, double t0, double t1, double p0
         double f_e = model_.driving_force(p_at(t_end), e.lambda, e.dT_irr_K, T_e);
         if (!std::isfinite(f_e))
             fail(i, t_end, p_at(t_end), e.lambda, e.dT_irr_K, br,
-                 fmt::format("dG is not finite at p = {:.6g} GPa (outside the EOS domain p > {:.6g} GPa?)",
-                             p_at(t_end) / 1e9, model_.material().min_pressure() / 1e9));
+                 model_.driving_force_failure(p_at(t_end)));
         // Is the branch left inside [t, t_end]? At the end, or (guard failing) at the midpoint.
         double t_out = kInf, f_out = f_e;
         if (inside(f_e) < 0.0) {
@@ -173,8 +172,7 @@ void KineticsEngine::finish_step_at_rest(std::size_t i, double t, double t1, dou
     const double dG1 = model_.driving_force(p1, lambda, dT1, T1);
     if (!std::isfinite(dG1))
         fail(i, t1, p1, lambda, dT1, Branch::Frozen,
-             fmt::format("dG is not finite at p = {:.6g} GPa (outside the EOS domain p > {:.6g} GPa?)", p1 / 1e9,
-                         model_.material().min_pressure() / 1e9));
+             model_.driving_force_failure(p1));
     dT_irr_[i] = dT1;
     // The branch dG says at t1 (it may lie past a threshold): the next step starts on it, as after a pressure jump.
     branch_[i] = model_.classify(dG1);

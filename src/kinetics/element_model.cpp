@@ -129,5 +129,15 @@ ElementModel::Tables ElementModel::build_tables() const {
     return t;
 }
 
+std::string ElementModel::driving_force_failure(double p_Pa) const {
+    if (mg_)
+        return fmt::format("no Mie-Grueneisen state of the element at p = {:.6g} GPa and its dT_irr: a phase it holds has no "
+                           "mechanically stable volume there (a hot phase past its spinodal: its thermal pressure exceeds "
+                           "what its cold curve holds in tension; docs/model.md §2a)",
+                           p_Pa / 1e9);
+    return fmt::format("dG is not finite at p = {:.6g} GPa (outside the EOS domain p > {:.6g} GPa?)", p_Pa / 1e9,
+                       material_.min_pressure() / 1e9);
+}
+
 } // namespace shockdem::kinetics
 

@@ -28,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 
 namespace shockdem::kinetics {
 
@@ -118,6 +119,9 @@ public:
         return driving_force(p_Pa, lambda, dT_irr_K, T);
     }
     // The same, also handing back the temperature it was evaluated at (callers that need both pay once).
+    // Why dG could not be evaluated at p (the engine's failure messages): outside the EOS domain, or, with the
+    // Mie-Grueneisen free energy, no stable state of the element's phases at that p and its dT_irr.
+    std::string driving_force_failure(double p_Pa) const;
     double driving_force(double p_Pa, double lambda, double dT_irr_K, double& T_K) const {
         if (mg_) {
             // One solve gives T and both phases' volumes at (p, T); a phase of zero weight with no stable state there

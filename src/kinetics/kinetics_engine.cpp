@@ -264,8 +264,7 @@ void KineticsEngine::step_element(std::size_t i, double t0, double t1, double p0
         const double dG = model_.driving_force(p0, lambda, dT_irr_[i]);
         if (!std::isfinite(dG))
             fail(i, t0, p0, lambda, dT_irr_[i], br,
-                 fmt::format("dG is not finite at p = {:.6g} GPa (outside the EOS domain p > {:.6g} GPa?)", p0 / 1e9,
-                             model_.material().min_pressure() / 1e9));
+                 model_.driving_force_failure(p0));
         const Branch nb = model_.classify(dG);
         // A switch because p jumped between steps is an event; the first classification (no previous step) is not.
         if (nb != br && events && !std::isnan(p_last_end_[i]))
