@@ -302,7 +302,7 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
         }
         if (mg_) {
             // p and T at the step end's (V, lambda, dT_irr); the engine's p_end is its value when lambda did not move
-            // and the heating was as predicted (dT_irr = dT_start + q dt / c_v), which keeps CVODE's history.
+            // and the heating was as predicted (dT_irr = dT_start + q (t1 - t0) / c_v), which keeps CVODE's history.
             // Unchanged inputs (lambda did not move, dT_irr as predicted to the bit): step 2's state is this one.
             if (moved || dT[i] != dT_pred_[i]) {
                 const auto st = mg_state(J_[i], li, dT[i], pi);

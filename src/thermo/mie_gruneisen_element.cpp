@@ -123,7 +123,10 @@ MgElementState solve_at_pressure(const MieGruneisenParameters& a, const MieGrune
 
 } // namespace
 
-MgPhasePoint mg_phase_at(const MieGruneisenParameters& m, double p, double T) {
+namespace {
+// mg_phase_at; where the phase has no stable state, *V_spinodal (if given) gets the bracketed search's spinodal volume,
+// so that mg_gibbs_continued does not march the isotherm a second time.
+MgPhasePoint phase_at(const MieGruneisenParameters& m, double p, double T, double* V_spinodal) {
     double V = cold_start(m, p);
     for (int it = 0; it < kMaxIterations; ++it) {
         const PhaseEval ev = evaluate(m, V, T);
@@ -133,12 +136,16 @@ MgPhasePoint mg_phase_at(const MieGruneisenParameters& m, double p, double T) {
         V = Vn;
         if (std::abs(step) <= kStepTol * m.cold.V0_m3_kg) return point_of(V, evaluate(m, V, T));
     }
-    const double Vb = mg_stable_volume(m, p, T).V;  // the bracketed solve (a hot isotherm with a loop)
-    if (std::isfinite(Vb)) return point_of(Vb, evaluate(m, Vb, T));
+    const MgStableVolume b = mg_stable_volume(m, p, T);  // the bracketed solve (a hot isotherm with a loop)
+    if (std::isfinite(b.V)) return point_of(b.V, evaluate(m, b.V, T));
+    if (V_spinodal) *V_spinodal = b.V_spinodal;
     MgPhasePoint fail;
     fail.V_m3_kg = kNaN;
     return fail;
 }
+} // namespace
+
+MgPhasePoint mg_phase_at(const MieGruneisenParameters& m, double p, double T) { return phase_at(m, p, T, nullptr); }
 double mg_thermal_pressure(const MieGruneisenParameters& m, double V, double dT) {
     return mg_gamma_over_V(m, V) * m.cv_J_kgK * dT;
 }
@@ -173,9 +180,9 @@ MgElementState mg_element_at_pressure(const MieGruneisenParameters& a, const Mie
 }
 
 double mg_gibbs_continued(const MieGruneisenParameters& m, double p, double T) {
-    const MgPhasePoint pt = mg_phase_at(m, p, T);
+    double Vs = kNaN;
+    const MgPhasePoint pt = phase_at(m, p, T, &Vs);
     if (pt.ok()) return mg_gibbs_at(m, pt.V_m3_kg, T, p);
-    const double Vs = mg_stable_volume(m, p, T).V_spinodal;
     return std::isfinite(Vs) ? mg_gibbs_at(m, Vs, T, p) : kNaN;
 }
 
