@@ -224,12 +224,9 @@ void write_h5(const std::filesystem::path& file, const std::vector<SpeedResult>&
 }
 
 void draw_plots(const std::filesystem::path& out) {
-    if (!python_has_matplotlib())
-        throw std::runtime_error(fmt::format("--plot: '{}' cannot import matplotlib (install python3-matplotlib or set "
-                                             "SHOCKDEM_PYTHON); the tables are in {}",
-                                             python_interpreter(), out.string()));
-    const std::string data = std::string(SHOCKDEM_SOURCE_DIR) + "/data/iron_hugoniot_experiments.csv";
     const std::string kept = fmt::format("the tables are in {}", out.string());
+    require_matplotlib("--plot", kept);
+    const std::string data = std::string(SHOCKDEM_SOURCE_DIR) + "/data/iron_hugoniot_experiments.csv";
     run_python_script("--plot", "plot_hugoniot.py", {(out / "hugoniot.csv").string(), out.string(), "--experiments", data}, kept);
     run_python_script("--plot", "plot_profiles.py", {(out / "hugoniot.h5").string(), out.string()}, kept);
     run_python_script("--plot", "plot_surface.py", {(out / "hugoniot.h5").string(), (out / "surface_velocity.png").string()}, kept);

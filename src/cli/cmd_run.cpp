@@ -10,7 +10,6 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <iostream>
-#include <stdexcept>
 
 namespace shockdem::cli {
 namespace {
@@ -66,10 +65,7 @@ void run_command(const RunArgs& a) {
     if (a.plot) {
         // As hugoniot --plot: the run's files are written first; a missing matplotlib is exit 1 naming where they are.
         const std::string dir = opt.out_dir.string(), kept = fmt::format("the run's files are in {}", dir);
-        if (!python_has_matplotlib())
-            throw std::runtime_error(fmt::format("--plot: '{}' cannot import matplotlib (install python3-matplotlib or set "
-                                                 "SHOCKDEM_PYTHON); {}",
-                                                 python_interpreter(), kept));
+        require_matplotlib("--plot", kept);
         run_python_script("--plot", "plot_profiles.py", {dir, dir}, kept);
         run_python_script("--plot", "plot_surface.py", {dir, (opt.out_dir / "surface_velocity.png").string()}, kept);
     }

@@ -45,6 +45,13 @@ std::string python_interpreter() {
 
 bool python_has_matplotlib() { return run_program({python_interpreter(), "-c", "import matplotlib"}, true) == 0; }
 
+void require_matplotlib(const std::string& option, const std::string& what_is_kept) {
+    if (!python_has_matplotlib())
+        throw std::runtime_error(fmt::format("{}: '{}' cannot import matplotlib (install python3-matplotlib or set "
+                                             "SHOCKDEM_PYTHON); {}",
+                                             option, python_interpreter(), what_is_kept));
+}
+
 void run_python_script(const std::string& option, const std::string& script, const std::vector<std::string>& args,
                        const std::string& what_is_kept) {
     std::vector<std::string> argv{python_interpreter(), std::string(SHOCKDEM_SOURCE_DIR) + "/scripts/" + script};

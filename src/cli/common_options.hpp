@@ -39,6 +39,9 @@ void run_python_script(const std::string& option, const std::string& script, con
 // ours rather than a Python traceback).
 std::string python_interpreter();
 bool python_has_matplotlib();
+// std::runtime_error "<option>: '<interpreter>' cannot import matplotlib (...); <what_is_kept>" (exit 1) unless it can:
+// the plotting options check this once, after their data files are written.
+void require_matplotlib(const std::string& option, const std::string& what_is_kept);
 
 // Validator for an integer option, applied to the text before CLI11 converts it (its conversion saturates
 // silently: --n 99999999999999999999 became LONG_MAX): an exact decimal integer in [lo, hi], else exit 2 with
