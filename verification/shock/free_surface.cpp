@@ -147,27 +147,21 @@ void free_surface(verify::CaseContext& ctx) {
         return;
     }
     const FreeSurfaceReference ref = murnaghan_release(0.5 * v);
-    // The rise: the first sample above half the reference plateau (linearly interpolated), then the plateau from 150 ns on.
-    std::size_t k = 1;
-    while (k < rec.size() && rec[k].u_m_s < 0.5 * ref.u_fs) ++k;
-    if (k == rec.size()) {
+    // The rise through half the reference plateau, then the plateau's median from 150 ns after it.
+    const double t_rise = crossing_time(rec, 0.5 * ref.u_fs);
+    if (!std::isfinite(t_rise)) {
         ctx.fail_with_error(fmt::format("{} m/s: the free face never moved (max u_fs below {:.1f} m/s)", v, 0.5 * ref.u_fs));
         return;
     }
-    std::vector<double> plateau;
-    for (std::size_t j = k; j < rec.size(); ++j)
-        if (rec[j].t_s > rec[k].t_s + 150e-9) plateau.push_back(rec[j].u_m_s);
-    if (plateau.size() < 20) {
-        ctx.fail_with_error(fmt::format("{} m/s: only {} samples after the rise: the run ends too early", v, plateau.size()));
+    const double t_plateau = t_rise + 150e-9;
+    const auto n_plateau = std::count_if(rec.begin(), rec.end(), [&](const auto& r) { return r.t_s >= t_plateau; });
+    if (n_plateau < 20) {
+        ctx.fail_with_error(fmt::format("{} m/s: only {} samples after the rise: the run ends too early", v, n_plateau));
         return;
     }
-    std::nth_element(plateau.begin(), plateau.begin() + static_cast<std::ptrdiff_t>(plateau.size() / 2), plateau.end());
-    const double u_fs = plateau[plateau.size() / 2];
-    // Half-crossing time of the measured plateau (one more pass: the threshold is the measured level's half).
-    std::size_t j = 1;
-    while (j < rec.size() && rec[j].u_m_s < 0.5 * u_fs) ++j;
-    const double w = (0.5 * u_fs - rec[j - 1].u_m_s) / (rec[j].u_m_s - rec[j - 1].u_m_s);
-    const double t_arr = rec[j - 1].t_s + w * (rec[j].t_s - rec[j - 1].t_s);
+    const double u_fs = median_over(rec, t_plateau, rec.back().t_s);
+    // Half-crossing time of the measured plateau (the threshold is the measured level's half).
+    const double t_arr = crossing_time(rec, 0.5 * u_fs);
     // The shock starts at the impact plane, half a column spacing before the target's first column (the flyer's lattice
     // continues into the target's), and runs to the face layer's initial x.
     const double d = 9e-6, pitch = 0.5 * std::sqrt(3.0) * d;
@@ -177,7 +171,7 @@ void free_surface(verify::CaseContext& ctx) {
     const double t_ref = (x_face0 - x_impact) / ref.us;
     const std::string where = fmt::format("{} m/s symmetric impact, {} elements, {} samples on the plateau (median), face "
                                           "layer at x0 = {:.1f} um",
-                                          v, imp.particles, plateau.size(), x_face0 * 1e6);
+                                          v, imp.particles, n_plateau, x_face0 * 1e6);
     ctx.check(Basis::Analytic, "u_fs", "free-surface velocity plateau vs up + the release integral along the alpha Murnaghan curve",
               u_fs, ref.u_fs, Tolerance::relative_to_reference(0.01), "m/s",
               fmt::format("up = v/2 = {:.1f} m/s, V_H/V0 = {:.6f}; 2 up = {:.1f} m/s; {}", 0.5 * v, ref.a_H, v, where));
