@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(SHOCKDEM_BUILD_TESTS "Build the Catch2 unit tests" ON)
+option(SHOCKDEM_MPI "Spread sweeps (hugoniot, ramp) over MPI ranks: Debian's OpenMPI (docs/mpi.md)" ON)
 
 # Every dependency is a Debian package found through its own config file or CMake's module.
 find_package(SUNDIALS 6 REQUIRED CONFIG)
@@ -22,6 +23,10 @@ find_package(tomlplusplus 3 REQUIRED CONFIG)
 find_package(CLI11 2 REQUIRED CONFIG)
 find_package(fmt 9 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(cereal 1.3 REQUIRED CONFIG)  # results carried between MPI ranks (run/result_archive.hpp)
+if(SHOCKDEM_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 # One warnings target every shockdem target links to.
 add_library(shockdem_warnings INTERFACE)

@@ -17,10 +17,12 @@ jobs=$(nproc 2>/dev/null || echo 2)
 # the plotting scripts), and what only the test suite adds: python3-mpmath (the independent reference implementation,
 # test reference:table_fresh), hdf5-tools (h5diff in the restart tests), paraview and python3-paraview (pvpython for
 # the ParaView XDMF check, test paraview:xdmf; ~540 MB with their dependencies, so `run` does not install them).
+# libopenmpi-dev and openmpi-bin: sweeps over MPI ranks (docs/mpi.md; mpirun runs the tests labelled mpi).
 packages=(
   build-essential cmake pkg-config
   libsundials-dev libeigen3-dev libgsl-dev libhdf5-dev
-  libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev catch2
+  libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev catch2 libcereal-dev
+  libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy python3-h5py
 )
 test_packages=(python3-mpmath hdf5-tools paraview python3-paraview)

@@ -125,6 +125,15 @@ target_include_directories(shockdem_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shockdem_coupling PUBLIC shockdem_dem shockdem_kinetics PRIVATE shockdem_warnings)
 target_link_libraries(shockdem_coupling PUBLIC OpenMP::OpenMP_CXX)
 
+# The process's place among MPI ranks (the only code that includes <mpi.h>; without SHOCKDEM_MPI a world of one).
+add_library(shockdem_ranks STATIC ranks/ranks.cpp)
+target_include_directories(shockdem_ranks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shockdem_ranks PRIVATE shockdem_warnings)
+if(SHOCKDEM_MPI)
+  target_link_libraries(shockdem_ranks PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(shockdem_ranks PRIVATE SHOCKDEM_HAVE_MPI)
+endif()
+
 # The run pipeline: deck -> simulation -> snapshots, profiles, time series, checkpoints (shockdem run, hugoniot).
 add_library(shockdem_run STATIC
   run/build_simulation.cpp
@@ -142,7 +151,8 @@ add_library(shockdem_run STATIC
   run/ramp.cpp
 )
 target_include_directories(shockdem_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shockdem_run PUBLIC shockdem_dem shockdem_coupling shockdem_io shockdem_output shockdem_analysis Threads::Threads PRIVATE shockdem_warnings)
+target_link_libraries(shockdem_run PUBLIC shockdem_dem shockdem_coupling shockdem_io shockdem_output shockdem_analysis Threads::Threads
+                      shockdem_ranks cereal::cereal PRIVATE shockdem_warnings)
 
 # The command-line program.
 add_executable(shockdem

@@ -2,9 +2,12 @@
 add_library(shockdem_catch_main OBJECT catch_main.cpp)
 target_link_libraries(shockdem_catch_main PUBLIC Catch2::Catch2 PRIVATE shockdem_warnings)
 
-# shockdem_add_tests(<name> SOURCES ... LIBS ...)
+# shockdem_add_tests(<name> SOURCES ... LIBS ... [LABEL label]): LABEL defaults to unit.
 function(shockdem_add_tests name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
   # catch_discover_tests splits a test name at ';' (a CMake list separator): the pieces become CTest tests that
   # select no Catch test case and pass without running anything. Refuse such names.
   foreach(src ${T_SOURCES})
@@ -17,7 +20,7 @@ function(shockdem_add_tests name)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 shockdem_warnings ${T_LIBS})
   target_compile_definitions(${name} PRIVATE SHOCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              SHOCKDEM_BINARY="$<TARGET_FILE:shockdem>")
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS unit)
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS ${T_LABEL})
 endfunction()
 
 add_subdirectory(deps)
@@ -46,9 +49,15 @@ add_dependencies(test_cli shockdem)
 shockdem_add_tests(test_deck SOURCES io/test_deck.cpp LIBS shockdem_io)
 shockdem_add_tests(test_output SOURCES io/test_output.cpp LIBS shockdem_output shockdem_thermo)
 shockdem_add_tests(test_analysis SOURCES analysis/test_fronts.cpp analysis/test_profile_fields.cpp analysis/test_poly_analysis.cpp LIBS shockdem_analysis)
-shockdem_add_tests(test_run SOURCES run/test_progress.cpp run/test_parallel_runs.cpp run/test_shock_acceptance.cpp run/test_bonded_interface.cpp run/test_ramp.cpp LIBS shockdem_run)
+shockdem_add_tests(test_run SOURCES run/test_progress.cpp run/test_parallel_runs.cpp run/test_shock_acceptance.cpp run/test_bonded_interface.cpp run/test_ramp.cpp run/test_result_archive.cpp LIBS shockdem_run)
 shockdem_add_tests(test_cli_run SOURCES cli/test_cli_run.cpp cli/test_cli_hugoniot.cpp cli/test_cli_threads.cpp LIBS shockdem_output)
 add_dependencies(test_cli_run shockdem)
+# Sweeps over MPI ranks through mpirun (issue 21): needs openmpi-bin (scripts/dev.sh installs it) and h5diff.
+if(SHOCKDEM_MPI)
+  shockdem_add_tests(test_cli_mpi SOURCES cli/test_cli_mpi.cpp LIBS fmt::fmt LABEL mpi)
+  target_compile_definitions(test_cli_mpi PRIVATE SHOCKDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(test_cli_mpi shockdem)
+endif()
 # ParaView 5.11 opens the XDMF of a run (pvpython, headless) and every field at every time step equals the HDF5
 # data; fails (does not skip) where pvpython is absent: scripts/dev.sh installs paraview and python3-paraview.
 add_test(NAME paraview:xdmf COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_xdmf_ctest.sh $<TARGET_FILE:shockdem>

@@ -66,7 +66,8 @@ void run(const BenchCoupledArgs& a) {
                  "mechanics_element_steps_per_s", "cost_ratio", "share_mechanics", "share_pressure", "share_heat",
                  "share_kinetics", "share_update", "transformed_fraction", "kinetics_integrated", "kinetics_exact",
                  "kinetics_exact_events", "kinetics_closed_form", "kinetics_skipped", "kinetics_band_solves",
-                 "cvode_internal_steps", "cvode_reinits", "cvode_root_evals"});
+                 "cvode_internal_steps", "cvode_reinits", "cvode_root_evals", "contact_builds_on", "contact_builds_off",
+                 "broken_bonds_on"});
     const auto& k = on.kinetics_totals;
     t.add_row({std::to_string(on.particles), std::to_string(on.steps), io::format_number(on.setup_s, 4),
                io::format_number(step_on, 4), io::format_number(step_off, 4), io::format_number(ps / step_on, 4),
@@ -77,7 +78,8 @@ void run(const BenchCoupledArgs& a) {
                io::format_number(on.transformed_fraction, 4), std::to_string(k.integrated), std::to_string(k.exact), std::to_string(k.exact_events),
                std::to_string(k.closed_form),
                std::to_string(k.skipped), std::to_string(k.band_solves), std::to_string(k.internal_steps), std::to_string(k.reinits),
-               std::to_string(k.root_evals)});
+               std::to_string(k.root_evals), std::to_string(on.contact_builds), std::to_string(off.contact_builds),
+               std::to_string(on.broken_bonds)});
     a.format.notes_stream() << fmt::format(
         "# {} at {} m/s, in memory, {} thread(s); stepping alone timed (set-up {:.3g} s on, {:.3g} s off; with the "
         "snapshots' analysis the runs took {:.4g} s and {:.4g} s); shares of the coupled stepping time; heat from a "

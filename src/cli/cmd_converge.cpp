@@ -8,7 +8,9 @@
 #include "core/units.hpp"
 #include "io/table.hpp"
 #include "run/convergence.hpp"
+#include "run/distributed_runs.hpp"
 #include "run/runner.hpp"
+#include "dem/threads.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -152,7 +154,7 @@ void converge_command(const ConvergeArgs& a, const std::string& command_line) {
     opt.tau_scaled = a.tau != "fixed";
     opt.tau_fixed = a.tau != "scaled";
     opt.jobs = parse_thread_count("--jobs", a.jobs);
-    a.threads.apply(opt.jobs ? opt.jobs : std::max(1u, std::thread::hardware_concurrency()));
+    a.threads.apply(opt.jobs ? opt.jobs : static_cast<unsigned>(dem::available_cores()));
     if (a.quick) opt.overrides = run::quick_plate_overrides();
     opt.overrides.insert(opt.overrides.end(), a.sets.begin(), a.sets.end());
     const io::TableFormat format = io::parse_table_format(a.format);
@@ -161,11 +163,13 @@ void converge_command(const ConvergeArgs& a, const std::string& command_line) {
     const char* prefix = csv ? "# " : "";
     if (!a.quiet)
         opt.on_run_done = [&](const run::Resolution& r, std::size_t done, std::size_t total, double wall_s) {
-            std::cerr << fmt::format("# converge: run {}/{} done (courant {}, d = {} um, tau {}) in {:.1f} s\n", done, total,
-                                     num(r.courant), num(r.diameter_m / units::um), run::tau_rule_name(r.tau_rule), wall_s);
+            std::cerr << fmt::format("# converge: run {}/{}{} done (courant {}, d = {} um, tau {}) in {:.1f} s\n", done, total,
+                                     run::rank_tag(), num(r.courant), num(r.diameter_m / units::um),
+                                     run::tau_rule_name(r.tau_rule), wall_s);
         };
 
     const run::ConvergenceStudy st = run::convergence_study(a.deck, opt);
+    if (!st.complete) return;  // another MPI rank: rank 0 writes the study
 
     notes << fmt::format("{}converge {} at {} m/s: deck d = {} um, Courant {}, {} rows across, tau {}; {} distinct runs\n",
                          prefix, a.deck, num(speed), num(st.base_diameter_m / units::um), num(st.base_courant),

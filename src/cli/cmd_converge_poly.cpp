@@ -5,9 +5,11 @@
 #include "cli/cmd_converge.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
+#include "run/distributed_runs.hpp"
 #include "run/poly_convergence.hpp"
 #include "run/poly_run.hpp"
 #include "run/runner.hpp"
+#include "dem/threads.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -283,7 +285,7 @@ void converge_poly_command(const ConvergeArgs& a, double speed, const std::strin
     opt.seeds = static_cast<unsigned>(std::stoul(a.seeds));  // checked by integer_in(1, 1000)
     opt.orders = parse_kinetics_orders("--orders", a.orders);
     opt.jobs = parse_thread_count("--jobs", a.jobs);
-    a.threads.apply(opt.jobs ? opt.jobs : std::max(1u, std::thread::hardware_concurrency()));
+    a.threads.apply(opt.jobs ? opt.jobs : static_cast<unsigned>(dem::available_cores()));
     if (a.quick) opt.overrides = run::quick_poly_overrides();
     opt.overrides.insert(opt.overrides.end(), a.sets.begin(), a.sets.end());
     const io::TableFormat format = io::parse_table_format(a.format);
@@ -301,12 +303,13 @@ void converge_poly_command(const ConvergeArgs& a, double speed, const std::strin
     if (!a.quiet)
         opt.on_run_done = [&](const run::Resolution& r, int order, std::uint64_t seed, std::size_t done, std::size_t total,
                               double wall_s) {
-            std::cerr << fmt::format("# converge: run {}/{} done (courant {}, d = {} um, tau {}, order {}, seed {}) in {:.1f} s\n",
-                                     done, total, num(r.courant), num(r.diameter_m / units::um), run::tau_rule_name(r.tau_rule),
+            std::cerr << fmt::format("# converge: run {}/{}{} done (courant {}, d = {} um, tau {}, order {}, seed {}) in {:.1f} s\n",
+                                     done, total, run::rank_tag(), num(r.courant), num(r.diameter_m / units::um), run::tau_rule_name(r.tau_rule),
                                      order, seed, wall_s);
         };
 
     const run::PolyConvergenceStudy st = run::poly_convergence_study(a.deck, opt);
+    if (!st.complete) return;  // another MPI rank: rank 0 writes the study
 
     notes << prefix << header_line(a, st, opt.seeds) << '\n' << prefix << common_distance_line(st) << '\n';
     for (const auto& f : failure_lines(st)) notes << prefix << "ended early: " << f << '\n';

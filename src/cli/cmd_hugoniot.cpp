@@ -2,17 +2,20 @@
 // linear fit over time) and plateau states; one row per speed (in speed order whatever --jobs is). --out
 // writes hugoniot.csv and hugoniot.h5 (the table plus every snapshot's analysed profile per speed); --plot
 // draws them (scripts/plot_hugoniot.py, scripts/plot_profiles.py). --jobs runs speeds in parallel threads,
-// each an in-memory run (no files, so no HDF5 calls off the main thread).
+// each an in-memory run (no files, so no HDF5 calls off the main thread). Under mpirun / srun the speeds are spread
+// over the ranks as well (run/distributed_runs.hpp, docs/mpi.md): rank 0 writes the table and the files, the same as
+// one process writes.
 #include "analysis/hugoniot.hpp"
 #include "cli/commands.hpp"
 #include "cli/common_options.hpp"
 #include "core/error.hpp"
 #include "io/deck.hpp"
 #include "io/hdf5_file.hpp"
+#include "run/result_archive.hpp"
 #include "io/table.hpp"
 #include "numerics/brent_root.hpp"
 #include "run/memory_estimate.hpp"
-#include "run/parallel_runs.hpp"
+#include "run/distributed_runs.hpp"
 #include "run/runner.hpp"
 #include "run/shock_acceptance.hpp"
 
@@ -83,7 +86,13 @@ struct SpeedResult {
     std::vector<analysis::Profile> profiles;  // kept only for --out
     std::vector<analysis::FreeSurfaceSample> surface;  // the rear free face's record, kept only for --out
     double wall_s = 0.0;
+    template <class Archive>
+    void serialize(Archive& ar) { ar(speed, melt_onset_Pa, rho0_kg_m3, m, profiles, surface, wall_s); }
 };
+static_assert(sizeof(SpeedResult) == 3 * sizeof(double) + sizeof(std::optional<double>) + sizeof(analysis::ShockMeasurement) +
+                                         sizeof(std::vector<analysis::Profile>) +
+                                         sizeof(std::vector<analysis::FreeSurfaceSample>),
+              "SpeedResult changed: update serialize()");
 
 // The columns of the table and of hugoniot.h5 with their units; the final state first, then per wave.
 struct Column {
@@ -229,7 +238,8 @@ void draw_plots(const std::filesystem::path& out) {
 void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
     const auto speeds = parse_speed_list(a.speeds);
     const io::TableFormat format = io::parse_table_format(a.format);
-    const unsigned jobs = std::min<unsigned>(parse_jobs(a.jobs), static_cast<unsigned>(speeds.size()));
+    // This rank's share of the speeds (all of them in one process) sets how many run at once.
+    const unsigned jobs = std::max(1u, std::min<unsigned>(parse_jobs(a.jobs), static_cast<unsigned>(run::runs_of_this_rank(speeds.size()))));
     a.threads.apply(jobs);
     if (a.plot && a.out.empty()) throw InputError("--plot needs --out <dir> (the figures are drawn from its files)");
     // Decks are read here, before any run: a bad --set fails at once, and the workers share no parser state.
@@ -253,12 +263,12 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
     std::mutex log;
     // Speeds are taken in order. A run that fails as a computation is its speed's refusal (below); any other failure
     // (bad input) stops the sweep: no new speed starts, and the error reported (the lowest failing speed) does not
-    // depend on --jobs (run::for_each_in_parallel).
-    run::for_each_in_parallel(speeds.size(), jobs, [&](std::size_t i) {
+    // depend on --jobs or the number of ranks (run::for_each_run_over_ranks; rank 0 goes on with every result).
+    const bool output_rank = run::for_each_run_over_ranks(speeds.size(), jobs, results, [&](std::size_t i) {
         const auto t0 = std::chrono::steady_clock::now();
         run::RunOptions opt;  // in memory: no files (no HDF5 from worker threads)
         // With several runs at once their progress lines would interleave: one line per finished speed instead.
-        opt.quiet = a.quiet || jobs > 1;
+        opt.quiet = a.quiet || jobs > 1 || ranks::distributed();
         SpeedResult& out = results[i];
         out.speed = speeds[i];
         out.melt_onset_Pa = decks[i].material.data.hugoniot_melt_onset_Pa;
@@ -283,8 +293,9 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
         out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::size_t done = ++finished;
         std::lock_guard<std::mutex> lock(log);
-        if (jobs > 1 && !a.quiet)
-            std::cerr << fmt::format("hugoniot: {} m/s done ({}/{}, {:.1f} s): {}\n", speeds[i], done, speeds.size(),
+        if ((jobs > 1 || ranks::distributed()) && !a.quiet)
+            std::cerr << fmt::format("hugoniot: {} m/s done ({}/{}{}, {:.1f} s): {}\n", speeds[i], done,
+                                     run::runs_of_this_rank(speeds.size()), run::rank_tag(),
                                      out.wall_s,
                                      run_failed ? std::string("the run failed") : fmt::format("{} wave(s)", out.m.waves.size()));
         if (!out.m.refused.empty())
@@ -292,6 +303,7 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
         else if (!out.m.note.empty())
             std::cerr << fmt::format("hugoniot: {} m/s: {}\n", speeds[i], out.m.note);
     });
+    if (!output_rank) return;  // another rank: rank 0 writes the output
 
     // Refused speeds (run/shock_acceptance.hpp) are not rows: their numbers are no Hugoniot state. Their profiles
     // stay in hugoniot.h5 (attribute `refused`) for inspection; the command ends with exit 1 naming them.

@@ -4,6 +4,7 @@
 #include "cli/common_options.hpp"
 #include "core/error.hpp"
 #include "io/hdf5_file.hpp"
+#include "run/distributed_runs.hpp"
 #include "run/interrupt.hpp"
 #include "run/poly_study.hpp"
 
@@ -213,8 +214,8 @@ void poly_command(const PolyArgs& a, const std::string& command_line) {
     // A line per finished run on stderr (a long study is not silent; `--quiet` silences it).
     if (!a.quiet)
         o.on_case_done = [](const run::PolyCase& c, std::size_t done, std::size_t total) {
-            std::cerr << fmt::format("poly: order {} seed {} done ({}/{}, {:.1f} s)\n", c.order, c.seed, done, total,
-                                     c.result.wall_s);
+            std::cerr << fmt::format("poly: order {} seed {} done ({}/{}{}, {:.1f} s)\n", c.order, c.seed, done, total,
+                                     run::rank_tag(), c.result.wall_s);
         };
     // The output directory before the runs (a file of that name is exit 2 now, not after the study).
     const std::filesystem::path out(a.out);
@@ -224,6 +225,7 @@ void poly_command(const PolyArgs& a, const std::string& command_line) {
     run::SignalGuard signals;
     o.analysis.stop_on_signal = true;
     const run::PolyStudy st = run::run_poly_study(a.deck, o);
+    if (!st.complete) return;  // another MPI rank: rank 0 writes the study
     if (st.interrupted_by != 0 && st.cases.empty())
         throw Interrupted(st.interrupted_by, fmt::format("interrupted by signal {} before any of the {} runs finished: "
                                                          "nothing written to {}",

@@ -7,8 +7,9 @@
 #include "io/deck.hpp"
 #include "io/table.hpp"
 #include "numerics/brent_root.hpp"
-#include "run/parallel_runs.hpp"
+#include "run/distributed_runs.hpp"
 #include "run/ramp.hpp"
+#include "run/result_archive.hpp"
 #include "run/runner.hpp"
 
 #include <algorithm>
@@ -73,7 +74,8 @@ void ramp_command(const RampArgs& a) {
     const double to = units::parse_quantity(a.to, units::Dimension::Pressure, "--to");
     if (!(to > 0.0)) throw InputError(fmt::format("--to: must be a positive stress (got '{}')", a.to));
     if (a.plot && a.out.empty()) throw InputError("--plot needs --out <dir> (the figure is drawn from its files)");
-    const unsigned jobs = std::min<unsigned>(parse_jobs(a.jobs), static_cast<unsigned>(rates.size()));
+    // This rank's share of the rates (all of them in one process; run/distributed_runs.hpp) sets how many run at once.
+    const unsigned jobs = std::max(1u, std::min<unsigned>(parse_jobs(a.jobs), static_cast<unsigned>(run::runs_of_this_rank(rates.size()))));
     a.threads.apply(jobs);
     const io::Deck deck = io::load_deck(a.deck, a.sets);
     if (!a.out.empty()) run::create_output_dir(a.out);
@@ -82,7 +84,7 @@ void ramp_command(const RampArgs& a) {
     std::vector<run::RampResult> results(rates.size());
     std::mutex log;
     std::atomic<std::size_t> done{0};
-    run::for_each_in_parallel(rates.size(), jobs, [&](std::size_t i) {
+    const bool output_rank = run::for_each_run_over_ranks(rates.size(), jobs, results, [&](std::size_t i) {
         const auto t0 = std::chrono::steady_clock::now();
         run::RampOptions o;
         o.strain_rate_per_s = rates[i];
@@ -99,9 +101,11 @@ void ramp_command(const RampArgs& a) {
         const std::size_t k = ++done;
         std::lock_guard<std::mutex> lock(log);
         if (!a.quiet)
-            std::cerr << fmt::format("ramp: {:g} /s done ({}/{}, {:.1f} s, {} steps)\n", rates[i], k, rates.size(), wall,
+            std::cerr << fmt::format("ramp: {:g} /s done ({}/{}{}, {:.1f} s, {} steps)\n", rates[i], k,
+                                     run::runs_of_this_rank(rates.size()), run::rank_tag(), wall,
                                      results[i].steps);
     });
+    if (!output_rank) return;  // another rank: rank 0 writes the table and the files
 
     io::Table t({"strain_rate_per_s", "onset_stress_GPa", "half_stress_GPa", "onset_p_GPa", "half_p_GPa", "onset_T_K",
                  "onset_time_ns", "half_time_ns", "element_onset_p_GPa", "element_half_p_GPa", "element_half_time_ns",

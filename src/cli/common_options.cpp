@@ -124,7 +124,7 @@ unsigned ThreadsOption::apply(unsigned jobs) const {
 
 unsigned parse_jobs(const std::string& text) {
     const unsigned n = parse_thread_count("--jobs", text);
-    return n > 0 ? n : std::max(1u, std::thread::hardware_concurrency());
+    return n > 0 ? n : static_cast<unsigned>(dem::available_cores());
 }
 
 std::vector<std::string> split_fields(const std::string& text, char sep) {

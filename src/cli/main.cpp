@@ -1,10 +1,18 @@
 // shockdem: one binary, subcommands. main() owns error reporting: every failure is one line on stderr and an
-// exit code (2 for bad input, 1 for a failed computation), never a stack trace or an abort.
+// exit code (2 for bad input, 1 for a failed computation), never a stack trace or an abort. Under mpirun / srun
+// (ranks/ranks.hpp) every rank runs the command; the ranks meet the same bad input, and rank 0 alone reports it.
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "dem/threads.hpp"
+#include "ranks/ranks.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <iostream>
 #include <new>
+#include <sstream>
+#include <thread>
 
 namespace {
 
@@ -44,9 +52,36 @@ void check_command_words(CLI::App& app, int argc, char** argv) {
     }
 }
 
+// Commands whose runs are spread over MPI ranks (run/distributed_runs.hpp). Any other command run on several ranks
+// would run the same simulation on each (the mechanics are not decomposed over ranks yet): refused.
+void check_ranks(int argc, char** argv) {
+    if (!shockdem::ranks::distributed()) return;
+    for (int i = 1; i < argc; ++i) {
+        const std::string word = argv[i];
+        if (word.empty() || word[0] == '-') continue;
+        if (word == "hugoniot" || word == "ramp" || word == "poly" || word == "converge") return;
+        throw shockdem::InputError(fmt::format("'{}' runs on one rank (a simulation is not decomposed over MPI ranks "
+                                               "yet): start it without mpirun or with -n 1; hugoniot, ramp, poly and "
+                                               "converge spread their runs over {} ranks (docs/mpi.md)",
+                                               word, shockdem::ranks::size()));
+    }
+}
+
+// The error line of a failed command: once per launch (rank 0's; the other ranks met the same error or wait on rank 0).
+std::ostream& error_stream() {
+    static std::ostringstream discard;
+    return shockdem::ranks::rank() == 0 ? std::cerr : discard;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
+    shockdem::ranks::Session mpi(argc, argv);
+    // Ranks started without a core each (mpirun --bind-to none, or more ranks than the launcher binds) share the
+    // machine's cores: each takes its part, so --jobs and --threads defaults never oversubscribe.
+    if (const int local = shockdem::ranks::ranks_on_this_node(); local > 1 &&
+        shockdem::dem::available_cores() >= static_cast<int>(std::thread::hardware_concurrency()))
+        shockdem::dem::set_core_share(std::max(1, shockdem::dem::available_cores() / local));
     CLI::App app{"shockdem: discrete-element simulation of shock-induced solid-solid phase transitions"};
     app.require_subcommand(1);
     shockdem::cli::CliState state;
@@ -71,6 +106,7 @@ int main(int argc, char** argv) {
     shockdem::cli::add_poly_command(app, state);
     try {
         check_command_words(app, argc, argv);
+        check_ranks(argc, argv);
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
@@ -79,19 +115,19 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         // CLI11 errors (unknown option, missing value, failed conversion) come without the subcommand's
         // context; keep them to one line.
-        std::cerr << "shockdem: " << e.what() << " (see --help)\n";
+        error_stream() << "shockdem: " << e.what() << " (see --help)\n";
         return 2;
     } catch (const shockdem::Interrupted& e) {
-        std::cerr << "shockdem: " << e.what() << '\n';
+        error_stream() << "shockdem: " << e.what() << '\n';
         return 128 + e.signal_number;
     } catch (const shockdem::InputError& e) {
-        std::cerr << "shockdem: " << e.what() << '\n';
+        error_stream() << "shockdem: " << e.what() << '\n';
         return 2;
     } catch (const std::bad_alloc&) {
-        std::cerr << "shockdem: error: out of memory (the run is larger than this machine; see --max-memory)\n";
+        error_stream() << "shockdem: error: out of memory (the run is larger than this machine; see --max-memory)\n";
         return 1;
     } catch (const std::exception& e) {
-        std::cerr << "shockdem: error: " << e.what() << '\n';
+        error_stream() << "shockdem: error: " << e.what() << '\n';
         return 1;
     }
     return state.exit_code;

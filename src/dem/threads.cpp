@@ -8,9 +8,15 @@
 namespace shockdem::dem {
 namespace {
 std::atomic<int> g_threads{0};  // 0: not set
+std::atomic<int> g_core_share{0};  // 0: the affinity mask's cores
 } // namespace
 
-int available_cores() { return std::max(1, omp_get_num_procs()); }
+int available_cores() {
+    const int share = g_core_share;
+    return std::max(1, share > 0 ? std::min(share, omp_get_num_procs()) : omp_get_num_procs());
+}
+
+void set_core_share(int n) { g_core_share = std::max(1, n); }
 
 int default_threads(int requested, int jobs) {
     if (requested > 0) return requested;

@@ -13,8 +13,11 @@ namespace shockdem::dem {
 // Elements below which the loops run on one thread: shockdem::min_parallel_elements() (core/parallel.hpp).
 using shockdem::min_parallel_elements;
 
-// Processors available to this process (at least 1).
+// Processors available to this process (at least 1): its affinity mask, or the share set_core_share() recorded.
 int available_cores();
+// Several processes share this machine's cores without an affinity mask each (MPI ranks started unbound): this one's
+// share is n (>= 1) of them.
+void set_core_share(int n);
 // Threads per run: `requested` if > 0, else all cores shared among `jobs` concurrent runs, max(1, cores / jobs).
 int default_threads(int requested, int jobs);
 // Records n (>= 1) as the process's setting and applies it to the calling thread.

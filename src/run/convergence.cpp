@@ -4,8 +4,10 @@
 
 #include "core/error.hpp"
 #include "numerics/brent_root.hpp"
-#include "run/parallel_runs.hpp"
+#include "run/distributed_runs.hpp"
+#include "run/result_archive.hpp"
 #include "run/runner.hpp"
+#include "dem/threads.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -170,6 +172,17 @@ void compute_sweep_orders(Sweep& s) {
     }
 }
 
+namespace {
+// One run's part of the study; crosses MPI ranks (run/distributed_runs.hpp).
+struct Outcome {
+    analysis::ShockMeasurement m;
+    std::size_t particles = 0;
+    double dt_s = 0.0, wall_s = 0.0;
+    template <class Archive>
+    void serialize(Archive& ar) { ar(m, particles, dt_s, wall_s); }
+};
+} // namespace
+
 ConvergenceStudy convergence_study(const std::filesystem::path& deck_file, const ConvergenceOptions& opt) {
     std::vector<std::string> base_sets = opt.overrides;
     if (opt.impact_speed_m_s) base_sets.push_back(fmt::format("geometry.impact_speed={} m/s", *opt.impact_speed_m_s));
@@ -217,16 +230,11 @@ ConvergenceStudy convergence_study(const std::filesystem::path& deck_file, const
     std::vector<Resolution> run_res(run_sets.size());  // each run as its first row names it (progress lines)
     for (auto it = st.rows.rbegin(); it != st.rows.rend(); ++it) run_res[it->run_index] = it->res;
 
-    struct Outcome {
-        analysis::ShockMeasurement m;
-        std::size_t particles = 0;
-        double dt_s = 0.0, wall_s = 0.0;
-    };
     std::vector<Outcome> out(run_sets.size());
     numerics::disable_gsl_abort();  // once, before any thread: GSL failures come back as return codes
     std::size_t done = 0;
     std::mutex lock;
-    const unsigned jobs = opt.jobs ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
+    const unsigned jobs = opt.jobs ? opt.jobs : static_cast<unsigned>(dem::available_cores());
     // Up to `jobs` runs are in memory at once: check the largest that many times before any starts.
     if (!decks.empty()) {
         std::size_t largest = 0;
@@ -236,8 +244,9 @@ ConvergenceStudy convergence_study(const std::filesystem::path& deck_file, const
                      static_cast<double>(std::min<std::size_t>(jobs, decks.size())),
                      decks[largest].where("geometry.element_diameter"));
     }
-    // The first failed run in run order is rethrown (run::for_each_in_parallel).
-    for_each_in_parallel(decks.size(), jobs, [&](std::size_t i) {
+    // The first failed run in run order is rethrown (run::for_each_run_over_ranks: under mpirun the runs spread over
+    // the ranks, and rank 0 gets every outcome back).
+    const bool output_rank = for_each_run_over_ranks(decks.size(), jobs, out, [&](std::size_t i) {
         Outcome& o = out[i];
         const auto t0 = std::chrono::steady_clock::now();
         RunOptions ro;  // in memory: no files; no per-run progress lines (they would interleave)
@@ -249,8 +258,12 @@ ConvergenceStudy convergence_study(const std::filesystem::path& deck_file, const
         o.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::lock_guard<std::mutex> g(lock);
         ++done;
-        if (opt.on_run_done) opt.on_run_done(run_res[i], done, decks.size(), o.wall_s);
+        if (opt.on_run_done) opt.on_run_done(run_res[i], done, runs_of_this_rank(decks.size()), o.wall_s);
     });
+    if (!output_rank) {
+        st.complete = false;  // another rank: its outcomes went to rank 0
+        return st;
+    }
 
     for (auto& row : st.rows) {
         const Outcome& o = out[row.run_index];

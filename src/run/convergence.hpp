@@ -79,9 +79,10 @@ struct ConvergenceOptions {
     std::vector<double> courants = {0.2, 0.1, 0.05};
     std::vector<double> diameters_m = {18e-6, 9e-6, 4.5e-6};
     bool tau_scaled = true, tau_fixed = true;  // which diameter sweeps (transition decks only)
-    unsigned jobs = 0;                         // parallel runs; 0: std::thread::hardware_concurrency()
+    unsigned jobs = 0;                         // parallel runs; 0: one per core of this process (dem::available_cores)
     // Called after each distinct run finishes (serialised by a lock; any thread): the run's resolution, the number
     // of runs done and in all, the run's wall time.
+    // (done and total count this MPI rank's runs: run/distributed_runs.hpp)
     std::function<void(const Resolution&, std::size_t done, std::size_t total, double wall_s)> on_run_done;
 };
 
@@ -116,6 +117,8 @@ struct ConvergenceStudy {
     std::vector<ConvergenceRow> rows;    // Courant sweep, then each diameter sweep (scaled, then fixed)
     std::vector<Sweep> sweeps;
     std::size_t distinct_runs = 0;
+    // False on an MPI rank other than 0 (run/distributed_runs.hpp): its runs went to rank 0, which has the study.
+    bool complete = true;
 };
 
 // Loads `deck_file` with opt.overrides (+ the impact speed) as the base deck, runs every resolution (in parallel;

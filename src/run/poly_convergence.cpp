@@ -4,7 +4,9 @@
 #include "dem/geometry/polycrystal.hpp"
 #include "numerics/brent_root.hpp"
 #include "run/memory_estimate.hpp"
-#include "run/parallel_runs.hpp"
+#include "run/distributed_runs.hpp"
+#include "run/result_archive.hpp"
+#include "dem/threads.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -228,7 +230,7 @@ PolyConvergenceStudy poly_convergence_study(const std::filesystem::path& deck_fi
     std::vector<Resolution> plan_res(plans.size());  // each study as its first row names it (progress lines)
     for (auto it = st.rows.rbegin(); it != st.rows.rend(); ++it) plan_res[it->study] = it->res;
 
-    const unsigned jobs = opt.jobs ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
+    const unsigned jobs = opt.jobs ? opt.jobs : static_cast<unsigned>(dem::available_cores());
     // Up to `jobs` runs are in memory at once: check the largest that many times before any starts.
     {
         const io::Deck* largest = nullptr;
@@ -245,14 +247,23 @@ PolyConvergenceStudy poly_convergence_study(const std::filesystem::path& deck_fi
     std::size_t done = 0;
     // The first failed run in task order is rethrown (run::for_each_in_parallel); a run the kinetics could not
     // continue ends early with its snapshots analysed (run_polycrystal) and is named in the row's failures.
-    for_each_in_parallel(tasks.size(), jobs, [&](std::size_t i) {
+    // Under mpirun the runs spread over the ranks as well (run/distributed_runs.hpp); rank 0 gets every case back.
+    std::vector<PolyCase> cases(tasks.size());
+    for (std::size_t i = 0; i < tasks.size(); ++i) cases[i] = plans[tasks[i].plan].study.cases[tasks[i].c];
+    const bool output_rank = for_each_run_over_ranks(tasks.size(), jobs, cases, [&](std::size_t i) {
         const Task& t = tasks[i];
-        PolyCase& c = plans[t.plan].study.cases[t.c];
+        PolyCase& c = cases[i];
         run_poly_case(c, plans[t.plan].decks[t.c], options[t.plan]);
         std::lock_guard<std::mutex> g(lock);
         ++done;
-        if (opt.on_run_done) opt.on_run_done(plan_res[t.plan], c.order, c.seed, done, tasks.size(), c.result.wall_s);
+        if (opt.on_run_done)
+            opt.on_run_done(plan_res[t.plan], c.order, c.seed, done, runs_of_this_rank(tasks.size()), c.result.wall_s);
     });
+    if (!output_rank) {
+        st.complete = false;  // another rank: its cases went to rank 0
+        return st;
+    }
+    for (std::size_t i = 0; i < tasks.size(); ++i) plans[tasks[i].plan].study.cases[tasks[i].c] = std::move(cases[i]);
     for (std::size_t p = 0; p < plans.size(); ++p) {
         summarise_poly_study(plans[p].study, options[p]);
         st.studies.push_back(std::move(plans[p].study));

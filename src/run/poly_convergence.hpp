@@ -92,9 +92,9 @@ struct PolyConvergenceOptions {
     bool tau_scaled = true, tau_fixed = true;  // which diameter sweeps (transition decks only)
     unsigned seeds = 3;                       // the deck's seed, +1, ...
     std::vector<int> orders;                  // kinetics orders; empty: the deck's
-    unsigned jobs = 0;                        // parallel runs; 0: std::thread::hardware_concurrency()
+    unsigned jobs = 0;                        // parallel runs; 0: one per core of this process (dem::available_cores)
     // After each run (one seed and order at one resolution; serialised by a lock): the resolution, order, seed,
-    // runs done and in all, the run's wall time.
+    // runs done and in all (this MPI rank's: run/distributed_runs.hpp), the run's wall time.
     std::function<void(const Resolution&, int order, std::uint64_t seed, std::size_t done, std::size_t total, double wall_s)>
         on_run_done;
 };
@@ -134,6 +134,8 @@ struct PolyConvergenceStudy {
     std::vector<PolyConvergenceRow> rows;   // Courant sweep, then each diameter sweep (scaled, then fixed); per order
     std::vector<PolySweep> sweeps;
     std::size_t distinct_resolutions = 0, runs = 0;
+    // False on an MPI rank other than 0 (run/distributed_runs.hpp): its runs went to rank 0, which has the study.
+    bool complete = true;
 };
 
 // The study's options at a resolution of diameter d for a deck of diameter d_deck: the front bins and the 'early'

@@ -1,15 +1,12 @@
 #include "run/poly_study.hpp"
 
 #include "core/error.hpp"
+#include "run/distributed_runs.hpp"
 #include "run/interrupt.hpp"
+#include "run/result_archive.hpp"
 
 #include <algorithm>
 #include <atomic>
-
-#include "core/error.hpp"
-#include "run/parallel_runs.hpp"
-
-#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <mutex>
@@ -135,31 +132,59 @@ void summarise_poly_study(PolyStudy& st, const PolyStudyOptions& o) {
     }
 }
 
+namespace {
+
+// One case as it comes back from its rank (run/distributed_runs.hpp): the case, whether it ran to its end, and the
+// signal that stopped its rank's runs (0: none).
+struct CaseOutcome {
+    PolyCase c;
+    bool finished = false;
+    int signal = 0;
+    template <class Archive>
+    void serialize(Archive& ar) { ar(c, finished, signal); }
+};
+
+} // namespace
+
 PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& o) {
     PolyStudyPlan plan = plan_poly_study(deck_file, o);
     PolyStudy& st = plan.study;
     std::mutex done_lock;
     std::size_t done = 0;
     st.planned_cases = plan.decks.size();
-    std::vector<char> finished(plan.decks.size(), 0);
+    std::vector<CaseOutcome> outcomes(plan.decks.size());
+    for (std::size_t i = 0; i < outcomes.size(); ++i) outcomes[i].c = std::move(st.cases[i]);
     std::atomic<int> signal_seen{0};
-    for_each_in_parallel(plan.decks.size(), o.jobs, [&](std::size_t i) {
+    // Under mpirun the seeds spread over the ranks as well; rank 0 gets every case back and summarises the study.
+    const bool output_rank = for_each_run_over_ranks(plan.decks.size(), o.jobs, outcomes, [&](std::size_t i) {
         // A recorded signal: the runs in flight stop after their current stretch, none starts (the finished stay).
         if (o.analysis.stop_on_signal && (signal_seen != 0 || SignalGuard::pending() != 0)) {
             signal_seen = SignalGuard::pending();
+            outcomes[i].signal = signal_seen;
             return;
         }
         try {
-            run_poly_case(st.cases[i], plan.decks[i], o);
+            run_poly_case(outcomes[i].c, plan.decks[i], o);
         } catch (const Interrupted& e) {
             signal_seen = e.signal_number;
+            outcomes[i].signal = e.signal_number;
             return;
         }
         std::lock_guard<std::mutex> g(done_lock);
         ++done;
-        finished[i] = 1;
-        if (o.on_case_done) o.on_case_done(st.cases[i], done, plan.decks.size());
+        outcomes[i].finished = true;
+        if (o.on_case_done) o.on_case_done(outcomes[i].c, done, runs_of_this_rank(plan.decks.size()));
     });
+    if (!output_rank) {
+        st.complete = false;  // another rank: its cases went to rank 0
+        return std::move(plan.study);
+    }
+    std::vector<char> finished(outcomes.size(), 0);
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+        st.cases[i] = std::move(outcomes[i].c);
+        finished[i] = outcomes[i].finished;
+        if (outcomes[i].signal != 0 && signal_seen == 0) signal_seen = outcomes[i].signal;
+    }
     if (signal_seen != 0) {
         st.interrupted_by = signal_seen;
         std::vector<PolyCase> kept;

@@ -25,7 +25,8 @@ struct PolyStudyOptions {
     unsigned seeds = 1;             // seeds deck seed, +1, ...
     std::vector<int> orders;        // kinetics orders; empty: the deck's
     unsigned jobs = 1;
-    // Called after each case has run (serialised by a lock; any thread): the case, the cases done and in all.
+    // Called after each case has run (serialised by a lock; any thread): the case, the cases done and in all (this
+    // MPI rank's: run/distributed_runs.hpp).
     std::function<void(const PolyCase&, std::size_t done, std::size_t total)> on_case_done;
     bool quick = false;             // quick_poly_overrides()
     PolyOptions analysis;
@@ -73,6 +74,8 @@ struct PolyStudy {
     // ones (and `orders` only the orders with one), summarised as a study of those.
     int interrupted_by = 0;
     std::size_t planned_cases = 0;
+    // False on an MPI rank other than 0 (run/distributed_runs.hpp): its cases went to rank 0, which has the study.
+    bool complete = true;
 };
 
 PolyStudy run_poly_study(const std::string& deck_file, const PolyStudyOptions& opt);

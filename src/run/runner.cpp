@@ -339,6 +339,8 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     res.wall_s = progress.elapsed_s();
     res.particle_steps_per_s = progress.particle_steps_per_s(sim.step_index());
     res.snapshots = taken;
+    res.contact_builds = sim.contacts().builds;
+    res.broken_bonds = sim.broken_bonds();
     if (built.coupling) {
         res.transformed_fraction = built.coupling->transformed_fraction(sim.particles());
         res.ledger = built.coupling->ledger();

@@ -58,6 +58,8 @@ struct RunResult {
     double setup_s = 0.0;            // building the model and the simulation (and reading a checkpoint)
     double stepping_s = 0.0;         // inside Simulation::advance only (no snapshots, analysis or output)
     std::size_t snapshots = 0;
+    std::int64_t contact_builds = 0;  // contact-list rebuilds over the run (from the build, restarts included)
+    std::int64_t broken_bonds = 0;    // bonds broken over the run
     double transformed_fraction = 0.0;  // mass-weighted mean lambda at the end (0 with the transition off)
     coupling::TransitionLedger ledger;  // the transition's bookkeeping at the end (zero with it off)
     coupling::TransitionTimings coupling_timings;

@@ -1,0 +1,33 @@
+#pragma once
+// The process's place among MPI ranks (docs/mpi.md). Runs of a sweep (hugoniot speeds, ramp rates) are spread over
+// the ranks of an `mpirun` / `srun` launch; a process started any other way, or built without MPI
+// (SHOCKDEM_MPI=OFF), is the one rank of a world of one and never touches MPI.
+//
+// The only home of MPI in shockdem: nothing else includes <mpi.h>. Physics modules know nothing of ranks.
+#include <string>
+#include <vector>
+
+namespace shockdem::ranks {
+
+// Owns MPI for the life of main(): initialised when an MPI launcher started this process (its environment says so:
+// OMPI_COMM_WORLD_SIZE, PMI_SIZE, PMIX_RANK), finalised by the destructor. One per process.
+class Session {
+public:
+    Session(int& argc, char**& argv);
+    ~Session();
+    Session(const Session&) = delete;
+    Session& operator=(const Session&) = delete;
+};
+
+int rank();          // 0 .. size() - 1 (0 outside an MPI launch)
+int size();          // ranks in the world (1 outside an MPI launch)
+bool distributed();  // size() > 1
+int ranks_on_this_node();  // ranks sharing this machine (1 outside an MPI launch): they share its cores
+bool mpi_built();    // this binary was built with MPI
+
+// Collective: every rank passes its bytes; rank 0 receives them all in rank order, the others an empty vector.
+std::vector<std::string> gather_to_root(const std::string& mine);
+// Collective: rank 0's value on every rank.
+int broadcast_from_root(int value);
+
+} // namespace shockdem::ranks

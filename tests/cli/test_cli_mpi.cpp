@@ -1,0 +1,142 @@
+// Sweeps over MPI ranks through the binary under mpirun (run/distributed_runs.hpp, docs/mpi.md): the same table and
+// files as one process for any number of ranks (including a rank with no run), the lowest failing run's error reported
+// once by rank 0 with its exit code, poly seeds and converge runs likewise, and the commands that do not spread over
+// ranks refused.
+#include "run_cli.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+using shockdem::test::run_shockdem;
+using shockdem::test::run_shockdem_prefixed;
+using shockdem::test::slurp;
+
+namespace {
+
+const std::string kFlyer = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/flyer_plate.toml";
+// The study's plates cut to 600 / 1000 um for 0.15 us: two waves at 800 m/s, a fraction of a second per speed.
+const std::string kSmall = " --set geometry.flyer_length=600um --set geometry.target_length=1000um "
+                           "--set run.end_time=0.15us --set run.snapshot_interval=10ns --quiet";
+
+// mpirun with n ranks (more than the cores allowed; as root where the test runs as root), killed after 300 s; in
+// directory `cwd` when given.
+shockdem::test::CliResult run_on_ranks(int n, const std::string& args, const std::string& cwd = "") {
+    const std::string prefix = (cwd.empty() ? std::string() : "cd '" + cwd + "' && ") +
+                               "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout -s KILL 300 '" +
+                               SHOCKDEM_MPIEXEC + "' -n " + std::to_string(n) + " --oversubscribe ";
+    return run_shockdem_prefixed(prefix, args);
+}
+
+int occurrences(const std::string& text, const std::string& what) {
+    int k = 0;
+    for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++k;
+    return k;
+}
+
+std::filesystem::path scratch(const std::string& name) { return shockdem::test::scratch_dir("test_cli_mpi", name); }
+
+bool same_h5(const std::filesystem::path& a, const std::filesystem::path& b) {
+    const std::string cmd = "h5diff -q '" + a.string() + "' '" + b.string() + "'";
+    return std::system(cmd.c_str()) == 0;
+}
+
+} // namespace
+
+TEST_CASE("hugoniot on 2 and 4 ranks writes what one process writes", "[cli][mpi]") {
+    // Each in a directory of its own with the same relative --out, so the command line hugoniot.h5 records is the same.
+    const std::string args = "hugoniot '" + kFlyer + "' --speeds 400,600,800" + kSmall + " --format csv --out out";
+    const auto dir = scratch("hugoniot");
+    std::filesystem::create_directories(dir / "one");
+    const auto one = run_shockdem_prefixed("cd '" + (dir / "one").string() + "' && ", args);
+    REQUIRE(one.exit_code == 0);
+    const auto one_out = dir / "one" / "out";
+    // 4 ranks for 3 speeds: rank 3 runs nothing and still takes part.
+    for (const int n : {2, 4}) {
+        INFO(n << " ranks");
+        const auto cwd = dir / ("ranks" + std::to_string(n));
+        std::filesystem::create_directories(cwd);
+        const auto r = run_on_ranks(n, args, cwd.string());
+        INFO(r.err);
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.out == one.out);
+        CHECK(slurp((cwd / "out" / "hugoniot.csv").string()) == slurp((one_out / "hugoniot.csv").string()));
+        CHECK(same_h5(cwd / "out" / "hugoniot.h5", one_out / "hugoniot.h5"));  // profiles and surface records per speed
+    }
+}
+
+TEST_CASE("ramp on 2 ranks prints what one process prints", "[cli][mpi]") {
+    const std::string args = "ramp '" + kFlyer + "' --strain-rates 1e8,1e9,3e9 --to 20GPa --format csv --quiet";
+    const auto one = run_shockdem(args);
+    REQUIRE(one.exit_code == 0);
+    const auto r = run_on_ranks(2, args);
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out == one.out);
+}
+
+TEST_CASE("a run's bad input on another rank is reported once by rank 0, exit 2", "[cli][mpi]") {
+    // The rate 1 /s (index 1: rank 1's) is refused as too long to run; rank 0's rates run and are not printed.
+    const auto r = run_on_ranks(2, "ramp '" + kFlyer + "' --strain-rates 1e8,1,1e9 --to 20GPa --format csv --quiet");
+    CHECK(r.exit_code == 2);
+    CHECK(r.out.empty());
+    CHECK(occurrences(r.err, "shockdem: --strain-rates: strain rate 1 /s") == 1);
+}
+
+TEST_CASE("a refused speed under mpirun: exit 1 naming it, once, the other rows printed", "[cli][mpi]") {
+    // 1200 m/s at this size has no steady plateau (a refusal, exit 1); the same with one process.
+    const std::string args = "hugoniot '" + kFlyer + "' --speeds 400,1200" + kSmall + " --format csv";
+    const auto one = run_shockdem(args);
+    const auto r = run_on_ranks(2, args);
+    CHECK(one.exit_code == 1);
+    CHECK(r.exit_code == 1);
+    CHECK(r.out == one.out);
+    CHECK(occurrences(r.err, "shockdem: error: hugoniot: no row for 1200 m/s") == 1);
+}
+
+TEST_CASE("poly seeds on 2 ranks: the same tables as one process", "[cli][mpi]") {
+    // --quick (about 1600 elements to 0.12 us), two seeds: one per rank. The CSV tables and stdout hold no timings
+    // (summary.md and poly.h5 do: the runs' wall time).
+    const std::string args = "poly '" + std::string(SHOCKDEM_SOURCE_DIR) +
+                             "/cases/poly_coarse.toml' --quick --seeds 2 --no-png --quiet --out out";
+    const auto dir = scratch("poly");
+    std::filesystem::create_directories(dir / "one");
+    std::filesystem::create_directories(dir / "ranks2");
+    const auto one = run_shockdem_prefixed("cd '" + (dir / "one").string() + "' && ", args);
+    REQUIRE(one.exit_code == 0);
+    const auto r = run_on_ranks(2, args, (dir / "ranks2").string());
+    INFO(r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out == one.out);
+    int tables = 0;
+    for (const auto& f : std::filesystem::directory_iterator(dir / "one" / "out")) {
+        if (f.path().extension() != ".csv") continue;
+        ++tables;
+        INFO(f.path().filename());
+        CHECK(slurp(f.path().string()) == slurp((dir / "ranks2" / "out" / f.path().filename()).string()));
+    }
+    CHECK(tables >= 5);  // front lines, irregularity (raw and binned), boundary statistics, p-lambda windows and curve
+}
+
+TEST_CASE("converge runs on 2 ranks: the same study as one process", "[cli][mpi]") {
+    // The flyer plate's --quick study: 7 distinct runs (Courant and both diameter sweeps), spread over the ranks.
+    const std::string args = "converge '" + kFlyer + "' --speed 1000 --quick --format csv --quiet";
+    const auto one = run_shockdem(args);
+    REQUIRE(one.exit_code == 0);
+    const auto r = run_on_ranks(2, args);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.out == one.out);
+    CHECK(r.err == one.err);  // the notes (csv: on stderr) from rank 0 alone
+}
+
+TEST_CASE("commands that do not spread over ranks are refused under mpirun", "[cli][mpi]") {
+    for (const std::string& cmd : {"run '" + kFlyer + "'", "build '" + kFlyer + "' --out /tmp/x"}) {
+        INFO(cmd);
+        const auto r = run_on_ranks(2, cmd);
+        CHECK(r.exit_code == 2);
+        CHECK(r.out.empty());
+        CHECK(occurrences(r.err, "runs on one rank (a simulation is not decomposed over MPI ranks yet)") == 1);
+    }
+}
