@@ -10,7 +10,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(SHOCKDEM_BUILD_TESTS "Build the Catch2 unit tests" ON)
-option(SHOCKDEM_MPI "Spread sweeps (hugoniot, ramp) over MPI ranks: Debian's OpenMPI (docs/mpi.md)" ON)
+# The serial build is the default and needs no MPI; -DSHOCKDEM_MPI=ON builds the MPI one (scripts/dev.sh mpi).
+option(SHOCKDEM_MPI "Spread sweeps (hugoniot, ramp, poly, converge) over MPI ranks: Debian's OpenMPI (docs/mpi.md)" OFF)
 
 # Every dependency is a Debian package found through its own config file or CMake's module.
 find_package(SUNDIALS 6 REQUIRED CONFIG)

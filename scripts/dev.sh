@@ -2,8 +2,10 @@
 # shockdem set-up and entry point for a fresh Debian 12 machine (run as root, or with sudo available).
 #
 #   bash scripts/dev.sh run [shockdem verify options]   install what is missing, build (Release), run `shockdem verify`
-#   bash scripts/dev.sh test [ctest options]            install what is missing, build (Release), run the test suite
+#   bash scripts/dev.sh test [ctest options]            install what is missing, build (Release), run the test suite,
+#                                                       then build the MPI variant in build-mpi/ and run its mpi tests
 #   bash scripts/dev.sh build                           install what is missing and build only
+#   bash scripts/dev.sh mpi                             install OpenMPI too, build the MPI variant in build-mpi/
 #   bash scripts/dev.sh sanitize [ctest options]        ASan + UBSan build in build-san/, run the test suite there
 #
 # Idempotent: packages already installed are not reinstalled, and the build is incremental.
@@ -17,15 +19,16 @@ jobs=$(nproc 2>/dev/null || echo 2)
 # the plotting scripts), and what only the test suite adds: python3-mpmath (the independent reference implementation,
 # test reference:table_fresh), hdf5-tools (h5diff in the restart tests), paraview and python3-paraview (pvpython for
 # the ParaView XDMF check, test paraview:xdmf; ~540 MB with their dependencies, so `run` does not install them).
-# libopenmpi-dev and openmpi-bin: sweeps over MPI ranks (docs/mpi.md; mpirun runs the tests labelled mpi).
+# libopenmpi-dev and openmpi-bin: the MPI build (-DSHOCKDEM_MPI=ON in build-mpi/, docs/mpi.md), whose tests (label mpi)
+# `test` runs under mpirun after the serial suite; the serial build, the default, needs no MPI.
 packages=(
   build-essential cmake pkg-config
   libsundials-dev libeigen3-dev libgsl-dev libhdf5-dev
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev catch2 libcereal-dev
-  libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy python3-h5py
 )
-test_packages=(python3-mpmath hdf5-tools paraview python3-paraview)
+test_packages=(python3-mpmath hdf5-tools paraview python3-paraview libopenmpi-dev openmpi-bin)
+mpi_packages=(libopenmpi-dev openmpi-bin)
 
 # install_missing PACKAGE...: apt-get install the ones not installed yet.
 install_missing() {
@@ -46,6 +49,17 @@ build_release() {
   cmake --build "$build" -j "$jobs"
 }
 
+# The MPI build (docs/mpi.md) in build-mpi/: the program and, with "tests", the MPI tests only.
+mpi_build="${SHOCKDEM_MPI_BUILD_DIR:-$repo/build-mpi}"
+build_mpi() {
+  cmake -S "$repo" -B "$mpi_build" -DCMAKE_BUILD_TYPE=Release -DSHOCKDEM_MPI=ON >/dev/null
+  if [ "${1:-}" = tests ]; then
+    cmake --build "$mpi_build" -j "$jobs" --target shockdem test_cli_mpi
+  else
+    cmake --build "$mpi_build" -j "$jobs" --target shockdem
+  fi
+}
+
 cmd=${1:-run}
 [ $# -gt 0 ] && shift
 case "$cmd" in
@@ -58,7 +72,15 @@ case "$cmd" in
     install_missing "${packages[@]}" "${test_packages[@]}"
     build_release
     # The default run excludes studies labelled `long` (run them with: ctest --test-dir build -L long).
-    exec ctest --test-dir "$build" --output-on-failure -j "$jobs" -LE long "$@"
+    ctest --test-dir "$build" --output-on-failure -j "$jobs" -LE long "$@"
+    # Then the MPI build's own tests under mpirun (sweeps over 2 and 4 ranks: tests/cli/test_cli_mpi.cpp).
+    build_mpi tests
+    exec ctest --test-dir "$mpi_build" --output-on-failure -j "$jobs" -L mpi "$@"
+    ;;
+  mpi)
+    install_missing "${packages[@]}" "${mpi_packages[@]}"
+    build_mpi
+    echo "MPI build: $mpi_build/shockdem (mpirun -n N $mpi_build/shockdem hugoniot ...; docs/mpi.md)"
     ;;
   build)
     install_missing "${packages[@]}"

@@ -55,6 +55,12 @@ void check_command_words(CLI::App& app, int argc, char** argv) {
 // Commands whose runs are spread over MPI ranks (run/distributed_runs.hpp). Any other command run on several ranks
 // would run the same simulation on each (the mechanics are not decomposed over ranks yet): refused.
 void check_ranks(int argc, char** argv) {
+    // A serial build started as one of several ranks would run the whole command on each of them.
+    if (!shockdem::ranks::mpi_built() && shockdem::ranks::launcher_size() > 1)
+        throw shockdem::InputError(fmt::format("this shockdem is the serial build (SHOCKDEM_MPI=OFF) but was started as one "
+                                               "of {} MPI ranks, each of which would run the whole command: use the MPI "
+                                               "build (bash scripts/dev.sh mpi: build-mpi/shockdem, docs/mpi.md)",
+                                               shockdem::ranks::launcher_size()));
     if (!shockdem::ranks::distributed()) return;
     for (int i = 1; i < argc; ++i) {
         const std::string word = argv[i];

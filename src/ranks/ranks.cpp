@@ -54,6 +54,12 @@ Session::~Session() {
 #endif
 }
 
+int launcher_size() {
+    for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+        if (const char* n = std::getenv(v)) return std::max(1, std::atoi(n));
+    return 1;
+}
+
 int rank() { return world_rank; }
 int size() { return world_size; }
 bool distributed() { return world_size > 1; }

@@ -24,6 +24,9 @@ int size();          // ranks in the world (1 outside an MPI launch)
 bool distributed();  // size() > 1
 int ranks_on_this_node();  // ranks sharing this machine (1 outside an MPI launch): they share its cores
 bool mpi_built();    // this binary was built with MPI
+// The number of ranks the launcher started, from its environment (OMPI_COMM_WORLD_SIZE, PMI_SIZE; 1 when neither is
+// set): a binary built without MPI tells from it that it was started as one of several ranks.
+int launcher_size();
 
 // Collective: every rank passes its bytes; rank 0 receives them all in rank order, the others an empty vector.
 std::vector<std::string> gather_to_root(const std::string& mine);

@@ -284,7 +284,8 @@ TEST_CASE("scripts/dev.sh: run and build install no test-only package (ParaView 
         return sh.substr(a, sh.find(')', a) - a);
     };
     const std::string main_packages = block("\npackages=("), test_packages = block("\ntest_packages=(");
-    for (const char* p : {"paraview", "python3-paraview", "python3-mpmath", "hdf5-tools"}) {
+    // Issue 21: the serial build, the default, needs no MPI; OpenMPI is the test job's (its MPI build) and `dev.sh mpi`'s.
+    for (const char* p : {"paraview", "python3-paraview", "python3-mpmath", "hdf5-tools", "libopenmpi-dev", "openmpi-bin"}) {
         INFO(p);
         CHECK(main_packages.find(p) == std::string::npos);
         CHECK(test_packages.find(p) != std::string::npos);
