@@ -12,6 +12,8 @@
 #include "run/memory_estimate.hpp"
 #include "io/table.hpp"
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -31,6 +33,7 @@ struct BenchMechanicsArgs {
     double damping = 0.0;
     std::string law = "uniaxial_tabulated";
     std::string kernel = "auto";  // auto: the SIMD bond pass where the CPU has it; scalar: the portable pass
+    bool memory = false;          // --memory: the heap bytes per element by structure
     ThreadsOption threads;
 };
 
@@ -86,16 +89,34 @@ void run(const BenchMechanicsArgs& a) {
     const double loop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto tot = sim.totals();
     const double rate = static_cast<double>(N) * static_cast<double>(steps) / loop_s;
+    // The simulation's heap (capacities, by structure) and the process's peak resident set (the build included).
+    const auto parts = sim.memory_use();
+    std::size_t heap = 0;
+    for (const auto& q : parts) heap += q.bytes;
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    const double peak_MiB = static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
     io::Table t({"N", "nx", "ny", "steps", "threads", "setup_s", "loop_s", "particle_steps_per_s", "ns_per_particle_step",
-                 "contact_builds", "rel_energy_error", "kernel"});
+                 "contact_builds", "rel_energy_error", "kernel", "bytes_per_element", "peak_rss_MiB"});
     t.add_row({std::to_string(N), std::to_string(nx), std::to_string(ny), std::to_string(steps),
                std::to_string(dem::threads()), io::format_number(setup_s, 4),
                io::format_number(loop_s, 5), io::format_number(rate, 5), io::format_number(1e9 / rate, 4),
                std::to_string(sim.contacts().builds), io::format_number((tot.energy() - e0) / e0, 3),
-               dem::detail::simd_kernel_name()});
+               dem::detail::simd_kernel_name(), io::format_number(static_cast<double>(heap) / static_cast<double>(N), 4),
+               io::format_number(peak_MiB, 4)});
     a.format.notes_stream() << fmt::format("# flyer impact at {} m/s, {} bonds, dt = {:.4g} s (Courant {}), law {}\n",
                                            a.speed_m_s, sim.bonds().size(), sim.dt(), sp.courant, a.law);
     t.print(std::cout, a.format.format());
+    if (a.memory) {
+        io::Table m({"structure", "MiB", "bytes_per_element"});
+        for (const auto& q : parts)
+            m.add_row({q.name, io::format_number(static_cast<double>(q.bytes) / 1048576.0, 4),
+                       io::format_number(static_cast<double>(q.bytes) / static_cast<double>(N), 4)});
+        m.add_row({"total", io::format_number(static_cast<double>(heap) / 1048576.0, 4),
+                   io::format_number(static_cast<double>(heap) / static_cast<double>(N), 4)});
+        std::cout << '\n';
+        m.print(std::cout, a.format.format());
+    }
 }
 
 } // namespace
@@ -105,7 +126,7 @@ void add_bench_mechanics_command(CLI::App& app, CliState& /*state*/) {
     auto* c = bench_command(app).add_subcommand(
         "mechanics", "DEM stepper throughput on the flyer-plate workload (particle-steps per second; --threads).\n"
                      "Columns: N,nx,ny,steps,threads,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,"
-                     "rel_energy_error,kernel");
+                     "rel_energy_error,kernel,bytes_per_element,peak_rss_MiB (--memory: the heap by structure)");
     add_max_memory_option(*c);
     c->add_option("--n", args->n, "number of particles (5000, 25200, 250000, 1000000 match the LAMMPS deck)")
         ->check(integer_in(100, 50'000'000));
@@ -115,6 +136,7 @@ void add_bench_mechanics_command(CLI::App& app, CliState& /*state*/) {
     c->add_option("--damping", args->damping, "central damping as a fraction of critical (default 0)")->check(number_in(0.0, 1.0, ""));
     c->add_option("--kernel", args->kernel, "bond pass: auto (AVX-512 where the CPU has it) or scalar; same results");
     c->add_option("--law", args->law, "bond law: uniaxial_tabulated (default) or murnaghan_hydrostatic");
+    c->add_flag("--memory", args->memory, "also print the simulation's heap bytes per element by structure");
     finish_bench_command(*c, args, &run);
 }
 

@@ -3,6 +3,8 @@
 // O(N); CellGrid answers the same question per element (all neighbours of i), so a search can run in parallel. Cells are at least as large as the largest cutoff; with fewer than three cells across the y period
 // every y cell is visited once (so no pair is found twice through two images).
 #include "core/error.hpp"
+#include "core/heap_bytes.hpp"
+#include "core/heap_bytes.hpp"
 #include "dem/box.hpp"
 #include "dem/particles.hpp"
 
@@ -89,6 +91,8 @@ public:
             }
         }
     }
+
+    std::size_t memory_bytes() const { return heap_bytes(cell_of_, cell_x_, cell_y_, start_, order_, fill_, x_, y_, r_); }
 
 private:
     void fill_cells() {

@@ -40,8 +40,8 @@ void search_block(const PairSearch& s, std::size_t lo, std::size_t hi, double* g
     out.i.clear();
     out.j.clear();
     out.wall.clear();
-    out.i.reserve(4 * (hi - lo));  // a compressed lattice has about three candidates per element
-    out.j.reserve(4 * (hi - lo));
+    // A block's candidates grow as found (a lattice has a handful per thousand elements, a compressed one up to three
+    // per element): kept between rebuilds, so the capacity settles at the largest count a block has had.
     const double* r = s.radius;
     const double skin = s.skin;
     for (std::size_t i = lo; i < hi; ++i) {

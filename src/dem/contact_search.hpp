@@ -56,6 +56,12 @@ public:
     // after the existing pairs of its i); the caller rebuilds the list's index.
     static void add_pairs(const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j, ContactList& c);
 
+    std::size_t memory_bytes() const {
+        std::size_t b = grid_.memory_bytes() + heap_bytes(blocks_, far_gap_);
+        for (const Block& k : blocks_) b += heap_bytes(k.i, k.j, k.per_element, k.wall);
+        return b;
+    }
+
 private:
     // One block of the search: its candidate pairs in search order, how many of them each of its elements leads
     // (for the CSR offsets), its wall candidates and its smallest reach.

@@ -46,6 +46,9 @@ public:
     const ForceTerms& terms() const { return terms_; }
     // The largest (l / l0)^2 over the bonds at the last compute() (the bond-breaking test's gate; 0 without bonds).
     double max_bond_q() const;
+    std::size_t memory_bytes() const {
+        return heap_bytes(bond_g_, bond_pw_, bond_hq_, contact_g_, contact_pw_, contact_hq_, max_q_);
+    }
 
 private:
     template <class F>

@@ -32,6 +32,13 @@ void ModelWorkLedger::reset(const Particles& p) {
     changed_list_.clear();
 }
 
+void ModelWorkLedger::release() {
+    std::vector<double>().swap(lambda_seen_);
+    std::vector<double>().swap(radius_seen_);
+    std::vector<std::uint8_t>().swap(flags_);
+    std::vector<std::uint32_t>().swap(changed_list_);
+}
+
 double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const Particles& p, const Box& box,
                                 const BondList& bonds, const ContactList& contacts, const WallParams& wall) {
     const std::size_t n = p.size();

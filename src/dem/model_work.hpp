@@ -27,11 +27,14 @@ class ModelWorkLedger {
 public:
     // The lambda and radius the pair energies hold now (after construction, a restore or an external edit).
     void reset(const Particles& p);
+    // Frees the per-element arrays (no element model: nothing to account); reset() before the next account().
+    void release();
     // After the element model's update: the work it did in this step [J], and the elements it changed (changed()).
     double account(const BondLaw& law, double h, double dt, const Particles& p, const Box& box, const BondList& bonds,
                    const ContactList& contacts, const WallParams& wall);
     // The elements whose lambda or radius the last account() saw change, in increasing index.
     const std::vector<std::uint32_t>& changed() const { return changed_list_; }
+    std::size_t memory_bytes() const { return heap_bytes(lambda_seen_, radius_seen_, flags_, changed_list_); }
 
 private:
     // Bit flags per element: its values changed in this step; it is the first element of a bond / a contact with a

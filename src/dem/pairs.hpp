@@ -20,6 +20,8 @@
 //    the last check) gates the exact check: while travel + growth < the slack left at that check nothing can have
 //    happened. A mirror wall is a fixed plane: its criterion is on positions, not on displacements
 //    (contact_search.hpp), so the shift serves a body moving into it too.
+#include "core/heap_bytes.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -62,6 +64,8 @@ struct PairIndex {
         }
     }
 
+    std::size_t memory_bytes() const { return heap_bytes(start, end_start, ends, fill_); }
+
 private:
     std::vector<std::uint32_t> fill_;  // build scratch (kept: a list rebuilt every few steps allocates nothing)
 };
@@ -77,6 +81,9 @@ struct BondList {
     PairIndex index;                     // derived (Simulation keeps it current)
     std::size_t size() const { return i.size(); }
     bool plastic() const { return !rest_factor.empty(); }
+    std::size_t memory_bytes() const {
+        return heap_bytes(i, j, damping, ref_dx, ref_dy, plastic_strain, rest_factor) + index.memory_bytes();
+    }
     // xi_b of bond b (1 without plastic relaxation).
     double rest_factor_of(std::size_t b) const { return rest_factor.empty() ? 1.0 : rest_factor[b]; }
     void clear() {
@@ -98,6 +105,7 @@ struct ContactList {
     std::int64_t builds = 0;           // number of rebuilds so far (diagnostic)
     PairIndex index;                   // derived (rebuilt with the list)
     std::size_t size() const { return i.size(); }
+    std::size_t memory_bytes() const { return heap_bytes(i, j, wall, radius_ref, x_ref, y_ref, reach) + index.memory_bytes(); }
 };
 
 } // namespace shockdem::dem

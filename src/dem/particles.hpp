@@ -5,6 +5,8 @@
 // (storage order may change later, e.g. a locality sort or MPI migration; output must use `id`). The arrays are
 // 2D now; a z component would be three more arrays (z, vz, fz) and MPI ghost layers would be slots
 // [n_owned, size()), so kernels loop over [0, size()) and integrators over [0, n_owned()). Today every slot is owned.
+#include "core/heap_bytes.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -44,6 +46,10 @@ struct Particles {
                                             // (pair conduction sub-model, heat_conduction.hpp; 0 when off)
 
     std::size_t size() const { return x.size(); }
+    std::size_t memory_bytes() const {
+        return heap_bytes(x, y, vx, vy, fx, fy, mass, cell_area, radius, radius0, body, grain, id, lambda, temperature,
+                          pressure, thermal_pressure, dissipated_power, dissipated_energy, heat_power);
+    }
     std::size_t n_owned() const { return x.size(); }
 
     // Resizes every array (new slots zero, lambda 0, temperature 0, id 0).

@@ -99,6 +99,7 @@ public:
     // Per element, from the last apply(): the max shear stress tau [Pa] and the mean stress m [Pa] of the virial.
     const std::vector<double>& tau() const { return tau_; }
     const std::vector<double>& mean_stress() const { return mean_; }
+    std::size_t memory_bytes() const { return heap_bytes(bw_, cw_, dxx_, dxy_, dmm_, released_, work_, df_, tau_, mean_); }
     // Accumulated since construction (diagnostics, not state): the heat booked, the energy the deviatoric part
     // released from the pair energies, the mean part's work [J].
     double heat_total() const { return heat_total_; }

@@ -112,8 +112,9 @@ void Simulation::derive_caches() {
     mixed_ = material_.product.has_value() &&
              (model_ != nullptr || std::any_of(p_.lambda.begin(), p_.lambda.end(), [](double l) { return l != 0.0; }));
     // Model work is counted from the values the pair energies hold now (after construction, a restore or an
-    // external edit followed by refresh()).
-    ledger_.reset(p_);
+    // external edit followed by refresh()); without an element model nothing changes them (no ledger kept).
+    if (model_) ledger_.reset(p_);
+    else ledger_.release();
     thermal_ = model_ != nullptr && model_->applies_thermal_pressure();
     volume_ratio_calc_.keep_element_sums(thermal_);
     thermal_strain_current_ = false;  // positions or bonds may have changed: J is taken again before it is used
@@ -446,6 +447,20 @@ void Simulation::advance_steps(std::int64_t n_steps, const UniaxialStrainRamp* r
         vx[i] = vx[i] + hdt * (fx[i] * im[i]);
         vy[i] = vy[i] + hdt * (fy[i] * im[i]);
     }
+}
+
+std::vector<Simulation::MemoryPart> Simulation::memory_use() const {
+    return {{"particles (20 arrays)", p_.memory_bytes()},
+            {"bonds and their index", bonds_.memory_bytes()},
+            {"contact candidates and their index", contacts_.memory_bytes()},
+            {"contact search (cell grid, blocks)", search_.memory_bytes()},
+            {"force pass (per-pair results)", forces_.memory_bytes()},
+            {"J (strain products, shapes)", volume_ratio_calc_.memory_bytes() + heap_bytes(volume_ratio_)},
+            {"model-work ledger", ledger_.memory_bytes()},
+            {"plastic relaxation", plastic_.memory_bytes() + heap_bytes(plastic_heat_)},
+            {"thermal-pressure forces", thermal_forces_.memory_bytes() +
+                                            heap_bytes(volume_ratio_start_, thermal_work_element_, volume_ratio_previous_)},
+            {"stepper (inverse masses, block sums)", heap_bytes(inv_mass_, dissipation_part_)}};
 }
 
 Totals Simulation::totals() const {

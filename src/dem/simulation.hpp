@@ -170,6 +170,13 @@ public:
         v("thermal_work", thermal_work_);
         v("thermal/volume_ratio_previous", volume_ratio_previous_);  // J at t - dt (empty without a thermal pressure)
     }
+    // Heap bytes by structure (capacities; `bench mechanics --memory`): the element state, the bonds and contacts with
+    // their indices, and each pass's caches. The element model's own memory (the coupling, the kinetics) is not here.
+    struct MemoryPart {
+        const char* name;
+        std::size_t bytes;
+    };
+    std::vector<MemoryPart> memory_use() const;
     // Re-derives caches (inverse masses, the pair lists' CSR and incidence) after visit_state() has read a checkpoint.
     void state_restored();
 

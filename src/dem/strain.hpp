@@ -78,6 +78,7 @@ public:
     // 1 / det B (0: the bonds do not span 2D) and 1 / (bond count) (0: no bonds) of element k.
     double inv_detB(std::size_t k) const { return inv_detB_[k]; }
     double inv_count(std::size_t k) const { return inv_count_[k]; }
+    std::size_t memory_bytes() const { return heap_bytes(inv_detB_, inv_count_); }
 
 private:
     void take(std::size_t k, const BondList& bonds, const PairIndex& index);
@@ -100,6 +101,9 @@ public:
     const std::vector<StrainSums>& element_sums() const { return sums_; }
     const std::vector<StrainShape::Form>& element_form() const { return form_; }
     const StrainShape& shape() const { return shape_; }
+    std::size_t memory_bytes() const {
+        return shape_.memory_bytes() + index_.memory_bytes() + heap_bytes(quad_, s2_, sums_, form_);
+    }
     // The bond list lost bonds of these elements (Simulation::break_bonds; list and index compacted).
     void bonds_removed(const BondList& bonds, const std::vector<std::uint32_t>& elements) {
         shape_.bonds_removed(bonds, bonds.index, elements);

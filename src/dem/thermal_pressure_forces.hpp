@@ -43,6 +43,7 @@ public:
     // (output times), same operands as add_forces.
     void add_virial(const VolumeRatioCalculator& strain, double h, const Box& box, const BondList& bonds,
                     const Particles& p, std::vector<double>& wxx, std::vector<double>& wyy, std::vector<double>& wxy);
+    std::size_t memory_bytes() const { return heap_bytes(coef_, g_); }
 
 private:
     // coef_ (sized by the caller) for every element; an orphaned `omp for` (serial outside a parallel region).

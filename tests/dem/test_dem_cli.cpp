@@ -56,11 +56,17 @@ TEST_CASE("bench mechanics prints one row whose numbers add up and whose energy 
     std::string header, row;
     std::getline(out, header);
     std::getline(out, row);
-    CHECK(header == "N,nx,ny,steps,threads,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,rel_energy_error,kernel");
+    CHECK(header == "N,nx,ny,steps,threads,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,"
+                    "rel_energy_error,kernel,bytes_per_element,peak_rss_MiB");
     std::vector<std::string> cells_text;
     std::istringstream cells(row);
     for (std::string c; std::getline(cells, c, ',');) cells_text.push_back(c);
-    REQUIRE(cells_text.size() == 12);
+    REQUIRE(cells_text.size() == 14);
+    // The heap per element: at least the particles' 17 doubles and 3 ids and three bonds' 32 B each (dem/particles.hpp,
+    // dem/pairs.hpp); the process's peak at least that heap.
+    const double bytes_per_element = std::stod(cells_text[12]), peak_MiB = std::stod(cells_text[13]);
+    CHECK(bytes_per_element >= 17 * 8 + 16 + 3 * 32 * 0.9);
+    CHECK(peak_MiB * 1048576.0 >= bytes_per_element * 1000 * 0.97);
     CHECK((cells_text[11] == "avx512" || cells_text[11] == "scalar"));
     std::vector<double> v;
     for (std::size_t k = 0; k < 11; ++k) v.push_back(std::stod(cells_text[k]));

@@ -414,3 +414,25 @@ TEST_CASE("a plate hitting the mirror wall reaches the state of a symmetric impa
     // (measured agreement 4 digits).
     CHECK(sw == Approx(sfl).epsilon(0.01));
 }
+
+TEST_CASE("memory by structure: every per-element structure counted, the ledger only with a model", "[dem][memory]") {
+    dem::Simulation sim(small_flyer(), test::iron_eos(), dem::SimulationParams{});
+    const std::size_t n = sim.particles().size();
+    const auto bytes_of = [&](const std::string& prefix) {
+        for (const auto& q : sim.memory_use())
+            if (std::string(q.name).rfind(prefix, 0) == 0) return q.bytes;
+        FAIL("no structure named " << prefix);
+        return std::size_t{0};
+    };
+    // 17 doubles and three ids per element (particles.hpp), at least; each bond's i, j, damping and reference vector.
+    CHECK(bytes_of("particles") >= n * (17 * sizeof(double) + 16));
+    CHECK(bytes_of("bonds") >= sim.bonds().size() * 32);
+    CHECK(bytes_of("force pass") >= sim.bonds().size() * 2 * sizeof(double));
+    // Without an element model nothing changes the pair energies: no ledger arrays (issue 21: 17 B per element).
+    CHECK(bytes_of("model-work ledger") == 0);
+    ShrinkModel m;
+    sim.set_element_model(&m);
+    CHECK(bytes_of("model-work ledger") >= n * (2 * sizeof(double) + 1));
+    sim.set_element_model(nullptr);
+    CHECK(bytes_of("model-work ledger") == 0);
+}
