@@ -1,5 +1,5 @@
 #pragma once
-// The runs of a sweep (hugoniot speeds, ramp strain rates) spread over MPI ranks (ranks/ranks.hpp, docs/mpi.md) and,
+// The runs of a sweep (hugoniot speeds, ramp strain rates, poly seeds and orders, converge runs) spread over MPI ranks (ranks/ranks.hpp, docs/mpi.md) and,
 // within a rank, over --jobs threads (parallel_runs.hpp). Rank r takes the runs i with i % ranks == r (neighbouring
 // speeds cost about the same, so every rank gets a like share); each result travels to rank 0 as a cereal binary
 // archive (Result needs a cereal serialize()), and rank 0 writes the sweep's output. A run's result does not depend on
@@ -15,7 +15,6 @@
 #include <cereal/archives/binary.hpp>
 #include <cereal/types/optional.hpp>
 #include <cereal/types/string.hpp>
-#include <cereal/types/utility.hpp>
 #include <cereal/types/vector.hpp>
 
 #include <cstddef>
@@ -25,7 +24,6 @@
 #include <limits>
 #include <sstream>
 #include <string>
-#include <utility>
 #include <vector>
 
 namespace shockdem::run {
@@ -55,6 +53,8 @@ struct RunFailure {
             f.kind = Interrupt, f.signal_number = x.signal_number, f.what = x.what();
         } catch (const std::exception& x) {
             f.kind = Other, f.what = x.what();
+        } catch (...) {
+            f.kind = Other, f.what = "a run failed with an exception that is not a std::exception";
         }
         return f;
     }
@@ -112,12 +112,12 @@ bool for_each_run_over_ranks(std::size_t n, unsigned jobs, std::vector<Result>& 
         while (k + 1 < failed.size() && !failed[k]) ++k;
         failure = detail::RunFailure::of(mine.empty() ? 0 : mine[k], std::current_exception());
     }
+    // This rank's results as (index, result) after the failure, written in place (no copy of the results).
     std::ostringstream os(std::ios::binary);
     {
         cereal::BinaryOutputArchive ar(os);
-        std::vector<std::pair<std::uint64_t, Result>> done;
-        for (const std::size_t i : mine) done.emplace_back(i, results[i]);
-        ar(failure, done);
+        ar(failure, static_cast<std::uint64_t>(mine.size()));
+        for (const std::size_t i : mine) ar(static_cast<std::uint64_t>(i), results[i]);
     }
     const std::vector<std::string> all = ranks::gather_to_root(os.str());
     if (rank != 0) return false;
@@ -126,9 +126,13 @@ bool for_each_run_over_ranks(std::size_t n, unsigned jobs, std::vector<Result>& 
         std::istringstream is(bytes, std::ios::binary);
         cereal::BinaryInputArchive ar(is);
         detail::RunFailure f;
-        std::vector<std::pair<std::uint64_t, Result>> done;
-        ar(f, done);
-        for (auto& [i, r] : done) results[static_cast<std::size_t>(i)] = std::move(r);
+        std::uint64_t count = 0;
+        ar(f, count);
+        for (std::uint64_t k = 0; k < count; ++k) {
+            std::uint64_t i = 0;
+            ar(i);
+            ar(results.at(static_cast<std::size_t>(i)));
+        }
         if (f.kind != detail::RunFailure::None && f.index < first.index) first = f;
     }
     if (first.kind != detail::RunFailure::None) first.rethrow();
