@@ -20,6 +20,9 @@ function(shockdem_add_tests name)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 shockdem_warnings ${T_LIBS})
   target_compile_definitions(${name} PRIVATE SHOCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              SHOCKDEM_BINARY="$<TARGET_FILE:shockdem>")
+  if(SHOCKDEM_MPI)
+    target_compile_definitions(${name} PRIVATE SHOCKDEM_MPI_BUILD)  # the binary under test is the MPI build
+  endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS ${T_LABEL})
 endfunction()
 

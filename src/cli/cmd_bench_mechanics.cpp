@@ -114,8 +114,10 @@ void run(const BenchMechanicsArgs& a) {
                        io::format_number(static_cast<double>(q.bytes) / static_cast<double>(N), 4)});
         m.add_row({"total", io::format_number(static_cast<double>(heap) / 1048576.0, 4),
                    io::format_number(static_cast<double>(heap) / static_cast<double>(N), 4)});
-        std::cout << '\n';
-        m.print(std::cout, a.format.format());
+        // After the row: on stdout for people; with --format csv on stderr (notes), so stdout stays one table.
+        std::ostream& mo = a.format.format() == io::TableFormat::Csv ? a.format.notes_stream() : std::cout;
+        mo << '\n';
+        m.print(mo, a.format.format());
     }
 }
 
@@ -136,7 +138,8 @@ void add_bench_mechanics_command(CLI::App& app, CliState& /*state*/) {
     c->add_option("--damping", args->damping, "central damping as a fraction of critical (default 0)")->check(number_in(0.0, 1.0, ""));
     c->add_option("--kernel", args->kernel, "bond pass: auto (AVX-512 where the CPU has it) or scalar; same results");
     c->add_option("--law", args->law, "bond law: uniaxial_tabulated (default) or murnaghan_hydrostatic");
-    c->add_flag("--memory", args->memory, "also print the simulation's heap bytes per element by structure");
+    c->add_flag("--memory", args->memory, "also print the simulation's heap bytes per element by structure (with "
+                                          "--format csv on stderr, so stdout stays one table)");
     finish_bench_command(*c, args, &run);
 }
 

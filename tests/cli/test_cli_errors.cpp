@@ -47,3 +47,23 @@ TEST_CASE("a threshold with no solution is a one-line error, exit 1", "[cli][err
     CHECK(count_lines(r.err) == 1);
     CHECK_THAT(r.err, Catch::Contains("no pressure with dG"));
 }
+
+TEST_CASE("the serial build started as one of several MPI ranks refuses instead of running on each", "[cli][errors][mpi]") {
+    // What mpirun / srun put in every rank's environment (docs/mpi.md); the serial build never initialises MPI, so it
+    // reads the launch from there. The MPI build (build-mpi/) is tested under a real mpirun (tests/cli/test_cli_mpi.cpp):
+    // given these variables without a launcher it would try to join a launch that does not exist.
+#ifdef SHOCKDEM_MPI_BUILD
+    WARN("the binary under test is the MPI build: its refusal is tested under mpirun (test_cli_mpi)");
+    return;
+#endif
+    for (const std::string env : {"OMPI_COMM_WORLD_SIZE=4", "PMI_SIZE=2"}) {
+        INFO(env);
+        const auto r = shockdem::test::run_shockdem_prefixed(env + " ", "hugoniot cases/flyer_plate.toml --speeds 400");
+        CHECK(r.exit_code == 2);
+        CHECK(r.out.empty());
+        CHECK(r.err.find("is the serial build (SHOCKDEM_MPI=OFF) but was started as one of") != std::string::npos);
+    }
+    // One rank of one is a plain process.
+    const auto one = shockdem::test::run_shockdem_prefixed("OMPI_COMM_WORLD_SIZE=1 ", "thermo point --p 10 --T 300");
+    CHECK(one.exit_code == 0);
+}
