@@ -20,14 +20,15 @@ jobs=$(nproc 2>/dev/null || echo 2)
 # test reference:table_fresh), hdf5-tools (h5diff in the restart tests), paraview and python3-paraview (pvpython for
 # the ParaView XDMF check, test paraview:xdmf; ~540 MB with their dependencies, so `run` does not install them).
 # libopenmpi-dev and openmpi-bin: the MPI build (-DSHOCKDEM_MPI=ON in build-mpi/, docs/mpi.md), whose tests (label mpi)
-# `test` runs under mpirun after the serial suite; the serial build, the default, needs no MPI.
+# `test` runs under mpirun after the serial suite; the serial build, the default, needs no MPI. ccache: the two builds
+# differ in one source file (src/ranks/ranks.cpp), so where ccache is installed the second compiles little.
 packages=(
   build-essential cmake pkg-config
   libsundials-dev libeigen3-dev libgsl-dev libhdf5-dev
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev catch2 libcereal-dev
   python3 python3-matplotlib python3-numpy python3-h5py
 )
-test_packages=(python3-mpmath hdf5-tools paraview python3-paraview libopenmpi-dev openmpi-bin)
+test_packages=(python3-mpmath hdf5-tools paraview python3-paraview libopenmpi-dev openmpi-bin ccache)
 mpi_packages=(libopenmpi-dev openmpi-bin)
 
 # install_missing PACKAGE...: apt-get install the ones not installed yet.
@@ -44,15 +45,23 @@ install_missing() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
+# Compiler launcher: ccache where installed (paths taken relative to the repository, so build/ and build-mpi/ share
+# their identical objects).
+launcher=()
+if command -v ccache >/dev/null 2>&1; then
+  launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR="$repo" CCACHE_NOHASHDIR=true
+fi
+
 build_release() {
-  cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" >/dev/null
   cmake --build "$build" -j "$jobs"
 }
 
 # The MPI build (docs/mpi.md) in build-mpi/: the program and, with "tests", the MPI tests only.
 mpi_build="${SHOCKDEM_MPI_BUILD_DIR:-$repo/build-mpi}"
 build_mpi() {
-  cmake -S "$repo" -B "$mpi_build" -DCMAKE_BUILD_TYPE=Release -DSHOCKDEM_MPI=ON >/dev/null
+  cmake -S "$repo" -B "$mpi_build" -DCMAKE_BUILD_TYPE=Release -DSHOCKDEM_MPI=ON "${launcher[@]}" >/dev/null
   if [ "${1:-}" = tests ]; then
     cmake --build "$mpi_build" -j "$jobs" --target shockdem test_cli_mpi
   else
