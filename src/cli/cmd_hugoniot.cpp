@@ -47,7 +47,7 @@ struct HugoniotArgs {
     std::vector<std::string> sets;
     bool quiet = false;
     std::string out;   // --out: hugoniot.csv + hugoniot.h5
-    std::string jobs;  // --jobs: parsed by parse_jobs (empty: one per hardware thread)
+    std::string jobs;  // --jobs: parsed by parse_jobs (empty: one per core)
     ThreadsOption threads;
     bool plot = false;
 };
@@ -239,7 +239,7 @@ void hugoniot_command(const HugoniotArgs& a, const std::string& command_line) {
     const auto speeds = parse_speed_list(a.speeds);
     const io::TableFormat format = io::parse_table_format(a.format);
     // This rank's share of the speeds (all of them in one process) sets how many run at once.
-    const unsigned jobs = std::max(1u, std::min<unsigned>(parse_jobs(a.jobs), static_cast<unsigned>(run::runs_of_this_rank(speeds.size()))));
+    const unsigned jobs = parse_jobs(a.jobs, run::runs_of_this_rank(speeds.size()));
     a.threads.apply(jobs);
     if (a.plot && a.out.empty()) throw InputError("--plot needs --out <dir> (the figures are drawn from its files)");
     // Decks are read here, before any run: a bad --set fails at once, and the workers share no parser state.

@@ -75,7 +75,7 @@ void ramp_command(const RampArgs& a) {
     if (!(to > 0.0)) throw InputError(fmt::format("--to: must be a positive stress (got '{}')", a.to));
     if (a.plot && a.out.empty()) throw InputError("--plot needs --out <dir> (the figure is drawn from its files)");
     // This rank's share of the rates (all of them in one process; run/distributed_runs.hpp) sets how many run at once.
-    const unsigned jobs = std::max(1u, std::min<unsigned>(parse_jobs(a.jobs), static_cast<unsigned>(run::runs_of_this_rank(rates.size()))));
+    const unsigned jobs = parse_jobs(a.jobs, run::runs_of_this_rank(rates.size()));
     a.threads.apply(jobs);
     const io::Deck deck = io::load_deck(a.deck, a.sets);
     if (!a.out.empty()) run::create_output_dir(a.out);

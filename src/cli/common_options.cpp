@@ -5,13 +5,12 @@
 #include "dem/threads.hpp"
 #include "run/memory_estimate.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
-#include <thread>
-#include <algorithm>
 
 #ifndef SHOCKDEM_SOURCE_DIR
 #define SHOCKDEM_SOURCE_DIR "."
@@ -122,9 +121,10 @@ unsigned ThreadsOption::apply(unsigned jobs) const {
     return static_cast<unsigned>(n);
 }
 
-unsigned parse_jobs(const std::string& text) {
+unsigned parse_jobs(const std::string& text, std::size_t runs) {
     const unsigned n = parse_thread_count("--jobs", text);
-    return n > 0 ? n : static_cast<unsigned>(dem::available_cores());
+    const std::size_t jobs = n > 0 ? n : static_cast<unsigned>(dem::available_cores());
+    return static_cast<unsigned>(std::max<std::size_t>(1, std::min(jobs, runs)));
 }
 
 std::vector<std::string> split_fields(const std::string& text, char sep) {

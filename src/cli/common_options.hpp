@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstddef>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -60,9 +61,10 @@ void add_max_memory_option(CLI::App& cmd);
 // threads (a whole number from 1 to 1024)" (exit 2; CLI11's own integer conversion would take "2.5" or "-1"
 // with a generic message). Empty text: 0, the caller's default.
 unsigned parse_thread_count(const std::string& option, const std::string& text);
-// --jobs of the sweep commands (hugoniot, ramp): parse_thread_count, and empty meaning one per core of this process
-// (dem::available_cores: its affinity mask, or its share of the machine among MPI ranks).
-unsigned parse_jobs(const std::string& text);
+// --jobs of the sweep commands (hugoniot, ramp) with `runs` runs on this process (its MPI rank's share,
+// run::runs_of_this_rank): parse_thread_count, empty meaning one per core of this process (dem::available_cores: its
+// affinity mask, or its share of the machine among MPI ranks); at most `runs`, at least 1.
+unsigned parse_jobs(const std::string& text, std::size_t runs);
 
 // --threads on the commands that run simulations (run, hugoniot, converge, poly, bench ...): OpenMP threads per
 // run. Results do not depend on it (docs/performance.md).

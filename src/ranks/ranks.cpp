@@ -106,11 +106,4 @@ std::vector<std::string> gather_to_root(const std::string& mine) {
 #endif
 }
 
-int broadcast_from_root(int value) {
-#ifdef SHOCKDEM_HAVE_MPI
-    if (distributed()) check(MPI_Bcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Bcast");
-#endif
-    return value;
-}
-
 } // namespace shockdem::ranks

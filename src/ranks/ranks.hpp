@@ -1,5 +1,5 @@
 #pragma once
-// The process's place among MPI ranks (docs/mpi.md). Runs of a sweep (hugoniot speeds, ramp rates) are spread over
+// The process's place among MPI ranks (docs/mpi.md). The runs of a sweep (hugoniot, ramp, poly, converge) are spread over
 // the ranks of an `mpirun` / `srun` launch; a process started any other way, or built without MPI
 // (SHOCKDEM_MPI=OFF), is the one rank of a world of one and never touches MPI.
 //
@@ -30,7 +30,5 @@ int launcher_size();
 
 // Collective: every rank passes its bytes; rank 0 receives them all in rank order, the others an empty vector.
 std::vector<std::string> gather_to_root(const std::string& mine);
-// Collective: rank 0's value on every rank.
-int broadcast_from_root(int value);
 
 } // namespace shockdem::ranks

@@ -249,7 +249,7 @@ PolyConvergenceStudy poly_convergence_study(const std::filesystem::path& deck_fi
     // continue ends early with its snapshots analysed (run_polycrystal) and is named in the row's failures.
     // Under mpirun the runs spread over the ranks as well (run/distributed_runs.hpp); rank 0 gets every case back.
     std::vector<PolyCase> cases(tasks.size());
-    for (std::size_t i = 0; i < tasks.size(); ++i) cases[i] = plans[tasks[i].plan].study.cases[tasks[i].c];
+    for (std::size_t i = 0; i < tasks.size(); ++i) cases[i] = std::move(plans[tasks[i].plan].study.cases[tasks[i].c]);
     const bool output_rank = for_each_run_over_ranks(tasks.size(), jobs, cases, [&](std::size_t i) {
         const Task& t = tasks[i];
         PolyCase& c = cases[i];
