@@ -157,7 +157,6 @@ void ContactSearch::rebuild(const Particles& p, const Box& box, const BondList& 
         c.min_reach = std::min(c.min_reach, s.min_reach);
     }
     c.index.build_ends(c.i, c.j, n);
-    c.shift_x = c.shift_y = 0.0;
     c.slack = c.min_reach;
     if (mirror) {
         // The elements off the wall list keep off the wall by at least their build gap (>= skin) minus travel.
@@ -189,47 +188,49 @@ bool ContactSearch::stale(const Particles& p, const Box& box, const ContactSearc
     // Gate: since the last check no element moved more than `travel`, so nothing can have reached its margin
     // while travel + growth stays below the smallest slack left at that check.
     if (c.travel + growth < c.slack) return false;
-    const double cx = c.shift_x, cy = c.shift_y;
-    // Exact per-element check; also the displacements' bounding box for the next shift.
+    // Exact check. The criterion holds for any common vector c, so it is chosen here, from the displacements it
+    // tests: the centre of their bounding box (a body moving rigidly has |D_i - c| = 0 whatever its speed). A shift
+    // carried over from the previous check lags by the motion since then; the first check after a build had none,
+    // so a body moving into the wall failed it as soon as its travel passed the smallest reach (measured: 117 of
+    // the 271 rebuilds of the coarse polycrystal's uncoupled impact to 0.5 us).
     const double* x = p.x.data();
     const double* y = p.y.data();
     const double* xr = c.x_ref.data();
     const double* yr = c.y_ref.data();
     const double* reach = c.reach.data();
     const Box b = box;
-    const bool mirror = sp.wall.kind == WallKind::Mirror;
-    const double xw = sp.wall.x, skin = sp.skin;
-    int stale = 0;
     double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
-#pragma omp parallel for schedule(static) reduction(max : hi_x, hi_y, stale) reduction(min : lo_x, lo_y) if (par)
+#pragma omp parallel for schedule(static) reduction(max : hi_x, hi_y) reduction(min : lo_x, lo_y) if (par)
     for (long i = 0; i < nl; ++i) {
         const double Dx = x[i] - xr[i], Dy = b.min_image_dy(y[i] - yr[i]);
         lo_x = std::min(lo_x, Dx);
         hi_x = std::max(hi_x, Dx);
         lo_y = std::min(lo_y, Dy);
         hi_y = std::max(hi_y, Dy);
-        const double ex = Dx - cx, ey = Dy - cy;
-        const double g = radii_may_change ? std::max(0.0, rad[i] - rr[i]) : 0.0;
-        int bad = std::sqrt(ex * ex + ey * ey) + g >= reach[i];
-        // Off the wall list at the build (gap >= skin then): it must not touch the wall now.
-        if (mirror) bad |= wall_gap(xr[i], rr[i], xw) >= skin && !(wall_gap(x[i], rad[i], xw) > 0.0);
-        stale = std::max(stale, bad);
     }
-    if (stale) return true;
-    // Still valid: move the shift to the centre of the displacements and record the slack left with it.
-    c.shift_x = 0.5 * (lo_x + hi_x);
-    c.shift_y = 0.5 * (lo_y + hi_y);
-    const double sx = c.shift_x, sy = c.shift_y;
+    const double sx = 0.5 * (lo_x + hi_x), sy = 0.5 * (lo_y + hi_y);
+    // Per element the slack reach_i - |D_i - c| - growth_i (and, off the wall list, its gap to the wall): stale when
+    // any is not positive; else the smallest is what the gate may spend until the next exact check.
+    const bool mirror = sp.wall.kind == WallKind::Mirror;
+    const double xw = sp.wall.x, skin = sp.skin;
+    int stale = 0;
     double slack = 1e300;
-#pragma omp parallel for schedule(static) reduction(min : slack) if (par)
+#pragma omp parallel for schedule(static) reduction(max : stale) reduction(min : slack) if (par)
     for (long i = 0; i < nl; ++i) {
         const double ex = x[i] - xr[i] - sx, ey = b.min_image_dy(y[i] - yr[i]) - sy;
         const double g = radii_may_change ? std::max(0.0, rad[i] - rr[i]) : 0.0;
         double s = reach[i] - std::sqrt(ex * ex + ey * ey) - g;
-        // Wall: the gap now with the radius of the build (the gate adds the growth since the build).
-        if (mirror && wall_gap(xr[i], rr[i], xw) >= skin) s = std::min(s, wall_gap(x[i], rr[i], xw));
+        int bad = !(s > 0.0);
+        // Off the wall list at the build (gap >= skin then): it must not touch the wall now; its slack is the gap now
+        // with the radius of the build (the gate adds the growth since the build).
+        if (mirror && wall_gap(xr[i], rr[i], xw) >= skin) {
+            bad |= !(wall_gap(x[i], rad[i], xw) > 0.0);
+            s = std::min(s, wall_gap(x[i], rr[i], xw));
+        }
+        stale = std::max(stale, bad);
         slack = std::min(slack, s);
     }
+    if (stale) return true;
     c.slack = slack;
     c.travel = 0.0;
     return false;

@@ -8,7 +8,8 @@
 // order, so the reaches do not depend on the thread count either.
 //
 // Staleness (pairs.hpp has the argument): the list stays valid while every element keeps
-//   |D_i - c| + growth_i < reach_i        (pairs; D_i its displacement since the build, c the Galilean shift)
+//   |D_i - c| + growth_i < reach_i        (pairs; D_i its displacement since the build, c any common vector:
+//                                          the centre of the displacements' bounding box at the check)
 // and, with a mirror wall, every element that was not a wall candidate at the build keeps off the wall:
 //   x_i - r_i - x_wall > 0.
 // The wall is a fixed plane, so it is checked on the elements' own positions, not on displacements: a body moving
@@ -47,8 +48,9 @@ public:
     void rebuild(const Particles& p, const Box& box, const BondList& bonds, const std::vector<std::uint32_t>& bond_start,
                  const ContactSearchParams& s, ContactList& c);
 
-    // True when `c` may miss a pair (or wall contact) that touches now; otherwise moves the shift and records the
-    // slack. radii_may_change: radius growth since the build counts against the reaches.
+    // True when `c` may miss a pair (or wall contact) that touches now; otherwise records the slack left (the
+    // gate's budget until the next exact check). radii_may_change: radius growth since the build counts against the
+    // reaches.
     bool stale(const Particles& p, const Box& box, const ContactSearchParams& s, bool radii_may_change, ContactList& c);
 
 

@@ -14,8 +14,8 @@
 //    gap g_ij = l_ij - r_i - r_j >= skin, and element i may move by reach_i = min_j g_ij / 2 (capped at half the
 //    search range). Since a pair closes by at most |D_i - c| + |D_j - c| + growth_i + growth_j for the
 //    displacements D since the build and ANY common vector c, no new contact can have formed while every element
-//    keeps |D_i - c| + growth_i < reach_i. c (`shift`) is the centre of the displacements' bounding box at the
-//    previous check. In a lattice the nearest non-bonded neighbours sit sqrt3 d apart, so reach ~ 0.37 d instead
+//    keeps |D_i - c| + growth_i < reach_i. c is the centre of the displacements' bounding box at the check
+//    itself. In a lattice the nearest non-bonded neighbours sit sqrt3 d apart, so reach ~ 0.37 d instead
 //    of skin / 2, and the shift removes the common motion of a moving plate. `travel` (sum of max |v| dt since
 //    the last check) gates the exact check: while travel + growth < the slack left at that check nothing can have
 //    happened. A mirror wall is a fixed plane: its criterion is on positions, not on displacements
@@ -99,7 +99,6 @@ struct ContactList {
     std::vector<double> x_ref, y_ref;  // positions at the last rebuild
     std::vector<double> reach;         // allowed displacement of each element [m]
     double min_reach = 0.0;            // smallest reach [m]
-    double shift_x = 0.0, shift_y = 0.0;  // Galilean shift c of the criterion [m]
     double slack = 0.0;                // smallest reach_i - |D_i - c| (and wall gap) at the last check [m]
     double travel = 0.0;               // bound of any element's displacement since the last check [m]
     std::int64_t builds = 0;           // number of rebuilds so far (diagnostic)

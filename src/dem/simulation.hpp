@@ -159,8 +159,7 @@ public:
         v("contacts/wall", contacts_.wall); v("contacts/radius_ref", contacts_.radius_ref);
         v("contacts/travel", contacts_.travel); v("contacts/builds", contacts_.builds);
         v("contacts/x_ref", contacts_.x_ref); v("contacts/y_ref", contacts_.y_ref); v("contacts/reach", contacts_.reach);
-        v("contacts/min_reach", contacts_.min_reach); v("contacts/shift_x", contacts_.shift_x);
-        v("contacts/shift_y", contacts_.shift_y); v("contacts/slack", contacts_.slack);
+        v("contacts/min_reach", contacts_.min_reach); v("contacts/slack", contacts_.slack);
         v("box/y_lo", box_.y_lo); v("box/y_hi", box_.y_hi);
         v("time", time_); v("step", step_); v("dt", dt_);
         v("dissipated_total", dissipated_total_); v("piston_work", piston_work_);
