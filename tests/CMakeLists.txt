@@ -69,7 +69,7 @@ set_tests_properties(paraview:xdmf PROPERTIES LABELS paraview TIMEOUT 300)
 # DEM mechanics (issue 4): bond laws, lattice builders, cell list, stepper.
 shockdem_add_tests(test_dem
   SOURCES dem/test_bond_law.cpp dem/test_lattice.cpp dem/test_lattice_stability.cpp dem/test_simulation.cpp dem/test_dem_cli.cpp dem/test_heat_conduction.cpp
-          dem/test_polycrystal.cpp dem/test_contact_search.cpp
+          dem/test_polycrystal.cpp dem/test_contact_search.cpp dem/test_pairs.cpp
   LIBS shockdem_dem fmt::fmt)
 add_dependencies(test_dem shockdem)
 # Plastic relaxation of the lattice stress (dem/plastic_relaxation.hpp): steady states, energy, threads, restart, deck.

@@ -70,8 +70,8 @@ void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particl
     bond_hq_.resize(heat ? nb : 0);
     contact_hq_.resize(heat ? nc : 0);
     const detail::PairPassState st = pass_state(s, p, terms_.thickness);
-    max_q_.assign(static_cast<std::size_t>(omp_get_max_threads()), 0.0);
-    const detail::PairSet bset{&s.bonds.index, {bond_g_.data(), bond_pw_.data(), bond_hq_.data(), max_q_.data()}, nb};
+    chunk_max_q_.resize((nb + detail::kQChunk - 1) / detail::kQChunk);  // every chunk is written by the bond pass
+    const detail::PairSet bset{&s.bonds.index, {bond_g_.data(), bond_pw_.data(), bond_hq_.data(), chunk_max_q_.data()}, nb};
     const detail::PairSet cset{&s.contacts.index, {contact_g_.data(), contact_pw_.data(), contact_hq_.data()}, nc};
     const detail::GatherOut gout{p.fx.data(), p.fy.data(), p.dissipated_power.data(), p.heat_power.data()};
     const double l0_u = 2.0 * s.uniform_radius, inv_l0sq_u = s.uniform_radius > 0.0 ? 1.0 / (l0_u * l0_u) : 0.0;
@@ -126,7 +126,7 @@ void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particl
 
 double ForceEvaluation::max_bond_q() const {
     double m = 0.0;
-    for (const double q : max_q_) m = std::max(m, q);
+    for (const double q : chunk_max_q_) m = std::max(m, q);
     return m;
 }
 

@@ -46,8 +46,10 @@ public:
     const ForceTerms& terms() const { return terms_; }
     // The largest (l / l0)^2 over the bonds at the last compute() (the bond-breaking test's gate; 0 without bonds).
     double max_bond_q() const;
+    // The same per fixed chunk of detail::kQChunk bonds (chunk c: bonds [c kQChunk, (c + 1) kQChunk)).
+    const std::vector<double>& bond_chunk_max_q() const { return chunk_max_q_; }
     std::size_t memory_bytes() const {
-        return heap_bytes(bond_g_, bond_pw_, bond_hq_, contact_g_, contact_pw_, contact_hq_, max_q_);
+        return heap_bytes(bond_g_, bond_pw_, bond_hq_, contact_g_, contact_pw_, contact_hq_, chunk_max_q_);
     }
 
 private:
@@ -58,7 +60,7 @@ private:
     // Per-pair results of the last evaluation (force_pass.hpp): forces (gx, gy interleaved), damping power and heat
     // flow; not state (every evaluation writes them anew).
     std::vector<double> bond_g_, bond_pw_, bond_hq_, contact_g_, contact_pw_, contact_hq_;
-    std::vector<double> max_q_;  // per thread (PairPassOut::max_q)
+    std::vector<double> chunk_max_q_;  // per chunk of bonds (PairPassOut::chunk_max_q)
 };
 
 } // namespace shockdem::dem

@@ -34,10 +34,13 @@ struct PairPassOut {  // per-pair results; power / heat only with their terms
     double* g;      // interleaved (gx, gy): the force on the pair's second element [N]
     double* power;  // damping power c v_n^2 [W]
     double* heat;   // heat flow into the FIRST element from the second [W]
-    // Bonds: the largest q = (l / l0)^2 of the pairs a thread evaluated, into max_q[thread] (nullptr: not tracked; the
-    // bond-breaking test's gate: a max is exact, so the largest over the slots does not depend on the thread count).
-    double* max_q = nullptr;
+    // Bonds: the largest q = (l / l0)^2 of each fixed chunk of kQChunk pairs, into chunk_max_q[chunk] (nullptr: not
+    // tracked). The bond-breaking test's gate and its map: only the chunks past the breaking strain are searched.
+    double* chunk_max_q = nullptr;
 };
+
+// The pair passes' fixed chunks (the AVX-512 bond pass's blocks of work): chunk c holds pairs [c kQChunk, (c + 1) kQChunk).
+inline constexpr std::size_t kQChunk = 256;
 
 // Psi: psi(q, i, j) -> the law's psi for the pair (the caller picks the law and the lambda rule).
 // l0_u > 0: every element has radius l0_u / 2 (and 1 / l0^2 = inv_l0sq_u, no division).
@@ -52,39 +55,42 @@ void pair_pass(std::size_t npairs, const std::uint32_t* I, const std::uint32_t* 
     // Local copies: the stores into out.g cannot alias them, so they stay in registers across the loop.
     const PairPassState s = state;
     const bool uniform = l0_u > 0.0;
-    const long np = static_cast<long>(npairs);
-    double qmax = 0.0;
+    const long nchunks = static_cast<long>((npairs + kQChunk - 1) / kQChunk);
     // nowait: the bond and contact passes are independent; the caller's barrier precedes the gather.
 #pragma omp for schedule(static) nowait
-    for (long e = 0; e < np; ++e) {
-        const std::uint32_t i = I[e], j = J[e];
-        const double dx = s.x[j] - s.x[i];
-        const double dy = min_image_y(s.y[j] - s.y[i], s.L, s.halfL);
-        const double r2 = dx * dx + dy * dy;
-        double l0 = uniform ? l0_u : s.radius[i] + s.radius[j];
-        if constexpr (Plastic) l0 *= rest_factor[e];
-        const double l0sq = l0 * l0;
-        const double q = (uniform && !Plastic) ? r2 * inv_l0sq_u : r2 / l0sq;
-        if constexpr (!CompressionOnly) qmax = std::max(qmax, q);
-        double c = 0.0, dvx = 0.0, dvy = 0.0;
-        if constexpr (Damping::enabled) {
-            c = CompressionOnly ? dmp.of_masses(s.mass[i], s.mass[j]) : damping[e];
-            dvx = s.vx[j] - s.vx[i];
-            dvy = s.vy[j] - s.vy[i];
+    for (long ch = 0; ch < nchunks; ++ch) {
+        const std::size_t e_lo = kQChunk * static_cast<std::size_t>(ch), e_hi = std::min(npairs, e_lo + kQChunk);
+        double qmax = 0.0;
+        for (std::size_t e = e_lo; e < e_hi; ++e) {
+            const std::uint32_t i = I[e], j = J[e];
+            const double dx = s.x[j] - s.x[i];
+            const double dy = min_image_y(s.y[j] - s.y[i], s.L, s.halfL);
+            const double r2 = dx * dx + dy * dy;
+            double l0 = uniform ? l0_u : s.radius[i] + s.radius[j];
+            if constexpr (Plastic) l0 *= rest_factor[e];
+            const double l0sq = l0 * l0;
+            const double q = (uniform && !Plastic) ? r2 * inv_l0sq_u : r2 / l0sq;
+            if constexpr (!CompressionOnly) qmax = std::max(qmax, q);
+            double c = 0.0, dvx = 0.0, dvy = 0.0;
+            if constexpr (Damping::enabled) {
+                c = CompressionOnly ? dmp.of_masses(s.mass[i], s.mass[j]) : damping[e];
+                dvx = s.vx[j] - s.vx[i];
+                dvy = s.vy[j] - s.vy[i];
+            }
+            double Ti = 0.0, Tj = 0.0;
+            if constexpr (Conduction::enabled) {
+                Ti = s.temperature[i];
+                Tj = s.temperature[j];
+            }
+            const PairContribution r =
+                evaluate_pair<CompressionOnly>(dmp, cond, s.h, psi(q, i, j), dx, dy, r2, l0sq, dvx, dvy, c, Ti, Tj);
+            out.g[2 * e] = r.f_over_r * dx;
+            out.g[2 * e + 1] = r.f_over_r * dy;
+            if constexpr (Damping::enabled) out.power[e] = r.power;
+            if constexpr (Conduction::enabled) out.heat[e] = r.heat;
         }
-        double Ti = 0.0, Tj = 0.0;
-        if constexpr (Conduction::enabled) {
-            Ti = s.temperature[i];
-            Tj = s.temperature[j];
-        }
-        const PairContribution r =
-            evaluate_pair<CompressionOnly>(dmp, cond, s.h, psi(q, i, j), dx, dy, r2, l0sq, dvx, dvy, c, Ti, Tj);
-        out.g[2 * e] = r.f_over_r * dx;
-        out.g[2 * e + 1] = r.f_over_r * dy;
-        if constexpr (Damping::enabled) out.power[e] = r.power;
-        if constexpr (Conduction::enabled) out.heat[e] = r.heat;
+        if (out.chunk_max_q) out.chunk_max_q[ch] = qmax;
     }
-    if (out.max_q) out.max_q[omp_get_thread_num()] = std::max(out.max_q[omp_get_thread_num()], qmax);
 }
 
 struct PairSet {  // one pair list as the gather sees it

@@ -22,6 +22,7 @@
 //    (contact_search.hpp), so the shift serves a body moving into it too.
 #include "core/heap_bytes.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -64,10 +65,61 @@ struct PairIndex {
         }
     }
 
-    std::size_t memory_bytes() const { return heap_bytes(start, end_start, ends, fill_); }
+    // After pairs were removed from the list (compacted, the others kept in order): what build() of the new list gives,
+    // in a few streaming passes instead of a scatter. removed: their indices in the old list, increasing; first and
+    // second: their elements (first increases too: the list is sorted by first element). A pair's new index is its old
+    // one less the removed pairs below it; each element's ends keep their order.
+    void remove_pairs(const std::vector<std::uint32_t>& removed, const std::vector<std::uint32_t>& first,
+                      const std::vector<std::uint32_t>& second) {
+        const std::size_t k = removed.size(), n = start.size() - 1;
+        if (k == 0) return;
+        // start[x] loses the removed pairs whose first element is below x.
+        for (std::size_t x = first[0] + 1, m = 0; x <= n; ++x) {
+            while (m < k && first[m] < x) ++m;
+            start[x] -= static_cast<std::uint32_t>(m);
+        }
+        // Where the removed pairs' two ends are (in their elements' few ends), before renumbering.
+        drop_.clear();
+        const auto find_end = [&](std::uint32_t element, std::uint32_t end) {
+            for (std::uint32_t q = end_start[element]; q < end_start[element + 1]; ++q)
+                if (ends[q] == end) {
+                    drop_.push_back(q);
+                    return;
+                }
+        };
+        for (std::size_t m = 0; m < k; ++m) {
+            find_end(first[m], removed[m] << 1);
+            find_end(second[m], (removed[m] << 1) | 1u);
+        }
+        std::sort(drop_.begin(), drop_.end());
+        // Renumber: the pairs above removed pair r move down by one, r taken from the largest down. An end whose pair P
+        // is above r_m after the larger removed pairs moved it was above it before (the c removed pairs in (r_m, P) are
+        // distinct integers, so P - c > r_m), and one below stays (c = 0): each pass compares against one r.
+        std::uint32_t* e = ends.data();
+        const std::size_t ne = ends.size();
+        for (std::size_t m = k; m-- > 0;) {
+            const std::uint32_t above = 2u * removed[m] + 1u;  // an end (P << 1 | side) with P > r is > 2 r + 1
+            for (std::size_t q = 0; q < ne; ++q) e[q] -= static_cast<std::uint32_t>(e[q] > above) << 1;
+        }
+        // Drop the removed ends: end_start[x] loses those of the elements below x (positions below its old value).
+        for (std::size_t x = 0, d = 0; x <= n; ++x) {
+            while (d < drop_.size() && drop_[d] < end_start[x]) ++d;
+            end_start[x] -= static_cast<std::uint32_t>(d);
+        }
+        std::size_t w = drop_[0];
+        for (std::size_t d = 0; d < drop_.size(); ++d) {
+            const std::size_t from = drop_[d] + 1, to = d + 1 < drop_.size() ? drop_[d + 1] : ne;
+            std::copy(e + from, e + to, e + w);
+            w += to - from;
+        }
+        ends.resize(w);
+    }
+
+    std::size_t memory_bytes() const { return heap_bytes(start, end_start, ends, fill_, drop_); }
 
 private:
     std::vector<std::uint32_t> fill_;  // build scratch (kept: a list rebuilt every few steps allocates nothing)
+    std::vector<std::uint32_t> drop_;  // remove_pairs scratch
 };
 
 struct BondList {

@@ -126,11 +126,11 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
     // table coordinate) of every block first, then the table lookups and forces. One stage per block would be a
     // chain of ~140 cycles of latency whose waiting vector instructions fill the scheduler: measured no faster than
     // the scalar pass. Split, each stage's blocks are independent of each other and overlap.
-    constexpr std::size_t kChunk = 256;
+    constexpr std::size_t kChunk = kQChunk;  // the chunks of PairPassOut::chunk_max_q
     const long nchunks = static_cast<long>((np + kChunk - 1) / kChunk);
-    __m512d qmax = zero;  // the largest q (PairPassOut::max_q); lanes past the end are masked out
 #pragma omp for schedule(static) nowait
     for (long ch = 0; ch < nchunks; ++ch) {
+        __m512d qmax = zero;  // the chunk's largest q (PairPassOut::chunk_max_q); lanes past the end are masked out
         const std::size_t c_begin = kChunk * static_cast<std::size_t>(ch);
         const std::size_t c_end = std::min(np, c_begin + kChunk);
         const std::size_t nblk = (c_end - c_begin + 7) / 8;
@@ -239,10 +239,7 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
                 _mm512_mask_storeu_pd(g + 8, m1, _mm512_permutex2var_pd(gx, hi_pairs, gy));
             }
         }
-    }
-    if (a.out.max_q) {
-        double& slot = a.out.max_q[omp_get_thread_num()];
-        slot = std::max(slot, _mm512_reduce_max_pd(qmax));
+        if (a.out.chunk_max_q) a.out.chunk_max_q[ch] = _mm512_reduce_max_pd(qmax);
     }
 }
 

@@ -2,6 +2,7 @@
 
 #include "core/error.hpp"
 #include "dem/block_sum.hpp"
+#include "dem/force_pass.hpp"
 #include "dem/kick_drift.hpp"
 #include "dem/pair_diagnostics.hpp"
 #include "dem/simd_kernels.hpp"
@@ -238,45 +239,51 @@ void Simulation::break_bonds() {
         const double l0 = bonds_.plastic() ? (p_.radius[i] + p_.radius[j]) * bonds_.rest_factor[b] : p_.radius[i] + p_.radius[j];
         return dx * dx + dy * dy > lim2 * l0 * l0;
     };
-    // Most steps break nothing. The force pass's largest q = (l / l0)^2 says so without a pass (its q and the test's
-    // l^2 > lim^2 l0^2 round differently: the gate keeps a margin of 1e-12); else a read-only scan for the first broken
-    // bond (a min reduction: exact, the same for any thread count) before the list is compacted from there.
-    if (forces_.max_bond_q() <= lim2 * (1.0 - 1.0e-12)) return;
-    const long nbl = static_cast<long>(nb);
-    long first = nbl;
-#pragma omp parallel for schedule(static) reduction(min : first) if (nb >= min_parallel_elements())
-    for (long b = 0; b < nbl; ++b)
-        if (broken(static_cast<std::size_t>(b))) first = std::min(first, b);
-    if (first == nbl) return;
-    std::size_t keep = static_cast<std::size_t>(first);
-    std::vector<std::uint32_t> bi, bj;  // the broken pairs
-    for (std::size_t b = keep; b < nb; ++b) {
-        if (broken(b)) {  // dropped: the pair becomes a contact candidate
-            bi.push_back(bonds_.i[b]);
-            bj.push_back(bonds_.j[b]);
-            continue;
-        }
-        bonds_.i[keep] = bonds_.i[b];
-        bonds_.j[keep] = bonds_.j[b];
-        bonds_.damping[keep] = bonds_.damping[b];
-        bonds_.ref_dx[keep] = bonds_.ref_dx[b];
-        bonds_.ref_dy[keep] = bonds_.ref_dy[b];
-        if (bonds_.plastic()) {
-            bonds_.plastic_strain[keep] = bonds_.plastic_strain[b];
-            bonds_.rest_factor[keep] = bonds_.rest_factor[b];
-        }
-        ++keep;
+    // Most steps break nothing. The force pass's largest q = (l / l0)^2 per chunk of bonds says so without a pass (its
+    // q and the test's l^2 > lim^2 l0^2 round differently: the gate keeps a margin of 1e-12), and where: only the
+    // chunks past the gate are tested, bond by bond in increasing index (a polycrystal impact breaks bonds in most
+    // steps, a few at a time; a scan of every bond was most of a breaking step's cost).
+    const double gate = lim2 * (1.0 - 1.0e-12);
+    if (forces_.max_bond_q() <= gate) return;
+    const std::vector<double>& chunk_q = forces_.bond_chunk_max_q();
+    std::vector<std::uint32_t>& gone = broken_scratch_;  // the broken bonds' indices, increasing
+    gone.clear();
+    for (std::size_t c = 0; c < chunk_q.size(); ++c) {
+        if (!(chunk_q[c] > gate)) continue;
+        for (std::size_t b = c * detail::kQChunk, e = std::min(nb, b + detail::kQChunk); b < e; ++b)
+            if (broken(b)) gone.push_back(static_cast<std::uint32_t>(b));
     }
-    broken_bonds_ += static_cast<std::int64_t>(nb - keep);
-    for (auto* v : {&bonds_.damping, &bonds_.ref_dx, &bonds_.ref_dy}) v->resize(keep);
+    if (gone.empty()) return;
+    std::vector<std::uint32_t> bi(gone.size()), bj(gone.size());  // the broken pairs: they become contact candidates
+    for (std::size_t k = 0; k < gone.size(); ++k) {
+        bi[k] = bonds_.i[gone[k]];
+        bj[k] = bonds_.j[gone[k]];
+    }
+    // Compact every per-bond array: the runs between broken bonds move down (memmove), the order kept.
+    const auto compact = [&gone, nb](auto& v) {
+        std::size_t w = gone[0];
+        for (std::size_t k = 0; k < gone.size(); ++k) {
+            const std::size_t from = gone[k] + 1, to = k + 1 < gone.size() ? gone[k + 1] : nb;
+            std::copy(v.begin() + static_cast<std::ptrdiff_t>(from), v.begin() + static_cast<std::ptrdiff_t>(to),
+                      v.begin() + static_cast<std::ptrdiff_t>(w));
+            w += to - from;
+        }
+        v.resize(w);
+    };
+    compact(bonds_.i);
+    compact(bonds_.j);
+    compact(bonds_.damping);
+    compact(bonds_.ref_dx);
+    compact(bonds_.ref_dy);
     if (bonds_.plastic()) {
-        bonds_.plastic_strain.resize(keep);
-        bonds_.rest_factor.resize(keep);
+        compact(bonds_.plastic_strain);
+        compact(bonds_.rest_factor);
     }
-    bonds_.i.resize(keep);
-    bonds_.j.resize(keep);
+    broken_bonds_ += static_cast<std::int64_t>(gone.size());
     const std::size_t n = p_.size();
-    bonds_.index.build(bonds_.i, bonds_.j, n);
+    // The index follows the removal in streaming passes (one per broken bond); many at once: rebuilt.
+    if (gone.size() <= kBreaksIndexedInPlace) bonds_.index.remove_pairs(gone, bi, bj);
+    else bonds_.index.build(bonds_.i, bonds_.j, n);
     std::vector<std::uint32_t> ends(bi);
     ends.insert(ends.end(), bj.begin(), bj.end());
     volume_ratio_calc_.bonds_removed(bonds_, ends);  // their reference shapes (strain.hpp)

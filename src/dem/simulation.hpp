@@ -203,6 +203,10 @@ private:
     double dissipated_total_ = 0, piston_work_ = 0;
     double piston_power_prev_ = 0;  // piston power at the current forces (state)
     std::int64_t broken_bonds_ = 0;
+    std::vector<std::uint32_t> broken_scratch_;  // break_bonds(): the broken bonds of a step (not state)
+    // A step breaking up to this many bonds updates the bond index in place (PairIndex::remove_pairs: a pass over the
+    // index per broken bond); more: the index is rebuilt (one scatter).
+    static constexpr std::size_t kBreaksIndexedInPlace = 8;
     double model_work_ = 0;  // accumulated pair-energy change caused by the element model [J] (state)
     double thermal_work_ = 0;  // accumulated work of the thermal-pressure forces [J] (state)
     double k0_ = 0;  // rest bond stiffness h * |phi'(1)| [N/m]
