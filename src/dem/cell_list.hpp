@@ -63,6 +63,17 @@ public:
         const double extra = extra_;
         const long ncx = ncx_, ncy = ncy_;
         const double xi = p_->x[i], yi = p_->y[i], ri = p_->radius[i];
+        // The distance test writes every candidate to a small buffer and advances its end by the test's outcome, so
+        // the loop has no branch on it (about half the candidates are in range, an unpredictable branch that cost
+        // more than the arithmetic); visit() then runs on the buffer in the same order.
+        constexpr std::uint32_t kBuf = 64;
+        std::uint32_t jb[kBuf];
+        double dxb[kBuf], dyb[kBuf];
+        std::uint32_t nb = 0;
+        const auto flush = [&] {
+            for (std::uint32_t k = 0; k < nb; ++k) visit(jb[k], dxb[k], dyb[k]);
+            nb = 0;
+        };
         for (long ex = std::max(0L, cx - 1); ex <= std::min(ncx - 1, cx + 1); ++ex) {
             const long ny = all_y ? ncy : nys;
             for (long q = 0; q < ny; ++q) {
@@ -78,18 +89,23 @@ public:
                 }
                 for (; s < end; ++s) {
                     const std::uint32_t j = order[s];
-                    if (!UpperOnly && j == i) continue;
                     const double dx = x[s] - xi;
                     double dy = y[s] - yi;
                     if (periodic) {  // Box::min_image_dy
-                        if (dy > half_L) dy -= L;
-                        else if (dy < -half_L) dy += L;
+                        dy = dy > half_L ? dy - L : dy;
+                        dy = dy < -half_L ? dy + L : dy;
                     }
                     const double rc = ri + r[s] + extra;
-                    if (dx * dx + dy * dy < rc * rc) visit(j, dx, dy);
+                    jb[nb] = j;
+                    dxb[nb] = dx;
+                    dyb[nb] = dy;
+                    const bool in = dx * dx + dy * dy < rc * rc;
+                    nb += (UpperOnly ? in : (in & (j != i))) ? 1u : 0u;
+                    if (nb == kBuf) flush();
                 }
             }
         }
+        flush();
     }
 
     std::size_t memory_bytes() const { return heap_bytes(cell_of_, cell_x_, cell_y_, start_, order_, fill_, x_, y_, r_); }
