@@ -21,6 +21,7 @@
 //    happened. A mirror wall is a fixed plane: its criterion is on positions, not on displacements
 //    (contact_search.hpp), so the shift serves a body moving into it too.
 #include "core/heap_bytes.hpp"
+#include "core/parallel.hpp"
 
 #include <algorithm>
 #include <cstddef>
@@ -95,11 +96,13 @@ struct PairIndex {
         // Renumber: the pairs above removed pair r move down by one, r taken from the largest down. An end whose pair P
         // is above r_m after the larger removed pairs moved it was above it before (the c removed pairs in (r_m, P) are
         // distinct integers, so P - c > r_m), and one below stays (c = 0): each pass compares against one r.
+        // Every entry on its own: in parallel for a large list (the same result for any thread count).
         std::uint32_t* e = ends.data();
-        const std::size_t ne = ends.size();
+        const long ne = static_cast<long>(ends.size());
         for (std::size_t m = k; m-- > 0;) {
             const std::uint32_t above = 2u * removed[m] + 1u;  // an end (P << 1 | side) with P > r is > 2 r + 1
-            for (std::size_t q = 0; q < ne; ++q) e[q] -= static_cast<std::uint32_t>(e[q] > above) << 1;
+#pragma omp parallel for schedule(static) if (n >= min_parallel_elements())
+            for (long q = 0; q < ne; ++q) e[q] -= static_cast<std::uint32_t>(e[q] > above) << 1;
         }
         // Drop the removed ends: end_start[x] loses those of the elements below x (positions below its old value).
         for (std::size_t x = 0, d = 0; x <= n; ++x) {
@@ -108,7 +111,7 @@ struct PairIndex {
         }
         std::size_t w = drop_[0];
         for (std::size_t d = 0; d < drop_.size(); ++d) {
-            const std::size_t from = drop_[d] + 1, to = d + 1 < drop_.size() ? drop_[d + 1] : ne;
+            const std::size_t from = drop_[d] + 1, to = d + 1 < drop_.size() ? drop_[d + 1] : static_cast<std::size_t>(ne);
             std::copy(e + from, e + to, e + w);
             w += to - from;
         }
