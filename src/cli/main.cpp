@@ -90,6 +90,9 @@ int main(int argc, char** argv) {
         shockdem::dem::set_core_share(std::max(1, shockdem::dem::available_cores() / local));
     CLI::App app{"shockdem: discrete-element simulation of shock-induced solid-solid phase transitions"};
     app.require_subcommand(1);
+    // A flag takes no value: `--memory=3` is an error (CLI11 would read it as true), `--memory=true` the flag itself.
+    // Subcommands inherit the option defaults, so this holds for every flag of every command.
+    app.option_defaults()->disable_flag_override();
     shockdem::cli::CliState state;
     for (int i = 0; i < argc; ++i) {
         const std::string w = argv[i];
@@ -115,9 +118,9 @@ int main(int argc, char** argv) {
         check_ranks(argc, argv);
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
+        return shockdem::ranks::rank() == 0 ? app.exit(e) : 0;  // under mpirun: once, from rank 0
     } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
+        return shockdem::ranks::rank() == 0 ? app.exit(e) : 0;
     } catch (const CLI::ParseError& e) {
         // CLI11 errors (unknown option, missing value, failed conversion) come without the subcommand's
         // context; keep them to one line.

@@ -16,6 +16,9 @@ TEST_CASE("unknown subcommands and options exit 2 with one line", "[cli][errors]
     expect_input_error("thermo point --p --T 300", "--p");
     expect_input_error("thermo point --p ten --T 300", "ten");
     expect_input_error("thermo point --p 10 --T 300 --format xml", "xml");
+    // A flag given a value other than its own (CLI11 reads `--flag=3` as true unless told not to).
+    expect_input_error("bench mechanics --n 100 --steps 1 --memory=3", "memory was given a disallowed flag override");
+    expect_input_error("verify --only thermo.table1 --quiet=no", "quiet was given a disallowed flag override");
 }
 
 TEST_CASE("out-of-range numbers exit 2 with the option and the limit", "[cli][errors]") {

@@ -140,3 +140,9 @@ TEST_CASE("commands that do not spread over ranks are refused under mpirun", "[c
         CHECK(occurrences(r.err, "runs on one rank (a simulation is not decomposed over MPI ranks yet)") == 1);
     }
 }
+
+TEST_CASE("--help under mpirun prints once", "[cli][mpi]") {
+    const auto r = run_on_ranks(2, "hugoniot --help");
+    CHECK(r.exit_code == 0);
+    CHECK(occurrences(r.out, "Usage:") == 1);
+}
