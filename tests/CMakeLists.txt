@@ -15,6 +15,11 @@ function(shockdem_add_tests name)
     if(bad)
       message(FATAL_ERROR "tests/${src}: a TEST_CASE name contains ';', which CTest would split into tests that run nothing")
     endif()
+    # A name starting with '-' reaches Catch as an option (a name "--help ..." printed Catch's help and passed).
+    file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${src} bad REGEX "TEST_CASE\\(\"-")
+    if(bad)
+      message(FATAL_ERROR "tests/${src}: a TEST_CASE name starts with '-', which Catch reads as an option and runs nothing")
+    endif()
   endforeach()
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:shockdem_catch_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 shockdem_warnings ${T_LIBS})
@@ -23,7 +28,8 @@ function(shockdem_add_tests name)
   if(SHOCKDEM_MPI)
     target_compile_definitions(${name} PRIVATE SHOCKDEM_MPI_BUILD)  # the binary under test is the MPI build
   endif()
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS ${T_LABEL})
+  # A CTest test whose name selects no Catch test case would pass without running anything: it fails instead.
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES LABELS ${T_LABEL} FAIL_REGULAR_EXPRESSION "No tests ran")
 endfunction()
 
 add_subdirectory(deps)

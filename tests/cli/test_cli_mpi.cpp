@@ -141,7 +141,7 @@ TEST_CASE("commands that do not spread over ranks are refused under mpirun", "[c
     }
 }
 
-TEST_CASE("--help under mpirun prints once", "[cli][mpi]") {
+TEST_CASE("the help text under mpirun is printed once by rank 0", "[cli][mpi]") {
     const auto r = run_on_ranks(2, "hugoniot --help");
     CHECK(r.exit_code == 0);
     CHECK(occurrences(r.out, "Usage:") == 1);
