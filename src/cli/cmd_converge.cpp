@@ -6,11 +6,11 @@
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
+#include "dem/threads.hpp"
 #include "io/table.hpp"
 #include "run/convergence.hpp"
 #include "run/distributed_runs.hpp"
 #include "run/runner.hpp"
-#include "dem/threads.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -154,7 +154,7 @@ void converge_command(const ConvergeArgs& a, const std::string& command_line) {
     opt.tau_scaled = a.tau != "fixed";
     opt.tau_fixed = a.tau != "scaled";
     opt.jobs = parse_thread_count("--jobs", a.jobs);
-    a.threads.apply(opt.jobs ? opt.jobs : static_cast<unsigned>(dem::available_cores()));
+    a.threads.apply(dem::jobs_or_cores(opt.jobs));
     if (a.quick) opt.overrides = run::quick_plate_overrides();
     opt.overrides.insert(opt.overrides.end(), a.sets.begin(), a.sets.end());
     const io::TableFormat format = io::parse_table_format(a.format);

@@ -5,11 +5,11 @@
 #include "cli/cmd_converge.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
+#include "dem/threads.hpp"
 #include "run/distributed_runs.hpp"
 #include "run/poly_convergence.hpp"
 #include "run/poly_run.hpp"
 #include "run/runner.hpp"
-#include "dem/threads.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -285,7 +285,7 @@ void converge_poly_command(const ConvergeArgs& a, double speed, const std::strin
     opt.seeds = static_cast<unsigned>(std::stoul(a.seeds));  // checked by integer_in(1, 1000)
     opt.orders = parse_kinetics_orders("--orders", a.orders);
     opt.jobs = parse_thread_count("--jobs", a.jobs);
-    a.threads.apply(opt.jobs ? opt.jobs : static_cast<unsigned>(dem::available_cores()));
+    a.threads.apply(dem::jobs_or_cores(opt.jobs));
     if (a.quick) opt.overrides = run::quick_poly_overrides();
     opt.overrides.insert(opt.overrides.end(), a.sets.begin(), a.sets.end());
     const io::TableFormat format = io::parse_table_format(a.format);

@@ -11,11 +11,11 @@
 #include "core/error.hpp"
 #include "io/deck.hpp"
 #include "io/hdf5_file.hpp"
-#include "run/result_archive.hpp"
 #include "io/table.hpp"
 #include "numerics/brent_root.hpp"
-#include "run/memory_estimate.hpp"
 #include "run/distributed_runs.hpp"
+#include "run/memory_estimate.hpp"
+#include "run/result_archive.hpp"
 #include "run/runner.hpp"
 #include "run/shock_acceptance.hpp"
 

@@ -123,8 +123,7 @@ unsigned ThreadsOption::apply(unsigned jobs) const {
 
 unsigned parse_jobs(const std::string& text, std::size_t runs) {
     const unsigned n = parse_thread_count("--jobs", text);
-    const std::size_t jobs = n > 0 ? n : static_cast<unsigned>(dem::available_cores());
-    return static_cast<unsigned>(std::max<std::size_t>(1, std::min(jobs, runs)));
+    return static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(dem::jobs_or_cores(n), runs)));
 }
 
 std::vector<std::string> split_fields(const std::string& text, char sep) {

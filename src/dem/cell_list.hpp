@@ -4,7 +4,6 @@
 // every y cell is visited once (so no pair is found twice through two images).
 #include "core/error.hpp"
 #include "core/heap_bytes.hpp"
-#include "core/heap_bytes.hpp"
 #include "dem/box.hpp"
 #include "dem/particles.hpp"
 

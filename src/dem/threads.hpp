@@ -15,6 +15,8 @@ using shockdem::min_parallel_elements;
 
 // Processors available to this process (at least 1): its affinity mask, or the share set_core_share() recorded.
 int available_cores();
+// Concurrent runs of a sweep: `jobs` if > 0, else one per available core.
+inline unsigned jobs_or_cores(unsigned jobs) { return jobs > 0 ? jobs : static_cast<unsigned>(available_cores()); }
 // Several processes share this machine's cores without an affinity mask each (MPI ranks started unbound): this one's
 // share is n (>= 1) of them.
 void set_core_share(int n);

@@ -3,11 +3,11 @@
 #include "run/memory_estimate.hpp"
 
 #include "core/error.hpp"
+#include "dem/threads.hpp"
 #include "numerics/brent_root.hpp"
 #include "run/distributed_runs.hpp"
 #include "run/result_archive.hpp"
 #include "run/runner.hpp"
-#include "dem/threads.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -234,7 +234,7 @@ ConvergenceStudy convergence_study(const std::filesystem::path& deck_file, const
     numerics::disable_gsl_abort();  // once, before any thread: GSL failures come back as return codes
     std::size_t done = 0;
     std::mutex lock;
-    const unsigned jobs = opt.jobs ? opt.jobs : static_cast<unsigned>(dem::available_cores());
+    const unsigned jobs = dem::jobs_or_cores(opt.jobs);
     // Up to `jobs` runs are in memory at once: check the largest that many times before any starts.
     if (!decks.empty()) {
         std::size_t largest = 0;

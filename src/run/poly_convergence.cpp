@@ -2,11 +2,11 @@
 
 #include "core/error.hpp"
 #include "dem/geometry/polycrystal.hpp"
-#include "numerics/brent_root.hpp"
-#include "run/memory_estimate.hpp"
-#include "run/distributed_runs.hpp"
-#include "run/result_archive.hpp"
 #include "dem/threads.hpp"
+#include "numerics/brent_root.hpp"
+#include "run/distributed_runs.hpp"
+#include "run/memory_estimate.hpp"
+#include "run/result_archive.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -230,7 +230,7 @@ PolyConvergenceStudy poly_convergence_study(const std::filesystem::path& deck_fi
     std::vector<Resolution> plan_res(plans.size());  // each study as its first row names it (progress lines)
     for (auto it = st.rows.rbegin(); it != st.rows.rend(); ++it) plan_res[it->study] = it->res;
 
-    const unsigned jobs = opt.jobs ? opt.jobs : static_cast<unsigned>(dem::available_cores());
+    const unsigned jobs = dem::jobs_or_cores(opt.jobs);
     // Up to `jobs` runs are in memory at once: check the largest that many times before any starts.
     {
         const io::Deck* largest = nullptr;
@@ -245,7 +245,7 @@ PolyConvergenceStudy poly_convergence_study(const std::filesystem::path& deck_fi
     numerics::disable_gsl_abort();  // once, before any thread: GSL failures come back as return codes
     std::mutex lock;
     std::size_t done = 0;
-    // The first failed run in task order is rethrown (run::for_each_in_parallel); a run the kinetics could not
+    // The first failed run in task order is rethrown (run::for_each_run_over_ranks); a run the kinetics could not
     // continue ends early with its snapshots analysed (run_polycrystal) and is named in the row's failures.
     // Under mpirun the runs spread over the ranks as well (run/distributed_runs.hpp); rank 0 gets every case back.
     std::vector<PolyCase> cases(tasks.size());
