@@ -124,10 +124,4 @@ void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particl
             law_v);
 }
 
-double ForceEvaluation::max_bond_q() const {
-    double m = 0.0;
-    for (const double q : chunk_max_q_) m = std::max(m, q);
-    return m;
-}
-
 } // namespace shockdem::dem

@@ -44,9 +44,8 @@ public:
     void compute(const BondLaw& law, const ForceScene& s, Particles& p);
 
     const ForceTerms& terms() const { return terms_; }
-    // The largest (l / l0)^2 over the bonds at the last compute() (the bond-breaking test's gate; 0 without bonds).
-    double max_bond_q() const;
-    // The same per fixed chunk of detail::kQChunk bonds (chunk c: bonds [c kQChunk, (c + 1) kQChunk)).
+    // The largest (l / l0)^2 over the bonds of the last compute() per fixed chunk of detail::kQChunk bonds (chunk c:
+    // bonds [c kQChunk, (c + 1) kQChunk)): the bond-breaking test's gate and map. Empty before the first compute().
     const std::vector<double>& bond_chunk_max_q() const { return chunk_max_q_; }
     std::size_t memory_bytes() const {
         return heap_bytes(bond_g_, bond_pw_, bond_hq_, contact_g_, contact_pw_, contact_hq_, chunk_max_q_);

@@ -244,7 +244,6 @@ void Simulation::break_bonds() {
     // chunks past the gate are tested, bond by bond in increasing index (a polycrystal impact breaks bonds in most
     // steps, a few at a time; a scan of every bond was most of a breaking step's cost).
     const double gate = lim2 * (1.0 - 1.0e-12);
-    if (forces_.max_bond_q() <= gate) return;
     const std::vector<double>& chunk_q = forces_.bond_chunk_max_q();
     std::vector<std::uint32_t>& gone = broken_scratch_;  // the broken bonds' indices, increasing
     gone.clear();
