@@ -9,8 +9,10 @@ function(shockdem_add_tests name)
     set(T_LABEL unit)
   endif()
   # catch_discover_tests splits a test name at ';' (a CMake list separator): the pieces become CTest tests that
-  # select no Catch test case and pass without running anything. Refuse such names.
+  # select no Catch test case and pass without running anything. Refuse such names. The sources are configure
+  # dependencies, so a name added by an edit is checked by the next build, not only by a fresh configure.
   foreach(src ${T_SOURCES})
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
     file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${src} bad REGEX "TEST_CASE\\(\"[^\"]*[;]")
     if(bad)
       message(FATAL_ERROR "tests/${src}: a TEST_CASE name contains ';', which CTest would split into tests that run nothing")

@@ -31,14 +31,17 @@ struct PairSearch {
     double skin;  // a pair closer than this (surface to surface) is a candidate
 };
 
-// Candidates i < j for the i of [lo, hi), in search order, and the gaps of the other pairs in range: into gap[]
-// for the block's own elements (plain loads and stores, no locked instruction: no other block writes them; i's
-// own minimum is kept in a register), into far[] for a j in a later block (shared: the atomic min).
+// Candidates i < j for the i of [lo, hi), in search order, and the other pairs in range (the near pairs, also in
+// search order) with their gaps: into gap[] for the block's own elements (plain loads and stores, no locked
+// instruction: no other block writes them; i's own minimum is kept in a register), into far[] for a j in a later
+// block (shared: the atomic min).
 template <class Block>
 void search_block(const PairSearch& s, std::size_t lo, std::size_t hi, double* gap, double* far, Block& out) {
     out.per_element.assign(hi - lo, 0);
     out.i.clear();
     out.j.clear();
+    out.near_i.clear();
+    out.near_j.clear();
     out.wall.clear();
     // A block's candidates grow as found (a lattice has a handful per thousand elements, a compressed one up to three
     // per element): kept between rebuilds, so the capacity settles at the largest count a block has had.
@@ -59,6 +62,8 @@ void search_block(const PairSearch& s, std::size_t lo, std::size_t hi, double* g
                 out.j.push_back(j);
                 ++found;
             } else {
+                out.near_i.push_back(static_cast<std::uint32_t>(i));
+                out.near_j.push_back(j);
                 gi = std::min(gi, g);
                 if (j < hi) gap[j] = std::min(gap[j], g);
                 else lower_shared(far[j], g);
@@ -109,15 +114,22 @@ void ContactSearch::rebuild(const Particles& p, const Box& box, const BondList& 
             s.per_element.assign(n, 0);
             s.i.clear();
             s.j.clear();
+            s.near_i.clear();
+            s.near_j.clear();
             s.wall.clear();
         }
     }
     // Join the blocks in order: where each block's pairs start (serial, one number per block), then per block the
     // pairs, CSR offsets, reaches and reference state (parallel, each block its own ranges).
-    std::vector<std::size_t> first_pair(nblocks + 1, 0);
-    for (std::size_t b = 0; b < nblocks; ++b) first_pair[b + 1] = first_pair[b] + blocks_[b].i.size();
+    std::vector<std::size_t> first_pair(nblocks + 1, 0), first_near(nblocks + 1, 0);
+    for (std::size_t b = 0; b < nblocks; ++b) {
+        first_pair[b + 1] = first_pair[b] + blocks_[b].i.size();
+        first_near[b + 1] = first_near[b] + blocks_[b].near_i.size();
+    }
     c.i.resize(first_pair[nblocks]);
     c.j.resize(first_pair[nblocks]);
+    c.near_i.resize(first_near[nblocks]);
+    c.near_j.resize(first_near[nblocks]);
     std::vector<std::uint32_t>& start = c.index.start;
     start.resize(n + 1);
     start[0] = 0;
@@ -133,6 +145,8 @@ void ContactSearch::rebuild(const Particles& p, const Box& box, const BondList& 
         Block& s = blocks_[b];
         std::copy(s.i.begin(), s.i.end(), c.i.begin() + static_cast<std::ptrdiff_t>(first_pair[b]));
         std::copy(s.j.begin(), s.j.end(), c.j.begin() + static_cast<std::ptrdiff_t>(first_pair[b]));
+        std::copy(s.near_i.begin(), s.near_i.end(), c.near_i.begin() + static_cast<std::ptrdiff_t>(first_near[b]));
+        std::copy(s.near_j.begin(), s.near_j.end(), c.near_j.begin() + static_cast<std::ptrdiff_t>(first_near[b]));
         std::size_t at = first_pair[b];
         double least = std::numeric_limits<double>::infinity();
         for (std::size_t i = lo; i < hi; ++i) {
@@ -157,6 +171,13 @@ void ContactSearch::rebuild(const Particles& p, const Box& box, const BondList& 
         c.min_reach = std::min(c.min_reach, s.min_reach);
     }
     c.index.build_ends(c.i, c.j, n);
+    // The blocks' near pairs are in the list now: their buffers go (a compressed lattice has three per element, so
+    // keeping a second copy between rebuilds would cost 24 B per element); the allocator reuses the memory next time.
+    for (Block& s : blocks_) {
+        std::vector<std::uint32_t>().swap(s.near_i);
+        std::vector<std::uint32_t>().swap(s.near_j);
+    }
+    c.far_reach = 0.5 * range;
     c.slack = c.min_reach;
     if (mirror) {
         // The elements off the wall list keep off the wall by at least their build gap (>= skin) minus travel.
@@ -209,31 +230,87 @@ bool ContactSearch::stale(const Particles& p, const Box& box, const ContactSearc
         hi_y = std::max(hi_y, Dy);
     }
     const double sx = 0.5 * (lo_x + hi_x), sy = 0.5 * (lo_y + hi_y);
-    // Per element the slack reach_i - |D_i - c| - growth_i (and, off the wall list, its gap to the wall): stale when
-    // any is not positive; else the smallest is what the gate may spend until the next exact check.
+    // Per element e_i = |D_i - c| + growth_i. Below half its reach (the reach: half the smallest build gap of its
+    // near pairs): cold, none of its pairs can close unless the other end is hot, and its slack is reach_i - e_i
+    // (the gate keeps it below its reach, so the next check is not due at once). Past half its reach but below the
+    // far reach (half the search range: no pair beyond the range can have closed): hot, its near pairs are checked
+    // on their gaps now, its slack far reach - e_i. Past the far reach: stale. And, off the wall list at the build
+    // (gap >= skin then), it must not touch the wall now; its slack is the gap now with the radius of the build
+    // (the gate adds the growth since the build).
     const bool mirror = sp.wall.kind == WallKind::Mirror;
-    const double xw = sp.wall.x, skin = sp.skin;
-    int stale = 0;
+    const double xw = sp.wall.x, skin = sp.skin, far_reach = c.far_reach;
+    hot_.resize(n);
+    std::uint8_t* hot = hot_.data();
+    int stale = 0, any_hot = 0;
     double slack = 1e300;
-#pragma omp parallel for schedule(static) reduction(max : stale) reduction(min : slack) if (par)
+#pragma omp parallel for schedule(static) reduction(max : stale, any_hot) reduction(min : slack) if (par)
     for (long i = 0; i < nl; ++i) {
         const double ex = x[i] - xr[i] - sx, ey = b.min_image_dy(y[i] - yr[i]) - sy;
         const double g = radii_may_change ? std::max(0.0, rad[i] - rr[i]) : 0.0;
-        double s = reach[i] - std::sqrt(ex * ex + ey * ey) - g;
+        const double e = std::sqrt(ex * ex + ey * ey) + g;
+        const int h = !(e < 0.5 * reach[i]);
+        double s = h ? far_reach - e : reach[i] - e;
         int bad = !(s > 0.0);
-        // Off the wall list at the build (gap >= skin then): it must not touch the wall now; its slack is the gap now
-        // with the radius of the build (the gate adds the growth since the build).
         if (mirror && wall_gap(xr[i], rr[i], xw) >= skin) {
             bad |= !(wall_gap(x[i], rad[i], xw) > 0.0);
             s = std::min(s, wall_gap(x[i], rr[i], xw));
         }
+        hot[i] = static_cast<std::uint8_t>(h);
+        any_hot = std::max(any_hot, h);
         stale = std::max(stale, bad);
         slack = std::min(slack, s);
+    }
+    if (!stale && any_hot) {
+        // The near pairs with a hot end on their gaps now (current radii). One closer than the skin becomes a
+        // candidate here, as a rebuild would make it (a candidate needs no reach; the element's reach, from the build
+        // gaps of all its near pairs, stays a valid bound for the others). Every other may close by
+        // 2 (travel + growth) before the next check: half its gap is slack.
+        const std::uint32_t* ni = c.near_i.data();
+        const std::uint32_t* nj = c.near_j.data();
+        const long np = static_cast<long>(c.near_i.size());
+        int promote = 0;
+#pragma omp parallel for schedule(static) reduction(max : promote) reduction(min : slack) if (par)
+        for (long k = 0; k < np; ++k) {
+            const std::uint32_t i = ni[k], j = nj[k];
+            if (!(hot[i] | hot[j])) continue;
+            const double dx = x[j] - x[i], dy = b.min_image_dy(y[j] - y[i]);
+            const double gap = std::sqrt(dx * dx + dy * dy) - rad[i] - rad[j];
+            if (gap < skin) promote = 1;  // (a NaN gap is no candidate: it fails below, as stale)
+            else slack = std::min(slack, 0.5 * gap);
+            stale = std::max(stale, static_cast<int>(std::isnan(gap)));
+        }
+        if (promote && !stale) promote_near_pairs(p, box, skin, hot, c);
     }
     if (stale) return true;
     c.slack = slack;
     c.travel = 0.0;
     return false;
+}
+
+void ContactSearch::promote_near_pairs(const Particles& p, const Box& box, double skin, const std::uint8_t* hot,
+                                       ContactList& c) {
+    // Serial, in near-list order (the same list for any thread count); rare: a few pairs per event.
+    std::vector<std::uint32_t> pi, pj;
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < c.near_i.size(); ++k) {
+        const std::uint32_t i = c.near_i[k], j = c.near_j[k];
+        if (hot[i] | hot[j]) {
+            const double dx = p.x[j] - p.x[i], dy = box.min_image_dy(p.y[j] - p.y[i]);
+            if (std::sqrt(dx * dx + dy * dy) - p.radius[i] - p.radius[j] < skin) {
+                pi.push_back(i);
+                pj.push_back(j);
+                continue;
+            }
+        }
+        c.near_i[kept] = i;
+        c.near_j[kept] = j;
+        ++kept;
+    }
+    c.near_i.resize(kept);
+    c.near_j.resize(kept);
+    add_pairs(pi, pj, c);
+    c.index.build(c.i, c.j, p.size());
+    c.promoted += static_cast<std::int64_t>(pi.size());
 }
 
 void ContactSearch::add_pairs(const std::vector<std::uint32_t>& I, const std::vector<std::uint32_t>& J, ContactList& c) {

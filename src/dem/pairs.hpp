@@ -9,17 +9,24 @@
 //    Contacts carry no history (central force + central damping only), so the candidate list plus the
 //    rebuild bookkeeping are the whole contact state.
 //
-//    Rebuild criterion (a per-element Verlet margin with a Galilean shift). At a build every non-bonded pair
-//    closer than r_i + r_j + skin is a candidate; every other non-bonded pair within the search range has a
-//    gap g_ij = l_ij - r_i - r_j >= skin, and element i may move by reach_i = min_j g_ij / 2 (capped at half the
-//    search range). Since a pair closes by at most |D_i - c| + |D_j - c| + growth_i + growth_j for the
-//    displacements D since the build and ANY common vector c, no new contact can have formed while every element
-//    keeps |D_i - c| + growth_i < reach_i. c is the centre of the displacements' bounding box at the check
-//    itself. In a lattice the nearest non-bonded neighbours sit sqrt3 d apart, so reach ~ 0.37 d instead
-//    of skin / 2, and the shift removes the common motion of a moving plate. `travel` (sum of max |v| dt since
-//    the last check) gates the exact check: while travel + growth < the slack left at that check nothing can have
-//    happened. A mirror wall is a fixed plane: its criterion is on positions, not on displacements
-//    (contact_search.hpp), so the shift serves a body moving into it too.
+//    Rebuild criterion (a per-element Verlet margin with a Galilean shift, and the near pairs' own gaps). At a
+//    build every non-bonded pair closer than r_i + r_j + skin is a candidate; every other non-bonded pair within
+//    the search range is a near pair, with a gap g_ij = l_ij - r_i - r_j >= skin, and element i has the reach
+//    reach_i = min_j g_ij / 2 over its near pairs (half the search range without any); pairs beyond the range
+//    have gaps of at least the range. A pair closes by at most e_i + e_j, e_i = |D_i - c| + growth_i for the
+//    displacements D since the build and ANY common vector c (the centre of the displacements' bounding box at
+//    the check). So no new contact can have formed while
+//      - every element keeps e_i below the far reach (half the search range): no pair beyond the range, and
+//      - a near pair closes only if an end has e_i >= reach_i: the elements past half their reach are hot, and
+//        the near pairs with a hot end are checked on their gaps now.
+//    A near pair closer than the skin at a check joins the candidates there (as a rebuild would make it: a
+//    candidate needs no reach), so a list lasts until a body's relative motion uses up the far reach, not
+//    until the smallest gap of a grain boundary is half used. In a lattice the nearest non-bonded neighbours
+//    sit sqrt3 d apart, beyond the range of 0.7 d: no near pairs, reach 0.35 d. `travel` (sum of max |v| dt
+//    since the last check) gates the exact check: while travel + growth < the slack left at that check (the
+//    smallest of reach_i - e_i, far reach - e_i for the hot elements, half the checked gaps, the wall gaps)
+//    nothing can have happened. A mirror wall is a fixed plane: its criterion is on positions, not on
+//    displacements (contact_search.hpp), so the shift serves a body moving into it too.
 #include "core/heap_bytes.hpp"
 #include "core/parallel.hpp"
 
@@ -153,13 +160,18 @@ struct ContactList {
     std::vector<double> radius_ref;    // radii at the last rebuild (radius growth counts toward the margin)
     std::vector<double> x_ref, y_ref;  // positions at the last rebuild
     std::vector<double> reach;         // allowed displacement of each element [m]
+    std::vector<std::uint32_t> near_i, near_j;  // the other non-bonded pairs within the search range at the build
     double min_reach = 0.0;            // smallest reach [m]
-    double slack = 0.0;                // smallest reach_i - |D_i - c| (and wall gap) at the last check [m]
+    double far_reach = 0.0;            // half the search range of the build [m]
+    double slack = 0.0;                // what the gate may spend until the next exact check [m]
     double travel = 0.0;               // bound of any element's displacement since the last check [m]
     std::int64_t builds = 0;           // number of rebuilds so far (diagnostic)
+    std::int64_t promoted = 0;         // near pairs made candidates between rebuilds so far (diagnostic)
     PairIndex index;                   // derived (rebuilt with the list)
     std::size_t size() const { return i.size(); }
-    std::size_t memory_bytes() const { return heap_bytes(i, j, wall, radius_ref, x_ref, y_ref, reach) + index.memory_bytes(); }
+    std::size_t memory_bytes() const {
+        return heap_bytes(i, j, wall, radius_ref, x_ref, y_ref, reach, near_i, near_j) + index.memory_bytes();
+    }
 };
 
 } // namespace shockdem::dem

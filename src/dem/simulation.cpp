@@ -182,6 +182,10 @@ void Simulation::state_restored() {
         throw InputError("checkpoint: contact arrays inconsistent");
     for (std::size_t c = 0; c < contacts_.i.size(); ++c)
         if (contacts_.i[c] >= n || contacts_.j[c] >= n) throw InputError("checkpoint: contact index out of range");
+    if (contacts_.near_i.size() != contacts_.near_j.size()) throw InputError("checkpoint: contact arrays inconsistent");
+    for (std::size_t c = 0; c < contacts_.near_i.size(); ++c)
+        if (contacts_.near_i[c] >= n || contacts_.near_j[c] >= n)
+            throw InputError("checkpoint: near-pair index out of range");
     for (auto w : contacts_.wall)
         if (w >= n) throw InputError("checkpoint: wall index out of range");
     if (!std::is_sorted(bonds_.i.begin(), bonds_.i.end()) || !std::is_sorted(contacts_.i.begin(), contacts_.i.end()))

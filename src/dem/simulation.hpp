@@ -66,7 +66,8 @@ struct SimulationParams {
     WallParams wall;                 // left wall (default none: free)
     PistonParams piston;             // default off
     double skin_fraction = 0.25;     // neighbour skin as a fraction of the nominal diameter
-    double margin_fraction = 0.75;   // contact search range beyond touching, fraction of d (>= skin; pairs.hpp)
+    double margin_fraction = 0.70;   // contact search range beyond touching, fraction of d (>= skin; pairs.hpp:
+                                     // below a lattice's sqrt3 - 1 = 0.73, so a lattice has no near pairs)
     double bond_break_strain = 0.0;  // 0: bonds never break; > 0: a bond breaks when l/l0 - 1 exceeds it
     // > 0: heat conduction between touching elements through Particles::temperature (heat_conduction.hpp),
     // written to Particles::heat_power at every force evaluation [W/(m K)].
@@ -160,6 +161,8 @@ public:
         v("contacts/travel", contacts_.travel); v("contacts/builds", contacts_.builds);
         v("contacts/x_ref", contacts_.x_ref); v("contacts/y_ref", contacts_.y_ref); v("contacts/reach", contacts_.reach);
         v("contacts/min_reach", contacts_.min_reach); v("contacts/slack", contacts_.slack);
+        v("contacts/near_i", contacts_.near_i); v("contacts/near_j", contacts_.near_j);
+        v("contacts/far_reach", contacts_.far_reach); v("contacts/promoted", contacts_.promoted);
         v("box/y_lo", box_.y_lo); v("box/y_hi", box_.y_hi);
         v("time", time_); v("step", step_); v("dt", dt_);
         v("dissipated_total", dissipated_total_); v("piston_work", piston_work_);

@@ -1,7 +1,11 @@
 // The contact rebuild (Simulation::rebuild_contacts: cell grid, blocks of elements, gaps kept per block and
 // shared across blocks) against a brute-force O(N^2) search on a jittered flyer plate with a third of its
 // bonds removed (so that unbonded neighbours touch), before and after the impact: the same candidate pairs
-// for every element, and bit for bit the same reaches.
+// for every element, the same near pairs, and bit for bit the same reaches. The staleness check
+// (ContactSearch::stale) against its promise: in a polycrystal's impact into a mirror wall, where grain-boundary
+// gaps close, every touching pair is a candidate at every step; near pairs that close join the candidates
+// without a rebuild; elements that move apart keep their list beyond their own reach.
+#include "dem/geometry/polycrystal.hpp"
 #include "dem/simulation.hpp"
 #include "dem_test_material.hpp"
 
@@ -53,7 +57,9 @@ dem::Configuration jittered_flyer() {
 
 struct Expected {
     std::vector<std::vector<std::uint32_t>> partners;  // per i: the candidates j > i, increasing
+    std::set<std::pair<std::uint32_t, std::uint32_t>> near;  // the other pairs within the range
     std::vector<double> reach;
+    double range = 0.0;
 };
 
 // Every pair i < j that is not bonded and closer than r_i + r_j + range (minimum image), at the positions and
@@ -70,7 +76,7 @@ Expected brute_force(const dem::Simulation& sim) {
     std::set<std::pair<std::uint32_t, std::uint32_t>> bonded;
     for (std::size_t b = 0; b < sim.bonds().size(); ++b)
         bonded.insert(std::minmax(sim.bonds().i[b], sim.bonds().j[b]));
-    Expected e{std::vector<std::vector<std::uint32_t>>(n), std::vector<double>(n, range)};
+    Expected e{std::vector<std::vector<std::uint32_t>>(n), {}, std::vector<double>(n, range), range};
     const auto& x = c.x_ref;
     const auto& y = c.y_ref;
     const auto& r = c.radius_ref;
@@ -83,6 +89,7 @@ Expected brute_force(const dem::Simulation& sim) {
             if (g < skin) {
                 e.partners[i].push_back(j);
             } else {
+                e.near.insert({i, j});
                 e.reach[i] = std::min(e.reach[i], g);
                 e.reach[j] = std::min(e.reach[j], g);
             }
@@ -91,13 +98,24 @@ Expected brute_force(const dem::Simulation& sim) {
     return e;
 }
 
+// The list of the last rebuild, with the near pairs promoted since (ContactSearch::stale) moved from the near
+// list to the candidates.
 void require_brute_force_list(const dem::Simulation& sim) {
     const dem::ContactList& c = sim.contacts();
     const Expected e = brute_force(sim);
     const std::size_t n = e.partners.size();
     REQUIRE(std::is_sorted(c.i.begin(), c.i.end()));
+    std::set<std::pair<std::uint32_t, std::uint32_t>> near;
+    for (std::size_t k = 0; k < c.near_i.size(); ++k) near.insert({c.near_i[k], c.near_j[k]});
+    CHECK(near.size() == c.near_i.size());  // no pair twice
     std::vector<std::vector<std::uint32_t>> found(n);
-    for (std::size_t k = 0; k < c.size(); ++k) found[c.i[k]].push_back(c.j[k]);
+    std::size_t promoted = 0, stray = 0;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const std::uint32_t i = c.i[k], j = c.j[k];
+        if (std::binary_search(e.partners[i].begin(), e.partners[i].end(), j)) found[i].push_back(j);
+        else if (e.near.count({i, j}) && !near.count({i, j})) ++promoted;
+        else ++stray;
+    }
     std::size_t pairs = 0, mismatched = 0;
     for (std::size_t i = 0; i < n; ++i) {
         std::sort(found[i].begin(), found[i].end());
@@ -105,10 +123,47 @@ void require_brute_force_list(const dem::Simulation& sim) {
         pairs += e.partners[i].size();
     }
     CHECK(mismatched == 0);
-    CHECK(pairs == c.size());
+    CHECK(stray == 0);
+    CHECK(pairs + promoted == c.size());
     CHECK(pairs > n / 4);  // the removed bonds left touching neighbours: a real test
+    CHECK(near.size() + promoted == e.near.size());
+    for (const auto& q : near) CHECK(e.near.count(q) == 1);
     CHECK(c.reach == e.reach);
     CHECK(c.min_reach == *std::min_element(e.reach.begin(), e.reach.end()));
+    CHECK(c.far_reach == 0.5 * e.range);
+}
+
+// Every non-bonded pair that touches now (l < r_i + r_j) must be a candidate, and every element across the
+// mirror wall a wall candidate: what the list promises at each step (brute force over all pairs).
+std::size_t missed_contacts(const dem::Simulation& sim) {
+    const dem::Particles& p = sim.particles();
+    const dem::ContactList& c = sim.contacts();
+    const dem::Box& box = sim.box();
+    std::set<std::pair<std::uint32_t, std::uint32_t>> listed, bonded;
+    for (std::size_t k = 0; k < c.size(); ++k) listed.insert({c.i[k], c.j[k]});
+    for (std::size_t b = 0; b < sim.bonds().size(); ++b) bonded.insert(std::minmax(sim.bonds().i[b], sim.bonds().j[b]));
+    const std::set<std::uint32_t> wall(c.wall.begin(), c.wall.end());
+    std::size_t missed = 0;
+    for (std::uint32_t i = 0; i < p.size(); ++i) {
+        if (sim.params().wall.kind == dem::WallKind::Mirror && p.x[i] - p.radius[i] < sim.params().wall.x && !wall.count(i))
+            ++missed;
+        for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+            const double dx = p.x[j] - p.x[i], dy = box.min_image_dy(p.y[j] - p.y[i]);
+            const double l = p.radius[i] + p.radius[j];
+            if (dx * dx + dy * dy < l * l && !bonded.count({i, j}) && !listed.count({i, j})) ++missed;
+        }
+    }
+    return missed;
+}
+
+// Two unbonded discs of one size, 0.3 d apart (surface to surface), moving along x at -v and +v.
+dem::Simulation two_discs(double v) {
+    constexpr double d = 9e-6;
+    auto c = dem::empty_configuration(0.0, 100e-6, true, d, d, 7870.0);
+    const double m = 7870.0 * 0.5 * sqrt3 * d * d * d;
+    c.particles.add(40e-6, 50e-6, -v, 0.0, m, 0.5 * sqrt3 * d * d, 0.5 * d, 0, 0, 0, 300);
+    c.particles.add(40e-6 + 1.3 * d, 50e-6, v, 0.0, m, 0.5 * sqrt3 * d * d, 0.5 * d, 1, 0, 1, 300);
+    return dem::Simulation(std::move(c), test::iron_eos(), dem::SimulationParams{});
 }
 
 } // namespace
@@ -121,4 +176,66 @@ TEST_CASE("the contact rebuild finds the brute-force search's pairs and reaches"
     sim.advance(300);
     CHECK(sim.contacts().builds > builds);  // the impact moved elements beyond their reach
     require_brute_force_list(sim);
+}
+
+TEST_CASE("in a polycrystal's impact every touching pair is a contact candidate at every step", "[dem][contacts]") {
+    dem::PolycrystalParams q;
+    q.length = 400e-6;
+    q.width = 126e-6;  // 14 d: the wall layer tiles the period
+    q.grains = 4;
+    q.seed = 3;
+    q.density = 7870.0;
+    q.impact_speed = 700.0;
+    dem::SimulationParams sp;
+    sp.wall.kind = dem::WallKind::Mirror;
+    sp.damping_fraction = 0.1;
+    sp.bond_break_strain = 0.1;
+    dem::Simulation sim(dem::build_polycrystal(q).config, test::iron_eos(), sp);
+    REQUIRE(sim.particles().size() > 500);
+    std::size_t missed = 0;
+    const int steps = 600;  // the shock crosses ~0.3 of the body
+    for (int s = 0; s < steps; ++s) {
+        sim.step();
+        missed += missed_contacts(sim);
+    }
+    CHECK(missed == 0);
+    // The run exercised what it checks: grain-boundary pairs closed and joined the candidates between rebuilds,
+    // and the list was kept for tens of steps (the body moves 0.015 d per step relative to the wall).
+    CHECK(sim.contacts().promoted > 0);
+    CHECK(sim.broken_bonds() > 0);
+    CHECK(sim.contacts().builds < steps / 10);
+    require_brute_force_list(sim);
+}
+
+TEST_CASE("discs that move apart keep their list beyond their own reach, and a closing pair joins the candidates",
+          "[dem][contacts]") {
+    constexpr double d = 9e-6;
+    SECTION("apart") {
+        dem::Simulation sim = two_discs(100.0);
+        REQUIRE(sim.contacts().near_i.size() == 1);
+        REQUIRE(sim.contacts().reach[0] == Approx(0.15 * d).epsilon(1e-12));
+        const std::int64_t builds = sim.contacts().builds;
+        // Each disc 0.3 d from its build position: twice its reach, below the far reach (0.35 d).
+        while (sim.particles().x[1] - sim.contacts().x_ref[1] < 0.3 * d) sim.step();
+        CHECK(sim.contacts().builds == builds);
+        CHECK(sim.contacts().size() == 0);
+        // Past the far reach a pair beyond the search range could have closed: rebuilt.
+        while (sim.particles().x[1] - sim.contacts().x_ref[1] < 0.36 * d && sim.contacts().builds == builds) sim.step();
+        CHECK(sim.contacts().builds == builds + 1);
+    }
+    SECTION("closing") {
+        dem::Simulation sim = two_discs(-100.0);
+        const std::int64_t builds = sim.contacts().builds;
+        bool touched = false, missed = false;
+        for (int s = 0; s < 2000 && !touched; ++s) {
+            sim.step();
+            touched = sim.particles().x[1] - sim.particles().x[0] < d;
+            missed |= touched && sim.contacts().size() != 1;
+        }
+        REQUIRE(touched);
+        CHECK_FALSE(missed);
+        CHECK(sim.contacts().builds == builds);  // promoted, not rebuilt
+        CHECK(sim.contacts().promoted == 1);
+        CHECK(sim.contacts().near_i.empty());
+    }
 }
