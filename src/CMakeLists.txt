@@ -11,9 +11,12 @@ add_library(shockdem_thermo STATIC
   thermo/cold_curve.cpp
   thermo/two_phase.cpp
   thermo/phase_boundary.cpp
+  thermo/mixture_batch.cpp
 )
 target_include_directories(shockdem_thermo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shockdem_thermo PUBLIC fmt::fmt GSL::gsl Threads::Threads PRIVATE shockdem_warnings)
+# The batched mixture Newton reproduces the scalar solve's bits: no contraction of a * b + c into one FMA rounding.
+set_source_files_properties(thermo/mixture_batch.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # The verification harness (check rows, verdicts, runner, progress lines); the cases live in verification/.
 add_library(shockdem_verify STATIC

@@ -51,6 +51,7 @@ shockdem_add_tests(test_core SOURCES core/test_units.cpp core/test_task_pool.cpp
 shockdem_add_tests(test_thermo
   SOURCES thermo/test_murnaghan.cpp thermo/test_phase.cpp thermo/test_mixture.cpp thermo/test_phase_boundary.cpp
           thermo/test_mie_gruneisen.cpp thermo/test_mie_gruneisen_element.cpp thermo/test_cold_curve.cpp
+          thermo/test_mixture_batch.cpp
   LIBS shockdem_thermo)
 shockdem_add_tests(test_io SOURCES io/test_toml_reader.cpp io/test_material_file.cpp io/test_table.cpp LIBS shockdem_io)
 shockdem_add_tests(test_verify SOURCES verify/test_check.cpp verify/test_suite_progress.cpp LIBS shockdem_verification)

@@ -3,7 +3,9 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "dem/bond_law.hpp"
+#include "dem/simd_kernels.hpp"
 #include "thermo/mixture.hpp"
+#include "thermo/mixture_batch.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -213,6 +215,19 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
     p_start_.swap(p_end_);
 }
 
+void TransitionCoupling::solve_batch(MixtureBatch& mb) const {
+    if (mb.count == 0) return;
+    thermo::mixture_pressure_batch(parent_phase_, product_phase_, phase_volumes_.view(), mb.count, mb.V, mb.lambda,
+                                   mb.p_start, mb.p_out, mb.status);
+    // The lanes whose iterate left the volume table: the scalar solve from the same start (its closed-form volumes).
+    for (std::size_t k = 0; k < mb.count; ++k) {
+        if (mb.status[k] != thermo::MixtureLane::kScalar) continue;
+        const auto r = mixed_pressure(mb.V[k], mb.lambda[k], mb.p_start[k]);
+        mb.p_out[k] = r.p_Pa;
+        mb.status[k] = r.converged ? thermo::MixtureLane::kConverged : thermo::MixtureLane::kFailed;
+    }
+}
+
 void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ctx,
                                        const kinetics::KineticsEngine::StepPlan& plan, dem::Particles& p,
                                        BlockOutput& out) {
@@ -224,6 +239,11 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
     auto t0 = clock::now();
     const auto dT_start = engine_->dT_irr();
     double thermal_work = 0.0;
+    // Mixed elements' Newtons eight at a time where the CPU and the phases allow (thermo/mixture_batch.hpp: the same
+    // bits as one at a time); the scalar solve takes the rest and every lane the batch hands back.
+    const bool batch = !mg_ && dem::detail::simd_bond_pass_available() &&
+                       thermo::mixture_batch_available(parent_phase_, product_phase_);
+    MixtureBatch mb;
     for (std::size_t i = lo; i < hi; ++i) {
         const double J = J_[i];
         q_[i] = (heating_[i] + p.heat_power[i]) / p.mass[i];
@@ -259,6 +279,9 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
         double pe;
         if (pure && pure_pressure_.contains(J)) {
             pe = pure_pressure_.value(J, li == 0.0 ? 0 : 1);
+        } else if (batch && !pure) {
+            mb.add(static_cast<std::uint32_t>(i), J * V0, li, p.pressure[i]);
+            continue;
         } else {
             const auto r = mixed_pressure(J * V0, li, p.pressure[i]);
             if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
@@ -267,6 +290,15 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
         p_end_[i] = pe;
         J_last_[i] = J;
         p_J_last_[i] = pe;
+    }
+    solve_batch(mb);
+    for (std::size_t k = 0; k < mb.count; ++k) {
+        const std::size_t i = mb.index[k];
+        if (mb.status[k] != thermo::MixtureLane::kConverged || !std::isfinite(mb.p_out[k]))
+            fail(i, p, t1, mb.p_out[k], "the mixture pressure did not converge");
+        p_end_[i] = mb.p_out[k];
+        J_last_[i] = J_[i];
+        p_J_last_[i] = mb.p_out[k];
     }
     auto t = clock::now();
     out.pressure_s = std::chrono::duration<double>(t - t0).count();
@@ -286,6 +318,16 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
     const auto T_end = engine_->temperature_at_end();
     const kinetics::ElementModel& model = engine_->model();
     double enthalpy = 0.0, conducted = 0.0, conducted_net = 0.0, heating = 0.0;
+    // The moved mixed elements' pressures at their new lambda, batched as in step 2 (read in element order below).
+    mb.count = 0;
+    if (batch)
+        for (std::size_t i = lo; i < hi; ++i) {
+            const double li = p.lambda[i];
+            if (li != lambda_start_[i] && li > 0.0 && li < 1.0)
+                mb.add(static_cast<std::uint32_t>(i), J_[i] * V0, li, p_end_[i]);
+        }
+    solve_batch(mb);
+    std::size_t next = 0;  // the next batched element
     for (std::size_t i = lo; i < hi; ++i) {
         double pi = p_end_[i];
         const double li = p.lambda[i];
@@ -294,7 +336,11 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
             const double T = p.temperature[i];
             enthalpy += p.mass[i] * (li - lambda_start_[i]) * model.enthalpy_of_transformation(pi, T);
             p.radius[i] = p.radius0[i] * dem::rest_radius_ratio(bm, li);
-            if (!mg_) {
+            if (!mg_ && next < mb.count && mb.index[next] == i) {
+                if (mb.status[next] != thermo::MixtureLane::kConverged || !std::isfinite(mb.p_out[next]))
+                    fail(i, p, t1, mb.p_out[next], "the mixture pressure did not converge");
+                pi = mb.p_out[next++];
+            } else if (!mg_) {
                 const auto r = mixed_pressure(J_[i] * V0, li, pi);
                 if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
                 pi = r.p_Pa;

@@ -44,6 +44,7 @@
 #include "kinetics/kinetics_engine.hpp"
 #include "numerics/hermite_table.hpp"
 #include "thermo/mixture.hpp"
+#include "thermo/mixture_batch.hpp"
 #include "thermo/two_phase.hpp"
 
 #include <cstdint>
@@ -135,6 +136,22 @@ private:
         kinetics::KineticsStats stats;
         std::exception_ptr error;
     };
+    // One block's mixed elements for the batched mixture Newton (thermo/mixture_batch.hpp), in element order.
+    struct MixtureBatch {
+        static constexpr std::size_t kMax = kinetics::KineticsEngine::kBlockElements;
+        std::size_t count = 0;
+        std::uint32_t index[kMax];
+        double V[kMax], lambda[kMax], p_start[kMax], p_out[kMax];
+        thermo::MixtureLane status[kMax];
+        void add(std::uint32_t i, double v, double lam, double p0) {
+            index[count] = i;
+            V[count] = v;
+            lambda[count] = lam;
+            p_start[count] = p0;
+            ++count;
+        }
+    };
+    void solve_batch(MixtureBatch& mb) const;
     // Steps 2-5 for the elements of engine block b.
     void advance_block(std::size_t b, const dem::StepContext& ctx, const kinetics::KineticsEngine::StepPlan& plan,
                        dem::Particles& particles, BlockOutput& out);

@@ -50,7 +50,8 @@ void strain_pass_avx512(const StrainPassArgs& a, std::size_t lo, std::size_t hi)
 
 // True when this CPU runs the AVX-512 kernel and it is enabled.
 bool simd_bond_pass_available();
-// Enables or disables the SIMD kernels for the process (default: enabled where the CPU has them).
+// Enables or disables the SIMD kernels for the process, the coupling's batched mixture Newton (thermo/mixture_batch.hpp)
+// with them (default: enabled where the CPU has them).
 void set_simd_enabled(bool on);
 // The name of the kernel in use: "avx512" or "scalar" (benchmarks print it).
 const char* simd_kernel_name();

@@ -42,6 +42,12 @@ public:
     }
 
     bool contains(double x) const { return x >= x_min_ && x < x_max_; }
+    // What a vector kernel needs to do the lookup itself (thermo/mixture_batch.hpp): 4 M coefficients per interval.
+    struct View {
+        const double* coef;
+        double x_min, x_max, inv_h, n;
+    };
+    View view() const { return {coef_.data(), x_min_, x_max_, inv_h_, n_}; }
     double x_min() const { return x_min_; }
     double x_max() const { return x_max_; }
 

@@ -123,7 +123,7 @@ TEST_CASE("coupled flyer plate: every per-element array and ledger sum the same 
     require_same(one, two);
 }
 
-TEST_CASE("coupled flyer plate: the AVX-512 bond pass (lambda-mixed law) gives the scalar pass's bits",
+TEST_CASE("coupled flyer plate: the AVX-512 kernels (lambda-mixed bond pass, batched mixture Newton) give the scalar code's bits",
           "[coupling][simd]") {
     dem::detail::set_simd_enabled(true);
     if (!dem::detail::simd_bond_pass_available()) {
