@@ -2,6 +2,7 @@
 
 #include "core/parallel.hpp"
 #include "dem/pair_terms.hpp"
+#include "dem/simd_kernels.hpp"
 
 #include <algorithm>
 #include <array>
@@ -114,16 +115,36 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
             };
             // Fixed chunks of each pair list summed in chunk order: the same bits for any thread count. A chunk's
             // pairs are those of a range of first elements (pairs are sorted by it); only the pairs of flagged first
-            // elements are visited, in pair order.
+            // elements are visited, in pair order. With AVX-512 (and no plastic rest factors) the visited pairs are
+            // evaluated eight at a time (simd_kernels.hpp: pair_change's operations, its bits) and added in the same
+            // order; a pair off the energy table's grid is evaluated here.
+            const bool simd = detail::simd_bond_pass_available();
+            const PairEnergyTable::View tv = table.view();
             auto sum_pairs = [&](bool compression_only, const std::vector<std::uint32_t>& pi,
                                  const std::vector<std::uint32_t>& pj, const std::vector<std::uint32_t>& start,
                                  std::uint8_t first_flag, const double* rest_factor) {
+                const bool batched = simd && rest_factor == nullptr;
+                const detail::LedgerPairArgs la{x,         y,         vx,        vy,        rad,      rad_seen,
+                                                lam,       lam_seen,  pi.data(), pj.data(), box.periodic_y,
+                                                box.Ly(),  h,         hdt,       tv.c,      tv.q_min, tv.inv_dq,
+                                                tv.n,      tv.nodes,  tv.intervals};
                 constexpr std::size_t kChunks = 64;
                 std::array<double, kChunks> part{};
                 const std::size_t np = pi.size(), per = (np + kChunks - 1) / kChunks;
 #pragma omp parallel for schedule(static) if (np >= min_parallel_elements())
                 for (std::size_t c = 0; c < kChunks; ++c) {
                     double s = 0.0;
+                    constexpr std::size_t kBatch = 64;
+                    std::uint32_t sel[kBatch];
+                    double val[kBatch];
+                    std::uint8_t off[kBatch];
+                    std::size_t nsel = 0;
+                    const auto flush = [&] {
+                        detail::ledger_pairs_avx512(la, compression_only, sel, nsel, val, off);
+                        for (std::size_t k = 0; k < nsel; ++k)
+                            s += off[k] ? pair_change(compression_only, pi[sel[k]], pj[sel[k]], nullptr, sel[k]) : val[k];
+                        nsel = 0;
+                    };
                     const std::size_t b_lo = std::min(np, c * per), b_hi = std::min(np, (c + 1) * per);
                     if (b_lo < b_hi) {
                         const std::size_t i_end = std::size_t{pi[b_hi - 1]} + 1;  // the chunk's first elements end
@@ -131,11 +152,18 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                              i = next_flagged(flags_, i + 1, i_end, first_flag)) {
                             const bool ci = flags_[i] & kChanged;
                             const std::size_t e = std::min<std::size_t>(start[i + 1], b_hi);
-                            for (std::size_t b = std::max<std::size_t>(start[i], b_lo); b < e; ++b)
-                                if (ci || (flags_[pj[b]] & kChanged))
+                            for (std::size_t b = std::max<std::size_t>(start[i], b_lo); b < e; ++b) {
+                                if (!(ci || (flags_[pj[b]] & kChanged))) continue;
+                                if (!batched) {
                                     s += pair_change(compression_only, pi[b], pj[b], rest_factor, b);
+                                    continue;
+                                }
+                                sel[nsel++] = static_cast<std::uint32_t>(b);
+                                if (nsel == kBatch) flush();
+                            }
                         }
                     }
+                    if (nsel > 0) flush();
                     part[c] = s;
                 }
                 double total = 0.0;

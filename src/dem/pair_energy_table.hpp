@@ -58,6 +58,13 @@ public:
         psi = lerp_lambda(psi, p1, br.w);
     }
     std::size_t bytes() const { return sizeof(double) * c_.size(); }
+    // What a vector kernel needs to do evaluate()'s lookup itself (simd_kernels.hpp, ledger_pairs_avx512).
+    struct View {
+        const double* c;  // per node, per interval: 8 coefficients
+        double q_min, inv_dq, n;
+        std::size_t nodes, intervals;
+    };
+    View view() const { return {c_.data(), q_min_, inv_dq_, n_, nodes_, kIntervals}; }
 
 private:
     template <class Law>

@@ -314,6 +314,118 @@ double kick_drift_avx512(const KickDriftArgs& k, std::size_t lo, std::size_t hi)
     return kick_drift_avx512_impl<Fused>(k, lo, hi);
 }
 
+namespace {
+// One cubic of PairEnergyTable::node for 8 lanes: the 4 coefficients at table + 4 rows[k], c0 + b (c1 + b (c2 + b c3)).
+SHOCKDEM_TARGET_AVX512 inline __m512d ledger_cubic(const double* table, const std::int64_t* rows, __m512d b) {
+    __m512d c0, c1, c2, c3;
+    rows8(table, table, 0u, rows, c0, c1, c2, c3);
+    return _mm512_add_pd(c0, _mm512_mul_pd(b, _mm512_add_pd(c1, _mm512_mul_pd(b, _mm512_add_pd(c2, _mm512_mul_pd(b, c3))))));
+}
+
+// PairEnergyTable::evaluate at (q = r2 / l^2, lam) for 8 lanes, then energy_force's e = h l^2 Phi, f = h psi (zero for
+// a contact out of touch). off: lanes whose q is off the grid (the law itself answers there: the caller).
+SHOCKDEM_TARGET_AVX512 inline void ledger_energy_force(const LedgerPairArgs& a, bool compression_only, __m512d r2,
+                                                       __m512d l, __m512d lm, __m512d& e, __m512d& f, __mmask8& off) {
+    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+    const __m512d lsq = _mm512_mul_pd(l, l);
+    // compression_only && r2 >= l0sq: e = f = 0 (no lookup)
+    const __mmask8 out_of_touch = compression_only ? _mm512_cmp_pd_mask(r2, lsq, _CMP_GE_OQ) : __mmask8{0};
+    // t = (q - q_min) * inv_dq; !(t >= 0 && t < n): the law
+    const __m512d t = _mm512_mul_pd(_mm512_sub_pd(_mm512_div_pd(r2, lsq), _mm512_set1_pd(a.q_min)), _mm512_set1_pd(a.inv_dq));
+    const __mmask8 inside = _mm512_cmp_pd_mask(t, zero, _CMP_GE_OQ) & _mm512_cmp_pd_mask(t, _mm512_set1_pd(a.n), _CMP_LT_OQ);
+    off = static_cast<__mmask8>(~inside & ~out_of_touch);
+    const __mmask8 use = static_cast<__mmask8>(inside & ~out_of_touch);
+    // k = size_t(t); b = t - k (lanes not used: interval 0)
+    const __m512d kq = _mm512_maskz_roundscale_pd(use, t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+    const __m512d b = _mm512_sub_pd(t, kq);
+    // the node(s): lam == 0 || nodes == 1: node 0; !(lam < 1): the last; else bracket_lambda(lam, nodes - 1)
+    const double N = static_cast<double>(a.nodes - 1);
+    const __mmask8 first = a.nodes == 1 ? __mmask8{0xff} : _mm512_cmp_pd_mask(lm, zero, _CMP_EQ_OQ);
+    const __mmask8 last = static_cast<__mmask8>(~first & ~_mm512_cmp_pd_mask(lm, one, _CMP_LT_OQ));
+    const __m512d tl = _mm512_mul_pd(lm, _mm512_set1_pd(N));
+    // k = t > 0 ? size_t(t) : 0; k >= n: n - 1; w = t - k
+    __m512d kl = _mm512_maskz_roundscale_pd(_mm512_cmp_pd_mask(tl, zero, _CMP_GT_OQ), tl, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+    kl = _mm512_mask_mov_pd(kl, _mm512_cmp_pd_mask(kl, _mm512_set1_pd(N), _CMP_GE_OQ), _mm512_set1_pd(N - 1.0));
+    __m512d w = _mm512_sub_pd(tl, kl);
+    const __mmask8 single = first | last;
+    kl = _mm512_mask_mov_pd(kl, first, zero);
+    kl = _mm512_mask_mov_pd(kl, last, _mm512_set1_pd(N));
+    w = _mm512_mask_mov_pd(w, single, zero);
+    const __mmask8 two = static_cast<__mmask8>(use & _mm512_cmp_pd_mask(w, zero, _CMP_NEQ_UQ));
+    // rows of 4 coefficients: energy 2 (m intervals + k), force that + 1; the upper node intervals rows further
+    const __m512d rowd = _mm512_maskz_add_pd(use, _mm512_mul_pd(kl, _mm512_set1_pd(static_cast<double>(a.intervals))), kq);
+    alignas(64) std::int64_t row_e[8], row_f[8], row_e1[8], row_f1[8];
+    const __m512i row = _mm512_slli_epi64(_mm512_cvttpd_epi64(rowd), 1);
+    const __m512i step = _mm512_set1_epi64(static_cast<long long>(2 * a.intervals));
+    _mm512_store_si512(row_e, row);
+    _mm512_store_si512(row_f, _mm512_add_epi64(row, _mm512_set1_epi64(1)));
+    _mm512_store_si512(row_e1, _mm512_mask_add_epi64(row, two, row, step));
+    _mm512_store_si512(row_f1, _mm512_add_epi64(_mm512_mask_add_epi64(row, two, row, step), _mm512_set1_epi64(1)));
+    __m512d phi = ledger_cubic(a.table, row_e, b), psi = ledger_cubic(a.table, row_f, b);
+    if (two) {
+        // lerp_lambda: lo + w * (hi - lo)
+        const __m512d phi1 = ledger_cubic(a.table, row_e1, b), psi1 = ledger_cubic(a.table, row_f1, b);
+        phi = _mm512_mask_add_pd(phi, two, phi, _mm512_mul_pd(w, _mm512_sub_pd(phi1, phi)));
+        psi = _mm512_mask_add_pd(psi, two, psi, _mm512_mul_pd(w, _mm512_sub_pd(psi1, psi)));
+    }
+    const __m512d h = _mm512_set1_pd(a.h);
+    // f = h psi; e = h l^2 Phi
+    f = _mm512_maskz_mul_pd(use, h, psi);
+    e = _mm512_maskz_mul_pd(use, _mm512_mul_pd(h, lsq), phi);
+}
+
+SHOCKDEM_TARGET_AVX512 void ledger_pairs_impl(const LedgerPairArgs& a, bool compression_only, const std::uint32_t* sel,
+                                              std::size_t count, double* out, std::uint8_t* fallback) {
+    for (std::size_t e0 = 0; e0 < count; e0 += 8) {
+        const std::size_t left = std::min<std::size_t>(8, count - e0);
+        std::uint32_t ii[8], jj[8];
+        for (std::size_t k = 0; k < 8; ++k) {
+            const std::uint32_t b = sel[e0 + (k < left ? k : 0)];  // lanes past the end repeat the first pair
+            ii[k] = a.pi[b];
+            jj[k] = a.pj[b];
+        }
+        // dx = x[j] - x[i]; dy = box.min_image_dy(y[j] - y[i]) (if dy > L/2: dy - L; else if dy < -L/2: dy + L)
+        const __m512d dx = _mm512_sub_pd(gather8(a.x, jj), gather8(a.x, ii));
+        __m512d dy = _mm512_sub_pd(gather8(a.y, jj), gather8(a.y, ii));
+        if (a.periodic) {
+            const __m512d L = _mm512_set1_pd(a.Ly), hL = _mm512_set1_pd(0.5 * a.Ly), mhL = _mm512_set1_pd(-(0.5 * a.Ly));
+            const __mmask8 gt = _mm512_cmp_pd_mask(dy, hL, _CMP_GT_OQ);
+            const __mmask8 lt = static_cast<__mmask8>(~gt & _mm512_cmp_pd_mask(dy, mhL, _CMP_LT_OQ));
+            dy = _mm512_mask_sub_pd(dy, gt, dy, L);
+            dy = _mm512_mask_add_pd(dy, lt, dy, L);
+        }
+        const __m512d r2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+        // l1 = rad[i] + rad[j], l0 = rad_seen[i] + rad_seen[j]; lm = 0.5 (lam[i] + lam[j]) for both
+        const __m512d half = _mm512_set1_pd(0.5);
+        const __m512d l1 = _mm512_add_pd(gather8(a.rad, ii), gather8(a.rad, jj));
+        const __m512d l0 = _mm512_add_pd(gather8(a.rad_seen, ii), gather8(a.rad_seen, jj));
+        const __m512d lm1 = _mm512_mul_pd(half, _mm512_add_pd(gather8(a.lam, ii), gather8(a.lam, jj)));
+        const __m512d lm0 = _mm512_mul_pd(half, _mm512_add_pd(gather8(a.lam_seen, ii), gather8(a.lam_seen, jj)));
+        __m512d e1, f1, e0v, f0;
+        __mmask8 off1, off0;
+        ledger_energy_force(a, compression_only, r2, l1, lm1, e1, f1, off1);
+        ledger_energy_force(a, compression_only, r2, l0, lm0, e0v, f0, off0);
+        // dvd = dx (vx[j] - vx[i]) + dy (vy[j] - vy[i]); e1 - e0 + hdt (f1 - f0) dvd
+        const __m512d dvd = _mm512_add_pd(_mm512_mul_pd(dx, _mm512_sub_pd(gather8(a.vx, jj), gather8(a.vx, ii))),
+                                          _mm512_mul_pd(dy, _mm512_sub_pd(gather8(a.vy, jj), gather8(a.vy, ii))));
+        const __m512d r = _mm512_add_pd(_mm512_sub_pd(e1, e0v),
+                                        _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(a.hdt), _mm512_sub_pd(f1, f0)), dvd));
+        alignas(64) double v[8];
+        _mm512_store_pd(v, r);
+        const unsigned offm = static_cast<unsigned>(off1 | off0);
+        for (std::size_t k = 0; k < left; ++k) {
+            out[e0 + k] = v[k];
+            fallback[e0 + k] = static_cast<std::uint8_t>((offm >> k) & 1u);
+        }
+    }
+}
+} // namespace
+
+void ledger_pairs_avx512(const LedgerPairArgs& a, bool compression_only, const std::uint32_t* sel, std::size_t count,
+                         double* out, std::uint8_t* fallback) {
+    ledger_pairs_impl(a, compression_only, sel, count, out, fallback);
+}
+
 template <class Damping, class Conduction>
 void bond_pass_avx512(const BondPassArgs& a) {
     constexpr bool Damped = Damping::enabled, Heat = Conduction::enabled;
@@ -335,6 +447,7 @@ void bond_pass_avx512(const BondPassArgs&) {}
 void strain_pass_avx512(const StrainPassArgs&, std::size_t, std::size_t) {}
 template <bool Fused>
 double kick_drift_avx512(const KickDriftArgs&, std::size_t, std::size_t) { return 0.0; }
+void ledger_pairs_avx512(const LedgerPairArgs&, bool, const std::uint32_t*, std::size_t, double*, std::uint8_t*) {}
 
 #endif
 

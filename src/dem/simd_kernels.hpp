@@ -62,6 +62,24 @@ const char* simd_kernel_name();
 template <bool Fused>
 double kick_drift_avx512(const KickDriftArgs& k, std::size_t lo, std::size_t hi);
 
+// The model-work ledger's pair change (model_work.cpp: the pair's energy and force at the new and the seen radii and
+// lambda, at fixed positions, and the kick term) for eight pairs at a time, from a PairEnergyTable's coefficients.
+struct LedgerPairArgs {
+    const double *x, *y, *vx, *vy, *rad, *rad_seen, *lam, *lam_seen;
+    const std::uint32_t *pi, *pj;  // the pair list's first and second elements
+    bool periodic;
+    double Ly;
+    double h, hdt;  // thickness, dt / 2
+    const double* table;  // PairEnergyTable: per node, per interval 8 coefficients (energy cubic, force cubic)
+    double q_min, inv_dq, n;
+    std::size_t nodes, intervals;
+};
+// For k < count, pair b = sel[k]: out[k] = the scalar pair change, or fallback[k] = 1 where a q off the table's grid
+// needs the law itself (the caller's scalar code). compression_only: a contact (out of touch: no energy, no force).
+// Only call when simd_bond_pass_available().
+void ledger_pairs_avx512(const LedgerPairArgs& a, bool compression_only, const std::uint32_t* sel, std::size_t count,
+                         double* out, std::uint8_t* fallback);
+
 // The AVX-512 bond pass as an orphaned `omp for ... nowait` (shares the work inside a parallel region, serial
 // outside; the caller's barrier makes its results visible to the gather).
 // Only call when simd_bond_pass_available().
