@@ -14,8 +14,8 @@
 namespace shockdem::run {
 
 // 2: heat_power, model_work, the transition coupling; 3: texts as datasets, the deck fingerprint; 4: thermal_pressure,
-// thermal_work
-inline constexpr std::int64_t kCheckpointFormat = 4;
+// thermal_work; 5: the contact list's near pairs (contacts/near_i, near_j, far_reach, promoted)
+inline constexpr std::int64_t kCheckpointFormat = 5;
 
 struct RunCounters {
     std::int64_t format = kCheckpointFormat;
