@@ -105,16 +105,7 @@ constexpr const char* kNoMgState = "no Mie-Grueneisen state at its volume: a pha
 
 thermo::MixturePressureResult TransitionCoupling::mixed_pressure(double V_m3_kg, double lambda, double p_start_Pa) const {
     return thermo::mixture_pressure_newton(parent_phase_, product_phase_, V_m3_kg, lambda, p_start_Pa,
-                                           [this](double pr, double& Va, double& Vb) {
-                                               if (phase_volumes_.contains(pr)) {
-                                                   const auto v = phase_volumes_(pr);
-                                                   Va = v[0];
-                                                   Vb = v[1];
-                                               } else {
-                                                   Va = parent_phase_.volume(pr);
-                                                   Vb = product_phase_.volume(pr);
-                                               }
-                                           });
+                                           thermo::tabulated_volumes(phase_volumes_, parent_phase_, product_phase_));
 }
 
 void TransitionCoupling::initialise(dem::Particles& p) const {

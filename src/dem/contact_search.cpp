@@ -77,6 +77,13 @@ void search_block(const PairSearch& s, std::size_t lo, std::size_t hi, double* g
 // Gap of element i to the mirror wall at xw [m] (negative: across it).
 inline double wall_gap(double x, double r, double xw) { return x - xw - r; }
 
+// Surface-to-surface gap of pair (i, j) at the current positions and radii [m] (the staleness check's and the
+// promotion's one expression, so both classify a pair alike).
+inline double gap_now(const double* x, const double* y, const double* r, const Box& box, std::uint32_t i, std::uint32_t j) {
+    const double dx = x[j] - x[i], dy = box.min_image_dy(y[j] - y[i]);
+    return std::sqrt(dx * dx + dy * dy) - r[i] - r[j];
+}
+
 } // namespace
 
 double ContactSearch::range_for(const Particles& p, const Box& box, double skin, double margin) {
@@ -273,8 +280,7 @@ bool ContactSearch::stale(const Particles& p, const Box& box, const ContactSearc
         for (long k = 0; k < np; ++k) {
             const std::uint32_t i = ni[k], j = nj[k];
             if (!(hot[i] | hot[j])) continue;
-            const double dx = x[j] - x[i], dy = b.min_image_dy(y[j] - y[i]);
-            const double gap = std::sqrt(dx * dx + dy * dy) - rad[i] - rad[j];
+            const double gap = gap_now(x, y, rad, b, i, j);
             if (gap < skin) promote = 1;  // (a NaN gap is no candidate: it fails below, as stale)
             else slack = std::min(slack, 0.5 * gap);
             stale = std::max(stale, static_cast<int>(std::isnan(gap)));
@@ -295,8 +301,7 @@ void ContactSearch::promote_near_pairs(const Particles& p, const Box& box, doubl
     for (std::size_t k = 0; k < c.near_i.size(); ++k) {
         const std::uint32_t i = c.near_i[k], j = c.near_j[k];
         if (hot[i] | hot[j]) {
-            const double dx = p.x[j] - p.x[i], dy = box.min_image_dy(p.y[j] - p.y[i]);
-            if (std::sqrt(dx * dx + dy * dy) - p.radius[i] - p.radius[j] < skin) {
+            if (gap_now(p.x.data(), p.y.data(), p.radius.data(), box, i, j) < skin) {
                 pi.push_back(i);
                 pj.push_back(j);
                 continue;

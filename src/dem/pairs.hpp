@@ -37,6 +37,22 @@
 
 namespace shockdem::dem {
 
+// Removes the entries of v at `positions` (increasing, distinct), the others kept in order: the runs between removed
+// entries move down (memmove), one pass however many are removed.
+template <class T, class Index>
+void erase_positions(std::vector<T>& v, const std::vector<Index>& positions) {
+    if (positions.empty()) return;
+    std::size_t w = positions[0];
+    for (std::size_t k = 0; k < positions.size(); ++k) {
+        const std::size_t from = std::size_t{positions[k]} + 1;
+        const std::size_t to = k + 1 < positions.size() ? std::size_t{positions[k + 1]} : v.size();
+        std::copy(v.begin() + static_cast<std::ptrdiff_t>(from), v.begin() + static_cast<std::ptrdiff_t>(to),
+                  v.begin() + static_cast<std::ptrdiff_t>(w));
+        w += to - from;
+    }
+    v.resize(w);
+}
+
 // Which pairs each element takes part in, derived from a pair list sorted by its first element (not state: rebuilt
 // whenever the list changes):
 //  - start: CSR offsets by first element (start[i] .. start[i+1] are i's own pairs, contiguous);
@@ -116,13 +132,7 @@ struct PairIndex {
             while (d < drop_.size() && drop_[d] < end_start[x]) ++d;
             end_start[x] -= static_cast<std::uint32_t>(d);
         }
-        std::size_t w = drop_[0];
-        for (std::size_t d = 0; d < drop_.size(); ++d) {
-            const std::size_t from = drop_[d] + 1, to = d + 1 < drop_.size() ? drop_[d + 1] : static_cast<std::size_t>(ne);
-            std::copy(e + from, e + to, e + w);
-            w += to - from;
-        }
-        ends.resize(w);
+        erase_positions(ends, drop_);
     }
 
     std::size_t memory_bytes() const { return heap_bytes(start, end_start, ends, fill_, drop_); }

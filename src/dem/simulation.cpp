@@ -262,25 +262,15 @@ void Simulation::break_bonds() {
         bi[k] = bonds_.i[gone[k]];
         bj[k] = bonds_.j[gone[k]];
     }
-    // Compact every per-bond array: the runs between broken bonds move down (memmove), the order kept.
-    const auto compact = [&gone, nb](auto& v) {
-        std::size_t w = gone[0];
-        for (std::size_t k = 0; k < gone.size(); ++k) {
-            const std::size_t from = gone[k] + 1, to = k + 1 < gone.size() ? gone[k + 1] : nb;
-            std::copy(v.begin() + static_cast<std::ptrdiff_t>(from), v.begin() + static_cast<std::ptrdiff_t>(to),
-                      v.begin() + static_cast<std::ptrdiff_t>(w));
-            w += to - from;
-        }
-        v.resize(w);
-    };
-    compact(bonds_.i);
-    compact(bonds_.j);
-    compact(bonds_.damping);
-    compact(bonds_.ref_dx);
-    compact(bonds_.ref_dy);
+    // Compact every per-bond array, the order kept.
+    erase_positions(bonds_.i, gone);
+    erase_positions(bonds_.j, gone);
+    erase_positions(bonds_.damping, gone);
+    erase_positions(bonds_.ref_dx, gone);
+    erase_positions(bonds_.ref_dy, gone);
     if (bonds_.plastic()) {
-        compact(bonds_.plastic_strain);
-        compact(bonds_.rest_factor);
+        erase_positions(bonds_.plastic_strain, gone);
+        erase_positions(bonds_.rest_factor, gone);
     }
     broken_bonds_ += static_cast<std::int64_t>(gone.size());
     const std::size_t n = p_.size();

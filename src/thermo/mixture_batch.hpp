@@ -19,12 +19,28 @@ namespace shockdem::thermo {
 
 enum class MixtureLane : std::int8_t { kFailed = 0, kConverged = 1, kScalar = -1 };
 
+// The volumes callback of mixture_pressure_newton from a table of V_parent(p), V_product(p): the table where it holds,
+// each phase's own volume (closed form or Brent) elsewhere. With it the scalar solve is what the batch reproduces.
+inline auto tabulated_volumes(const numerics::HermiteTable<2>& table, const MixturePhase& parent,
+                              const MixturePhase& product) {
+    return [&table, &parent, &product](double p_Pa, double& V_parent, double& V_product) {
+        if (table.contains(p_Pa)) {
+            const auto v = table(p_Pa);
+            V_parent = v[0];
+            V_product = v[1];
+        } else {
+            V_parent = parent.volume(p_Pa);
+            V_product = product.volume(p_Pa);
+        }
+    };
+}
+
 // True when the batch runs here (an AVX-512 CPU, both phases Murnaghan); otherwise the caller solves each element
 // with mixture_pressure_newton.
 bool mixture_batch_available(const MixturePhase& parent, const MixturePhase& product);
 
-// For k < count: p_out[k], status[k] of mixture_pressure_newton(parent, product, V[k], lambda[k], p_start[k], table),
-// the table holding V_parent and V_product at p. Requires mixture_batch_available().
+// For k < count: p_out[k], status[k] of mixture_pressure_newton(parent, product, V[k], lambda[k], p_start[k],
+// tabulated_volumes(table, parent, product)) for the table of `volumes`. Requires mixture_batch_available().
 void mixture_pressure_batch(const MixturePhase& parent, const MixturePhase& product,
                             const numerics::HermiteTable<2>::View& volumes, std::size_t count, const double* V,
                             const double* lambda, const double* p_start, double* p_out, MixtureLane* status);

@@ -30,16 +30,7 @@ TEST_CASE("the batched mixture Newton gives the scalar solve's bits, lane by lan
         d = {-v[0] / alpha.bulk_modulus(pr, v[0]), -v[1] / eps.bulk_modulus(pr, v[1])};
     });
     const auto scalar = [&](double V, double lam, double p0) {
-        return thermo::mixture_pressure_newton(alpha, eps, V, lam, p0, [&](double pr, double& Va, double& Vb) {
-            if (table.contains(pr)) {
-                const auto v = table(pr);
-                Va = v[0];
-                Vb = v[1];
-            } else {
-                Va = alpha.volume(pr);
-                Vb = eps.volume(pr);
-            }
-        });
+        return thermo::mixture_pressure_newton(alpha, eps, V, lam, p0, thermo::tabulated_volumes(table, alpha, eps));
     };
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> J(0.62, 1.08), lam(1e-6, 1.0 - 1e-6), u(0.0, 1.0);
