@@ -48,6 +48,7 @@ add_test(NAME reference:table_fresh COMMAND ${PROJECT_SOURCE_DIR}/verification/r
          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/reference_table_regenerated.csv)
 set_tests_properties(reference:table_fresh PROPERTIES SKIP_RETURN_CODE 77 LABELS reference TIMEOUT 300)
 shockdem_add_tests(test_core SOURCES core/test_units.cpp core/test_task_pool.cpp LIBS shockdem_thermo)
+shockdem_add_tests(test_numerics SOURCES numerics/test_hermite_table.cpp LIBS shockdem_thermo)
 shockdem_add_tests(test_thermo
   SOURCES thermo/test_murnaghan.cpp thermo/test_phase.cpp thermo/test_mixture.cpp thermo/test_phase_boundary.cpp
           thermo/test_mie_gruneisen.cpp thermo/test_mie_gruneisen_element.cpp thermo/test_cold_curve.cpp

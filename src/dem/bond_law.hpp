@@ -302,6 +302,10 @@ public:
     bool has_product() const { return has_product_; }
     std::size_t lambda_intervals() const { return n_lam_; }
     std::size_t mixture_stack_bytes() const;
+    // The force table of lambda node k in [0, lambda_intervals()] (0: parent_force, the last: product_force, both on
+    // one grid; the interior nodes on the stack's own grid): what psi(q, lam) interpolates between (a vector kernel's
+    // inputs, simd_kernels.hpp).
+    const ForceTable& lambda_node_force(std::size_t k) const { return force_node(k); }
 
     // The calibration target, exposed for tests: phi on the calibration path of a lattice whose pressure at area
     // ratio a = V/V0 (from its own rest state) is p_of_ratio(a), in closed form (30 deg) or by the recursion

@@ -92,6 +92,12 @@ void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particl
                             return static_cast<const UniaxialTabulatedBond*>(l)->psi(q, lam);
                         };
                         simd.law = mixed_law;
+                        // Its lambda stack for the kernel's own interpolation (the pass's buffers outlive it).
+                        const std::size_t nl = mixed_law->lambda_intervals();
+                        lambda_nodes_.resize(nl + 1);
+                        for (std::size_t k = 0; k <= nl; ++k) lambda_nodes_[k] = mixed_law->lambda_node_force(k).view().c;
+                        simd.stack = {nl, lambda_nodes_.data(),
+                                      (nl > 1 ? mixed_law->lambda_node_force(1) : mixed_law->parent_force()).view()};
                     }
 #pragma omp parallel if (par)
                     {

@@ -60,6 +60,7 @@ private:
     // flow; not state (every evaluation writes them anew).
     std::vector<double> bond_g_, bond_pw_, bond_hq_, contact_g_, contact_pw_, contact_hq_;
     std::vector<double> chunk_max_q_;  // per chunk of bonds (PairPassOut::chunk_max_q)
+    std::vector<const double*> lambda_nodes_;  // the mixed law's node tables for the AVX-512 pass (detail::LambdaStackView)
 };
 
 } // namespace shockdem::dem

@@ -60,21 +60,6 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
     if (!any) return 0.0;
     for (std::size_t k = next_flagged(flags_, 0, n, kChanged); k < n; k = next_flagged(flags_, k + 1, n, kChanged))
         changed_list_.push_back(static_cast<std::uint32_t>(k));
-    // The pairs with a changed element are those of the flagged first elements: a changed element's own pairs (a
-    // contiguous range, pairs are sorted by their first element) and the pairs whose second element changed.
-    const auto flag_first_elements = [&](const PairIndex& index, const std::vector<std::uint32_t>& first,
-                                         std::uint8_t first_flag) {
-        const std::uint32_t* start = index.end_start.data();
-        const std::uint32_t* ends = index.ends.data();
-        const std::uint32_t* pi = first.data();
-        for (const std::uint32_t k : changed_list_) {
-            flag[k] |= first_flag;
-            for (std::uint32_t q = start[k]; q < start[k + 1]; ++q)
-                if (PairIndex::is_second(ends[q])) flag[pi[PairIndex::pair_of(ends[q])]] |= first_flag;
-        }
-    };
-    flag_first_elements(bonds.index, bonds.i, kFirstOfChangedBond);
-    flag_first_elements(contacts.index, contacts.i, kFirstOfChangedContact);
     if (table_.empty()) table_ = PairEnergyTable(law);
     const double* x = p.x.data();
     const double* y = p.y.data();
@@ -113,16 +98,16 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                 const double dvd = dx * (vx[j] - vx[i]) + dy * (vy[j] - vy[i]);
                 return e1 - e0 + hdt * (f1 - f0) * dvd;
             };
-            // Fixed chunks of each pair list summed in chunk order: the same bits for any thread count. A chunk's
-            // pairs are those of a range of first elements (pairs are sorted by it); only the pairs of flagged first
-            // elements are visited, in pair order. With AVX-512 (and no plastic rest factors) the visited pairs are
-            // evaluated eight at a time (simd_kernels.hpp: pair_change's operations, its bits) and added in the same
-            // order; a pair off the energy table's grid is evaluated here.
+            // The pairs with a changed element, visited from the changed elements through the list's index (each
+            // pair once: from its first element, or from its second when the first did not change), in fixed chunks
+            // of the changed elements summed in chunk order: the same bits for any thread count. With AVX-512 (and
+            // no plastic rest factors) the visited pairs are evaluated eight at a time (simd_kernels.hpp:
+            // pair_change's operations, its bits) and added in the same order; a pair off the energy table's grid is
+            // evaluated here.
             const bool simd = detail::simd_bond_pass_available();
             const PairEnergyTable::View tv = table.view();
             auto sum_pairs = [&](bool compression_only, const std::vector<std::uint32_t>& pi,
-                                 const std::vector<std::uint32_t>& pj, const std::vector<std::uint32_t>& start,
-                                 std::uint8_t first_flag, const double* rest_factor) {
+                                 const std::vector<std::uint32_t>& pj, const PairIndex& index, const double* rest_factor) {
                 const bool batched = simd && rest_factor == nullptr;
                 const detail::LedgerPairArgs la{x,         y,         vx,        vy,        rad,      rad_seen,
                                                 lam,       lam_seen,  pi.data(), pj.data(), box.periodic_y,
@@ -130,8 +115,11 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                                                 tv.n,      tv.nodes,  tv.intervals};
                 constexpr std::size_t kChunks = 64;
                 std::array<double, kChunks> part{};
-                const std::size_t np = pi.size(), per = (np + kChunks - 1) / kChunks;
-#pragma omp parallel for schedule(static) if (np >= min_parallel_elements())
+                const std::uint32_t* changed = changed_list_.data();
+                const std::uint32_t* start = index.end_start.data();
+                const std::uint32_t* ends = index.ends.data();
+                const std::size_t nc = changed_list_.size(), per = (nc + kChunks - 1) / kChunks;
+#pragma omp parallel for schedule(static) if (n >= min_parallel_elements())
                 for (std::size_t c = 0; c < kChunks; ++c) {
                     double s = 0.0;
                     constexpr std::size_t kBatch = 64;
@@ -145,22 +133,18 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                             s += off[k] ? pair_change(compression_only, pi[sel[k]], pj[sel[k]], nullptr, sel[k]) : val[k];
                         nsel = 0;
                     };
-                    const std::size_t b_lo = std::min(np, c * per), b_hi = std::min(np, (c + 1) * per);
-                    if (b_lo < b_hi) {
-                        const std::size_t i_end = std::size_t{pi[b_hi - 1]} + 1;  // the chunk's first elements end
-                        for (std::size_t i = next_flagged(flags_, pi[b_lo], i_end, first_flag); i < i_end;
-                             i = next_flagged(flags_, i + 1, i_end, first_flag)) {
-                            const bool ci = flags_[i] & kChanged;
-                            const std::size_t e = std::min<std::size_t>(start[i + 1], b_hi);
-                            for (std::size_t b = std::max<std::size_t>(start[i], b_lo); b < e; ++b) {
-                                if (!(ci || (flags_[pj[b]] & kChanged))) continue;
-                                if (!batched) {
-                                    s += pair_change(compression_only, pi[b], pj[b], rest_factor, b);
-                                    continue;
-                                }
-                                sel[nsel++] = static_cast<std::uint32_t>(b);
-                                if (nsel == kBatch) flush();
+                    const std::size_t c_hi = std::min(nc, (c + 1) * per);
+                    for (std::size_t u = std::min(nc, c * per); u < c_hi; ++u) {
+                        const std::uint32_t k = changed[u];
+                        for (std::uint32_t q = start[k]; q < start[k + 1]; ++q) {
+                            const std::uint32_t b = PairIndex::pair_of(ends[q]);
+                            if (PairIndex::is_second(ends[q]) && (flag[pi[b]] & kChanged)) continue;  // from its first
+                            if (!batched) {
+                                s += pair_change(compression_only, pi[b], pj[b], rest_factor, b);
+                                continue;
                             }
+                            sel[nsel++] = b;
+                            if (nsel == kBatch) flush();
                         }
                     }
                     if (nsel > 0) flush();
@@ -170,9 +154,8 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                 for (const double v : part) total += v;
                 return total;
             };
-            dU += sum_pairs(false, bonds.i, bonds.j, bonds.index.start, kFirstOfChangedBond,
-                            bonds.plastic() ? bonds.rest_factor.data() : nullptr);
-            dU += sum_pairs(true, contacts.i, contacts.j, contacts.index.start, kFirstOfChangedContact, nullptr);
+            dU += sum_pairs(false, bonds.i, bonds.j, bonds.index, bonds.plastic() ? bonds.rest_factor.data() : nullptr);
+            dU += sum_pairs(true, contacts.i, contacts.j, contacts.index, nullptr);
             if (wall.kind == WallKind::Mirror) {
                 for (const std::uint32_t i : contacts.wall) {
                     if (!(flag[i] & kChanged)) continue;

@@ -7,10 +7,10 @@
 // second is what the closing half kick of this step gives the kinetic energy because it uses the new force instead of
 // the old one. Velocity Verlet conserves K + U to O(dt^2) only for a fixed potential; with this term the ledger
 // K + U + D - W closes to the Verlet error (the term is O(dt) and vanishes as dt -> 0).
-// Only the pairs with a changed element are visited (a few per cent of the list in a transformation front), their
-// energy and force from PairEnergyTable (the law's, no square root, one cache line per lambda node) through the pair
-// kernel (pair_terms.hpp). Sums over fixed chunks of each pair list, added in chunk order: the same bits for any
-// thread count.
+// Only the pairs with a changed element are visited (a few per cent of the list in a transformation front), found
+// from the changed elements through each list's index, their energy and force from PairEnergyTable (the law's, no
+// square root, one cache line per lambda node) through the pair kernel (pair_terms.hpp). Sums over fixed chunks of
+// the changed elements, added in chunk order: the same bits for any thread count.
 #include "dem/bond_law.hpp"
 #include "dem/boundaries.hpp"
 #include "dem/box.hpp"
@@ -37,9 +37,8 @@ public:
     std::size_t memory_bytes() const { return heap_bytes(lambda_seen_, radius_seen_, flags_, changed_list_); }
 
 private:
-    // Bit flags per element: its values changed in this step; it is the first element of a bond / a contact with a
-    // changed element.
-    static constexpr std::uint8_t kChanged = 1, kFirstOfChangedBond = 2, kFirstOfChangedContact = 4;
+    // Per element: its values changed in this step.
+    static constexpr std::uint8_t kChanged = 1;
     std::vector<double> lambda_seen_, radius_seen_;
     std::vector<std::uint8_t> flags_;
     std::vector<std::uint32_t> changed_list_;

@@ -71,14 +71,12 @@ SHOCKDEM_TARGET_AVX512 inline __m512d two_rows(const double* cr, const double* c
     return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(cr + 4 * r)), _mm256_loadu_pd(cs + 4 * s), 1);
 }
 
-// The coefficient rows c + 4 row[k] (4 doubles each) of 8 lanes, transposed: c0[k] = c[4 row[k]], ... c3[k].
-// Eight 32-byte loads and eight shuffles instead of four gathers.
-// Lane k reads table c, or c_alt where bit k of `alt` is set (tables of one grid).
-SHOCKDEM_TARGET_AVX512 inline void rows8(const double* c, const double* c_alt, unsigned alt, const std::int64_t* row,
-                                         __m512d& c0, __m512d& c1, __m512d& c2, __m512d& c3) {
-    const auto base = [=](int k) { return (alt >> k) & 1u ? c_alt : c; };
-    const __m512d ab = two_rows(base(0), base(1), row[0], row[1]), cd = two_rows(base(2), base(3), row[2], row[3]);
-    const __m512d ef = two_rows(base(4), base(5), row[4], row[5]), gh = two_rows(base(6), base(7), row[6], row[7]);
+// The coefficient rows base[k] + 4 row[k] (4 doubles each) of 8 lanes, transposed: c0[k] = base[k][4 row[k]], ...
+// c3[k]. Eight 32-byte loads and eight shuffles instead of four gathers.
+SHOCKDEM_TARGET_AVX512 inline void rows8_at(const double* const* base, const std::int64_t* row, __m512d& c0, __m512d& c1,
+                                            __m512d& c2, __m512d& c3) {
+    const __m512d ab = two_rows(base[0], base[1], row[0], row[1]), cd = two_rows(base[2], base[3], row[2], row[3]);
+    const __m512d ef = two_rows(base[4], base[5], row[4], row[5]), gh = two_rows(base[6], base[7], row[6], row[7]);
     // per 128-bit lane: lo = (a0 c0)(a2 c2)(b0 d0)(b2 d2), hi = (a1 c1)(a3 c3)(b1 d1)(b3 d3); the same for e..h
     const __m512d lo1 = _mm512_unpacklo_pd(ab, cd), hi1 = _mm512_unpackhi_pd(ab, cd);
     const __m512d lo2 = _mm512_unpacklo_pd(ef, gh), hi2 = _mm512_unpackhi_pd(ef, gh);
@@ -87,6 +85,61 @@ SHOCKDEM_TARGET_AVX512 inline void rows8(const double* c, const double* c_alt, u
     c2 = _mm512_permutex2var_pd(lo1, odd, lo2);
     c1 = _mm512_permutex2var_pd(hi1, even, hi2);
     c3 = _mm512_permutex2var_pd(hi1, odd, hi2);
+}
+
+// rows8_at where lane k reads table c, or c_alt where bit k of `alt` is set (tables of one grid).
+SHOCKDEM_TARGET_AVX512 inline void rows8(const double* c, const double* c_alt, unsigned alt, const std::int64_t* row,
+                                         __m512d& c0, __m512d& c1, __m512d& c2, __m512d& c3) {
+    const double* base[8];
+    for (int k = 0; k < 8; ++k) base[k] = (alt >> k) & 1u ? c_alt : c;
+    rows8_at(base, row, c0, c1, c2, c3);
+}
+
+// ForceTable::psi(q) of lambda node node[k] for the lanes of m (UniaxialTabulatedBond::force_node(k).psi): nodes 0 and
+// st.intervals on the pure phases' grid g, the interior ones on st.interior. Lanes outside m read row 0 of node 0.
+SHOCKDEM_TARGET_AVX512 inline __m512d node_psi8(const LambdaStackView& st, const ForceTable::View& g, __m512d q,
+                                                __m512i node, __mmask8 m) {
+    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), minus1 = _mm512_set1_pd(-1.0);
+    const __mmask8 interior = _mm512_cmpgt_epi64_mask(node, _mm512_setzero_si512()) &
+                              _mm512_cmplt_epi64_mask(node, _mm512_set1_epi64(static_cast<long long>(st.intervals)));
+    const ForceTable::View& gi = st.interior;
+    const __m512d q_min = _mm512_mask_mov_pd(_mm512_set1_pd(g.q_min), interior, _mm512_set1_pd(gi.q_min));
+    const __m512d inv_dq = _mm512_mask_mov_pd(_mm512_set1_pd(g.inv_dq), interior, _mm512_set1_pd(gi.inv_dq));
+    const __m512d n = _mm512_mask_mov_pd(_mm512_set1_pd(g.n), interior, _mm512_set1_pd(gi.n));
+    // the bond pass's stage 1 for this node's grid: t, tc = min(n, max(-1, t)), k, b = t - k, row k + 1
+    const __m512d t = _mm512_mul_pd(_mm512_sub_pd(q, q_min), inv_dq);
+    const __m512d tc = _mm512_min_pd(_mm512_max_pd(t, minus1), n);
+    __m512d k = _mm512_add_pd(_mm512_roundscale_pd(tc, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), zero);
+    k = _mm512_mask_mov_pd(k, _mm512_cmp_pd_mask(tc, zero, _CMP_LT_OQ), minus1);
+    const __m512d b = _mm512_sub_pd(t, k);
+    alignas(64) std::int64_t row[8], nd[8];
+    _mm512_store_si512(row, _mm512_maskz_mov_epi64(m, _mm512_cvttpd_epi64(_mm512_add_pd(k, one))));
+    _mm512_store_si512(nd, _mm512_maskz_mov_epi64(m, node));
+    const double* base[8];
+    for (int l = 0; l < 8; ++l) base[l] = st.node[nd[l]];
+    __m512d c0, c1, c2, c3;
+    rows8_at(base, row, c0, c1, c2, c3);
+    // c0 + b * (c1 + b * (c2 + b * c3))
+    return _mm512_add_pd(c0, _mm512_mul_pd(b, _mm512_add_pd(c1, _mm512_mul_pd(b, _mm512_add_pd(c2, _mm512_mul_pd(b, c3))))));
+}
+
+// UniaxialTabulatedBond::mixed_psi(q, lam) for the lanes of m (0 < lam < 1): interpolate_lambda over the stack.
+SHOCKDEM_TARGET_AVX512 inline __m512d mixed_psi8(const LambdaStackView& st, const ForceTable::View& g, __m512d q,
+                                                 __m512d lam, __mmask8 m) {
+    const __m512d zero = _mm512_setzero_pd(), nl = _mm512_set1_pd(static_cast<double>(st.intervals));
+    // bracket_lambda: t = lam * n; k = t > 0 ? (size_t)t : 0; k >= n -> n - 1; w = t - k
+    const __m512d t = _mm512_mul_pd(lam, nl);
+    __m512d k = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(t, zero, _CMP_GT_OQ),
+                                    _mm512_roundscale_pd(t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC));
+    k = _mm512_mask_mov_pd(k, _mm512_cmp_pd_mask(k, nl, _CMP_GE_OQ), _mm512_set1_pd(static_cast<double>(st.intervals) - 1.0));
+    const __m512d w = _mm512_sub_pd(t, k);
+    const __m512i node = _mm512_cvttpd_epi64(k);
+    const __m512d lo = node_psi8(st, g, q, node, m);
+    // w == 0 ? lo : lerp_lambda(lo, hi, w) = lo + w * (hi - lo)   (a NaN w lerps, as there)
+    const __mmask8 m2 = m & _mm512_cmp_pd_mask(w, zero, _CMP_NEQ_UQ);
+    if (!m2) return lo;
+    const __m512d hi = node_psi8(st, g, q, _mm512_add_epi64(node, _mm512_set1_epi64(1)), m2);
+    return _mm512_mask_mov_pd(lo, m2, _mm512_add_pd(lo, _mm512_mul_pd(w, _mm512_sub_pd(hi, lo))));
 }
 
 // Four vectors of 8 lanes (lane k = bond k) stored as 8 rows of 4, row k = (p0[k], p1[k], p2[k], p3[k]), at out (the
@@ -214,7 +267,11 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
             __m512d psi = _mm512_add_pd(
                 c0, _mm512_mul_pd(b, _mm512_add_pd(c1, _mm512_mul_pd(b, _mm512_add_pd(c2, _mm512_mul_pd(b, c3))))));
             if constexpr (Mixed) {
-                if (const unsigned between = buf_between[q8]) {  // the law's own interpolation, lane by lane
+                if (const unsigned between = buf_between[q8]; between && a.stack.intervals > 0) {
+                    psi = _mm512_mask_mov_pd(psi, static_cast<__mmask8>(between),
+                                             mixed_psi8(a.stack, tv, _mm512_load_pd(buf_q + 8 * q8),
+                                                        _mm512_load_pd(buf_lam + 8 * q8), static_cast<__mmask8>(between)));
+                } else if (between) {  // the law's own interpolation, lane by lane
                     alignas(64) double v[8];
                     _mm512_store_pd(v, psi);
                     for (unsigned k = 0; k < 8; ++k)

@@ -23,8 +23,14 @@ namespace shockdem::dem::detail {
 // One bond list's pass, as pair_pass<false, Damping, Conduction> with psi = the table: forces (and damping power /
 // heat flow with their terms) of pairs [0, npairs). l0_u > 0: one radius (q = r2 * inv_l0sq_u), else l0 = r_i + r_j.
 // mixed_psi != nullptr: the law mixes phases by lambda (UniaxialTabulatedBond::psi(q, lam), lam = the pair's mean):
-// lam == 0 reads `table` (the parent's), lam >= 1 `product` (the same grid), and a lane in between calls
+// lam == 0 reads `table` (the parent's), lam >= 1 `product` (the same grid), and a lane in between interpolates its
+// lambda stack in the kernel where `stack` describes it (UniaxialTabulatedBond::mixed_psi's operations), else calls
 // mixed_psi(law, q, lam), the law's own code compiled with the scalar pass.
+struct LambdaStackView {
+    std::size_t intervals = 0;           // n of bracket_lambda; 0: no stack given (the kernel calls mixed_psi)
+    const double* const* node = nullptr;  // the coefficients of node k's force table, k = 0 .. intervals
+    ForceTable::View interior{};          // the interior nodes' grid (c unused); nodes 0 and `intervals` on `table`'s
+};
 struct BondPassArgs {
     std::size_t npairs;
     const std::uint32_t *I, *J;
@@ -36,6 +42,7 @@ struct BondPassArgs {
     ForceTable::View product{};
     double (*mixed_psi)(const void* law, double q, double lam) = nullptr;
     const void* law = nullptr;
+    LambdaStackView stack{};
 };
 
 // The strain products (strain.hpp) of bonds [lo, hi): quad[4 e ..], s2[e]; the same operations as strain_products().

@@ -66,7 +66,8 @@ PairData random_pairs(std::size_t n, std::size_t pairs, double d, double H, bool
 // law != nullptr: the lambda-mixed law (psi(q, mean lambda) as the scalar pass evaluates it).
 template <class Damping, class Conduction>
 void compare(const PairData& p, const dem::ForceTable& table, double d, double H, bool periodic, bool uniform,
-             const dem::UniaxialTabulatedBond* law = nullptr) {
+             const dem::UniaxialTabulatedBond* law = nullptr, bool stack = true) {
+    std::vector<const double*> nodes;
     const std::size_t np = p.I.size();
     const dem::detail::PairPassState st{p.x.data(), p.y.data(), p.vx.data(), p.vy.data(), p.radius.data(),
                                         p.lambda.data(), p.mass.data(), p.temperature.data(),
@@ -90,6 +91,10 @@ void compare(const PairData& p, const dem::ForceTable& table, double d, double H
             return static_cast<const dem::UniaxialTabulatedBond*>(l)->psi(q, lm);
         };
         a.law = law;
+        if (stack) {  // the kernel's own interpolation of the lambda stack, else the law's scalar code per lane
+            for (std::size_t k = 0; k <= law->lambda_intervals(); ++k) nodes.push_back(law->lambda_node_force(k).view().c);
+            a.stack = {law->lambda_intervals(), nodes.data(), law->lambda_node_force(1).view()};
+        }
     }
     dem::detail::bond_pass_avx512<Damping, Conduction>(a);
     CHECK(std::memcmp(g0.data(), g1.data(), sizeof(double) * g0.size()) == 0);
@@ -165,13 +170,24 @@ TEST_CASE("simd bond pass, lambda-mixed law: the same bits as the scalar pass on
             PairData p = random_pairs(64, np, d, H, variant == 1, 7 + np);
             // Elements untransformed, transformed, and between, so pair means hit lam == 0, lam == 1 (and above:
             // 1 + 1 ulp from rounding is the product's table too), and 0 < lam < 1.
+            // Between the phases: on a lambda node (weight 0) and anywhere between nodes.
+            const double nodes = static_cast<double>(law.lambda_intervals());
             for (double& l : p.lambda) {
-                const auto r = rng() % 4;
-                l = r == 0 ? 0.0 : r == 1 ? 1.0 : r == 2 ? std::nextafter(1.0, 2.0) : 0.37 * static_cast<double>(rng() % 3);
+                const auto r = rng() % 6;
+                l = r == 0   ? 0.0
+                    : r == 1 ? 1.0
+                    : r == 2 ? std::nextafter(1.0, 2.0)
+                    : r == 3 ? 0.37 * static_cast<double>(rng() % 3)
+                    : r == 4 ? static_cast<double>(rng() % static_cast<std::uint64_t>(nodes)) / nodes
+                             : std::uniform_real_distribution<double>(0.0, 1.0)(rng);
             }
             CAPTURE(np, variant);
-            compare<dem::NoDamping, dem::NoConduction>(p, law.parent_force(), d, H, true, variant == 0, &law);
-            compare<dem::CentralDamping, dem::FourierConduction>(p, law.parent_force(), d, H, true, variant == 0, &law);
+            for (const bool stack : {true, false}) {
+                CAPTURE(stack);
+                compare<dem::NoDamping, dem::NoConduction>(p, law.parent_force(), d, H, true, variant == 0, &law, stack);
+                compare<dem::CentralDamping, dem::FourierConduction>(p, law.parent_force(), d, H, true, variant == 0, &law,
+                                                                     stack);
+            }
         }
     }
 }
