@@ -81,6 +81,7 @@ TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material,
     lambda_start_.assign(n, 0.0);
     dT_pred_.assign(mg_ ? n : 0, 0.0);
     T_pred_.assign(mg_ ? n : 0, 0.0);
+    V_pred_.assign(mg_ ? 2 * n : 0, std::numeric_limits<double>::quiet_NaN());
 }
 
 double TransitionCoupling::cold_pressure(double J, double lambda, double p_guess) const {
@@ -89,10 +90,11 @@ double TransitionCoupling::cold_pressure(double J, double lambda, double p_guess
     return mixed_pressure(J * parent_.V0_m3_kg, lambda, p_guess).p_Pa;
 }
 
-thermo::MgElementState TransitionCoupling::mg_state(double J, double lambda, double dT, double p_guess) const {
+thermo::MgElementState TransitionCoupling::mg_state(double J, double lambda, double dT, double p_guess,
+                                                    const thermo::MgWarmStart* warm) const {
     const kinetics::ElementModel& m = engine_->model();
     return thermo::mg_element_at_volume(m.mie_gruneisen_parent(), m.mie_gruneisen_product(), J * parent_.V0_m3_kg,
-                                        lambda, dT, p_guess);
+                                        lambda, dT, p_guess, warm);
 }
 
 namespace {
@@ -250,11 +252,26 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
             // c_v), so that step 5 can tell a prediction that came true to the bit.
             const double dT_pred = q_[i] == 0.0 ? dT_start[i]
                                                 : dT_start[i] + q_[i] * (plan.t1_s - plan.t0_s) / engine_->model().cv(li);
+            // A pure phase's state is a closed form of (J, dT_irr): inputs unchanged to the bit since its last step (a
+            // body at rest ahead of the shock) keep it (p_end from the cache, T_pred_ and dT_pred_ as they are).
+            const bool pure = li == 0.0 || li == 1.0;
+            if (pure && J == J_last_[i] && dT_pred == dT_pred_[i]) {
+                p_end_[i] = p_J_last_[i];
+                continue;
+            }
+            // (From the phases' cold volumes at the element's pressure: a warm start from its last state would be state
+            // the checkpoint does not hold, and a restart would not continue to the bit.)
             const auto st = mg_state(J, li, dT_pred, p.pressure[i]);
             if (!st.converged || !std::isfinite(st.p_Pa)) fail(i, p, t1, st.p_Pa, kNoMgState);
             p_end_[i] = st.p_Pa;
             dT_pred_[i] = dT_pred;
             T_pred_[i] = st.T_K;
+            V_pred_[2 * i] = st.V_parent;
+            V_pred_[2 * i + 1] = st.V_product;
+            if (pure) {
+                J_last_[i] = J;
+                p_J_last_[i] = st.p_Pa;
+            }
             continue;
         }
         // A pure phase's pressure is a function of J alone (closed form), so an element whose J has not changed by
@@ -324,9 +341,18 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
         const double li = p.lambda[i];
         const bool moved = li != lambda_start_[i];
         if (moved) {
-            const double T = p.temperature[i];
-            enthalpy += p.mass[i] * (li - lambda_start_[i]) * model.enthalpy_of_transformation(pi, T);
+            // The enthalpy of transformation at the step end's pressure before lambda moved (p_end) and the step's
+            // start temperature; with Mie-Grueneisen at the temperature of step 2's state at p_end when that state was
+            // a mixture, whose solve gave both phases' volumes there (no solve of their own; T_pred differs from the
+            // start's by one step's heating).
+            const double dH = mg_ && lambda_start_[i] > 0.0 && lambda_start_[i] < 1.0 && std::isfinite(V_pred_[2 * i]) &&
+                                      std::isfinite(V_pred_[2 * i + 1])
+                                  ? thermo::mg_enthalpy_at(model.mie_gruneisen_product(), V_pred_[2 * i + 1], T_pred_[i], pi) -
+                                        thermo::mg_enthalpy_at(model.mie_gruneisen_parent(), V_pred_[2 * i], T_pred_[i], pi)
+                                  : model.enthalpy_of_transformation(pi, p.temperature[i]);
+            enthalpy += p.mass[i] * (li - lambda_start_[i]) * dH;
             p.radius[i] = p.radius0[i] * dem::rest_radius_ratio(bm, li);
+            J_last_[i] = std::numeric_limits<double>::quiet_NaN();  // its cached pressure was its old lambda's
             if (!mg_ && next < mb.count && mb.index[next] == i) {
                 if (mb.status[next] != thermo::MixtureLane::kConverged || !std::isfinite(mb.p_out[next]))
                     fail(i, p, t1, mb.p_out[next], "the mixture pressure did not converge");
@@ -342,7 +368,9 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
             // and the heating was as predicted (dT_irr = dT_start + q (t1 - t0) / c_v), which keeps CVODE's history.
             // Unchanged inputs (lambda did not move, dT_irr as predicted to the bit): step 2's state is this one.
             if (moved || dT[i] != dT_pred_[i]) {
-                const auto st = mg_state(J_[i], li, dT[i], pi);
+                // From step 2's state (this step's: the same bits after a restart).
+                const thermo::MgWarmStart warm{V_pred_[2 * i], V_pred_[2 * i + 1], T_pred_[i]};
+                const auto st = mg_state(J_[i], li, dT[i], pi, &warm);
                 if (!st.converged || !std::isfinite(st.p_Pa) || !(st.T_K > 0.0))
                     fail(i, p, t1, st.p_Pa, kNoMgState);
                 pi = st.p_Pa;
@@ -355,7 +383,7 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
             p.thermal_pressure[i] =
                 li == 0.0   ? thermo::mg_thermal_pressure(model.mie_gruneisen_parent(), J_[i] * V0, dT[i])
                 : li == 1.0 ? thermo::mg_thermal_pressure(model.mie_gruneisen_product(), J_[i] * V0, dT[i])
-                            : pi - cold_pressure(J_[i], li, pi);
+                            : pi - cold_pressure(J_[i], li, pi - p.thermal_pressure[i]);  // from the last step's cold part
         } else if (moved || pi != p.pressure[i] || dT[i] != dT_last_[i]) {
             // T = T_r(p, lambda) + dT_irr is a function of (p, lambda, dT_irr): unchanged inputs keep it; the engine
             // already evaluated it at (p_end, lambda, dT_irr) for the elements it classified at the step end.
@@ -364,6 +392,7 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
             p.temperature[i] = T;
             dT_last_[i] = dT[i];
         }
+
         p.pressure[i] = pi;
         const double hq = p.heat_power[i] * ctx.dt;
         conducted += hq > 0.0 ? hq : 0.0;

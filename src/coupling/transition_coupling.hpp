@@ -66,7 +66,8 @@ struct TransitionParams {
 
 // Energy and heat bookkeeping of the coupling (accumulated over the run; part of the checkpoint).
 struct TransitionLedger {
-    double transformation_enthalpy_J = 0.0;  // sum m (H_product - H_parent)(p, T) dlambda: enthalpy of transformation
+    double transformation_enthalpy_J = 0.0;  // sum m (H_product - H_parent)(p, T) dlambda: enthalpy of transformation,
+                                             // (p, T) of the step (transition_coupling.cpp, step 5)
     double heat_conducted_J = 0.0;           // heat received by elements through conduction (gross)
     double heat_conducted_net_J = 0.0;       // net heat conducted into all elements (0 to round-off: a check)
     double heating_J = 0.0;                  // sum m q dt: damping + conduction heat given to the kinetics
@@ -158,7 +159,8 @@ private:
 
     // Mie-Grueneisen: the element's pressure and temperature at (J, lambda, dT) (Newton from p_guess for a mixture),
     // and the lattice's cold pressure there.
-    thermo::MgElementState mg_state(double J, double lambda, double dT, double p_guess) const;
+    thermo::MgElementState mg_state(double J, double lambda, double dT, double p_guess,
+                                    const thermo::MgWarmStart* warm = nullptr) const;
     double cold_pressure(double J, double lambda, double p_guess) const;
 
     thermo::TwoPhaseMaterial material_;
@@ -177,6 +179,9 @@ private:
     // Mie-Grueneisen: step 2's predicted dT_irr and the temperature of its state (step 5 reuses the state when lambda
     // did not move and the engine's dT_irr is the prediction to the bit: the same solve with the same inputs).
     std::vector<double> dT_pred_, T_pred_;
+    // The phase volumes (parent, product per element) of step 2's state (a pure state's absent phase: 0): the enthalpy's
+    // volumes and step 5's warm start.
+    std::vector<double> V_pred_;
     // Per-element caches of advance() (see there); NaN entries mean "none". Reset on restore.
     std::vector<double> J_last_, p_J_last_, dT_last_;
     std::vector<BlockOutput> block_out_;

@@ -160,10 +160,14 @@ double mg_gibbs(const MieGruneisenParameters& m, double p, double T) {
     return mg_gibbs_at(m, pt.V_m3_kg, T, p);
 }
 
+double mg_enthalpy_at(const MieGruneisenParameters& m, double V, double T, double p) {
+    return mg_state_at_volume(m, V, T).E_J_kg + p * V;
+}
+
 double mg_enthalpy(const MieGruneisenParameters& m, double p, double T) {
     const MgPhasePoint pt = mg_phase_at(m, p, T);
     if (!pt.ok()) return kNaN;
-    return mg_state_at_volume(m, pt.V_m3_kg, T).E_J_kg + p * pt.V_m3_kg;
+    return mg_enthalpy_at(m, pt.V_m3_kg, T, p);
 }
 
 double mg_entropy(const MieGruneisenParameters& m, double p, double T) {
@@ -188,13 +192,13 @@ double mg_gibbs_continued(const MieGruneisenParameters& m, double p, double T) {
 
 namespace {
 MgElementState mixed_at_volume_newton(const MieGruneisenParameters& a, const MieGruneisenParameters& e, double V,
-                                      double lambda, double dT, double p_guess);
+                                      double lambda, double dT, double p_guess, const MgWarmStart* warm);
 MgElementState mixed_at_volume_bracketed(const MieGruneisenParameters& a, const MieGruneisenParameters& e, double V,
                                          double lambda, double dT, double p_guess);
 } // namespace
 
 MgElementState mg_element_at_volume(const MieGruneisenParameters& a, const MieGruneisenParameters& e, double V,
-                                    double lambda, double dT, double p_guess) {
+                                    double lambda, double dT, double p_guess, const MgWarmStart* warm) {
     if (!(V > 0.0) || !(lambda >= 0.0 && lambda <= 1.0)) return {};
     if (lambda == 0.0 || lambda == 1.0) {
         const MieGruneisenParameters& m = lambda == 0.0 ? a : e;
@@ -206,22 +210,31 @@ MgElementState mg_element_at_volume(const MieGruneisenParameters& a, const MieGr
     //   w0 V_a + w1 V_e = V,   p_a(V_a, T) = p_e(V_e, T),   c0 (T - T_ra(V_a)) + c1 (T - T_re(V_e)) = c_mix dT,
     // from both phases' cold volumes at p_guess scaled to V (Cramer's rule: the system is small and well scaled);
     // where it fails (a hot phase near its spinodal), Brent on p.
-    const MgElementState s = mixed_at_volume_newton(a, e, V, lambda, dT, p_guess);
+    const MgElementState s = mixed_at_volume_newton(a, e, V, lambda, dT, p_guess, warm);
     return s.converged ? s : mixed_at_volume_bracketed(a, e, V, lambda, dT, p_guess);
 }
 
 namespace {
 
 MgElementState mixed_at_volume_newton(const MieGruneisenParameters& a, const MieGruneisenParameters& e, double V,
-                                      double lambda, double dT, double p_guess) {
+                                      double lambda, double dT, double p_guess, const MgWarmStart* warm) {
     const double w0 = 1.0 - lambda, w1 = lambda;
     const double c0 = w0 * a.cv_J_kgK, c1 = w1 * e.cv_J_kgK, cmix = c0 + c1;
-    const double pg = std::isfinite(p_guess) ? p_guess : 0.0;
-    double Va = cold_start(a, pg), Ve = cold_start(e, pg);
+    const bool from_warm = warm && warm->usable();
+    double Va, Ve, T;
+    if (from_warm) {
+        Va = warm->V_parent;
+        Ve = warm->V_product;
+    } else {
+        const double pg = std::isfinite(p_guess) ? p_guess : 0.0;
+        Va = cold_start(a, pg);
+        Ve = cold_start(e, pg);
+    }
     const double scale = V / (w0 * Va + w1 * Ve);
     Va *= scale;
     Ve *= scale;
-    double T = dT + (c0 * mg_isentrope_temperature(a, Va) + c1 * mg_isentrope_temperature(e, Ve)) / cmix;
+    if (from_warm) T = warm->T_K;
+    else T = dT + (c0 * mg_isentrope_temperature(a, Va) + c1 * mg_isentrope_temperature(e, Ve)) / cmix;
     for (int it = 1; it <= kMaxIterations; ++it) {
         const PhaseEval ea = evaluate(a, Va, T), ee = evaluate(e, Ve, T);
         const double r1 = w0 * Va + w1 * Ve - V;

@@ -18,6 +18,8 @@
 // Eq. 3 at that pressure).
 #include "thermo/mie_gruneisen.hpp"
 
+#include <cmath>
+
 namespace shockdem::thermo {
 
 // One phase at (p, T): its volume and the derivatives the solvers need.
@@ -39,7 +41,9 @@ double mg_thermal_pressure(const MieGruneisenParameters& m, double V_m3_kg, doub
 double mg_gibbs(const MieGruneisenParameters& m, double p_Pa, double T_K);
 // G = F(V, T) + p V at a volume already solved for (p, T) (G is stationary in V there: a solver's error enters squared).
 double mg_gibbs_at(const MieGruneisenParameters& m, double V_m3_kg, double T_K, double p_Pa);
+// H = E(V, T) + p V at (p, T) (NaN where V(p, T) fails), and at a volume already solved for (p, T).
 double mg_enthalpy(const MieGruneisenParameters& m, double p_Pa, double T_K);
+double mg_enthalpy_at(const MieGruneisenParameters& m, double V_m3_kg, double T_K, double p_Pa);
 double mg_entropy(const MieGruneisenParameters& m, double p_Pa, double T_K);
 
 struct MgElementState {
@@ -58,8 +62,19 @@ double mg_gibbs_continued(const MieGruneisenParameters& m, double p_Pa, double T
 // stable branch). A phase of zero weight with no stable state at the (p, T) found has V = NaN.
 MgElementState mg_element_at_pressure(const MieGruneisenParameters& parent, const MieGruneisenParameters& product,
                                       double p_Pa, double lambda, double dT_K);
-// The element at (V, lambda, dT): its pressure and temperature (Newton on p from p_guess_Pa).
+// A mixture solve's start from a nearby state (the element's last): both phases' volumes and T.
+struct MgWarmStart {
+    double V_parent = 0.0, V_product = 0.0, T_K = 0.0;
+    bool usable() const {
+        return V_parent > 0.0 && V_product > 0.0 && T_K > 0.0 && std::isfinite(V_parent + V_product + T_K);
+    }
+};
+// The element at (V, lambda, dT): its pressure and temperature. A mixture: a Newton in (V_parent, V_product, T) from
+// `warm` scaled to V where given and usable, else from both phases' cold volumes at p_guess_Pa; Brent on p where it
+// fails. The Newton (quadratic) stops once its step is below 1e-10 of V0 and of T, so the start moves the result in its
+// last bits only.
 MgElementState mg_element_at_volume(const MieGruneisenParameters& parent, const MieGruneisenParameters& product,
-                                    double V_m3_kg, double lambda, double dT_K, double p_guess_Pa);
+                                    double V_m3_kg, double lambda, double dT_K, double p_guess_Pa,
+                                    const MgWarmStart* warm = nullptr);
 
 } // namespace shockdem::thermo

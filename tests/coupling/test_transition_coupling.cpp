@@ -192,3 +192,32 @@ TEST_CASE("Mie-Grueneisen coupling: heating at fixed V raises T and p, expansion
         CHECK(f.c->ledger().thermal_work_J - work0 == Approx(m * mg.cv_J_kgK * (dT - dT_after)).epsilon(1e-9));
     }
 }
+
+TEST_CASE("an element that completes its transformation at a fixed J takes the product's pressure, not its last mixture's",
+          "[coupling][cache]") {
+    // The coupling keeps a pure element's pressure while its J is unchanged to the bit; the mixture pressure it held
+    // before completing (lambda just below 1) must not be kept. Both the cold model and the Mie-Grueneisen one.
+    for (const bool mg : {false, true}) {
+        CAPTURE(mg);
+        OneElement e(mg ? test::table1_iron_mie_gruneisen() : test::table1_iron());
+        // One step to J = 0.85 (~27 GPa): the element starts it pure (its pressure cached at this J) and leaves it
+        // moving forward; it then completes at the same J.
+        e.advance(0.85, 0.0);
+        int steps = 0;
+        while (e.p.lambda[0] < 1.0 && steps < 20000) {
+            e.advance(0.85, 0.0);
+            ++steps;
+        }
+        REQUIRE(e.p.lambda[0] == 1.0);  // completed (within first-order completion of 1, then set there)
+        e.advance(0.85, 0.0);           // the same J to the bit, now a pure product
+        if (mg) {
+            const auto& prod = e.c->engine().model().mie_gruneisen_product();
+            const double Vm = 0.85 * e.c->engine().model().mie_gruneisen_parent().cold.V0_m3_kg;
+            const double dT = e.p.temperature[0] - thermo::mg_isentrope_temperature(prod, Vm);
+            // p = p_c(V) + (Gamma / V) c_v dT_irr of the product: to the round-off of dT recovered from T
+            CHECK(e.p.pressure[0] == Approx(prod.cold.pressure(Vm) + thermo::mg_thermal_pressure(prod, Vm, dT)).epsilon(1e-12));
+        } else {
+            CHECK(e.p.pressure[0] == e.c->pure_phase_pressure(0.85, 1));  // the product's table value, to the bit
+        }
+    }
+}
