@@ -392,7 +392,6 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
             p.temperature[i] = T;
             dT_last_[i] = dT[i];
         }
-
         p.pressure[i] = pi;
         const double hq = p.heat_power[i] * ctx.dt;
         conducted += hq > 0.0 ? hq : 0.0;
