@@ -285,6 +285,7 @@ void converge_poly_command(const ConvergeArgs& a, double speed, const std::strin
     opt.seeds = static_cast<unsigned>(std::stoul(a.seeds));  // checked by integer_in(1, 1000)
     opt.orders = parse_kinetics_orders("--orders", a.orders);
     opt.jobs = parse_thread_count("--jobs", a.jobs);
+    opt.stop_at_free_end = true;  // the statements use no snapshot from there on, and no per-snapshot table is written
     a.threads.apply(dem::jobs_or_cores(opt.jobs));
     if (a.quick) opt.overrides = run::quick_poly_overrides();
     opt.overrides.insert(opt.overrides.end(), a.sets.begin(), a.sets.end());

@@ -213,6 +213,7 @@ PolyConvergenceStudy poly_convergence_study(const std::filesystem::path& deck_fi
         const auto [it, fresh] = index_of.emplace(sets, plans.size());
         if (fresh) {
             PolyStudyOptions po = poly_options_at(row.res.diameter_m, st.base_diameter_m);
+            po.analysis.stop_at_free_end = opt.stop_at_free_end;
             po.sets = sets;
             po.seeds = opt.seeds;
             po.orders = st.orders;

@@ -93,6 +93,7 @@ struct PolyConvergenceOptions {
     unsigned seeds = 3;                       // the deck's seed, +1, ...
     std::vector<int> orders;                  // kinetics orders; empty: the deck's
     unsigned jobs = 0;                        // parallel runs; 0: one per core of this process (dem::available_cores)
+    bool stop_at_free_end = false;            // PolyOptions::stop_at_free_end for every run
     // After each run (one seed and order at one resolution; serialised by a lock): the resolution, order, seed,
     // runs done and in all (this MPI rank's: run/distributed_runs.hpp), the run's wall time.
     std::function<void(const Resolution&, int order, std::uint64_t seed, std::size_t done, std::size_t total, double wall_s)>

@@ -29,6 +29,8 @@ PolyRunResult run_polycrystal(const io::Deck& deck, const PolyOptions& o) {
     RunOptions ro;
     ro.quiet = true;
     ro.stop_on_signal = o.stop_on_signal;
+    if (o.stop_at_free_end)
+        ro.stop_after_snapshot = [&res] { return !res.snapshots.empty() && res.snapshots.back().free_end_reached; };
     ro.on_snapshot = [&](const BuiltSimulation& b) {
         const dem::Simulation& sim = *b.sim;
         const auto& p = sim.particles();

@@ -321,6 +321,7 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
             write_checkpoint(ckpt, sim, counters, built.coupling.get());
             checkpoint_current = true;
         }
+        if (snapshot_now && sig == 0 && opt.stop_after_snapshot && opt.stop_after_snapshot()) break;
         if (sig != 0)
             throw Interrupted(sig, fmt::format("interrupted by signal {} at step {} of {} (t = {:.6g} us){}", sig, now, n_total,
                                                sim.time() * 1e6,

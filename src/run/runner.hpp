@@ -32,6 +32,9 @@ struct RunOptions {
     std::ostream* progress = nullptr;              // default std::cerr
     // Called at every snapshot, after the profiles are taken (e.g. the polycrystal analysis of run/poly_run.hpp).
     std::function<void(const BuiltSimulation&)> on_snapshot;
+    // Asked after each snapshot (and its on_snapshot): true ends the run there, as at end_time (an analysis that has
+    // all it will use, e.g. the polycrystal statistics once the free end is disturbed: run/poly_run.hpp).
+    std::function<bool()> stop_after_snapshot;
     // SIGTERM/SIGINT: finish the current stretch of steps, write a checkpoint and the last snapshot, throw
     // shockdem::Interrupted (run/interrupt.hpp). Only for the process's one run (`shockdem run`).
     bool handle_signals = false;

@@ -160,3 +160,31 @@ TEST_CASE("statement columns carry their unit after the spread", "[convergence][
     CHECK(run::poly_statement_spread_column(run::PolyStatement::IrregularityGrowth) == "irregularity_growth_spread");
     CHECK(run::poly_statement_column(run::PolyStatement::GbFrontPreference) == "gb_front_preference");
 }
+
+TEST_CASE("a polycrystal run stopped at the free end keeps every snapshot its statistics use", "[convergence][poly]") {
+    // 300 um of the coarse model: the leading wave (~4.9 km/s) disturbs the free end at ~0.06 us, the
+    // run goes to 0.12 us. Stopped there, the run has the same snapshots up to and including the first disturbed one,
+    // and no later one.
+    const io::Deck deck = io::load_deck(kCoarse, {"geometry.body_length=300um", "geometry.width=135um",
+                                                  "run.end_time=0.12us", "run.snapshot_interval=10ns"});
+    run::PolyOptions o;
+    const run::PolyRunResult full = run::run_polycrystal(deck, o);
+    o.stop_at_free_end = true;
+    const run::PolyRunResult cut = run::run_polycrystal(deck, o);
+    REQUIRE(std::isfinite(full.free_end_time_s));
+    REQUIRE(full.snapshots.back().time_s > full.free_end_time_s);  // the full run goes on past it
+    CHECK(cut.free_end_time_s == full.free_end_time_s);
+    REQUIRE(cut.snapshots.size() < full.snapshots.size());
+    CHECK(cut.snapshots.back().free_end_reached);
+    CHECK(cut.snapshots.back().time_s == full.free_end_time_s);
+    for (std::size_t k = 0; k < cut.snapshots.size(); ++k) {
+        CAPTURE(k);
+        CHECK(cut.snapshots[k].time_s == full.snapshots[k].time_s);
+        const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+        CHECK(same(cut.snapshots[k].front.midline_m, full.snapshots[k].front.midline_m));
+        CHECK(same(cut.snapshots[k].front.irregularity_m, full.snapshots[k].front.irregularity_m));
+        CHECK(cut.snapshots[k].transformed_fraction == full.snapshots[k].transformed_fraction);
+    }
+    CHECK(cut.windows.size() == full.windows.size());  // windows stop at the free end in either run
+    CHECK(cut.failure.empty());
+}

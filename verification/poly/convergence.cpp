@@ -71,6 +71,7 @@ void run(verify::CaseContext& ctx) {
     opt.tau_fixed = true;
     opt.seeds = 3;
     opt.orders = {1};
+    opt.stop_at_free_end = true;  // the statements use no snapshot from there on
     opt.jobs = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
     opt.on_run_done = [&ctx](const run::Resolution& r, int, std::uint64_t seed, std::size_t done, std::size_t total,
                              double wall_s) {

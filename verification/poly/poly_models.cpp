@@ -30,6 +30,7 @@ run::PolyStudy study(const std::string& name, double speed, unsigned seeds, cons
     o.seeds = seeds;
     o.orders = orders;
     o.quick = quick;
+    o.analysis.stop_at_free_end = true;  // the statements use no snapshot from there on
     o.jobs = std::max(1u, std::thread::hardware_concurrency());  // inside verify, the task pool's workers bound it
     if (on_case_done)
         o.on_case_done = [f = std::move(on_case_done)](const run::PolyCase& c, std::size_t, std::size_t) { f(c); };
