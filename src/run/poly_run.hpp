@@ -30,7 +30,7 @@ struct PolyOptions {
     double free_end_level = 0.05;    // free end disturbed: mean u - u0 of its last 2 d above this x impact speed
     bool stop_on_signal = false;     // a recorded SIGTERM/SIGINT stops the run (RunOptions::stop_on_signal)
     // End the run at the first snapshot with the free end disturbed: every statistic leaves that snapshot and the later
-    // ones out (PolySnapshot::free_end_reached), so only the per-snapshot tables lose rows (the verification's runs).
+    // ones out (PolySnapshot::free_end_reached), so only the per-snapshot tables lose rows (converge, the verification).
     bool stop_at_free_end = false;
 };
 
