@@ -87,7 +87,8 @@ TransitionCoupling::TransitionCoupling(const thermo::TwoPhaseMaterial& material,
 double TransitionCoupling::cold_pressure(double J, double lambda, double p_guess) const {
     if ((lambda == 0.0 || lambda == 1.0) && pure_pressure_.contains(J))
         return pure_pressure_.value(J, lambda == 0.0 ? 0 : 1);
-    return mixed_pressure(J * parent_.V0_m3_kg, lambda, p_guess).p_Pa;
+    const auto r = mixed_pressure(J * parent_.V0_m3_kg, lambda, p_guess);
+    return r.converged ? r.p_Pa : std::numeric_limits<double>::quiet_NaN();
 }
 
 thermo::MgElementState TransitionCoupling::mg_state(double J, double lambda, double dT, double p_guess,
@@ -380,10 +381,14 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
             }
             // A pure phase's thermal pressure in closed form (its cold part is exactly the lattice's curve); a mixture's
             // is its pressure less the cold mixture pressure the lattice's mixed laws are calibrated on.
-            p.thermal_pressure[i] =
-                li == 0.0   ? thermo::mg_thermal_pressure(model.mie_gruneisen_parent(), J_[i] * V0, dT[i])
-                : li == 1.0 ? thermo::mg_thermal_pressure(model.mie_gruneisen_product(), J_[i] * V0, dT[i])
-                            : pi - cold_pressure(J_[i], li, pi - p.thermal_pressure[i]);  // from the last step's cold part
+            if (li == 0.0 || li == 1.0) {
+                p.thermal_pressure[i] = thermo::mg_thermal_pressure(
+                    li == 0.0 ? model.mie_gruneisen_parent() : model.mie_gruneisen_product(), J_[i] * V0, dT[i]);
+            } else {
+                const double pc = cold_pressure(J_[i], li, pi - p.thermal_pressure[i]);  // from the last step's cold part
+                if (!std::isfinite(pc)) fail(i, p, t1, pi, "the cold mixture pressure behind its thermal pressure did not converge");
+                p.thermal_pressure[i] = pi - pc;
+            }
         } else if (moved || pi != p.pressure[i] || dT[i] != dT_last_[i]) {
             // T = T_r(p, lambda) + dT_irr is a function of (p, lambda, dT_irr): unchanged inputs keep it; the engine
             // already evaluated it at (p_end, lambda, dT_irr) for the elements it classified at the step end.

@@ -158,7 +158,7 @@ private:
                        dem::Particles& particles, BlockOutput& out);
 
     // Mie-Grueneisen: the element's pressure and temperature at (J, lambda, dT) (Newton from p_guess for a mixture),
-    // and the lattice's cold pressure there.
+    // and the lattice's cold pressure there (NaN where its mixture Newton does not converge).
     thermo::MgElementState mg_state(double J, double lambda, double dT, double p_guess,
                                     const thermo::MgWarmStart* warm = nullptr) const;
     double cold_pressure(double J, double lambda, double p_guess) const;
