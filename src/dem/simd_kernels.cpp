@@ -95,44 +95,66 @@ SHOCKDEM_TARGET_AVX512 inline void rows8(const double* c, const double* c_alt, u
     rows8_at(base, row, c0, c1, c2, c3);
 }
 
+// A table's cubic c0 + b (c1 + b (c2 + b c3)) for 8 lanes, in the scalar Horner order.
+SHOCKDEM_TARGET_AVX512 inline __m512d horner8(__m512d c0, __m512d c1, __m512d c2, __m512d c3, __m512d b) {
+    return _mm512_add_pd(c0, _mm512_mul_pd(b, _mm512_add_pd(c1, _mm512_mul_pd(b, _mm512_add_pd(c2, _mm512_mul_pd(b, c3))))));
+}
+
+// ForceTable::psi's coordinate for 8 lanes: t = (q - q_min) * inv_dq; tc = std::min(n, std::max(-1.0, t)) (MAXPD /
+// MINPD return their second operand unless the first is strictly greater / smaller: std::max(-1, t), std::min(n, tc));
+// k = tc < 0 ? -1 : (long)tc, as a double, truncated in place (+ 0 makes a truncated -0 the +0 of (double)(long));
+// b = t - k; the coefficient row k + 1. (Not a round trip through int32: that narrowing conversion and its way back
+// were a third of the bond pass's first stage on Zen 4.)
+SHOCKDEM_TARGET_AVX512 inline void force_table_coordinate8(__m512d q, __m512d q_min, __m512d inv_dq, __m512d n,
+                                                           __m512d& b, __m512i& row) {
+    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), minus1 = _mm512_set1_pd(-1.0);
+    const __m512d t = _mm512_mul_pd(_mm512_sub_pd(q, q_min), inv_dq);
+    const __m512d tc = _mm512_min_pd(_mm512_max_pd(t, minus1), n);
+    __m512d k = _mm512_add_pd(_mm512_roundscale_pd(tc, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), zero);
+    k = _mm512_mask_mov_pd(k, _mm512_cmp_pd_mask(tc, zero, _CMP_LT_OQ), minus1);
+    b = _mm512_sub_pd(t, k);
+    row = _mm512_cvttpd_epi64(_mm512_add_pd(k, one));
+}
+
+// bracket_lambda(lam, n) for 8 lanes: t = lam n; k = t > 0 ? (size_t)t : 0, k >= n -> n - 1 (as a double); w = t - k.
+SHOCKDEM_TARGET_AVX512 inline void bracket_lambda8(__m512d lam, double n, __m512d& k, __m512d& w) {
+    const __m512d nv = _mm512_set1_pd(n);
+    const __m512d t = _mm512_mul_pd(lam, nv);
+    k = _mm512_maskz_roundscale_pd(_mm512_cmp_pd_mask(t, _mm512_setzero_pd(), _CMP_GT_OQ), t,
+                                   _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+    k = _mm512_mask_mov_pd(k, _mm512_cmp_pd_mask(k, nv, _CMP_GE_OQ), _mm512_set1_pd(n - 1.0));
+    w = _mm512_sub_pd(t, k);
+}
+
 // ForceTable::psi(q) of lambda node node[k] for the lanes of m (UniaxialTabulatedBond::force_node(k).psi): nodes 0 and
 // st.intervals on the pure phases' grid g, the interior ones on st.interior. Lanes outside m read row 0 of node 0.
 SHOCKDEM_TARGET_AVX512 inline __m512d node_psi8(const LambdaStackView& st, const ForceTable::View& g, __m512d q,
                                                 __m512i node, __mmask8 m) {
-    const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), minus1 = _mm512_set1_pd(-1.0);
     const __mmask8 interior = _mm512_cmpgt_epi64_mask(node, _mm512_setzero_si512()) &
                               _mm512_cmplt_epi64_mask(node, _mm512_set1_epi64(static_cast<long long>(st.intervals)));
     const ForceTable::View& gi = st.interior;
     const __m512d q_min = _mm512_mask_mov_pd(_mm512_set1_pd(g.q_min), interior, _mm512_set1_pd(gi.q_min));
     const __m512d inv_dq = _mm512_mask_mov_pd(_mm512_set1_pd(g.inv_dq), interior, _mm512_set1_pd(gi.inv_dq));
     const __m512d n = _mm512_mask_mov_pd(_mm512_set1_pd(g.n), interior, _mm512_set1_pd(gi.n));
-    // the bond pass's stage 1 for this node's grid: t, tc = min(n, max(-1, t)), k, b = t - k, row k + 1
-    const __m512d t = _mm512_mul_pd(_mm512_sub_pd(q, q_min), inv_dq);
-    const __m512d tc = _mm512_min_pd(_mm512_max_pd(t, minus1), n);
-    __m512d k = _mm512_add_pd(_mm512_roundscale_pd(tc, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), zero);
-    k = _mm512_mask_mov_pd(k, _mm512_cmp_pd_mask(tc, zero, _CMP_LT_OQ), minus1);
-    const __m512d b = _mm512_sub_pd(t, k);
+    __m512d b;
+    __m512i r;
+    force_table_coordinate8(q, q_min, inv_dq, n, b, r);  // on this node's grid
     alignas(64) std::int64_t row[8], nd[8];
-    _mm512_store_si512(row, _mm512_maskz_mov_epi64(m, _mm512_cvttpd_epi64(_mm512_add_pd(k, one))));
+    _mm512_store_si512(row, _mm512_maskz_mov_epi64(m, r));
     _mm512_store_si512(nd, _mm512_maskz_mov_epi64(m, node));
     const double* base[8];
     for (int l = 0; l < 8; ++l) base[l] = st.node[nd[l]];
     __m512d c0, c1, c2, c3;
     rows8_at(base, row, c0, c1, c2, c3);
-    // c0 + b * (c1 + b * (c2 + b * c3))
-    return _mm512_add_pd(c0, _mm512_mul_pd(b, _mm512_add_pd(c1, _mm512_mul_pd(b, _mm512_add_pd(c2, _mm512_mul_pd(b, c3))))));
+    return horner8(c0, c1, c2, c3, b);
 }
 
 // UniaxialTabulatedBond::mixed_psi(q, lam) for the lanes of m (0 < lam < 1): interpolate_lambda over the stack.
 SHOCKDEM_TARGET_AVX512 inline __m512d mixed_psi8(const LambdaStackView& st, const ForceTable::View& g, __m512d q,
                                                  __m512d lam, __mmask8 m) {
-    const __m512d zero = _mm512_setzero_pd(), nl = _mm512_set1_pd(static_cast<double>(st.intervals));
-    // bracket_lambda: t = lam * n; k = t > 0 ? (size_t)t : 0; k >= n -> n - 1; w = t - k
-    const __m512d t = _mm512_mul_pd(lam, nl);
-    __m512d k = _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(t, zero, _CMP_GT_OQ),
-                                    _mm512_roundscale_pd(t, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC));
-    k = _mm512_mask_mov_pd(k, _mm512_cmp_pd_mask(k, nl, _CMP_GE_OQ), _mm512_set1_pd(static_cast<double>(st.intervals) - 1.0));
-    const __m512d w = _mm512_sub_pd(t, k);
+    const __m512d zero = _mm512_setzero_pd();
+    __m512d k, w;
+    bracket_lambda8(lam, static_cast<double>(st.intervals), k, w);
     const __m512i node = _mm512_cvttpd_epi64(k);
     const __m512d lo = node_psi8(st, g, q, node, m);
     // w == 0 ? lo : lerp_lambda(lo, hi, w) = lo + w * (hi - lo)   (a NaN w lerps, as there)
@@ -170,7 +192,7 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
     const __m512d L = _mm512_set1_pd(s.L), halfL = _mm512_set1_pd(s.halfL), neg_halfL = _mm512_set1_pd(-s.halfL);
     const __m512d inv_l0sq = _mm512_set1_pd(a.inv_l0sq_u), q_min = _mm512_set1_pd(tv.q_min);
     const __m512d inv_dq = _mm512_set1_pd(tv.inv_dq), n_max = _mm512_set1_pd(tv.n);
-    const __m512d minus1 = _mm512_set1_pd(-1.0), one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
+    const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
     const __m512d h = _mm512_set1_pd(s.h), G = _mm512_set1_pd(a.conductance), half = _mm512_set1_pd(0.5);
     // (gx, gy) of 8 pairs -> two rows of interleaved (gx_e, gy_e): lane k < 8 of gx, k >= 8 of gy
     const __m512i lo_pairs = _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11);
@@ -226,17 +248,12 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
                     _mm512_store_pd(buf_lam + 8 * q8, lam);
                 }
             }
-            // ForceTable::psi: t = (q - q_min) * inv_dq; tc = std::min(n, std::max(-1.0, t)). MAXPD / MINPD return
-            // their second operand unless the first is strictly greater / smaller: std::max(-1, t), std::min(n, tc).
-            const __m512d t = _mm512_mul_pd(_mm512_sub_pd(q, q_min), inv_dq);
-            const __m512d tc = _mm512_min_pd(_mm512_max_pd(t, minus1), n_max);
-            // k = tc < 0 ? -1 : (long)tc, as a double: truncated in place (+ 0 makes a truncated -0 the +0 of
-            // (double)(long)); b = t - k; row k + 1 of 4 coefficients. (Not a round trip through int32: that
-            // narrowing conversion and its way back were a third of this stage's time on Zen 4.)
-            __m512d k = _mm512_add_pd(_mm512_roundscale_pd(tc, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC), zero);
-            k = _mm512_mask_mov_pd(k, _mm512_cmp_pd_mask(tc, zero, _CMP_LT_OQ), minus1);
-            _mm512_store_pd(buf_b + 8 * q8, _mm512_sub_pd(t, k));
-            _mm512_store_si512(buf_row + 8 * q8, _mm512_cvttpd_epi64(_mm512_add_pd(k, one)));
+            // ForceTable::psi's coordinate b and row
+            __m512d b;
+            __m512i row;
+            force_table_coordinate8(q, q_min, inv_dq, n_max, b, row);
+            _mm512_store_pd(buf_b + 8 * q8, b);
+            _mm512_store_si512(buf_row + 8 * q8, row);
             _mm512_store_pd(buf_dx + 8 * q8, dx);
             _mm512_store_pd(buf_dy + 8 * q8, dy);
             const __mmask8 m = left >= 8 ? __mmask8(0xFF) : __mmask8((1u << left) - 1u);
@@ -262,10 +279,8 @@ SHOCKDEM_TARGET_AVX512 void bond_pass_avx512_impl(const BondPassArgs& a) {
             const std::size_t e0 = c_begin + 8 * q8, left = c_end - e0;
             __m512d c0, c1, c2, c3;
             rows8(tv.c, a.product.c, Mixed ? buf_product[q8] : 0u, buf_row + 8 * q8, c0, c1, c2, c3);
-            // c0 + b * (c1 + b * (c2 + b * c3)); f_over_r = h * psi
-            const __m512d b = _mm512_load_pd(buf_b + 8 * q8);
-            __m512d psi = _mm512_add_pd(
-                c0, _mm512_mul_pd(b, _mm512_add_pd(c1, _mm512_mul_pd(b, _mm512_add_pd(c2, _mm512_mul_pd(b, c3))))));
+            // the cubic; f_over_r = h * psi
+            __m512d psi = horner8(c0, c1, c2, c3, _mm512_load_pd(buf_b + 8 * q8));
             if constexpr (Mixed) {
                 if (const unsigned between = buf_between[q8]; between && a.stack.intervals > 0) {
                     psi = _mm512_mask_mov_pd(psi, static_cast<__mmask8>(between),
@@ -376,7 +391,7 @@ namespace {
 SHOCKDEM_TARGET_AVX512 inline __m512d ledger_cubic(const double* table, const std::int64_t* rows, __m512d b) {
     __m512d c0, c1, c2, c3;
     rows8(table, table, 0u, rows, c0, c1, c2, c3);
-    return _mm512_add_pd(c0, _mm512_mul_pd(b, _mm512_add_pd(c1, _mm512_mul_pd(b, _mm512_add_pd(c2, _mm512_mul_pd(b, c3))))));
+    return horner8(c0, c1, c2, c3, b);
 }
 
 // PairEnergyTable::evaluate at (q = r2 / l^2, lam) for 8 lanes, then energy_force's e = h l^2 Phi, f = h psi (zero for
@@ -399,11 +414,8 @@ SHOCKDEM_TARGET_AVX512 inline void ledger_energy_force(const LedgerPairArgs& a, 
     const double N = static_cast<double>(a.nodes - 1);
     const __mmask8 first = a.nodes == 1 ? __mmask8{0xff} : _mm512_cmp_pd_mask(lm, zero, _CMP_EQ_OQ);
     const __mmask8 last = static_cast<__mmask8>(~first & ~_mm512_cmp_pd_mask(lm, one, _CMP_LT_OQ));
-    const __m512d tl = _mm512_mul_pd(lm, _mm512_set1_pd(N));
-    // k = t > 0 ? size_t(t) : 0; k >= n: n - 1; w = t - k
-    __m512d kl = _mm512_maskz_roundscale_pd(_mm512_cmp_pd_mask(tl, zero, _CMP_GT_OQ), tl, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
-    kl = _mm512_mask_mov_pd(kl, _mm512_cmp_pd_mask(kl, _mm512_set1_pd(N), _CMP_GE_OQ), _mm512_set1_pd(N - 1.0));
-    __m512d w = _mm512_sub_pd(tl, kl);
+    __m512d kl, w;
+    bracket_lambda8(lm, N, kl, w);
     const __mmask8 single = first | last;
     kl = _mm512_mask_mov_pd(kl, first, zero);
     kl = _mm512_mask_mov_pd(kl, last, _mm512_set1_pd(N));
