@@ -209,6 +209,12 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
     p_start_.swap(p_end_);
 }
 
+double TransitionCoupling::converged_or_fail(std::size_t i, const dem::Particles& p, double t, bool converged,
+                                             double p_Pa) const {
+    if (!converged || !std::isfinite(p_Pa)) fail(i, p, t, p_Pa, "the mixture pressure did not converge");
+    return p_Pa;
+}
+
 void TransitionCoupling::solve_batch(MixtureBatch& mb) const {
     if (mb.count == 0) return;
     thermo::mixture_pressure_batch(parent_phase_, product_phase_, phase_volumes_.view(), mb.count, mb.V, mb.lambda,
@@ -293,8 +299,7 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
             continue;
         } else {
             const auto r = mixed_pressure(J * V0, li, p.pressure[i]);
-            if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
-            pe = r.p_Pa;
+            pe = converged_or_fail(i, p, t1, r.converged, r.p_Pa);
         }
         p_end_[i] = pe;
         J_last_[i] = J;
@@ -303,9 +308,7 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
     solve_batch(mb);
     for (std::size_t k = 0; k < mb.count; ++k) {
         const std::size_t i = mb.index[k];
-        if (mb.status[k] != thermo::MixtureLane::kConverged || !std::isfinite(mb.p_out[k]))
-            fail(i, p, t1, mb.p_out[k], "the mixture pressure did not converge");
-        p_end_[i] = mb.p_out[k];
+        p_end_[i] = converged_or_fail(i, p, t1, mb.status[k] == thermo::MixtureLane::kConverged, mb.p_out[k]);
         J_last_[i] = J_[i];
         p_J_last_[i] = mb.p_out[k];
     }
@@ -355,13 +358,11 @@ void TransitionCoupling::advance_block(std::size_t b, const dem::StepContext& ct
             p.radius[i] = p.radius0[i] * dem::rest_radius_ratio(bm, li);
             J_last_[i] = std::numeric_limits<double>::quiet_NaN();  // its cached pressure was its old lambda's
             if (!mg_ && next < mb.count && mb.index[next] == i) {
-                if (mb.status[next] != thermo::MixtureLane::kConverged || !std::isfinite(mb.p_out[next]))
-                    fail(i, p, t1, mb.p_out[next], "the mixture pressure did not converge");
-                pi = mb.p_out[next++];
+                pi = converged_or_fail(i, p, t1, mb.status[next] == thermo::MixtureLane::kConverged, mb.p_out[next]);
+                ++next;
             } else if (!mg_) {
                 const auto r = mixed_pressure(J_[i] * V0, li, pi);
-                if (!r.converged || !std::isfinite(r.p_Pa)) fail(i, p, t1, r.p_Pa, "the mixture pressure did not converge");
-                pi = r.p_Pa;
+                pi = converged_or_fail(i, p, t1, r.converged, r.p_Pa);
             }
         }
         if (mg_) {

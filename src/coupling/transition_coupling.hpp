@@ -153,6 +153,8 @@ private:
         }
     };
     void solve_batch(MixtureBatch& mb) const;
+    // A mixture Newton's result for element i at time t: its pressure, or the run stops naming the element.
+    double converged_or_fail(std::size_t i, const dem::Particles& particles, double t, bool converged, double p_Pa) const;
     // Steps 2-5 for the elements of engine block b.
     void advance_block(std::size_t b, const dem::StepContext& ctx, const kinetics::KineticsEngine::StepPlan& plan,
                        dem::Particles& particles, BlockOutput& out);
