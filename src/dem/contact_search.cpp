@@ -97,6 +97,7 @@ double ContactSearch::range_for(const Particles& p, const Box& box, double skin,
 void ContactSearch::rebuild(const Particles& p, const Box& box, const BondList& bonds,
                             const std::vector<std::uint32_t>& bond_start, const ContactSearchParams& sp,
                             ContactList& c) {
+    bonds.require_no_dead("contact search");
     const std::size_t n = p.size();
     const double skin = sp.skin, range = sp.range;
     // gap[]: lowered only by the element's own block; far[]: by blocks below it. reach = min(gap, far) / 2.

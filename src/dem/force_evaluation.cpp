@@ -113,6 +113,16 @@ void ForceEvaluation::compute(const BondLaw& law_v, const ForceScene& s, Particl
                         detail::pair_pass<true>(nc, s.contacts.i.data(), s.contacts.j.data(), nullptr, damping, conduction,
                                                 0.0, 0.0, psi, st, cset.r);
 #pragma omp barrier
+                        // A dead bond's terms are zero: every element's sums are those without it, to the bit
+                        // (pairs.hpp, BondList::dead).
+                        if (!s.bonds.dead.empty()) {
+#pragma omp single
+                            for (const std::uint32_t b : s.bonds.dead) {
+                                bond_g_[2 * std::size_t{b}] = bond_g_[2 * std::size_t{b} + 1] = 0.0;
+                                if (damped) bond_pw_[b] = 0.0;
+                                if (heat) bond_hq_[b] = 0.0;
+                            }
+                        }
                         detail::gather<D, C>(n, bset, cset, gout);
                     }
                 });

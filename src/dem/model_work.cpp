@@ -106,8 +106,10 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
             // evaluated here.
             const bool simd = detail::simd_bond_pass_available();
             const PairEnergyTable::View tv = table.view();
+            // dead: the bond list's broken bonds not yet removed (skipped: absent; pairs.hpp), else null.
             auto sum_pairs = [&](bool compression_only, const std::vector<std::uint32_t>& pi,
-                                 const std::vector<std::uint32_t>& pj, const PairIndex& index, const double* rest_factor) {
+                                 const std::vector<std::uint32_t>& pj, const PairIndex& index, const double* rest_factor,
+                                 const BondList* dead) {
                 const bool batched = simd && rest_factor == nullptr;
                 const detail::LedgerPairArgs la{x,         y,         vx,        vy,        rad,      rad_seen,
                                                 lam,       lam_seen,  pi.data(), pj.data(), box.periodic_y,
@@ -139,6 +141,7 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                         for (std::uint32_t q = start[k]; q < start[k + 1]; ++q) {
                             const std::uint32_t b = PairIndex::pair_of(ends[q]);
                             if (PairIndex::is_second(ends[q]) && (flag[pi[b]] & kChanged)) continue;  // from its first
+                            if (dead && dead->is_dead(b)) continue;
                             if (!batched) {
                                 s += pair_change(compression_only, pi[b], pj[b], rest_factor, b);
                                 continue;
@@ -154,8 +157,9 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                 for (const double v : part) total += v;
                 return total;
             };
-            dU += sum_pairs(false, bonds.i, bonds.j, bonds.index, bonds.plastic() ? bonds.rest_factor.data() : nullptr);
-            dU += sum_pairs(true, contacts.i, contacts.j, contacts.index, nullptr);
+            dU += sum_pairs(false, bonds.i, bonds.j, bonds.index, bonds.plastic() ? bonds.rest_factor.data() : nullptr,
+                            bonds.dead.empty() ? nullptr : &bonds);
+            dU += sum_pairs(true, contacts.i, contacts.j, contacts.index, nullptr, nullptr);
             if (wall.kind == WallKind::Mirror) {
                 for (const std::uint32_t i : contacts.wall) {
                     if (!(flag[i] & kChanged)) continue;

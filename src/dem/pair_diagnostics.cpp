@@ -39,6 +39,7 @@ void for_each_pair(const Law& law, const Damping& damping, double h, const Parti
 } // namespace
 
 double pair_potential_energy(const BondLaw& law, double h, const Particles& p, const PairScene& s) {
+    s.bonds.require_no_dead("pair potential energy");
     double e = 0.0;
     std::visit(
         [&](const auto& l) {
@@ -54,6 +55,7 @@ double pair_potential_energy(const BondLaw& law, double h, const Particles& p, c
 
 void pair_virial_sums(const BondLaw& law, const ForceTerms& terms, const Particles& p, const PairScene& s,
                       std::vector<double>& wxx, std::vector<double>& wyy, std::vector<double>& wxy) {
+    s.bonds.require_no_dead("pair virial");
     const std::size_t n = p.size();
     wxx.assign(n, 0.0);
     wyy.assign(n, 0.0);

@@ -33,6 +33,8 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace shockdem::dem {
@@ -151,16 +153,32 @@ struct BondList {
     // default model; every pass then runs its unchanged code).
     std::vector<double> plastic_strain, rest_factor;
     PairIndex index;                     // derived (Simulation keeps it current)
+    // Broken bonds not yet removed (increasing; empty outside a stepping call). A bond breaks in most steps of a
+    // polycrystal impact, a few at a time, and removing it compacts every per-bond array and renumbers the index: a
+    // serial pass over the whole list each time. So a broken bond stays in the arrays, dead, until the next contact
+    // rebuild (or the end of the stepping call) removes all of them in one pass. While dead it must act as absent:
+    // the passes that run between break and removal (forces, J, the model-work ledger) give its pair terms exactly
+    // zero or skip it, so the sums are those of the compacted list, bit for bit (adding +0.0 to a sum that started at
+    // +0.0 changes no bit). Passes that do not handle dead bonds require none (require_no_dead()).
+    std::vector<std::uint32_t> dead;
     std::size_t size() const { return i.size(); }
     bool plastic() const { return !rest_factor.empty(); }
+    bool is_dead(std::uint32_t b) const { return !dead.empty() && std::binary_search(dead.begin(), dead.end(), b); }
+    // For the passes that iterate the bonds themselves and do not skip dead ones (plastic relaxation, the thermal
+    // forces, pair diagnostics, the contact search's build).
+    void require_no_dead(const char* pass) const {
+        if (!dead.empty())
+            throw std::logic_error(std::string(pass) + ": the bond list holds broken bonds not yet removed (a stepping "
+                                                        "pass that does not skip them)");
+    }
     std::size_t memory_bytes() const {
-        return heap_bytes(i, j, damping, ref_dx, ref_dy, plastic_strain, rest_factor) + index.memory_bytes();
+        return heap_bytes(i, j, damping, ref_dx, ref_dy, plastic_strain, rest_factor, dead) + index.memory_bytes();
     }
     // xi_b of bond b (1 without plastic relaxation).
     double rest_factor_of(std::size_t b) const { return rest_factor.empty() ? 1.0 : rest_factor[b]; }
     void clear() {
         i.clear(); j.clear(); damping.clear(); ref_dx.clear(); ref_dy.clear();
-        plastic_strain.clear(); rest_factor.clear();
+        plastic_strain.clear(); rest_factor.clear(); dead.clear();
     }
 };
 

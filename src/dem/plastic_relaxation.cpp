@@ -27,6 +27,7 @@ inline void add_pairs(const PairIndex& index, const double* w, std::size_t i, do
 double PlasticRelaxation::apply(const BondLaw& law_v, const BondLawMaterial& material, bool mixed, double h,
                                 double dt, const Particles& p, const Box& box, BondList& bonds,
                                 const ContactList& contacts, std::span<const double> J, std::vector<double>& heat) {
+    bonds.require_no_dead("plastic relaxation");
     const std::size_t n = p.size(), nb = bonds.size(), nc = contacts.size();
     const long nl = static_cast<long>(n), nbl = static_cast<long>(nb), ncl = static_cast<long>(nc);
     const bool par = n >= min_parallel_elements();
@@ -166,6 +167,7 @@ namespace shockdem::dem {
 
 double PlasticRelaxation::kick_work(const Particles& p, const Box& box, const BondList& bonds,
                                     const std::vector<double>& inv_mass, double dt) const {
+    bonds.require_no_dead("plastic relaxation's kick work");
     const std::size_t n = p.size();
     const double hdt = 0.5 * dt;
     const double* x = p.x.data();

@@ -209,6 +209,7 @@ ContactSearchParams Simulation::search_params(bool with_range) const {
 }
 
 void Simulation::rebuild_contacts() {
+    remove_dead_bonds();  // the search tells bonded pairs from the bond list: a broken pair must not be one
     search_.rebuild(p_, box_, bonds_, bonds_.index.start, search_params(true), contacts_);
 }
 
@@ -246,18 +247,46 @@ void Simulation::break_bonds() {
     // Most steps break nothing. The force pass's largest q = (l / l0)^2 per chunk of bonds says so without a pass (its
     // q and the test's l^2 > lim^2 l0^2 round differently: the gate keeps a margin of 1e-12), and where: only the
     // chunks past the gate are tested, bond by bond in increasing index (a polycrystal impact breaks bonds in most
-    // steps, a few at a time; a scan of every bond was most of a breaking step's cost).
+    // steps, a few at a time; a scan of every bond was most of a breaking step's cost). A dead bond (broken in an
+    // earlier step, not yet removed) is past the gate still: it is not broken again.
     const double gate = lim2 * (1.0 - 1.0e-12);
     const std::vector<double>& chunk_q = forces_.bond_chunk_max_q();
-    std::vector<std::uint32_t>& gone = broken_scratch_;  // the broken bonds' indices, increasing
+    std::vector<std::uint32_t>& gone = broken_scratch_;  // the bonds broken now, increasing
     gone.clear();
     for (std::size_t c = 0; c < chunk_q.size(); ++c) {
         if (!(chunk_q[c] > gate)) continue;
         for (std::size_t b = c * detail::kQChunk, e = std::min(nb, b + detail::kQChunk); b < e; ++b)
-            if (broken(b)) gone.push_back(static_cast<std::uint32_t>(b));
+            if (broken(b) && !bonds_.is_dead(static_cast<std::uint32_t>(b))) gone.push_back(static_cast<std::uint32_t>(b));
     }
     if (gone.empty()) return;
+    broken_bonds_ += static_cast<std::int64_t>(gone.size());
     std::vector<std::uint32_t> bi(gone.size()), bj(gone.size());  // the broken pairs: they become contact candidates
+    for (std::size_t k = 0; k < gone.size(); ++k) {
+        bi[k] = bonds_.i[gone[k]];
+        bj[k] = bonds_.j[gone[k]];
+    }
+    // Dead from now on (pairs.hpp, BondList::dead): J's reference shapes of their elements without them (strain.hpp).
+    const std::size_t n_dead = bonds_.dead.size();
+    bonds_.dead.insert(bonds_.dead.end(), gone.begin(), gone.end());
+    std::inplace_merge(bonds_.dead.begin(), bonds_.dead.begin() + static_cast<std::ptrdiff_t>(n_dead), bonds_.dead.end());
+    std::vector<std::uint32_t> ends(bi);
+    ends.insert(ends.end(), bj.begin(), bj.end());
+    volume_ratio_calc_.bonds_removed(bonds_, ends);
+    // A candidate needs no reach, so the list stays valid with the broken pairs in it (contact_search.hpp).
+    const std::size_t n = p_.size();
+    ContactSearch::add_pairs(bi, bj, contacts_);
+    contacts_.index.build(contacts_.i, contacts_.j, n);
+    // The passes of plastic relaxation and the thermal forces iterate the bonds themselves: for them, removed now.
+    if (bonds_.plastic() || thermal_) remove_dead_bonds();
+    // The next step's thermal work starts from J of these positions with these bonds (what a restart recomputes):
+    // the change of J a break makes at fixed positions is no work of the thermal forces.
+    if (thermal_) volume_ratio_calc_.compute(p_, box_, bonds_, volume_ratio_);
+}
+
+void Simulation::remove_dead_bonds() {
+    std::vector<std::uint32_t>& gone = bonds_.dead;
+    if (gone.empty()) return;
+    std::vector<std::uint32_t> bi(gone.size()), bj(gone.size());
     for (std::size_t k = 0; k < gone.size(); ++k) {
         bi[k] = bonds_.i[gone[k]];
         bj[k] = bonds_.j[gone[k]];
@@ -272,20 +301,13 @@ void Simulation::break_bonds() {
         erase_positions(bonds_.plastic_strain, gone);
         erase_positions(bonds_.rest_factor, gone);
     }
-    broken_bonds_ += static_cast<std::int64_t>(gone.size());
-    const std::size_t n = p_.size();
-    // The index follows the removal in streaming passes (one per broken bond); many at once: rebuilt.
+    // The index follows the removal in streaming passes (one per removed bond); many at once: rebuilt.
     if (gone.size() <= kBreaksIndexedInPlace) bonds_.index.remove_pairs(gone, bi, bj);
-    else bonds_.index.build(bonds_.i, bonds_.j, n);
+    else bonds_.index.build(bonds_.i, bonds_.j, p_.size());
+    gone.clear();
     std::vector<std::uint32_t> ends(bi);
     ends.insert(ends.end(), bj.begin(), bj.end());
-    volume_ratio_calc_.bonds_removed(bonds_, ends);  // their reference shapes (strain.hpp)
-    // A candidate needs no reach, so the list stays valid with the broken pairs in it (contact_search.hpp).
-    ContactSearch::add_pairs(bi, bj, contacts_);
-    contacts_.index.build(contacts_.i, contacts_.j, n);
-    // The next step's thermal work starts from J of these positions with these bonds (what a restart recomputes):
-    // the change of J a break makes at fixed positions is no work of the thermal forces.
-    if (thermal_) volume_ratio_calc_.compute(p_, box_, bonds_, volume_ratio_);
+    volume_ratio_calc_.bonds_removed(bonds_, ends);  // the same shapes, now of the compacted list
 }
 
 void Simulation::step() { advance(1); }
@@ -300,6 +322,17 @@ void Simulation::advance_prescribed(std::int64_t n_steps, const UniaxialStrainRa
 
 void Simulation::advance_steps(std::int64_t n_steps, const UniaxialStrainRamp* ramp) {
     if (n_steps <= 0) return;
+    // Outside a stepping call the bond list holds live bonds only (pairs.hpp, BondList::dead), also after a step
+    // that threw: what the caller writes then (the last snapshot, a checkpoint) sees the compacted list.
+    struct DeadBondsRemoved {
+        Simulation& s;
+        ~DeadBondsRemoved() {
+            try {
+                s.remove_dead_bonds();
+            } catch (...) {  // (allocation only; the step's own exception is the one to report)
+            }
+        }
+    } const dead_bonds_removed{*this};
     const std::size_t n = p_.size();
     const double dt = dt_, hdt = 0.5 * dt_;
     double* x = p_.x.data();

@@ -139,6 +139,7 @@ public:
     // std::int64_t&. Write: the visitor stores each; read: it replaces each (resizing vectors).
     template <class Visitor>
     void visit_state(Visitor&& v) {
+        bonds_.require_no_dead("checkpoint");  // (removed at the end of every stepping call)
         v("particles/x", p_.x); v("particles/y", p_.y);
         v("particles/vx", p_.vx); v("particles/vy", p_.vy);
         v("particles/fx", p_.fx); v("particles/fy", p_.fy);
@@ -189,6 +190,7 @@ private:
     void rebuild_contacts();
     ContactSearchParams search_params(bool with_range) const;
     void break_bonds();
+    void remove_dead_bonds();  // the dead bonds out of the list (pairs.hpp, BondList::dead)
     void derive_caches();
     void sort_bonds();
     double piston_power() const;
@@ -207,7 +209,7 @@ private:
     double piston_power_prev_ = 0;  // piston power at the current forces (state)
     std::int64_t broken_bonds_ = 0;
     std::vector<std::uint32_t> broken_scratch_;  // break_bonds(): the broken bonds of a step (not state)
-    // A step breaking up to this many bonds updates the bond index in place (PairIndex::remove_pairs: a pass over the
+    // Removing up to this many bonds updates the bond index in place (PairIndex::remove_pairs: a pass over the
     // index per broken bond); more: the index is rebuilt (one scatter).
     static constexpr std::size_t kBreaksIndexedInPlace = 8;
     double model_work_ = 0;  // accumulated pair-energy change caused by the element model [J] (state)

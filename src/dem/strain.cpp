@@ -13,6 +13,7 @@ void StrainShape::take(std::size_t k, const BondList& bonds, const PairIndex& in
     double b11 = 0.0, b12 = 0.0, b22 = 0.0, count = 0.0;
     for (std::uint32_t q = index.end_start[k]; q < index.end_start[k + 1]; ++q) {
         const std::uint32_t b = PairIndex::pair_of(index.ends[q]);
+        if (bonds.is_dead(b)) continue;  // broken, not yet removed: absent
         const double dX = bonds.ref_dx[b], dY = bonds.ref_dy[b];  // the same products from either end
         b11 += dX * dX;
         b12 += dX * dY;
@@ -83,6 +84,14 @@ void VolumeRatioCalculator::compute(const Particles& p, const Box& box, const Bo
             }
         }
         // (the implicit barrier of the loop above: every product is written before it is summed)
+        // A dead bond's products are zero: its elements' sums are those without it, to the bit (pairs.hpp).
+        if (!bonds.dead.empty()) {
+#pragma omp single
+            for (const std::uint32_t e : bonds.dead) {
+                std::fill_n(a.quad + 4 * std::size_t{e}, 4, 0.0);
+                a.s2[e] = 0.0;
+            }
+        }
 #pragma omp for schedule(static)
         for (long kl = 0; kl < nl; ++kl) {
             const std::size_t k = static_cast<std::size_t>(kl);

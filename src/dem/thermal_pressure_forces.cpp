@@ -64,6 +64,7 @@ void ThermalPressureForces::coefficients(const VolumeRatioCalculator& strain, do
 
 void ThermalPressureForces::add_forces(const VolumeRatioCalculator& strain, double h, const Box& box,
                                        const BondList& bonds, Particles& p) {
+    bonds.require_no_dead("thermal-pressure forces");
     const std::size_t n = p.size(), nb = bonds.size();
     coef_.resize(kCoef * n);
     g_.resize(2 * nb);
@@ -104,6 +105,7 @@ void ThermalPressureForces::add_forces(const VolumeRatioCalculator& strain, doub
 void ThermalPressureForces::add_virial(const VolumeRatioCalculator& strain, double h, const Box& box,
                                        const BondList& bonds, const Particles& p, std::vector<double>& wxx,
                                        std::vector<double>& wyy, std::vector<double>& wxy) {
+    bonds.require_no_dead("thermal-pressure virial");
     coef_.resize(kCoef * p.size());
     coefficients(strain, h, p);  // outside a parallel region: serial
     const Period per(box);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <omp.h>
+#include <memory>
 #include <random>
 #include <string>
 
@@ -262,6 +263,68 @@ TEST_CASE("no bond outlives its break strain: the force pass's gate misses none"
     CHECK(sim.broken_bonds() > static_cast<std::int64_t>(bonds0 / 10));
     CHECK(sim.bonds().size() > 0);
     sim.set_element_model(nullptr);
+}
+
+TEST_CASE("a broken bond left in the list until the next rebuild acts as removed, to the bit", "[dem][bonds]") {
+    // Bonds broken in a step stay in the list, dead, until the next contact rebuild or the end of the stepping call
+    // (pairs.hpp, BondList::dead); the passes in between (forces, damping power, J, the model-work ledger) must give
+    // what the compacted list gives. The same stretched plate stepped once per call (every step ends compacted)
+    // and in one call of 400 steps (dead bonds carried for several steps, through rebuilds) must agree bit for bit:
+    // positions, velocities, forces, J, the dissipated energy and the model's work. The model grows every element's
+    // radius a little each step, so the ledger visits every pair, dead ones included.
+    const auto build = [] {
+        dem::FlyerPlateParams fp;
+        fp.density = 7870.0;
+        fp.flyer_length = 30.0 * 9e-6;
+        fp.target_length = 30.0 * 9e-6;
+        fp.width = 6.0 * 9e-6;
+        fp.impact_speed = 0.0;
+        dem::Configuration c = dem::build_flyer_plate(fp);
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<double> jitter(-0.02, 0.02);
+        for (std::size_t i = 0; i < c.particles.size(); ++i) c.particles.vx[i] = 2e7 * c.particles.x[i] * (1.0 + jitter(rng));
+        dem::SimulationParams sp;
+        sp.bond_break_strain = 0.02;
+        sp.damping_fraction = 0.1;
+        return std::make_unique<dem::Simulation>(std::move(c), test::iron_eos(), sp);
+    };
+    struct Growing final : dem::ElementModel {
+        std::vector<double> J;
+        std::size_t most_dead = 0;  // the most dead bonds a step started with
+        bool wants_volume_ratio() const override { return true; }
+        void advance(const dem::StepContext& ctx, dem::Particles& p) override {
+            J.insert(J.end(), ctx.volume_ratio.begin(), ctx.volume_ratio.end());
+            most_dead = std::max(most_dead, ctx.bonds.dead.size());
+            for (auto& r : p.radius) r *= 1.0 + 1e-5;
+        }
+    };
+    auto one_call = build(), per_step = build();
+    Growing m1, m2;
+    one_call->set_element_model(&m1);
+    per_step->set_element_model(&m2);
+    one_call->advance(400);
+    for (int k = 0; k < 400; ++k) per_step->advance(1);
+    // Not vacuous: bonds broke over many steps, dead bonds were carried into later steps, and the contact list was
+    // rebuilt while they were (every rebuild removes them first).
+    CHECK(one_call->broken_bonds() > 50);
+    CHECK(m1.most_dead >= 2);
+    CHECK(m2.most_dead == 0);
+    CHECK(one_call->contacts().builds > 1);
+    CHECK(one_call->broken_bonds() == per_step->broken_bonds());
+    CHECK(one_call->bonds().size() == per_step->bonds().size());
+    CHECK(one_call->bonds().dead.empty());  // none outside a stepping call
+    const auto& a = one_call->particles();
+    const auto& b = per_step->particles();
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        differ += a.x[i] != b.x[i] || a.y[i] != b.y[i] || a.vx[i] != b.vx[i] || a.vy[i] != b.vy[i] || a.fx[i] != b.fx[i] ||
+                  a.fy[i] != b.fy[i] || a.dissipated_energy[i] != b.dissipated_energy[i];
+    CHECK(differ == 0);
+    CHECK(m1.J == m2.J);
+    CHECK(one_call->totals().model_work == per_step->totals().model_work);
+    CHECK(one_call->totals().model_work != 0.0);
+    one_call->set_element_model(nullptr);
+    per_step->set_element_model(nullptr);
 }
 
 TEST_CASE("the least-squares deformation gradient gives J exactly for affine maps and rotations", "[dem][diagnostics]") {
