@@ -9,7 +9,8 @@
 namespace shockdem::dem {
 namespace {
 
-// visit(i, j, pair) for every pair of one list (touching contacts only), with the pair kernel's force and energy.
+// visit(i, j, pair) for every pair of one list (touching contacts only; no dead bond), with the pair kernel's force and
+// energy.
 // Bonds read their stored damping coefficient, contacts take it from their masses. rest_factor (bonds under plastic
 // relaxation, else nullptr): the rest length is (r_i + r_j) rest_factor[b].
 template <bool CompressionOnly, class Law, class Damping, class List, class Visit>
@@ -20,6 +21,8 @@ void for_each_pair(const Law& law, const Damping& damping, double h, const Parti
     const std::size_t n = p.size();
     for (std::size_t i = 0; i < n; ++i) {
         for (std::uint32_t b = list.index.start[i]; b < list.index.start[i + 1]; ++b) {
+            if constexpr (!CompressionOnly)
+                if (list.is_dead(b)) continue;  // broken, not yet removed: absent (pairs.hpp)
             const std::uint32_t j = list.j[b];
             const double dx = p.x[j] - p.x[i];
             const double dy = min_image_y(p.y[j] - p.y[i], L, halfL);
@@ -39,7 +42,6 @@ void for_each_pair(const Law& law, const Damping& damping, double h, const Parti
 } // namespace
 
 double pair_potential_energy(const BondLaw& law, double h, const Particles& p, const PairScene& s) {
-    s.bonds.require_no_dead("pair potential energy");
     double e = 0.0;
     std::visit(
         [&](const auto& l) {
@@ -55,7 +57,6 @@ double pair_potential_energy(const BondLaw& law, double h, const Particles& p, c
 
 void pair_virial_sums(const BondLaw& law, const ForceTerms& terms, const Particles& p, const PairScene& s,
                       std::vector<double>& wxx, std::vector<double>& wyy, std::vector<double>& wxy) {
-    s.bonds.require_no_dead("pair virial");
     const std::size_t n = p.size();
     wxx.assign(n, 0.0);
     wyy.assign(n, 0.0);

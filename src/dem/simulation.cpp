@@ -322,17 +322,6 @@ void Simulation::advance_prescribed(std::int64_t n_steps, const UniaxialStrainRa
 
 void Simulation::advance_steps(std::int64_t n_steps, const UniaxialStrainRamp* ramp) {
     if (n_steps <= 0) return;
-    // Outside a stepping call the bond list holds live bonds only (pairs.hpp, BondList::dead), also after a step
-    // that threw: what the caller writes then (the last snapshot, a checkpoint) sees the compacted list.
-    struct DeadBondsRemoved {
-        Simulation& s;
-        ~DeadBondsRemoved() {
-            try {
-                s.remove_dead_bonds();
-            } catch (...) {  // (allocation only; the step's own exception is the one to report)
-            }
-        }
-    } const dead_bonds_removed{*this};
     const std::size_t n = p_.size();
     const double dt = dt_, hdt = 0.5 * dt_;
     double* x = p_.x.data();

@@ -112,6 +112,8 @@ public:
     // call refresh() afterwards so contacts and forces follow.
     Particles& particles() { return p_; }
     const Box& box() const { return box_; }
+    // The bonds, including those broken since the last contact rebuild that are not yet removed, listed in
+    // BondList::dead (they act as absent; pairs.hpp).
     const BondList& bonds() const { return bonds_; }
     const ContactList& contacts() const { return contacts_; }
     const BondLaw& bond_law() const { return law_; }
@@ -139,7 +141,7 @@ public:
     // std::int64_t&. Write: the visitor stores each; read: it replaces each (resizing vectors).
     template <class Visitor>
     void visit_state(Visitor&& v) {
-        bonds_.require_no_dead("checkpoint");  // (removed at the end of every stepping call)
+        remove_dead_bonds();  // a checkpoint holds live bonds only (the same physics: pairs.hpp, BondList::dead)
         v("particles/x", p_.x); v("particles/y", p_.y);
         v("particles/vx", p_.vx); v("particles/vy", p_.vy);
         v("particles/fx", p_.fx); v("particles/fy", p_.fy);

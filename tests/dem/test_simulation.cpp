@@ -242,6 +242,7 @@ TEST_CASE("no bond outlives its break strain: the force pass's gate misses none"
         const auto& b = sim.bonds();
         const auto& p = sim.particles();
         for (std::size_t e = 0; e < b.size(); ++e) {
+            if (b.is_dead(static_cast<std::uint32_t>(e))) continue;  // broken, not yet removed (pairs.hpp)
             const double dx = p.x[b.j[e]] - p.x[b.i[e]], dy = sim.box().min_image_dy(p.y[b.j[e]] - p.y[b.i[e]]);
             const double l0 = p.radius[b.i[e]] + p.radius[b.j[e]];
             survivors_past_limit += dx * dx + dy * dy > lim * lim * l0 * l0;
@@ -266,12 +267,13 @@ TEST_CASE("no bond outlives its break strain: the force pass's gate misses none"
 }
 
 TEST_CASE("a broken bond left in the list until the next rebuild acts as removed, to the bit", "[dem][bonds]") {
-    // Bonds broken in a step stay in the list, dead, until the next contact rebuild or the end of the stepping call
-    // (pairs.hpp, BondList::dead); the passes in between (forces, damping power, J, the model-work ledger) must give
-    // what the compacted list gives. The same stretched plate stepped once per call (every step ends compacted)
-    // and in one call of 400 steps (dead bonds carried for several steps, through rebuilds) must agree bit for bit:
-    // positions, velocities, forces, J, the dissipated energy and the model's work. The model grows every element's
-    // radius a little each step, so the ledger visits every pair, dead ones included.
+    // Bonds broken in a step stay in the list, dead, until the next contact rebuild removes them (pairs.hpp,
+    // BondList::dead); the passes in between (forces, damping power, J, the model-work ledger, the diagnostics' pair
+    // sums) must give what the compacted list gives. The same stretched plate with a checkpoint round trip after every
+    // step (a checkpoint removes them: every step starts compacted) and stepped without one (dead bonds carried for
+    // several steps) must agree bit for bit: positions, velocities, forces, J, the dissipated energy, the model's
+    // work, the potential energy and the stresses. The model grows every element's radius a little each step, so the
+    // ledger visits every pair, dead ones included.
     const auto build = [] {
         dem::FlyerPlateParams fp;
         fp.density = 7870.0;
@@ -302,8 +304,21 @@ TEST_CASE("a broken bond left in the list until the next rebuild acts as removed
     Growing m1, m2;
     one_call->set_element_model(&m1);
     per_step->set_element_model(&m2);
-    one_call->advance(400);
-    for (int k = 0; k < 400; ++k) per_step->advance(1);
+    const auto compacted = [](dem::Simulation& sim) {  // what a checkpoint write does first
+        sim.visit_state([](const char*, auto&) {});
+    };
+    for (int k = 0; k < 400; ++k) {
+        one_call->advance(1);
+        per_step->advance(1);
+        compacted(*per_step);
+    }
+    // The comparison below at a step that ends with dead bonds in the list (the diagnostics must skip them too).
+    for (int k = 0; k < 200 && one_call->bonds().dead.empty(); ++k) {
+        one_call->advance(1);
+        per_step->advance(1);
+        compacted(*per_step);
+    }
+    REQUIRE_FALSE(one_call->bonds().dead.empty());
     // Not vacuous: bonds broke over many steps, dead bonds were carried into later steps, and the contact list was
     // rebuilt while they were (every rebuild removes them first).
     CHECK(one_call->broken_bonds() > 50);
@@ -311,8 +326,12 @@ TEST_CASE("a broken bond left in the list until the next rebuild acts as removed
     CHECK(m2.most_dead == 0);
     CHECK(one_call->contacts().builds > 1);
     CHECK(one_call->broken_bonds() == per_step->broken_bonds());
-    CHECK(one_call->bonds().size() == per_step->bonds().size());
-    CHECK(one_call->bonds().dead.empty());  // none outside a stepping call
+    CHECK(one_call->bonds().size() - one_call->bonds().dead.size() == per_step->bonds().size());
+    const dem::ElementDiagnostics d1 = one_call->element_diagnostics(), d2 = per_step->element_diagnostics();
+    CHECK(d1.sxx == d2.sxx);
+    CHECK(d1.sxy == d2.sxy);
+    CHECK(d1.J == d2.J);
+    CHECK(one_call->totals().potential == per_step->totals().potential);
     const auto& a = one_call->particles();
     const auto& b = per_step->particles();
     std::size_t differ = 0;
