@@ -161,12 +161,15 @@ void TransitionCoupling::advance(const dem::StepContext& ctx, dem::Particles& p)
     J_ = ctx.volume_ratio;
     heating_ = ctx.damping_power;
 
-    // 2-5, block by block and in parallel; an exception must not leave the parallel region.
+    // 2-5, block by block and in parallel; an exception must not leave the parallel region. Contiguous ranges of
+    // blocks per thread measured faster than interleaved blocks (static, 1) for the coupled polycrystal on 2 threads
+    // (400 k elements: 10.5 s against 10.8-11.9 s; docs/performance.md), and the gap stayed with the block outputs on
+    // cache lines of their own: the contiguous streams, not false sharing. The outputs are summed in block order.
     const auto t0 = clock::now();
     const auto plan = engine_->begin_step(ctx.dt, kinetics::StepInputs{p_start_, p_end_, q_}, p.lambda);
     const std::size_t nb = engine_->block_count();
     block_out_.resize(nb);
-#pragma omp parallel for schedule(static, 1) if (nb > 1 && p.size() >= min_parallel_elements())
+#pragma omp parallel for schedule(static) if (nb > 1 && p.size() >= min_parallel_elements())
     for (std::size_t b = 0; b < nb; ++b) {
         BlockOutput& out = block_out_[b];
         out = BlockOutput{};
