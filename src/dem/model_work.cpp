@@ -38,6 +38,7 @@ void ModelWorkLedger::release() {
     std::vector<double>().swap(radius_seen_);
     std::vector<std::uint8_t>().swap(flags_);
     std::vector<std::uint32_t>().swap(changed_list_);
+    std::vector<std::uint32_t>().swap(block_changed_);
 }
 
 double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const Particles& p, const Box& box,
@@ -50,16 +51,36 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
     const double* rad = p.radius.data();
     const double* lam_seen = lambda_seen_.data();
     const double* rad_seen = radius_seen_.data();
-    std::uint8_t any = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint8_t c = static_cast<std::uint8_t>((lam[i] != lam_seen[i]) | (rad[i] != rad_seen[i]));
-        flag[i] = c;  // kChanged or 0
-        any |= c;
+    // The flags and the changed list in fixed blocks of elements, in parallel (a pass over every element each step:
+    // serial, it was a tenth of the two-thread polycrystal's ledger); the list in element order whatever the threads.
+    constexpr std::size_t kFlagBlock = 4096;
+    const std::size_t nblk = (n + kFlagBlock - 1) / kFlagBlock;
+    block_changed_.resize(nblk + 1);
+    std::uint32_t* counts = block_changed_.data();
+    const bool par = n >= min_parallel_elements();
+#pragma omp parallel for schedule(static) if (par)
+    for (std::size_t blk = 0; blk < nblk; ++blk) {
+        std::uint32_t count = 0;
+        for (std::size_t i = blk * kFlagBlock, e = std::min(n, i + kFlagBlock); i < e; ++i) {
+            const std::uint8_t c = static_cast<std::uint8_t>((lam[i] != lam_seen[i]) | (rad[i] != rad_seen[i]));
+            flag[i] = c;  // kChanged or 0
+            count += c;
+        }
+        counts[blk + 1] = count;
     }
-    changed_list_.clear();
-    if (!any) return 0.0;
-    for (std::size_t k = next_flagged(flags_, 0, n, kChanged); k < n; k = next_flagged(flags_, k + 1, n, kChanged))
-        changed_list_.push_back(static_cast<std::uint32_t>(k));
+    counts[0] = 0;
+    for (std::size_t blk = 0; blk < nblk; ++blk) counts[blk + 1] += counts[blk];
+    changed_list_.resize(counts[nblk]);
+    if (changed_list_.empty()) return 0.0;
+    std::uint32_t* list = changed_list_.data();
+#pragma omp parallel for schedule(static) if (par)
+    for (std::size_t blk = 0; blk < nblk; ++blk) {
+        std::uint32_t w = counts[blk];
+        if (w == counts[blk + 1]) continue;
+        const std::size_t e = std::min(n, (blk + 1) * kFlagBlock);
+        for (std::size_t k = next_flagged(flags_, blk * kFlagBlock, e, kChanged); k < e; k = next_flagged(flags_, k + 1, e, kChanged))
+            list[w++] = static_cast<std::uint32_t>(k);
+    }
     if (table_.empty()) table_ = PairEnergyTable(law);
     const double* x = p.x.data();
     const double* y = p.y.data();

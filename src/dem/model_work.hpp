@@ -34,7 +34,7 @@ public:
                    const ContactList& contacts, const WallParams& wall);
     // The elements whose lambda or radius the last account() saw change, in increasing index.
     const std::vector<std::uint32_t>& changed() const { return changed_list_; }
-    std::size_t memory_bytes() const { return heap_bytes(lambda_seen_, radius_seen_, flags_, changed_list_); }
+    std::size_t memory_bytes() const { return heap_bytes(lambda_seen_, radius_seen_, flags_, changed_list_, block_changed_); }
 
 private:
     // Per element: its values changed in this step.
@@ -42,6 +42,7 @@ private:
     std::vector<double> lambda_seen_, radius_seen_;
     std::vector<std::uint8_t> flags_;
     std::vector<std::uint32_t> changed_list_;
+    std::vector<std::uint32_t> block_changed_;  // account(): changed elements per block of elements, then offsets
     PairEnergyTable table_;  // built on first use (a cache, not state)
 };
 
