@@ -1,8 +1,8 @@
 #pragma once
 // Interacting pairs.
 //  - Bonds: initial nearest neighbours inside one body, tension and compression. Permanent unless broken
-//    (optional, a tensile strain from the deck); a broken bond is removed from the list and the pair then
-//    interacts as a contact.
+//    (optional, a tensile strain from the deck); a broken bond acts no more from the step after its break (dead in
+//    the list until the next contact rebuild removes it: BondList::dead) and the pair then interacts as a contact.
 //  - Contacts: every other pair (different bodies, broken bonds, or non-bonded pairs of one body that come
 //    close under strong compression) interacts in compression only. `ContactList` holds the candidate pairs
 //    within r_i + r_j + skin found by the cell list; a pair exerts a force only while l < r_i + r_j.
