@@ -207,11 +207,10 @@ TEST_CASE("bonds break beyond the tensile strain and the pair becomes a compress
     CHECK(sim.contacts().size() <= 1);
 }
 
-TEST_CASE("no bond outlives its break strain: the force pass's gate misses none", "[dem][bonds]") {
-    // A plate stretched by a velocity gradient (vx = 2e7/s x, with a random jitter so the bonds reach the strain at
-    // different steps): after every step, every bond longer than (1 + strain) l0 must be gone. The stepper skips its
-    // scan when the force pass's largest (l / l0)^2 is below the limit (simulation.cpp): a gate that missed a bond
-    // would leave one here.
+namespace {
+// A plate pulled apart by a velocity gradient (vx = 2e7/s x, with a random jitter of 2 % so that its bonds reach a
+// break strain at different steps).
+dem::Configuration stretched_plate(unsigned seed) {
     dem::FlyerPlateParams fp;
     fp.density = 7870.0;
     fp.flyer_length = 30.0 * 9e-6;
@@ -219,9 +218,18 @@ TEST_CASE("no bond outlives its break strain: the force pass's gate misses none"
     fp.width = 6.0 * 9e-6;
     fp.impact_speed = 0.0;
     dem::Configuration c = dem::build_flyer_plate(fp);
-    std::mt19937 rng(3);
+    std::mt19937 rng(seed);
     std::uniform_real_distribution<double> jitter(-0.02, 0.02);
     for (std::size_t i = 0; i < c.particles.size(); ++i) c.particles.vx[i] = 2e7 * c.particles.x[i] * (1.0 + jitter(rng));
+    return c;
+}
+} // namespace
+
+TEST_CASE("no bond outlives its break strain: the force pass's gate misses none", "[dem][bonds]") {
+    // A stretched plate (stretched_plate): after every step, every bond longer than (1 + strain) l0 must be gone. The stepper skips its
+    // scan when the force pass's largest (l / l0)^2 is below the limit (simulation.cpp): a gate that missed a bond
+    // would leave one here.
+    dem::Configuration c = stretched_plate(3);
     dem::SimulationParams sp;
     sp.bond_break_strain = 0.02;
     dem::Simulation sim(std::move(c), test::iron_eos(), sp);
@@ -275,16 +283,7 @@ TEST_CASE("a broken bond left in the list until the next rebuild acts as removed
     // work, the potential energy and the stresses. The model grows every element's radius a little each step, so the
     // ledger visits every pair, dead ones included.
     const auto build = [] {
-        dem::FlyerPlateParams fp;
-        fp.density = 7870.0;
-        fp.flyer_length = 30.0 * 9e-6;
-        fp.target_length = 30.0 * 9e-6;
-        fp.width = 6.0 * 9e-6;
-        fp.impact_speed = 0.0;
-        dem::Configuration c = dem::build_flyer_plate(fp);
-        std::mt19937 rng(5);
-        std::uniform_real_distribution<double> jitter(-0.02, 0.02);
-        for (std::size_t i = 0; i < c.particles.size(); ++i) c.particles.vx[i] = 2e7 * c.particles.x[i] * (1.0 + jitter(rng));
+        dem::Configuration c = stretched_plate(5);
         dem::SimulationParams sp;
         sp.bond_break_strain = 0.02;
         sp.damping_fraction = 0.1;
