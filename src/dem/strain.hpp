@@ -47,7 +47,8 @@ public:
     // Up to date for this bond list (taken again when it changed: bonds only ever break, which shortens the list;
     // a rebuilt list is a new allocation).
     void update(std::size_t n, const BondList& bonds, const PairIndex& index);
-    // After bonds broke (and the list and its index were compacted): only the elements that lost one are taken again.
+    // After bonds broke (dead in the list, pairs.hpp: left out) or were removed (the list and its index compacted):
+    // only the elements that lost one are taken again.
     void bonds_removed(const BondList& bonds, const PairIndex& index, const std::vector<std::uint32_t>& elements);
 
     // Which function of the bonds J is for an element (its gradient is the thermal-pressure force,
