@@ -181,8 +181,8 @@ private:
     // Mie-Grueneisen: step 2's predicted dT_irr and the temperature of its state (step 5 reuses the state when lambda
     // did not move and the engine's dT_irr is the prediction to the bit: the same solve with the same inputs).
     std::vector<double> dT_pred_, T_pred_;
-    // The phase volumes (parent, product per element) of step 2's state (a pure state's absent phase: 0): the enthalpy's
-    // volumes and step 5's warm start.
+    // The phase volumes (parent, product per element) of step 2's state (a pure state's absent phase: 0; NaN before the
+    // element's first solve): the enthalpy's volumes and step 5's warm start.
     std::vector<double> V_pred_;
     // Per-element caches of advance() (see there); NaN entries mean "none". Reset on restore.
     std::vector<double> J_last_, p_J_last_, dT_last_;

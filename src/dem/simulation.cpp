@@ -235,6 +235,19 @@ double Simulation::piston_power() const {
     return -block_sum(p_.size(), [&](std::size_t i) { return p_.body[i] == pb ? fx[i] * pvx + fy[i] * pvy : 0.0; });
 }
 
+namespace {
+// The first and the second element of each of the listed bonds.
+std::pair<std::vector<std::uint32_t>, std::vector<std::uint32_t>> pair_elements(const BondList& bonds,
+                                                                             const std::vector<std::uint32_t>& list) {
+    std::vector<std::uint32_t> bi(list.size()), bj(list.size());
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        bi[k] = bonds.i[list[k]];
+        bj[k] = bonds.j[list[k]];
+    }
+    return {std::move(bi), std::move(bj)};
+}
+} // namespace
+
 void Simulation::break_bonds() {
     const double lim2 = (1.0 + params_.bond_break_strain) * (1.0 + params_.bond_break_strain);
     const std::size_t nb = bonds_.size();
@@ -260,11 +273,7 @@ void Simulation::break_bonds() {
     }
     if (gone.empty()) return;
     broken_bonds_ += static_cast<std::int64_t>(gone.size());
-    std::vector<std::uint32_t> bi(gone.size()), bj(gone.size());  // the broken pairs: they become contact candidates
-    for (std::size_t k = 0; k < gone.size(); ++k) {
-        bi[k] = bonds_.i[gone[k]];
-        bj[k] = bonds_.j[gone[k]];
-    }
+    const auto [bi, bj] = pair_elements(bonds_, gone);  // the broken pairs: they become contact candidates
     // Dead from now on (pairs.hpp, BondList::dead): J's reference shapes of their elements without them (strain.hpp).
     const std::size_t n_dead = bonds_.dead.size();
     bonds_.dead.insert(bonds_.dead.end(), gone.begin(), gone.end());
@@ -286,11 +295,7 @@ void Simulation::break_bonds() {
 void Simulation::remove_dead_bonds() {
     std::vector<std::uint32_t>& gone = bonds_.dead;
     if (gone.empty()) return;
-    std::vector<std::uint32_t> bi(gone.size()), bj(gone.size());
-    for (std::size_t k = 0; k < gone.size(); ++k) {
-        bi[k] = bonds_.i[gone[k]];
-        bj[k] = bonds_.j[gone[k]];
-    }
+    const auto [bi, bj] = pair_elements(bonds_, gone);
     // Compact every per-bond array, the order kept.
     erase_positions(bonds_.i, gone);
     erase_positions(bonds_.j, gone);
@@ -305,9 +310,9 @@ void Simulation::remove_dead_bonds() {
     if (gone.size() <= kBreaksIndexedInPlace) bonds_.index.remove_pairs(gone, bi, bj);
     else bonds_.index.build(bonds_.i, bonds_.j, p_.size());
     gone.clear();
-    std::vector<std::uint32_t> ends(bi);
-    ends.insert(ends.end(), bj.begin(), bj.end());
-    volume_ratio_calc_.bonds_removed(bonds_, ends);  // the same shapes, now of the compacted list
+    // J's shapes left the dead bonds out when they broke: the same values now, of the compacted list (no element taken
+    // again, only the list's new size).
+    volume_ratio_calc_.bonds_removed(bonds_, {});
 }
 
 void Simulation::step() { advance(1); }

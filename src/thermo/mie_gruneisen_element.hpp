@@ -62,7 +62,8 @@ double mg_gibbs_continued(const MieGruneisenParameters& m, double p_Pa, double T
 // stable branch). A phase of zero weight with no stable state at the (p, T) found has V = NaN.
 MgElementState mg_element_at_pressure(const MieGruneisenParameters& parent, const MieGruneisenParameters& product,
                                       double p_Pa, double lambda, double dT_K);
-// A mixture solve's start from a nearby state (the element's last): both phases' volumes and T.
+// A mixture solve's start from a nearby state (the coupling's: step 2's state of the same step, which a restart
+// recomputes): both phases' volumes and T.
 struct MgWarmStart {
     double V_parent = 0.0, V_product = 0.0, T_K = 0.0;
     bool usable() const {
