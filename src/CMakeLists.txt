@@ -129,9 +129,9 @@ target_link_libraries(shockdem_coupling PUBLIC shockdem_dem shockdem_kinetics PR
 target_link_libraries(shockdem_coupling PUBLIC OpenMP::OpenMP_CXX)
 
 # The process's place among MPI ranks (the only code that includes <mpi.h>; without SHOCKDEM_MPI a world of one).
-add_library(shockdem_ranks STATIC ranks/ranks.cpp)
+add_library(shockdem_ranks STATIC ranks/ranks.cpp ranks/slab_domain.cpp)
 target_include_directories(shockdem_ranks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shockdem_ranks PRIVATE shockdem_warnings)
+target_link_libraries(shockdem_ranks PUBLIC shockdem_dem PRIVATE fmt::fmt shockdem_warnings)
 if(SHOCKDEM_MPI)
   target_link_libraries(shockdem_ranks PRIVATE MPI::MPI_CXX)
   target_compile_definitions(shockdem_ranks PRIVATE SHOCKDEM_HAVE_MPI)

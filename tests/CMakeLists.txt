@@ -82,6 +82,8 @@ shockdem_add_tests(test_dem
           dem/test_polycrystal.cpp dem/test_contact_search.cpp dem/test_pairs.cpp
   LIBS shockdem_dem fmt::fmt)
 add_dependencies(test_dem shockdem)
+# One simulation decomposed over MPI ranks (ranks/slab_domain.hpp): its code path on one process.
+shockdem_add_tests(test_ranks SOURCES ranks/test_slab_domain.cpp LIBS shockdem_ranks)
 # Plastic relaxation of the lattice stress (dem/plastic_relaxation.hpp): steady states, energy, threads, restart, deck.
 shockdem_add_tests(test_plastic_relaxation SOURCES dem/test_plastic_relaxation.cpp LIBS shockdem_run)
 # The energy ledger's pair-energy table against the bond laws (issue 11).

@@ -9,13 +9,19 @@
 #include "dem/simulation.hpp"
 #include "dem/simd_kernels.hpp"
 #include "dem/threads.hpp"
+#include "io/deck.hpp"
+#include "ranks/ranks.hpp"
+#include "ranks/slab_domain.hpp"
+#include "run/build_simulation.hpp"
 #include "run/memory_estimate.hpp"
 #include "io/table.hpp"
 
 #include <sys/resource.h>
 
+#include <bit>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <fmt/format.h>
 #include <iostream>
 
@@ -33,6 +39,8 @@ struct BenchMechanicsArgs {
     double damping = 0.0;
     std::string law = "uniaxial_tabulated";
     std::string kernel = "auto";  // auto: the SIMD bond pass where the CPU has it; scalar: the portable pass
+    std::string deck;             // a deck's configuration and mechanics instead of the bench's plates
+    std::vector<std::string> sets;
     bool memory = false;          // --memory: the heap bytes per element by structure
     ThreadsOption threads;
 };
@@ -51,6 +59,68 @@ void lattice_size(long n, long& nx, long& ny) {
     nx = std::max(2L, std::lround(static_cast<double>(n) / (4.0 * static_cast<double>(ny))));
 }
 
+// The workload: the bench's own flyer plates, or a deck's configuration and mechanics (its element model left out).
+struct Workload {
+    dem::Configuration config;
+    dem::BondLawMaterial material;
+    dem::SimulationParams params;
+    long nx = 0, ny = 0;
+    std::string what;
+};
+
+Workload workload(const BenchMechanicsArgs& a) {
+    Workload w;
+    if (!a.deck.empty()) {
+        auto sets = a.sets;
+        sets.push_back(fmt::format("geometry.impact_speed={} m/s", a.speed_m_s));
+        io::Deck d = io::load_deck(a.deck, sets);
+        d.material.transition = false;
+        d.cold_mechanics_baseline = true;  // a Mie-Grueneisen deck's cold lattice (bench coupled's baseline)
+        w.config = run::build_configuration(d).config;
+        w.material = run::bond_law_material(d);
+        w.params = run::simulation_params(d);
+        w.what = fmt::format("{} at {} m/s (its mechanics, no element model)", a.deck, a.speed_m_s);
+        return w;
+    }
+    const auto mf = a.material.load();
+    const auto& m = mf.material;
+    lattice_size(a.n, w.nx, w.ny);
+    const double d = 9e-6;
+    dem::FlyerPlateParams fp;
+    fp.density = m.parent.data().rho0_kg_m3;
+    fp.diameter = d;
+    fp.angle_deg = 0.0;
+    fp.width = static_cast<double>(w.ny) * sqrt3 * d;
+    fp.flyer_length = static_cast<double>(w.nx) * d;
+    fp.target_length = fp.flyer_length;
+    fp.impact_speed = a.speed_m_s;
+    w.config = dem::build_flyer_plate(fp);
+    w.material = {m.parent.cold(), m.product.cold()};
+    w.params.bond_law.kind = dem::parse_bond_law_kind(a.law, "--law");
+    w.params.damping_fraction = a.damping;
+    w.what = fmt::format("flyer impact at {} m/s, law {}", a.speed_m_s, a.law);
+    return w;
+}
+
+// A digest of the owned elements' state (id, x, y, vx, vy, fx, fy to the bit): a sum of per-element hashes, so it does
+// not depend on the order of the elements or on how they are spread over ranks.
+std::uint64_t state_digest(const dem::Simulation& sim, const std::vector<std::uint8_t>* owned) {
+    const dem::Particles& p = sim.particles();
+    const auto mix = [](std::uint64_t z) {  // splitmix64's finaliser
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        return z ^ (z >> 31);
+    };
+    std::uint64_t sum = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (owned && !(*owned)[i]) continue;
+        std::uint64_t h = mix(static_cast<std::uint64_t>(p.id[i]));
+        for (const double v : {p.x[i], p.y[i], p.vx[i], p.vy[i], p.fx[i], p.fy[i]}) h = mix(h ^ std::bit_cast<std::uint64_t>(v));
+        sum += h;
+    }
+    return ranks::sum_over_ranks(sum);
+}
+
 void run(const BenchMechanicsArgs& a) {
     if (a.n < 100 || a.n > 50'000'000) throw InputError(fmt::format("--n: {} must lie in [100, 5e7]", a.n));
     if (a.steps < 0) throw InputError("--steps: must be >= 0");
@@ -62,58 +132,68 @@ void run(const BenchMechanicsArgs& a) {
     if (a.kernel != "auto" && a.kernel != "scalar")
         throw InputError(fmt::format("--kernel: '{}' is not auto or scalar", a.kernel));
     dem::detail::set_simd_enabled(a.kernel == "auto");
-    const auto mf = a.material.load();
-    const auto& m = mf.material;
-    long nx = 0, ny = 0;
-    lattice_size(a.n, nx, ny);
-    const double d = 9e-6;
-    dem::FlyerPlateParams fp;
-    fp.density = m.parent.data().rho0_kg_m3;
-    fp.diameter = d;
-    fp.angle_deg = 0.0;
-    fp.width = static_cast<double>(ny) * sqrt3 * d;
-    fp.flyer_length = static_cast<double>(nx) * d;
-    fp.target_length = fp.flyer_length;
-    fp.impact_speed = a.speed_m_s;
-    dem::SimulationParams sp;
-    sp.bond_law.kind = dem::parse_bond_law_kind(a.law, "--law");
-    sp.damping_fraction = a.damping;
     const auto t_setup = std::chrono::steady_clock::now();
-    dem::Simulation sim(dem::build_flyer_plate(fp), {m.parent.cold(), m.product.cold()}, sp);
+    Workload w = workload(a);
+    const long N = static_cast<long>(w.config.particles.size());
+    // On several MPI ranks: one simulation decomposed in slabs along x (ranks/slab_domain.hpp), each rank stepping its
+    // own elements; one rank: the undecomposed simulation.
+    std::unique_ptr<ranks::SlabDomain> domain;
+    std::unique_ptr<dem::Simulation> sim;
+    if (ranks::distributed()) {
+        domain = std::make_unique<ranks::SlabDomain>(w.config);
+        dem::Configuration mine = domain->owned_configuration(w.config);
+        w.config = dem::Configuration{};  // the whole model is no longer needed
+        sim = std::make_unique<dem::Simulation>(std::move(mine), w.material, w.params, domain.get());
+    } else {
+        sim = std::make_unique<dem::Simulation>(std::move(w.config), w.material, w.params);
+    }
     const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
-    const long N = static_cast<long>(sim.particles().size());
     const long steps = a.steps > 0 ? a.steps : std::max(50L, static_cast<long>(2e8 / static_cast<double>(N)));
-    const auto e0 = sim.totals().energy();
+    const auto e0 = sim->totals().energy();
     const auto t0 = std::chrono::steady_clock::now();
-    sim.advance(steps);
-    const double loop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const auto tot = sim.totals();
+    sim->advance(steps);
+    double loop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (domain) loop_s = domain->max_over_processes(loop_s);  // the slowest rank's
+    const auto tot = sim->totals();
+    const std::uint64_t digest = state_digest(*sim, domain ? &domain->owned() : nullptr);
     const double rate = static_cast<double>(N) * static_cast<double>(steps) / loop_s;
-    // The simulation's heap (capacities, by structure) and the process's peak resident set (the build included).
-    const auto parts = sim.memory_use();
-    std::size_t heap = 0;
-    for (const auto& q : parts) heap += q.bytes;
+    // The simulation's heap (capacities, by structure; summed over ranks) and the process's peak resident set (the
+    // build included; the largest rank's).
+    auto parts = sim->memory_use();
+    std::vector<double> bytes;
+    for (const auto& q : parts) bytes.push_back(static_cast<double>(q.bytes));
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
-    const double peak_MiB = static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+    double peak_MiB = static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+    double ghosts = domain ? static_cast<double>(domain->ghost_count()) : 0.0;
+    if (domain) {
+        domain->sum_over_processes(bytes);
+        peak_MiB = domain->max_over_processes(peak_MiB);
+        ghosts = domain->max_over_processes(ghosts);
+    }
+    double heap = 0.0;
+    for (const double b : bytes) heap += b;
+    if (ranks::rank() != 0) return;
     io::Table t({"N", "nx", "ny", "steps", "threads", "setup_s", "loop_s", "particle_steps_per_s", "ns_per_particle_step",
-                 "contact_builds", "rel_energy_error", "kernel", "bytes_per_element", "peak_rss_MiB"});
-    t.add_row({std::to_string(N), std::to_string(nx), std::to_string(ny), std::to_string(steps),
-               std::to_string(dem::threads()), io::format_number(setup_s, 4),
-               io::format_number(loop_s, 5), io::format_number(rate, 5), io::format_number(1e9 / rate, 4),
-               std::to_string(sim.contacts().builds), io::format_number((tot.energy() - e0) / e0, 3),
-               dem::detail::simd_kernel_name(), io::format_number(static_cast<double>(heap) / static_cast<double>(N), 4),
-               io::format_number(peak_MiB, 4)});
-    a.format.notes_stream() << fmt::format("# flyer impact at {} m/s, {} bonds, dt = {:.4g} s (Courant {}), law {}\n",
-                                           a.speed_m_s, sim.bonds().size(), sim.dt(), sp.courant, a.law);
+                 "contact_builds", "rel_energy_error", "kernel", "bytes_per_element", "peak_rss_MiB", "ranks",
+                 "ghosts_per_rank_max", "state_digest"});
+    t.add_row({std::to_string(N), std::to_string(w.nx), std::to_string(w.ny), std::to_string(steps),
+               std::to_string(dem::threads()), io::format_number(setup_s, 4), io::format_number(loop_s, 5),
+               io::format_number(rate, 5), io::format_number(1e9 / rate, 4), std::to_string(sim->contacts().builds),
+               io::format_number((tot.energy() - e0) / e0, 3), dem::detail::simd_kernel_name(),
+               io::format_number(heap / static_cast<double>(N), 4), io::format_number(peak_MiB, 4),
+               std::to_string(ranks::size()), io::format_number(ghosts, 6), fmt::format("{:016x}", digest)});
+    a.format.notes_stream() << fmt::format("# {}, {} elements, dt = {:.4g} s (Courant {}){}\n", w.what, N, sim->dt(),
+                                           w.params.courant,
+                                           domain ? fmt::format(", decomposed over {} ranks (slabs along x)", ranks::size())
+                                                  : std::string());
     t.print(std::cout, a.format.format());
     if (a.memory) {
         io::Table m({"structure", "MiB", "bytes_per_element"});
-        for (const auto& q : parts)
-            m.add_row({q.name, io::format_number(static_cast<double>(q.bytes) / 1048576.0, 4),
-                       io::format_number(static_cast<double>(q.bytes) / static_cast<double>(N), 4)});
-        m.add_row({"total", io::format_number(static_cast<double>(heap) / 1048576.0, 4),
-                   io::format_number(static_cast<double>(heap) / static_cast<double>(N), 4)});
+        for (std::size_t k = 0; k < parts.size(); ++k)
+            m.add_row({parts[k].name, io::format_number(bytes[k] / 1048576.0, 4),
+                       io::format_number(bytes[k] / static_cast<double>(N), 4)});
+        m.add_row({"total", io::format_number(heap / 1048576.0, 4), io::format_number(heap / static_cast<double>(N), 4)});
         // After the row: on stdout for people; with --format csv on stderr (notes), so stdout stays one table.
         std::ostream& mo = a.format.format() == io::TableFormat::Csv ? a.format.notes_stream() : std::cout;
         mo << '\n';
@@ -127,8 +207,10 @@ void add_bench_mechanics_command(CLI::App& app, CliState& /*state*/) {
     auto args = std::make_shared<BenchMechanicsArgs>();
     auto* c = bench_command(app).add_subcommand(
         "mechanics", "DEM stepper throughput on the flyer-plate workload (particle-steps per second; --threads).\n"
+                     "Under mpirun on several ranks (the MPI build): one simulation decomposed in slabs along x.\n"
                      "Columns: N,nx,ny,steps,threads,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,"
-                     "rel_energy_error,kernel,bytes_per_element,peak_rss_MiB (--memory: the heap by structure)");
+                     "rel_energy_error,kernel,bytes_per_element,peak_rss_MiB,ranks,ghosts_per_rank_max,state_digest "
+                     "(a hash of every element's final state bits; --memory: the heap by structure)");
     add_max_memory_option(*c);
     c->add_option("--n", args->n, "number of particles (5000, 25200, 250000, 1000000 match the LAMMPS deck)")
         ->check(integer_in(100, 50'000'000));
@@ -138,6 +220,9 @@ void add_bench_mechanics_command(CLI::App& app, CliState& /*state*/) {
     c->add_option("--damping", args->damping, "central damping as a fraction of critical (default 0)")->check(number_in(0.0, 1.0, ""));
     c->add_option("--kernel", args->kernel, "bond pass: auto (AVX-512 where the CPU has it) or scalar; same results");
     c->add_option("--law", args->law, "bond law: uniaxial_tabulated (default) or murnaghan_hydrostatic");
+    c->add_option("--deck", args->deck, "a deck's configuration and mechanics (its element model left out) instead of "
+                                        "the bench's flyer plates; --speed sets its impact speed, --set its keys");
+    c->add_option("--set", args->sets, "override a deck key (repeatable; with --deck)")->allow_extra_args(false);
     c->add_flag("--memory", args->memory, "also print the simulation's heap bytes per element by structure (with "
                                           "--format csv on stderr, so stdout stays one table)");
     finish_bench_command(*c, args, &run);

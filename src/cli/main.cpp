@@ -52,8 +52,9 @@ void check_command_words(CLI::App& app, int argc, char** argv) {
     }
 }
 
-// Commands whose runs are spread over MPI ranks (run/distributed_runs.hpp). Any other command run on several ranks
-// would run the same simulation on each (the mechanics are not decomposed over ranks yet): refused.
+// Commands whose runs are spread over MPI ranks (run/distributed_runs.hpp), and `bench mechanics`, whose one simulation
+// is decomposed over them (ranks/slab_domain.hpp). Any other command run on several ranks would run the same
+// simulation on each: refused.
 void check_ranks(int argc, char** argv) {
     // A serial build started as one of several ranks would run the whole command on each of them.
     if (!shockdem::ranks::mpi_built() && shockdem::ranks::launcher_size() > 1)
@@ -66,10 +67,15 @@ void check_ranks(int argc, char** argv) {
         const std::string word = argv[i];
         if (word.empty() || word[0] == '-') continue;
         if (word == "hugoniot" || word == "ramp" || word == "poly" || word == "converge") return;
-        throw shockdem::InputError(fmt::format("'{}' runs on one rank (a simulation is not decomposed over MPI ranks "
-                                               "yet): start it without mpirun or with -n 1; hugoniot, ramp, poly and "
-                                               "converge spread their runs over {} ranks (docs/mpi.md)",
-                                               word, shockdem::ranks::size()));
+        std::string next;  // a sub-command's own word
+        for (int k = i + 1; k < argc && next.empty(); ++k)
+            if (argv[k][0] != '-') next = argv[k];
+        if (word == "bench" && next == "mechanics") return;  // one simulation decomposed over the ranks
+        throw shockdem::InputError(fmt::format("'{}' runs on one rank (only 'bench mechanics' decomposes a simulation "
+                                               "over MPI ranks so far): start it without mpirun or with -n 1; hugoniot, "
+                                               "ramp, poly and converge spread their runs over {} ranks (docs/mpi.md)",
+                                               word == "bench" && !next.empty() ? "bench " + next : word,
+                                               shockdem::ranks::size()));
     }
 }
 

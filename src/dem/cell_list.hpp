@@ -16,6 +16,14 @@
 
 namespace shockdem::dem {
 
+// Where the grid's cells lie, given from outside: a decomposed simulation (domain.hpp) cuts every process's grid like
+// the whole model's (the smallest x and y and the largest radius of all its elements), so that a cell holds the same
+// elements, less those beyond the ghost layer, and a search visits an element's neighbours in the same order.
+struct GridFrame {
+    bool set = false;  // false: the frame of the particles given (one process)
+    double x_min = 0.0, y_min = 0.0, y_max = 0.0, r_max = 0.0;
+};
+
 // The grid itself: built once (serially, O(N)), then queried per element, from any number of threads.
 class CellGrid {
 public:
@@ -24,10 +32,11 @@ public:
 
     // (Re)builds the grid for these positions, reusing this grid's storage: a search repeated every few dozen
     // steps allocates (and the kernel zeroes) nothing once the sizes have settled.
-    void build(const Particles& p, const Box& box, double extra) {
+    void build(const Particles& p, const Box& box, double extra, const GridFrame& frame = {}) {
         p_ = &p;
         box_ = &box;
         extra_ = extra;
+        frame_ = frame;
         fill_cells();
     }
 
@@ -123,29 +132,41 @@ private:
             rmax = std::max(rmax, p.radius[i]);
             if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i])) xmax = std::numeric_limits<double>::infinity();
         }
+        // With a frame: the whole model's columns from its smallest x, this grid holding those of its own elements
+        // (first_col_ the first; each element's column computed as the whole model's grid computes it).
+        const double local_xmin = xmin;
+        if (frame_.set) {
+            xmin = frame_.x_min;
+            ymin = frame_.y_min;
+            ymax = frame_.y_max;
+            rmax = frame_.r_max;
+        }
         const double cut = 2.0 * rmax + extra_;
         // A diverged state (NaN, or elements flung across kilometres within one step) would make the cell grid
         // below undefined or exhaust memory before the run's watchdog sees it: stop here, as the run's failure.
-        const double cells_x = (xmax - xmin) / cut, cells_y = (ymax - ymin) / cut;
+        const double cells_x = (xmax - local_xmin) / cut, cells_y = (ymax - ymin) / cut;
         if (!std::isfinite(cells_x) || !std::isfinite(cells_y) || !(cut > 0.0) ||
             cells_x * std::max(1.0, box.periodic_y ? 1.0 : cells_y) > 16.0 * static_cast<double>(n) + 1.0e6)
             throw SolverError(fmt::format("contact search: the elements spread over x in [{:g}, {:g}] m, y in [{:g}, {:g}] m "
                                           "({} elements): the run diverged",
                                           xmin, xmax, ymin, ymax, n));
-        ncx_ = std::max(1L, static_cast<long>(std::floor(cells_x)) + 1);
+        const double csx = cut;
+        const long first_col = frame_.set ? std::max(0L, static_cast<long>((local_xmin - xmin) / csx)) : 0L;
+        ncx_ = frame_.set ? std::max(1L, static_cast<long>((xmax - xmin) / csx) - first_col + 1)
+                          : std::max(1L, static_cast<long>(std::floor(cells_x)) + 1);
         per_ = box.periodic_y;
         const double y0 = per_ ? box.y_lo : ymin;
         const double Ly = per_ ? box.Ly() : (ymax - ymin);
         ncy_ = per_ ? std::max(1L, static_cast<long>(std::floor(Ly / cut)))
                     : std::max(1L, static_cast<long>(std::floor(Ly / cut)) + 1);
-        const double csx = cut, csy = per_ ? Ly / static_cast<double>(ncy_) : cut;
+        const double csy = per_ ? Ly / static_cast<double>(ncy_) : cut;
         cell_of_.resize(n);
         cell_x_.resize(n);
         cell_y_.resize(n);
         start_.assign(static_cast<std::size_t>(ncx_ * ncy_) + 1, 0);
         order_.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
-            const long cx = std::clamp(static_cast<long>((p.x[i] - xmin) / csx), 0L, ncx_ - 1);
+            const long cx = std::clamp(static_cast<long>((p.x[i] - xmin) / csx) - first_col, 0L, ncx_ - 1);
             const long cy = std::clamp(static_cast<long>((p.y[i] - y0) / csy), 0L, ncy_ - 1);
             cell_of_[i] = static_cast<std::uint32_t>(cx * ncy_ + cy);
             cell_x_[i] = static_cast<std::uint32_t>(cx);
@@ -168,6 +189,7 @@ private:
     const Particles* p_ = nullptr;
     const Box* box_ = nullptr;
     double extra_ = 0.0;
+    GridFrame frame_;
     long ncx_ = 1, ncy_ = 1;
     bool per_ = false;
     std::vector<std::uint32_t> cell_of_, cell_x_, cell_y_, start_, order_;  // cell_of_ = cell_x_ * ncy_ + cell_y_

@@ -29,6 +29,7 @@ struct PairSearch {
     const std::uint32_t* partner_start;
     const std::uint32_t* partner;
     double skin;  // a pair closer than this (surface to surface) is a candidate
+    const std::uint8_t* owned;  // null: every element; else a pair with no owned end is left out (domain.hpp)
 };
 
 // Candidates i < j for the i of [lo, hi), in search order, and the other pairs in range (the near pairs, also in
@@ -47,13 +48,16 @@ void search_block(const PairSearch& s, std::size_t lo, std::size_t hi, double* g
     // per element): kept between rebuilds, so the capacity settles at the largest count a block has had.
     const double* r = s.radius;
     const double skin = s.skin;
+    const std::uint8_t* owned = s.owned;
     for (std::size_t i = lo; i < hi; ++i) {
+        const bool ghost_i = owned != nullptr && owned[i] == 0;
         const std::uint32_t* bonded = s.partner + s.partner_start[i];
         const std::uint32_t* bonded_end = s.partner + s.partner_start[i + 1];
         const double ri = r[i];
         double gi = gap[i];  // already lowered by this block's earlier elements
         std::uint32_t found = 0;
         s.grid.for_each_neighbour<true>(i, [&](std::uint32_t j, double dx, double dy) {
+            if (ghost_i && owned[j] == 0) return;
             for (const std::uint32_t* b = bonded; b != bonded_end; ++b)  // about three: a plain scan
                 if (*b == j) return;
             const double g = std::sqrt(dx * dx + dy * dy) - ri - r[j];
@@ -87,10 +91,14 @@ inline double gap_now(const double* x, const double* y, const double* r, const B
 } // namespace
 
 double ContactSearch::range_for(const Particles& p, const Box& box, double skin, double margin) {
-    const double range = std::max(skin, margin);
-    if (!box.periodic_y) return range;
     double rmax = 0.0;
     for (double r : p.radius) rmax = std::max(rmax, r);
+    return range_for(rmax, box, skin, margin);
+}
+
+double ContactSearch::range_for(double rmax, const Box& box, double skin, double margin) {
+    const double range = std::max(skin, margin);
+    if (!box.periodic_y) return range;
     return std::max(skin, std::min(range, 0.5 * box.Ly() - 2.0 * rmax));
 }
 
@@ -110,8 +118,9 @@ void ContactSearch::rebuild(const Particles& p, const Box& box, const BondList& 
     const bool par = n >= min_parallel_elements();
     blocks_.resize(nblocks);
     if (n >= 2) {
-        grid_.build(p, box, range);
-        const PairSearch search{grid_, p.radius.data(), bond_start.data(), bonds.j.data(), skin};
+        grid_.build(p, box, range, sp.frame);
+        const PairSearch search{grid_, p.radius.data(), bond_start.data(), bonds.j.data(), skin,
+                                sp.domain ? sp.domain->owned().data() : nullptr};
 #pragma omp parallel for schedule(static) if (par)
         for (long blk = 0; blk < nbl; ++blk) {
             const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
@@ -178,6 +187,12 @@ void ContactSearch::rebuild(const Particles& p, const Box& box, const BondList& 
         c.wall.insert(c.wall.end(), s.wall.begin(), s.wall.end());
         c.min_reach = std::min(c.min_reach, s.min_reach);
     }
+    if (sp.domain) {
+        // The ghosts' reaches are their owners' (here they lack the near pairs beyond the ghost layer); the smallest
+        // reach is then the whole model's.
+        sp.domain->update_ghosts(c.reach);
+        c.min_reach = sp.domain->min_over_processes(*std::min_element(c.reach.begin(), c.reach.end()));
+    }
     c.index.build_ends(c.i, c.j, n);
     // The blocks' near pairs are in the list now: their buffers go (a compressed lattice has three per element, so
     // keeping a second copy between rebuilds would cost 24 B per element); the allocator reuses the memory next time.
@@ -194,6 +209,7 @@ void ContactSearch::rebuild(const Particles& p, const Box& box, const BondList& 
             const double g = wall_gap(p.x[i], p.radius[i], xw);
             if (g >= skin) least = std::min(least, g);
         }
+        if (sp.domain) least = sp.domain->min_over_processes(least);
         c.slack = std::min(c.slack, least);
     }
     c.travel = 0.0;
@@ -214,6 +230,8 @@ bool ContactSearch::stale(const Particles& p, const Box& box, const ContactSearc
 #pragma omp parallel for schedule(static) reduction(max : growth) if (par)
         for (long i = 0; i < nl; ++i) growth = std::max(growth, rad[i] - rr[i]);
     }
+    Domain* const dom = sp.domain;
+    if (dom) growth = dom->max_over_processes(growth);
     // Gate: since the last check no element moved more than `travel`, so nothing can have reached its margin
     // while travel + growth stays below the smallest slack left at that check.
     if (c.travel + growth < c.slack) return false;
@@ -236,6 +254,14 @@ bool ContactSearch::stale(const Particles& p, const Box& box, const ContactSearc
         hi_x = std::max(hi_x, Dx);
         lo_y = std::min(lo_y, Dy);
         hi_y = std::max(hi_y, Dy);
+    }
+    if (dom) {
+        double box4[4] = {-lo_x, hi_x, -lo_y, hi_y};
+        dom->max_over_processes(box4);
+        lo_x = -box4[0];
+        hi_x = box4[1];
+        lo_y = -box4[2];
+        hi_y = box4[3];
     }
     const double sx = 0.5 * (lo_x + hi_x), sy = 0.5 * (lo_y + hi_y);
     // Per element e_i = |D_i - c| + growth_i. Below half its reach (the reach: half the smallest build gap of its
@@ -268,6 +294,13 @@ bool ContactSearch::stale(const Particles& p, const Box& box, const ContactSearc
         stale = std::max(stale, bad);
         slack = std::min(slack, s);
     }
+    if (dom) {
+        double v[3] = {static_cast<double>(stale), static_cast<double>(any_hot), -slack};
+        dom->max_over_processes(v);
+        stale = v[0] > 0.0;
+        any_hot = v[1] > 0.0;
+        slack = -v[2];
+    }
     if (!stale && any_hot) {
         // The near pairs with a hot end on their gaps now (current radii). One closer than the skin becomes a
         // candidate here, as a rebuild would make it (a candidate needs no reach; the element's reach, from the build
@@ -285,6 +318,12 @@ bool ContactSearch::stale(const Particles& p, const Box& box, const ContactSearc
             if (gap < skin) promote = 1;  // (a NaN gap is no candidate: it fails below, as stale)
             else slack = std::min(slack, 0.5 * gap);
             stale = std::max(stale, static_cast<int>(std::isnan(gap)));
+        }
+        if (dom) {  // (a process's promotions are its own pairs': no reduction)
+            double v[2] = {static_cast<double>(stale), -slack};
+            dom->max_over_processes(v);
+            stale = v[0] > 0.0;
+            slack = -v[1];
         }
         if (promote && !stale) promote_near_pairs(p, box, skin, hot, c);
     }

@@ -26,6 +26,7 @@
 #include "dem/boundaries.hpp"
 #include "dem/box.hpp"
 #include "dem/cell_list.hpp"
+#include "dem/domain.hpp"
 #include "dem/pairs.hpp"
 #include "dem/particles.hpp"
 
@@ -38,6 +39,12 @@ struct ContactSearchParams {
     double skin = 0.0;   // a non-bonded pair closer than this (surface to surface) is a candidate [m]
     double range = 0.0;  // pairs within this gap set the reaches (>= skin) [m]
     WallParams wall;     // a mirror wall has its own candidates (ContactList::wall)
+    // A decomposed simulation (domain.hpp; null: one process): the pairs of two ghosts are left out (their ghosts'
+    // pairs to elements beyond the ghost layer are missing, so they are no one's to decide on), the ghosts' reaches
+    // come from their owners, and every decision (the gate, the check, the reaches' minimum) is taken over all
+    // processes; the grid is cut in the whole model's frame (rebuild only).
+    Domain* domain = nullptr;
+    GridFrame frame;
 };
 
 class ContactSearch {
@@ -45,6 +52,7 @@ public:
     // The search range for nominal diameter d: max(skin, margin d), limited in a periodic box so that no pair is in
     // range through two images (2 (2 r_max + range) <= Ly).
     static double range_for(const Particles& p, const Box& box, double skin, double margin);
+    static double range_for(double r_max, const Box& box, double skin, double margin);  // r_max: the largest radius
 
     // Rebuilds `c` from the current positions and radii. bonds: sorted by i with i < j; bond_start: their CSR offsets
     // (bonded pairs are never candidates).

@@ -45,11 +45,19 @@ double pair_potential_energy(const BondLaw& law, double h, const Particles& p, c
     double e = 0.0;
     std::visit(
         [&](const auto& l) {
-            const auto add = [&](std::size_t, std::uint32_t, double, double, const PairEvaluation& r) { e += r.energy; };
+            const std::uint8_t* own = s.owned;
+            const auto add = [&](std::size_t i, std::uint32_t j, double, double, const PairEvaluation& r) {
+                e += own ? 0.5 * (own[i] + own[j]) * r.energy : r.energy;
+            };
             for_each_pair<false>(l, NoDamping{}, h, p, s.box, s.bonds, nullptr, add,
                                  s.bonds.plastic() ? s.bonds.rest_factor.data() : nullptr);
             for_each_pair<true>(l, NoDamping{}, h, p, s.box, s.contacts, nullptr, add);
-            if (s.wall.kind == WallKind::Mirror) e += mirror_wall_virial(l, NoDamping{}, h, s.contacts.wall, s.wall.x, p, nullptr);
+            if (s.wall.kind == WallKind::Mirror) {
+                std::vector<std::uint32_t> owned_wall;
+                for (const std::uint32_t w : s.contacts.wall)
+                    if (!own || own[w]) owned_wall.push_back(w);
+                e += mirror_wall_virial(l, NoDamping{}, h, own ? owned_wall : s.contacts.wall, s.wall.x, p, nullptr);
+            }
         },
         law);
     return e;

@@ -18,6 +18,9 @@ struct PairScene {
     const BondList& bonds;  // with its index
     const ContactList& contacts;
     const WallParams& wall;
+    // A decomposed simulation's owned elements (domain.hpp; null: every element): the potential energy counts half
+    // of a pair per owned end, the wall's term for owned elements only.
+    const std::uint8_t* owned = nullptr;
 };
 
 // The potential energy of every bond, touching contact and the wall (its half) [J].

@@ -16,11 +16,15 @@
 
 namespace shockdem::dem {
 
-Simulation::Simulation(Configuration config, const BondLawMaterial& material, const SimulationParams& params)
+Simulation::Simulation(Configuration config, const BondLawMaterial& material, const SimulationParams& params,
+                       Domain* domain)
     : p_(std::move(config.particles)), box_(config.box), bonds_(std::move(config.bonds)), material_(material),
       params_(params), law_(make_bond_law(params.bond_law, material)), diameter_(config.diameter),
-      thickness_(config.thickness), density_(config.density) {
+      thickness_(config.thickness), density_(config.density), domain_(domain) {
     if (p_.size() == 0) throw InputError("simulation: the configuration has no elements");
+    if (domain_ != nullptr && (params.plastic.enabled || params.piston.enabled))
+        throw InputError(fmt::format("simulation: {} on a decomposed simulation is not supported yet (the mechanics only)",
+                                     params.plastic.enabled ? "plastic relaxation" : "a piston"));
     if (p_.size() > std::numeric_limits<std::uint32_t>::max() / 2) throw InputError("simulation: too many elements");
     if (!(diameter_ > 0) || !(thickness_ > 0)) throw InputError("simulation: diameter and thickness must be positive");
     if (!(density_ > 0)) density_ = 1.0 / material.parent.V0_m3_kg;
@@ -79,10 +83,7 @@ Simulation::Simulation(Configuration config, const BondLawMaterial& material, co
         bonds_.rest_factor.clear();
     }
     k0_ = thickness_ * bond_rest_stiffness(law_);
-    for (std::size_t b = 0; b < bonds_.size(); ++b) {
-        const double mi = p_.mass[bonds_.i[b]], mj = p_.mass[bonds_.j[b]];
-        bonds_.damping[b] = params.damping_fraction * 2.0 * std::sqrt(k0_ * mi * mj / (mi + mj));
-    }
+    fill_bond_damping();
     if (params.piston.enabled) {
         for (std::size_t i = 0; i < p_.size(); ++i)
             if (p_.body[i] == params.piston.body) {
@@ -97,6 +98,35 @@ Simulation::Simulation(Configuration config, const BondLawMaterial& material, co
 }
 
 
+void Simulation::fill_bond_damping() {
+    bonds_.damping.resize(bonds_.size());
+    for (std::size_t b = 0; b < bonds_.size(); ++b) {
+        const double mi = p_.mass[bonds_.i[b]], mj = p_.mass[bonds_.j[b]];
+        bonds_.damping[b] = params_.damping_fraction * 2.0 * std::sqrt(k0_ * mi * mj / (mi + mj));
+    }
+}
+
+void Simulation::set_element_model(ElementModel* m) {
+    if (m != nullptr && domain_ != nullptr)
+        throw InputError("simulation: an element model on a decomposed simulation is not supported yet (the mechanics only)");
+    model_ = m;
+    derive_caches();
+}
+
+GridFrame Simulation::domain_frame() const {
+    // The whole model's smallest x and y, largest y and radius: one reduction (min by negation).
+    double v[4] = {std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest(),
+                   std::numeric_limits<double>::lowest(), 0.0};
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+        v[0] = std::max(v[0], -p_.x[i]);
+        v[1] = std::max(v[1], -p_.y[i]);
+        v[2] = std::max(v[2], p_.y[i]);
+        v[3] = std::max(v[3], p_.radius[i]);
+    }
+    domain_->max_over_processes(v);
+    return {true, -v[0], -v[1], v[2], v[3]};
+}
+
 void Simulation::derive_caches() {
     const std::size_t n = p_.size();
     inv_mass_.assign(n, 0.0);
@@ -106,12 +136,23 @@ void Simulation::derive_caches() {
     }
     bonds_.index.build(bonds_.i, bonds_.j, n);
     uniform_radius_ = 0.0;
-    if (model_ == nullptr && n > 0 &&
-        std::all_of(p_.radius.begin(), p_.radius.end(), [&](double r) { return r == p_.radius[0]; }))
+    bool any_lambda = std::any_of(p_.lambda.begin(), p_.lambda.end(), [](double l) { return l != 0.0; });
+    if (domain_ != nullptr) {
+        // The whole model's answer (a process's elements alone could be uniform where the model is not).
+        double v[3] = {std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest(), any_lambda ? 1.0 : 0.0};
+        for (const double r : p_.radius) {
+            v[0] = std::max(v[0], -r);
+            v[1] = std::max(v[1], r);
+        }
+        domain_->max_over_processes(v);
+        if (model_ == nullptr && -v[0] == v[1]) uniform_radius_ = v[1];
+        any_lambda = v[2] > 0.0;
+    } else if (model_ == nullptr && n > 0 &&
+               std::all_of(p_.radius.begin(), p_.radius.end(), [&](double r) { return r == p_.radius[0]; })) {
         uniform_radius_ = p_.radius[0];  // a model may change radii: then always the general path
+    }
     contacts_.index.build(contacts_.i, contacts_.j, n);
-    mixed_ = material_.product.has_value() &&
-             (model_ != nullptr || std::any_of(p_.lambda.begin(), p_.lambda.end(), [](double l) { return l != 0.0; }));
+    mixed_ = material_.product.has_value() && (model_ != nullptr || any_lambda);
     // Model work is counted from the values the pair energies hold now (after construction, a restore or an
     // external edit followed by refresh()); without an element model nothing changes them (no ledger kept).
     if (model_) ledger_.reset(p_);
@@ -204,13 +245,30 @@ void Simulation::refresh() {
 ContactSearchParams Simulation::search_params(bool with_range) const {
     // The range (a pass over the radii) only for a rebuild; the staleness test needs the skin and the wall.
     const double skin = params_.skin_fraction * diameter_;
-    return {skin, with_range ? ContactSearch::range_for(p_, box_, skin, params_.margin_fraction * diameter_) : 0.0,
-            params_.wall};
+    ContactSearchParams sp{skin, 0.0, params_.wall, domain_, {}};
+    if (with_range) {
+        if (domain_ != nullptr) {
+            sp.frame = domain_frame();
+            sp.range = ContactSearch::range_for(sp.frame.r_max, box_, skin, params_.margin_fraction * diameter_);
+        } else {
+            sp.range = ContactSearch::range_for(p_, box_, skin, params_.margin_fraction * diameter_);
+        }
+    }
+    return sp;
 }
 
 void Simulation::rebuild_contacts() {
     remove_dead_bonds();  // the search tells bonded pairs from the bond list: a broken pair must not be one
-    search_.rebuild(p_, box_, bonds_, bonds_.index.start, search_params(true), contacts_);
+    // A decomposed simulation: the ghosts the owned elements need now (every element within reach of a candidate or
+    // near pair of an owned one: 2 r_max + range between centres) and the bonds of the owned elements on the new slots.
+    const ContactSearchParams sp = search_params(true);
+    if (domain_ != nullptr) {
+        if (domain_->rehalo(p_, bonds_, 2.0 * sp.frame.r_max + sp.range)) {
+            fill_bond_damping();
+            derive_caches();
+        }
+    }
+    search_.rebuild(p_, box_, bonds_, bonds_.index.start, sp, contacts_);
 }
 
 ForceScene Simulation::force_scene() const {
@@ -274,6 +332,7 @@ void Simulation::break_bonds() {
     if (gone.empty()) return;
     broken_bonds_ += static_cast<std::int64_t>(gone.size());
     const auto [bi, bj] = pair_elements(bonds_, gone);  // the broken pairs: they become contact candidates
+    if (domain_ != nullptr) domain_->bonds_broken(bi, bj);
     // Dead from now on (pairs.hpp, BondList::dead): J's reference shapes of their elements without them (strain.hpp).
     const std::size_t n_dead = bonds_.dead.size();
     bonds_.dead.insert(bonds_.dead.end(), gone.begin(), gone.end());
@@ -320,6 +379,7 @@ void Simulation::step() { advance(1); }
 void Simulation::advance(std::int64_t n_steps) { advance_steps(n_steps, nullptr); }
 
 void Simulation::advance_prescribed(std::int64_t n_steps, const UniaxialStrainRamp& ramp) {
+    if (domain_ != nullptr) throw InputError("simulation: a prescribed motion on a decomposed simulation is not supported yet");
     if (!(ramp.strain_rate_per_s > 0.0) || !std::isfinite(ramp.strain_rate_per_s))
         throw InputError(fmt::format("strain rate: must be a positive finite number of 1/s (got {})", ramp.strain_rate_per_s));
     advance_steps(n_steps, &ramp);
@@ -327,21 +387,30 @@ void Simulation::advance_prescribed(std::int64_t n_steps, const UniaxialStrainRa
 
 void Simulation::advance_steps(std::int64_t n_steps, const UniaxialStrainRamp* ramp) {
     if (n_steps <= 0) return;
-    const std::size_t n = p_.size();
     const double dt = dt_, hdt = 0.5 * dt_;
-    double* x = p_.x.data();
-    double* y = p_.y.data();
-    double* vx = p_.vx.data();
-    double* vy = p_.vy.data();
-    double* fx = p_.fx.data();
-    double* fy = p_.fy.data();
-    const double* im = inv_mass_.data();
     const bool per = box_.periodic_y;
     const double ylo = box_.y_lo, yhi = box_.y_hi, L = box_.Ly();
     const bool damped = params_.damping_fraction > 0.0;
     const bool piston = params_.piston.enabled;
-    const long nl = static_cast<long>(n);
-    const bool par = n >= min_parallel_elements();  // below, one thread (same result either way)
+    // The arrays (a decomposed simulation's change at each contact rebuild: the ghosts follow the positions).
+    std::size_t n = 0;
+    long nl = 0;
+    bool par = false;
+    double *x = nullptr, *y = nullptr, *vx = nullptr, *vy = nullptr, *fx = nullptr, *fy = nullptr;
+    const double* im = nullptr;
+    const auto bind = [&] {
+        n = p_.size();
+        nl = static_cast<long>(n);
+        par = n >= min_parallel_elements();  // below, one thread (same result either way)
+        x = p_.x.data();
+        y = p_.y.data();
+        vx = p_.vx.data();
+        vy = p_.vy.data();
+        fx = p_.fx.data();
+        fy = p_.fy.data();
+        im = inv_mass_.data();
+    };
+    bind();
     const bool simd = detail::simd_bond_pass_available();  // the same bits either way (simd_kernels.hpp)
     const bool thermal = thermal_;
     const bool wants_J = model_ && (model_->wants_volume_ratio() || thermal);
@@ -390,6 +459,16 @@ void Simulation::advance_steps(std::int64_t n_steps, const UniaxialStrainRamp* r
                 }
             }
         }
+        if (domain_ != nullptr) {
+            // The ghosts' kicks lacked their pairs beyond the ghost layer: their owners' positions and half-step
+            // velocities replace them, and the largest speed is the whole model's (the same max as one process's: a
+            // reflection keeps |v|).
+            domain_->update_ghost_kinematics(p_);
+            vmax2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : vmax2) if (par)
+            for (long il = 0; il < nl; ++il) vmax2 = std::max(vmax2, vx[il] * vx[il] + vy[il] * vy[il]);
+            vmax2 = domain_->max_over_processes(vmax2);
+        }
         // A reflection moves an element by up to 2 |v| dt on top of its drift.
         contacts_.travel += (params_.wall.kind == WallKind::Reflecting ? 3.0 : 1.0) * std::sqrt(vmax2) * dt;
         // 3: per-element physics: J from the bonds at t + dt when the model asks for it, the heating of the force
@@ -415,7 +494,10 @@ void Simulation::advance_steps(std::int64_t n_steps, const UniaxialStrainRamp* r
             model_work_ += ledger_.account(law_, thickness_, dt_, p_, box_, bonds_, contacts_, params_.wall);
         }
         // 4 + 5: contacts and forces at t + dt (the gather overwrites every force)
-        if (search_.stale(p_, box_, search_params(false), model_ != nullptr, contacts_)) rebuild_contacts();
+        if (search_.stale(p_, box_, search_params(false), model_ != nullptr, contacts_)) {
+            rebuild_contacts();
+            bind();
+        }
         if (plastic) {  // 4b: at these positions (J computed again only where the model did not ask for it)
             if (!wants_J) volume_ratio_calc_.compute(p_, box_, bonds_, volume_ratio_);  // (a thermal model: wants_J)
             model_work_ += plastic_.apply(law_, material_, mixed_, thickness_, dt_, p_, box_, bonds_, contacts_,
@@ -439,6 +521,7 @@ void Simulation::advance_steps(std::int64_t n_steps, const UniaxialStrainRamp* r
             // block_sum.hpp, each in index order, added in block order: the same for any thread count).
             double* pw = p_.dissipated_power.data();
             double* de = p_.dissipated_energy.data();
+            const long nblk = static_cast<long>((n + kBlock - 1) / kBlock);  // (n of this step's rebuild)
             dissipation_part_.resize(static_cast<std::size_t>(nblk));
             double* part = dissipation_part_.data();
 #pragma omp parallel for schedule(static) if (par)
@@ -491,6 +574,33 @@ std::vector<Simulation::MemoryPart> Simulation::memory_use() const {
 }
 
 Totals Simulation::totals() const {
+    if (domain_ != nullptr) {
+        // Over the owned elements and, for the pairs, half per owned end; summed over processes (diagnostics: the
+        // rounding of the sums depends on the process count). The damping work from the per-element accounts.
+        const std::uint8_t* own = domain_->owned().data();
+        double v[7] = {0, 0, 0, 0, 0, 0, 0};
+        for (std::size_t i = 0; i < p_.size(); ++i) {
+            if (!own[i]) continue;
+            const double m = p_.mass[i];
+            v[0] += 0.5 * m * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i]);
+            v[1] += m * p_.vx[i];
+            v[2] += m * p_.vy[i];
+            v[3] += m;
+            v[4] += p_.dissipated_energy[i];
+        }
+        PairScene scene{box_, bonds_, contacts_, params_.wall};
+        scene.owned = own;
+        v[5] = pair_potential_energy(law_, thickness_, p_, scene);
+        domain_->sum_over_processes(v);
+        Totals t;
+        t.kinetic = v[0];
+        t.px = v[1];
+        t.py = v[2];
+        t.mass = v[3];
+        t.dissipated = v[4];
+        t.potential = v[5];
+        return t;
+    }
     Totals t;
     for (std::size_t i = 0; i < p_.size(); ++i) {
         const double m = p_.mass[i];
@@ -515,6 +625,8 @@ Totals Simulation::totals() const {
 }
 
 ElementDiagnostics Simulation::element_diagnostics() const {
+    if (domain_ != nullptr)
+        throw std::logic_error("Simulation::element_diagnostics: not available on a decomposed simulation yet");
     const std::size_t n = p_.size();
     ElementDiagnostics d;
     pair_virial_sums(law_, forces_.terms(), p_, {box_, bonds_, contacts_, params_.wall}, d.sxx, d.syy, d.sxy);

@@ -44,6 +44,7 @@
 #include "dem/boundaries.hpp"
 #include "dem/contact_search.hpp"
 #include "dem/diagnostics.hpp"
+#include "dem/domain.hpp"
 #include "dem/element_model.hpp"
 #include "dem/force_evaluation.hpp"
 #include "dem/geometry/lattice.hpp"
@@ -93,7 +94,14 @@ public:
     // Validates params (InputError on non-physical values), builds the law, sets dt and the bond damping,
     // finds contacts and evaluates the initial forces. `material.parent` must be the phase of the
     // configuration (its rho0 fixes c_L). Throws InputError if the configuration is empty.
-    Simulation(Configuration config, const BondLawMaterial& material, const SimulationParams& params);
+    //
+    // domain (non-owning; null: one process): a simulation decomposed over processes (domain.hpp), constructed on each
+    // from its owned elements (collective); the domain adds their ghosts and every bond of an owned element before the
+    // contacts and forces. The mechanics only, so far: no element model, plastic relaxation, piston or prescribed
+    // motion (InputError). Stepping is then collective, and the owned elements' state is bit-identical to the
+    // undecomposed run's for any process count (bond breaking included).
+    Simulation(Configuration config, const BondLawMaterial& material, const SimulationParams& params,
+               Domain* domain = nullptr);
 
     void step();
     void advance(std::int64_t n_steps);
@@ -124,10 +132,9 @@ public:
     const PlasticRelaxation& plastic_relaxation() const { return plastic_; }
 
     // Non-owning; nullptr removes it.
-    void set_element_model(ElementModel* m) {
-        model_ = m;
-        derive_caches();
-    }
+    void set_element_model(ElementModel* m);
+
+    const Domain* domain() const { return domain_; }
 
     // Rebuilds contacts and recomputes forces from the current positions/velocities (after external edits).
     void refresh();
@@ -195,6 +202,7 @@ private:
     void remove_dead_bonds();  // the dead bonds out of the list (pairs.hpp, BondList::dead)
     void derive_caches();
     void sort_bonds();
+    void fill_bond_damping();  // each bond's c_n from its elements' masses
     double piston_power() const;
 
     Particles p_;
@@ -218,6 +226,9 @@ private:
     double thermal_work_ = 0;  // accumulated work of the thermal-pressure forces [J] (state)
     double k0_ = 0;  // rest bond stiffness h * |phi'(1)| [N/m]
     ElementModel* model_ = nullptr;
+    Domain* domain_ = nullptr;  // null: one process
+    // The decomposed simulation's cell-grid frame and ghost layer (domain.hpp), both from every process's elements.
+    GridFrame domain_frame() const;
     // caches
     std::vector<double> inv_mass_;
     ContactSearch search_;

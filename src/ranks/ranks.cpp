@@ -72,6 +72,17 @@ bool mpi_built() {
 #endif
 }
 
+std::uint64_t sum_over_ranks(std::uint64_t mine) {
+    if (!distributed()) return mine;
+#ifdef SHOCKDEM_HAVE_MPI
+    unsigned long long v = mine, sum = 0;
+    check(MPI_Allreduce(&v, &sum, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, MPI_COMM_WORLD), "MPI_Allreduce");
+    return sum;
+#else
+    return mine;
+#endif
+}
+
 std::vector<std::string> gather_to_root(const std::string& mine) {
     if (!distributed()) return {mine};
 #ifdef SHOCKDEM_HAVE_MPI

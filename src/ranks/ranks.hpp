@@ -4,6 +4,7 @@
 // (SHOCKDEM_MPI=OFF), is the one rank of a world of one and never touches MPI.
 //
 // The only home of MPI in shockdem: nothing else includes <mpi.h>. Physics modules know nothing of ranks.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,9 @@ bool mpi_built();    // this binary was built with MPI
 // The number of ranks the launcher started, from its environment (OMPI_COMM_WORLD_SIZE, PMI_SIZE; 1 when neither is
 // set): a binary built without MPI tells from it that it was started as one of several ranks.
 int launcher_size();
+
+// Collective: the sum over every rank (modulo 2^64: exact, so the same whatever the order).
+std::uint64_t sum_over_ranks(std::uint64_t mine);
 
 // Collective: every rank passes its bytes; rank 0 receives them all in rank order, the others an empty vector.
 std::vector<std::string> gather_to_root(const std::string& mine);

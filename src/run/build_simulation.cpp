@@ -119,7 +119,28 @@ BuiltSimulation build_simulation(const io::Deck& d) {
     BuiltSimulation b;
     b.rho0_kg_m3 = phase.data().rho0_kg_m3;
     b.impact_speed_m_s = d.geometry.impact_speed_m_s;
-    dem::Configuration config;
+    BuiltConfiguration c = build_configuration(d);
+    b.analysed_body = c.analysed_body;
+    b.polycrystal = std::move(c.polycrystal);
+    const dem::BondLawMaterial m = bond_law_material(d);
+    try {
+        b.sim = std::make_unique<dem::Simulation>(std::move(c.config), m, simulation_params(d));
+    } catch (const InputError& e) {
+        rethrow_with_key(d, e);
+    }
+    if (d.material.transition) {
+        b.coupling = std::make_unique<coupling::TransitionCoupling>(d.material.data.material, transition_params(d),
+                                                                    b.sim->particles());
+        b.coupling->initialise(b.sim->particles());
+        b.sim->set_element_model(b.coupling.get());
+        b.sim->refresh();
+    }
+    return b;
+}
+
+BuiltConfiguration build_configuration(const io::Deck& d) {
+    BuiltConfiguration b;
+    dem::Configuration& config = b.config;
     if (d.geometry.setup == io::SetupKind::FlyerPlate) {
         dem::FlyerPlateParams fp;
         set_body_fields(fp, d);
@@ -152,19 +173,6 @@ BuiltSimulation build_simulation(const io::Deck& d) {
             rethrow_with_key(d, e);
         }
         b.analysed_body = 0;
-    }
-    const dem::BondLawMaterial m = bond_law_material(d);
-    try {
-        b.sim = std::make_unique<dem::Simulation>(std::move(config), m, simulation_params(d));
-    } catch (const InputError& e) {
-        rethrow_with_key(d, e);
-    }
-    if (d.material.transition) {
-        b.coupling = std::make_unique<coupling::TransitionCoupling>(d.material.data.material, transition_params(d),
-                                                                    b.sim->particles());
-        b.coupling->initialise(b.sim->particles());
-        b.sim->set_element_model(b.coupling.get());
-        b.sim->refresh();
     }
     return b;
 }

@@ -23,6 +23,14 @@ struct BuiltSimulation {
 
 BuiltSimulation build_simulation(const io::Deck& deck);
 
+// The deck's configuration alone (its builder; the Simulation not yet made): what a decomposed run spreads over ranks.
+struct BuiltConfiguration {
+    dem::Configuration config;
+    std::int32_t analysed_body = 0;
+    std::shared_ptr<const dem::PolycrystalModel> polycrystal;  // setup = "polycrystal" (its config moved out)
+};
+BuiltConfiguration build_configuration(const io::Deck& deck);
+
 // The mechanics parameters a deck asks for (exposed for tests and the verification cases).
 dem::SimulationParams simulation_params(const io::Deck& deck);
 // The polycrystal builder's parameters (setup = "polycrystal"; the body moves at -impact_speed).

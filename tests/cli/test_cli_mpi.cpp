@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 using shockdem::test::run_shockdem;
 using shockdem::test::run_shockdem_prefixed;
@@ -132,12 +134,68 @@ TEST_CASE("converge runs on 2 ranks: the same study as one process", "[cli][mpi]
 }
 
 TEST_CASE("commands that do not spread over ranks are refused under mpirun", "[cli][mpi]") {
-    for (const std::string& cmd : {"run '" + kFlyer + "'", "build '" + kFlyer + "' --out /tmp/x"}) {
+    for (const std::string& cmd : {"run '" + kFlyer + "'", "build '" + kFlyer + "' --out /tmp/x", std::string("bench coupled")}) {
         INFO(cmd);
         const auto r = run_on_ranks(2, cmd);
         CHECK(r.exit_code == 2);
         CHECK(r.out.empty());
-        CHECK(occurrences(r.err, "runs on one rank (a simulation is not decomposed over MPI ranks yet)") == 1);
+        CHECK(occurrences(r.err, "runs on one rank (only 'bench mechanics' decomposes a simulation over MPI ranks") == 1);
+    }
+}
+
+namespace {
+// A column of bench's one-row CSV table.
+std::string bench_column(const std::string& csv, const std::string& name) {
+    const auto nl = csv.find('\n');
+    REQUIRE(nl != std::string::npos);
+    std::vector<std::string> head, row;
+    const auto split = [](const std::string& line, std::vector<std::string>& out) {
+        std::size_t a = 0;
+        for (std::size_t b; (b = line.find(',', a)) != std::string::npos; a = b + 1) out.push_back(line.substr(a, b - a));
+        out.push_back(line.substr(a));
+    };
+    split(csv.substr(0, nl), head);
+    std::string second = csv.substr(nl + 1);
+    while (!second.empty() && second.back() == '\n') second.pop_back();
+    split(second, row);
+    REQUIRE(head.size() == row.size());
+    for (std::size_t k = 0; k < head.size(); ++k)
+        if (head[k] == name) return row[k];
+    FAIL("no column " << name);
+    return {};
+}
+} // namespace
+
+TEST_CASE("bench mechanics decomposed over 2 and 3 ranks ends in one process's state, to the bit", "[cli][mpi]") {
+    // The state digest hashes every element's id, x, y, vx, vy, fx, fy bits (ranks/slab_domain.hpp: ghosts by global
+    // order, pairs summed in one process's order, exact reductions for every contact-list decision). Two workloads:
+    // the bench's flyer plates with damping at 2000 m/s (the interface's contacts, rebuilds as the plates compress and
+    // part), and the coarse polycrystal into its mirror wall (unequal radii, grain-boundary near pairs, bonds breaking
+    // on both sides of a slab boundary).
+    const std::string poly = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/poly_coarse.toml";
+    for (const auto& [work, steps] : {std::pair<std::string, int>{"--n 5000 --damping 0.2 --speed 2000", 1500},
+                                      {"--deck '" + poly + "' --speed 700", 800}}) {
+        INFO(work);
+        const std::string base = "bench mechanics " + work + " --threads 1 --format csv --steps ";
+        const std::string args = base + std::to_string(steps);
+        const auto one = run_shockdem(args);
+        REQUIRE(one.exit_code == 0);
+        const std::string digest = bench_column(one.out, "state_digest");
+        CHECK(digest.size() == 16);
+        // The digest sees a step more (the test can fail).
+        const auto more = run_shockdem(base + std::to_string(steps + 1));
+        REQUIRE(more.exit_code == 0);
+        CHECK(bench_column(more.out, "state_digest") != digest);
+        for (const int n : {2, 3}) {
+            INFO(n << " ranks");
+            const auto r = run_on_ranks(n, args);
+            INFO(r.err);
+            REQUIRE(r.exit_code == 0);
+            CHECK(bench_column(r.out, "ranks") == std::to_string(n));
+            CHECK(bench_column(r.out, "state_digest") == digest);
+            CHECK(bench_column(r.out, "contact_builds") == bench_column(one.out, "contact_builds"));
+            CHECK(std::stod(bench_column(r.out, "ghosts_per_rank_max")) > 0.0);
+        }
     }
 }
 

@@ -239,3 +239,54 @@ TEST_CASE("discs that move apart keep their list beyond their own reach, and a c
         CHECK(sim.contacts().near_i.empty());
     }
 }
+
+TEST_CASE("a cell grid cut in the whole model's frame visits a part's neighbours in the whole grid's order",
+          "[dem][contacts][domain]") {
+    // A decomposed simulation (dem/domain.hpp) sums an element's contacts in the order its search found them; each
+    // process's grid holds only its part of the model, so it must cut its cells where the whole model's grid does.
+    const dem::Configuration c = jittered_flyer();
+    const dem::Particles& p = c.particles;
+    const double d = c.diameter, extra = 0.7 * d;
+    const dem::CellGrid whole(p, c.box, extra);
+    double xmin = p.x[0], ymin = p.y[0], ymax = p.y[0], rmax = 0.0, xmid = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        xmin = std::min(xmin, p.x[i]);
+        ymin = std::min(ymin, p.y[i]);
+        ymax = std::max(ymax, p.y[i]);
+        rmax = std::max(rmax, p.radius[i]);
+        xmid += p.x[i] / static_cast<double>(p.size());
+    }
+    // The part: a slab of 20 d around the middle, in slot order (a monotone map, as the domain's global order).
+    dem::Particles part;
+    std::vector<std::size_t> slot;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (std::abs(p.x[i] - xmid) < 10.0 * d) slot.push_back(i);
+    part.resize(slot.size());
+    for (std::size_t k = 0; k < slot.size(); ++k) {
+        part.x[k] = p.x[slot[k]];
+        part.y[k] = p.y[slot[k]];
+        part.radius[k] = p.radius[slot[k]];
+    }
+    const auto visits = [](const dem::CellGrid& g, std::size_t i, const std::vector<std::size_t>* map) {
+        std::vector<std::size_t> seq;
+        g.for_each_neighbour(i, [&](std::uint32_t j, double, double) { seq.push_back(map ? (*map)[j] : j); });
+        return seq;
+    };
+    const auto mismatches = [&](const dem::GridFrame& frame) {
+        dem::CellGrid g;
+        g.build(part, c.box, extra, frame);
+        int bad = 0, interior = 0;
+        for (std::size_t k = 0; k < slot.size(); ++k) {
+            if (std::abs(part.x[k] - xmid) > 5.0 * d) continue;  // every neighbour (within 2 r + extra < 2 d) is in the part
+            ++interior;
+            const auto a = visits(whole, slot[k], nullptr), b = visits(g, k, &slot);
+            REQUIRE(!a.empty());
+            bad += a != b;
+        }
+        REQUIRE(interior > 500);
+        return bad;
+    };
+    CHECK(mismatches({true, xmin, ymin, ymax, rmax}) == 0);
+    // Cut half a cell off (the part's own frame would be anywhere): some element's neighbours come in another order.
+    CHECK(mismatches({true, xmin + 0.5 * (2.0 * rmax + extra), ymin, ymax, rmax}) > 0);
+}

@@ -57,11 +57,15 @@ TEST_CASE("bench mechanics prints one row whose numbers add up and whose energy 
     std::getline(out, header);
     std::getline(out, row);
     CHECK(header == "N,nx,ny,steps,threads,setup_s,loop_s,particle_steps_per_s,ns_per_particle_step,contact_builds,"
-                    "rel_energy_error,kernel,bytes_per_element,peak_rss_MiB");
+                    "rel_energy_error,kernel,bytes_per_element,peak_rss_MiB,ranks,ghosts_per_rank_max,state_digest");
     std::vector<std::string> cells_text;
     std::istringstream cells(row);
     for (std::string c; std::getline(cells, c, ',');) cells_text.push_back(c);
-    REQUIRE(cells_text.size() == 14);
+    REQUIRE(cells_text.size() == 17);
+    // One process: no ghosts; the digest 16 hex digits (tests/cli/test_cli_mpi.cpp compares it across rank counts).
+    CHECK(cells_text[14] == "1");
+    CHECK(cells_text[15] == "0");
+    CHECK(cells_text[16].size() == 16);
     // The heap per element: at least the particles' 17 doubles and 3 ids and three bonds' 32 B each (dem/particles.hpp,
     // dem/pairs.hpp); the process's peak at least that heap.
     const double bytes_per_element = std::stod(cells_text[12]), peak_MiB = std::stod(cells_text[13]);
