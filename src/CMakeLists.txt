@@ -174,6 +174,7 @@ add_executable(shockdem
   cli/cmd_ramp.cpp
   cli/cmd_bench_kinetics.cpp
   cli/cmd_bench_mechanics.cpp
+  cli/bench_simulation.cpp
   cli/cmd_bench_coupled.cpp
   cli/cmd_export_lammps.cpp
   cli/cmd_build.cpp

@@ -12,8 +12,13 @@
 #include "dem/threads.hpp"
 #include "io/deck.hpp"
 #include "io/table.hpp"
+#include "cli/bench_simulation.hpp"
+#include "coupling/transition_coupling.hpp"
+#include "ranks/ranks.hpp"
+#include "run/build_simulation.hpp"
 #include "run/runner.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
@@ -31,8 +36,79 @@ struct BenchCoupledArgs {
     std::string deck = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/flyer_plate.toml";
     double speed_m_s = 1000.0;
     std::vector<std::string> sets;
+    long steps = 0;  // > 0: the stepping alone, decomposed over MPI ranks under mpirun (run_steps)
     ThreadsOption threads;
 };
+
+// --steps: the deck's model built in memory and stepped `steps` steps in one call (no snapshots, no runner), the
+// transition on and off; under mpirun on several ranks one simulation decomposed in slabs along x (the element model on
+// each rank's owned elements), else the undecomposed one. Prints the stepping times, the ghosts and the digests of the
+// final states (the same for any rank count exactly when the states are, bit for bit).
+void run_steps(const BenchCoupledArgs& a, const io::Deck& deck) {
+    struct Variant {
+        double setup_s = 0, stepping_s = 0, fraction = 0, ghosts = 0;
+        std::int64_t builds = 0, broken = 0;
+        std::uint64_t digest = 0;
+        std::size_t elements = 0;
+    };
+    const auto variant = [&](bool transition) {
+        io::Deck d = deck;
+        d.material.transition = transition;
+        d.cold_mechanics_baseline = !transition;
+        Variant v;
+        const auto t0 = std::chrono::steady_clock::now();
+        BenchSimulation b = make_bench_simulation(run::build_configuration(d).config, run::bond_law_material(d),
+                                                  run::simulation_params(d));
+        std::unique_ptr<coupling::TransitionCoupling> model;
+        if (transition) {  // as run::build_simulation makes it, on the elements the model works on
+            model = std::make_unique<coupling::TransitionCoupling>(d.material.data.material, run::transition_params(d),
+                                                                   b.sim->element_particles());
+            model->initialise(b.sim->element_particles());
+            b.sim->set_element_model(model.get());
+            b.sim->refresh();
+        }
+        v.setup_s = b.slowest(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        const auto t1 = std::chrono::steady_clock::now();
+        b.sim->advance(a.steps);
+        v.stepping_s = b.slowest(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+        double fm[2] = {0.0, 0.0};  // mass and transformed mass of the owned elements
+        const dem::Particles& p = b.sim->particles();
+        const auto* own = b.domain ? &b.domain->owned() : nullptr;
+        double count = 0.0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (own && !(*own)[i]) continue;
+            fm[0] += p.mass[i];
+            fm[1] += p.mass[i] * p.lambda[i];
+            count += 1.0;
+        }
+        double sums[3] = {fm[0], fm[1], count};
+        if (b.domain) b.domain->sum_over_processes(sums);
+        v.fraction = sums[0] > 0 ? sums[1] / sums[0] : 0.0;
+        v.elements = static_cast<std::size_t>(sums[2]);
+        v.builds = b.sim->contacts().builds;
+        v.broken = b.sim->broken_bonds();  // (rank 0's count: a bond between two ranks' elements breaks on both)
+        v.ghosts = b.ghosts_max();
+        v.digest = state_digest(b, transition);
+        return v;
+    };
+    const Variant off = variant(false);
+    const Variant on = variant(true);
+    if (ranks::rank() != 0) return;
+    const double es = static_cast<double>(on.elements) * static_cast<double>(a.steps);
+    io::Table t({"particles", "steps", "ranks", "threads", "setup_on_s", "stepping_on_s", "stepping_off_s",
+                 "element_steps_per_s", "mechanics_element_steps_per_s", "cost_ratio", "transformed_fraction",
+                 "contact_builds_on", "ghosts_per_rank_max", "state_digest_on", "state_digest_off"});
+    t.add_row({std::to_string(on.elements), std::to_string(a.steps), std::to_string(ranks::size()),
+               std::to_string(dem::threads()), io::format_number(on.setup_s, 4), io::format_number(on.stepping_s, 4),
+               io::format_number(off.stepping_s, 4), io::format_number(es / on.stepping_s, 4),
+               io::format_number(es / off.stepping_s, 4), io::format_number(on.stepping_s / off.stepping_s, 3),
+               io::format_number(on.fraction, 4), std::to_string(on.builds), io::format_number(on.ghosts, 6),
+               fmt::format("{:016x}", on.digest), fmt::format("{:016x}", off.digest)});
+    a.format.notes_stream() << fmt::format("# {} at {} m/s, {} steps in one call, in memory, {} rank(s) x {} thread(s){}\n",
+                                           deck.file, a.speed_m_s, a.steps, ranks::size(), dem::threads(),
+                                           ranks::distributed() ? ", one simulation decomposed in slabs along x" : "");
+    t.print(std::cout, a.format.format());
+}
 
 run::RunResult run_variant(const io::Deck& base, bool transition, bool conduction) {
     io::Deck d = base;
@@ -53,6 +129,10 @@ void run(const BenchCoupledArgs& a) {
     const io::Deck deck = io::load_deck(a.deck, sets);
     if (!deck.material.transition)
         throw InputError(fmt::format("{}: bench coupled needs a deck with material.transition = true", a.deck));
+    if (a.steps > 0) return run_steps(a, deck);
+    if (ranks::distributed())
+        throw InputError("bench coupled: on several MPI ranks give --steps (the stepping alone, one simulation decomposed "
+                         "over the ranks)");
     const run::RunResult off = run_variant(deck, false, true);
     const run::RunResult on = run_variant(deck, true, true);
     const run::RunResult cold = run_variant(deck, true, false);
@@ -101,6 +181,11 @@ void add_bench_coupled_command(CLI::App& app, CliState& /*state*/) {
     c->add_option("--deck", args->deck, "deck with the transition on (default cases/flyer_plate.toml)");
     c->add_option("--speed", args->speed_m_s, "impact speed [m/s] (default 1000)")->check(number_in(1.0, 1e4, "m/s"));
     c->add_option("--set", args->sets, "override a deck key (repeatable)")->allow_extra_args(false);
+    c->add_option("--steps", args->steps, "step this many steps in one call instead (no snapshots); under mpirun one "
+                                          "simulation decomposed over the ranks. Columns then: particles,steps,ranks,"
+                                          "threads,setup_on_s,stepping_on_s,stepping_off_s,...,state_digest_on,"
+                                          "state_digest_off")
+        ->check(integer_in(1, 100'000'000));
     finish_bench_command(*c, args, &run);
 }
 

@@ -10,15 +10,14 @@
 #include "dem/simd_kernels.hpp"
 #include "dem/threads.hpp"
 #include "io/deck.hpp"
+#include "cli/bench_simulation.hpp"
 #include "ranks/ranks.hpp"
-#include "ranks/slab_domain.hpp"
 #include "run/build_simulation.hpp"
 #include "run/memory_estimate.hpp"
 #include "io/table.hpp"
 
 #include <sys/resource.h>
 
-#include <bit>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -102,25 +101,6 @@ Workload workload(const BenchMechanicsArgs& a) {
     return w;
 }
 
-// A digest of the owned elements' state (id, x, y, vx, vy, fx, fy to the bit): a sum of per-element hashes, so it does
-// not depend on the order of the elements or on how they are spread over ranks.
-std::uint64_t state_digest(const dem::Simulation& sim, const std::vector<std::uint8_t>* owned) {
-    const dem::Particles& p = sim.particles();
-    const auto mix = [](std::uint64_t z) {  // splitmix64's finaliser
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    };
-    std::uint64_t sum = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        if (owned && !(*owned)[i]) continue;
-        std::uint64_t h = mix(static_cast<std::uint64_t>(p.id[i]));
-        for (const double v : {p.x[i], p.y[i], p.vx[i], p.vy[i], p.fx[i], p.fy[i]}) h = mix(h ^ std::bit_cast<std::uint64_t>(v));
-        sum += h;
-    }
-    return ranks::sum_over_ranks(sum);
-}
-
 void run(const BenchMechanicsArgs& a) {
     if (a.n < 100 || a.n > 50'000'000) throw InputError(fmt::format("--n: {} must lie in [100, 5e7]", a.n));
     if (a.steps < 0) throw InputError("--steps: must be >= 0");
@@ -137,25 +117,18 @@ void run(const BenchMechanicsArgs& a) {
     const long N = static_cast<long>(w.config.particles.size());
     // On several MPI ranks: one simulation decomposed in slabs along x (ranks/slab_domain.hpp), each rank stepping its
     // own elements; one rank: the undecomposed simulation.
-    std::unique_ptr<ranks::SlabDomain> domain;
-    std::unique_ptr<dem::Simulation> sim;
-    if (ranks::distributed()) {
-        domain = std::make_unique<ranks::SlabDomain>(w.config);
-        dem::Configuration mine = domain->owned_configuration(w.config);
-        w.config = dem::Configuration{};  // the whole model is no longer needed
-        sim = std::make_unique<dem::Simulation>(std::move(mine), w.material, w.params, domain.get());
-    } else {
-        sim = std::make_unique<dem::Simulation>(std::move(w.config), w.material, w.params);
-    }
+    BenchSimulation b = make_bench_simulation(std::move(w.config), w.material, w.params);
+    const auto& sim = b.sim;
+    const auto& domain = b.domain;
     const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_setup).count();
     const long steps = a.steps > 0 ? a.steps : std::max(50L, static_cast<long>(2e8 / static_cast<double>(N)));
     const auto e0 = sim->totals().energy();
     const auto t0 = std::chrono::steady_clock::now();
     sim->advance(steps);
     double loop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (domain) loop_s = domain->max_over_processes(loop_s);  // the slowest rank's
+    loop_s = b.slowest(loop_s);
     const auto tot = sim->totals();
-    const std::uint64_t digest = state_digest(*sim, domain ? &domain->owned() : nullptr);
+    const std::uint64_t digest = state_digest(b, false);
     const double rate = static_cast<double>(N) * static_cast<double>(steps) / loop_s;
     // The simulation's heap (capacities, by structure; summed over ranks) and the process's peak resident set (the
     // build included; the largest rank's).
@@ -165,11 +138,10 @@ void run(const BenchMechanicsArgs& a) {
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
     double peak_MiB = static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
-    double ghosts = domain ? static_cast<double>(domain->ghost_count()) : 0.0;
+    const double ghosts = b.ghosts_max();
     if (domain) {
         domain->sum_over_processes(bytes);
         peak_MiB = domain->max_over_processes(peak_MiB);
-        ghosts = domain->max_over_processes(ghosts);
     }
     double heap = 0.0;
     for (const double b : bytes) heap += b;

@@ -34,8 +34,12 @@ public:
     // The ghosts take their owners' positions and velocities (after the drift: the half-step velocities the damping
     // and the contact check read).
     virtual void update_ghost_kinematics(Particles& p) = 0;
-    // One per-element array (size p.size()): the ghosts take their owners' values.
-    virtual void update_ghosts(std::vector<double>& v) = 0;
+    // Per-element arrays (each of size p.size()): the ghosts take their owners' values, all in one exchange.
+    virtual void update_ghosts(std::span<std::vector<double>* const> fields) = 0;
+    void update_ghosts(std::vector<double>& v) {
+        std::vector<double>* one[1] = {&v};
+        update_ghosts(one);
+    }
 
     // Before a contact rebuild (collective): makes sure the ghosts include every element within `halo_m` in x of an
     // owned element at the current positions. Where they do not (on any process), replaces `p` by the owned elements

@@ -42,7 +42,8 @@ void ModelWorkLedger::release() {
 }
 
 double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const Particles& p, const Box& box,
-                                const BondList& bonds, const ContactList& contacts, const WallParams& wall) {
+                                const BondList& bonds, const ContactList& contacts, const WallParams& wall,
+                                const std::uint8_t* owned) {
     const std::size_t n = p.size();
     // Raw pointers: a byte store may alias anything, so through the containers every store would reload them.
     // Branch-free (bitwise or, no short circuit).
@@ -150,10 +151,14 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                     double val[kBatch];
                     std::uint8_t off[kBatch];
                     std::size_t nsel = 0;
+                    // A decomposed simulation's pair to another process's element counts half here (owned).
+                    const auto share = [&](std::uint32_t b) { return 0.5 * (owned[pi[b]] + owned[pj[b]]); };
                     const auto flush = [&] {
                         detail::ledger_pairs_avx512(la, compression_only, sel, nsel, val, off);
-                        for (std::size_t k = 0; k < nsel; ++k)
-                            s += off[k] ? pair_change(compression_only, pi[sel[k]], pj[sel[k]], nullptr, sel[k]) : val[k];
+                        for (std::size_t k = 0; k < nsel; ++k) {
+                            const double v = off[k] ? pair_change(compression_only, pi[sel[k]], pj[sel[k]], nullptr, sel[k]) : val[k];
+                            s += owned ? share(sel[k]) * v : v;
+                        }
                         nsel = 0;
                     };
                     const std::size_t c_hi = std::min(nc, (c + 1) * per);
@@ -164,7 +169,8 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
                             if (PairIndex::is_second(ends[q]) && (flag[pi[b]] & kChanged)) continue;  // from its first
                             if (dead && dead->is_dead(b)) continue;
                             if (!batched) {
-                                s += pair_change(compression_only, pi[b], pj[b], rest_factor, b);
+                                const double v = pair_change(compression_only, pi[b], pj[b], rest_factor, b);
+                                s += owned ? share(b) * v : v;
                                 continue;
                             }
                             sel[nsel++] = b;
@@ -183,7 +189,7 @@ double ModelWorkLedger::account(const BondLaw& law, double h, double dt, const P
             dU += sum_pairs(true, contacts.i, contacts.j, contacts.index, nullptr, nullptr);
             if (wall.kind == WallKind::Mirror) {
                 for (const std::uint32_t i : contacts.wall) {
-                    if (!(flag[i] & kChanged)) continue;
+                    if (!(flag[i] & kChanged) || (owned && !owned[i])) continue;
                     const double dx = -2.0 * (x[i] - wall.x);
                     if (!(dx < 0.0)) continue;
                     double e1, f1, e0, f0;

@@ -30,8 +30,10 @@ public:
     // Frees the per-element arrays (no element model: nothing to account); reset() before the next account().
     void release();
     // After the element model's update: the work it did in this step [J], and the elements it changed (changed()).
+    // owned (a decomposed simulation's, domain.hpp; null: every element): a pair counts half per owned end, the wall
+    // for owned elements (summed over processes, each pair's change once).
     double account(const BondLaw& law, double h, double dt, const Particles& p, const Box& box, const BondList& bonds,
-                   const ContactList& contacts, const WallParams& wall);
+                   const ContactList& contacts, const WallParams& wall, const std::uint8_t* owned = nullptr);
     // The elements whose lambda or radius the last account() saw change, in increasing index.
     const std::vector<std::uint32_t>& changed() const { return changed_list_; }
     std::size_t memory_bytes() const { return heap_bytes(lambda_seen_, radius_seen_, flags_, changed_list_, block_changed_); }

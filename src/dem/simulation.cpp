@@ -95,6 +95,24 @@ Simulation::Simulation(Configuration config, const BondLawMaterial& material, co
                                          FourierConduction::for_lattice(params.thermal_conductivity_W_mK, thickness_)});
     derive_caches();
     refresh();
+    if (domain_ != nullptr) {
+        // The element model's view: the owned elements as they are now (their slots after the first rehalo).
+        Particles& v = model_view_;
+        v.resize(owned_slots_.size());
+        for (std::size_t k = 0; k < owned_slots_.size(); ++k) {
+            const std::size_t s = owned_slots_[k];
+            for (auto [to, from] : {std::pair{&v.x, &p_.x}, {&v.y, &p_.y}, {&v.vx, &p_.vx}, {&v.vy, &p_.vy}, {&v.fx, &p_.fx},
+                                    {&v.fy, &p_.fy}, {&v.mass, &p_.mass}, {&v.cell_area, &p_.cell_area},
+                                    {&v.radius, &p_.radius}, {&v.radius0, &p_.radius0}, {&v.lambda, &p_.lambda},
+                                    {&v.temperature, &p_.temperature}, {&v.pressure, &p_.pressure},
+                                    {&v.thermal_pressure, &p_.thermal_pressure}, {&v.dissipated_power, &p_.dissipated_power},
+                                    {&v.dissipated_energy, &p_.dissipated_energy}, {&v.heat_power, &p_.heat_power}})
+                (*to)[k] = (*from)[s];
+            v.body[k] = p_.body[s];
+            v.grain[k] = p_.grain[s];
+            v.id[k] = p_.id[s];
+        }
+    }
 }
 
 
@@ -107,10 +125,41 @@ void Simulation::fill_bond_damping() {
 }
 
 void Simulation::set_element_model(ElementModel* m) {
-    if (m != nullptr && domain_ != nullptr)
-        throw InputError("simulation: an element model on a decomposed simulation is not supported yet (the mechanics only)");
+    if (m != nullptr && domain_ != nullptr && m->applies_thermal_pressure())
+        throw InputError("simulation: a thermal pressure on a decomposed simulation is not supported yet");
     model_ = m;
+    if (domain_ != nullptr) publish_model_fields();
     derive_caches();
+}
+
+void Simulation::publish_model_fields() {
+    const Particles& v = model_view_;
+    for (std::size_t k = 0; k < owned_slots_.size(); ++k) {
+        const std::size_t s = owned_slots_[k];
+        p_.lambda[s] = v.lambda[k];
+        p_.radius[s] = v.radius[k];
+        p_.temperature[s] = v.temperature[k];
+        p_.pressure[s] = v.pressure[k];
+        p_.thermal_pressure[s] = v.thermal_pressure[k];
+    }
+    std::vector<double>* pair_inputs[3] = {&p_.lambda, &p_.radius, &p_.temperature};  // mixed laws, rest lengths, heat
+    domain_->update_ghosts(pair_inputs);
+}
+
+void Simulation::advance_owned_model(bool wants_J) {
+    const std::size_t m = owned_slots_.size();
+    Particles& v = model_view_;
+    view_damping_.resize(m);
+    view_J_.resize(wants_J ? m : 0);
+    for (std::size_t k = 0; k < m; ++k) {
+        const std::size_t s = owned_slots_[k];
+        v.dissipated_power[k] = view_damping_[k] = p_.dissipated_power[s];
+        v.dissipated_energy[k] = p_.dissipated_energy[s];
+        v.heat_power[k] = p_.heat_power[s];
+        if (wants_J) view_J_[k] = volume_ratio_[s];
+    }
+    model_->advance({time_, dt_, step_, box_, view_bonds_, view_contacts_, view_J_, view_damping_, {}}, v);
+    publish_model_fields();
 }
 
 GridFrame Simulation::domain_frame() const {
@@ -265,6 +314,11 @@ void Simulation::rebuild_contacts() {
     if (domain_ != nullptr) {
         if (domain_->rehalo(p_, bonds_, 2.0 * sp.frame.r_max + sp.range)) {
             fill_bond_damping();
+            owned_slots_.clear();
+            const auto& own = domain_->owned();
+            for (std::size_t s = 0; s < own.size(); ++s)
+                if (own[s]) owned_slots_.push_back(static_cast<std::uint32_t>(s));
+            volume_ratio_calc_ = VolumeRatioCalculator{};  // its shapes were of the old slots
             derive_caches();
         }
     }
@@ -486,12 +540,17 @@ void Simulation::advance_steps(std::int64_t n_steps, const UniaxialStrainRamp* r
                 thermal_work_ += thermal_pressure_work(p_, thickness_, volume_ratio_previous_, volume_ratio_, thermal_work_element_);
                 volume_ratio_previous_.swap(volume_ratio_start_);  // J at t for the next step
             }
-            model_->advance({time_, dt_, step_, box_, bonds_, contacts_,
-                             wants_J ? std::span<const double>(volume_ratio_) : std::span<const double>(),
-                             p_.dissipated_power,
-                             thermal ? std::span<const double>(thermal_work_element_) : std::span<const double>()},
-                            p_);
-            model_work_ += ledger_.account(law_, thickness_, dt_, p_, box_, bonds_, contacts_, params_.wall);
+            if (domain_ != nullptr) {
+                advance_owned_model(wants_J);
+            } else {
+                model_->advance({time_, dt_, step_, box_, bonds_, contacts_,
+                                 wants_J ? std::span<const double>(volume_ratio_) : std::span<const double>(),
+                                 p_.dissipated_power,
+                                 thermal ? std::span<const double>(thermal_work_element_) : std::span<const double>()},
+                                p_);
+            }
+            model_work_ += ledger_.account(law_, thickness_, dt_, p_, box_, bonds_, contacts_, params_.wall,
+                                           domain_ != nullptr ? domain_->owned().data() : nullptr);
         }
         // 4 + 5: contacts and forces at t + dt (the gather overwrites every force)
         if (search_.stale(p_, box_, search_params(false), model_ != nullptr, contacts_)) {
@@ -591,6 +650,7 @@ Totals Simulation::totals() const {
         PairScene scene{box_, bonds_, contacts_, params_.wall};
         scene.owned = own;
         v[5] = pair_potential_energy(law_, thickness_, p_, scene);
+        v[6] = model_work_;  // (this process's share: the ledger counts half a pair per owned end)
         domain_->sum_over_processes(v);
         Totals t;
         t.kinetic = v[0];
@@ -599,6 +659,7 @@ Totals Simulation::totals() const {
         t.mass = v[3];
         t.dissipated = v[4];
         t.potential = v[5];
+        t.model_work = v[6];
         return t;
     }
     Totals t;

@@ -131,8 +131,16 @@ public:
     // The plastic relaxation (its per-element tau and mean stress of the last step); meaningful when enabled.
     const PlasticRelaxation& plastic_relaxation() const { return plastic_; }
 
-    // Non-owning; nullptr removes it.
+    // Non-owning; nullptr removes it. On a decomposed simulation the model works on element_particles() (no thermal
+    // pressure yet: InputError), and its fields are copied to the owned elements' slots and their ghosts now.
     void set_element_model(ElementModel* m);
+    // The elements an element model works on: every element (one process), or a decomposed simulation's owned
+    // elements alone, as a model of their own (in global order; ownership is fixed, so their order never changes).
+    // The stepper gives them the heating of each force evaluation and, after each advance(), copies their lambda,
+    // radius, temperature and pressures to the owned elements' slots and the ghosts (their pair laws' inputs). Build
+    // the model from these and set its initial fields here, before set_element_model().
+    Particles& element_particles() { return domain_ != nullptr ? model_view_ : p_; }
+    const Particles& element_particles() const { return domain_ != nullptr ? model_view_ : p_; }
 
     const Domain* domain() const { return domain_; }
 
@@ -229,6 +237,16 @@ private:
     Domain* domain_ = nullptr;  // null: one process
     // The decomposed simulation's cell-grid frame and ghost layer (domain.hpp), both from every process's elements.
     GridFrame domain_frame() const;
+    // The element model's view of a decomposed simulation (element_particles()): the owned elements' slots, their
+    // fields, the J and damping power handed to the model, and the empty pair lists of its StepContext (the view's
+    // elements are not the pair lists' slots).
+    std::vector<std::uint32_t> owned_slots_;
+    Particles model_view_;
+    std::vector<double> view_J_, view_damping_;
+    BondList view_bonds_;
+    ContactList view_contacts_;
+    void advance_owned_model(bool wants_J);
+    void publish_model_fields();  // the view's lambda, radius, T, p, p_th to the owned slots; the ghosts' from them
     // caches
     std::vector<double> inv_mass_;
     ContactSearch search_;

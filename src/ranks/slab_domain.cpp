@@ -191,9 +191,18 @@ void SlabDomain::update_ghost_kinematics(dem::Particles& p) {
         });
 }
 
-void SlabDomain::update_ghosts(std::vector<double>& v) {
-    if (v.size() != gid_.size()) throw std::logic_error("SlabDomain::update_ghosts: not a per-element array");
-    exchange(1, [&](std::uint32_t s, double* o) { o[0] = v[s]; }, [&](std::uint32_t s, const double* in) { v[s] = in[0]; });
+void SlabDomain::update_ghosts(std::span<std::vector<double>* const> fields) {
+    for (const auto* v : fields)
+        if (v->size() != gid_.size()) throw std::logic_error("SlabDomain::update_ghosts: not a per-element array");
+    const std::size_t nf = fields.size();
+    exchange(
+        nf,
+        [&](std::uint32_t s, double* o) {
+            for (std::size_t f = 0; f < nf; ++f) o[f] = (*fields[f])[s];
+        },
+        [&](std::uint32_t s, const double* in) {
+            for (std::size_t f = 0; f < nf; ++f) (*fields[f])[s] = in[f];
+        });
 }
 
 void SlabDomain::bonds_broken(const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j) {

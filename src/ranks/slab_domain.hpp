@@ -35,7 +35,8 @@ public:
     void max_over_processes(std::span<double> v) const override;
     void sum_over_processes(std::span<double> v) const override;
     void update_ghost_kinematics(dem::Particles& p) override;
-    void update_ghosts(std::vector<double>& v) override;
+    using dem::Domain::update_ghosts;  // the one-array form
+    void update_ghosts(std::span<std::vector<double>* const> fields) override;
     bool rehalo(dem::Particles& p, dem::BondList& bonds, double halo_m) override;
     void bonds_broken(const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j) override;
     const std::vector<std::uint8_t>& owned() const override { return owned_; }

@@ -134,12 +134,12 @@ TEST_CASE("converge runs on 2 ranks: the same study as one process", "[cli][mpi]
 }
 
 TEST_CASE("commands that do not spread over ranks are refused under mpirun", "[cli][mpi]") {
-    for (const std::string& cmd : {"run '" + kFlyer + "'", "build '" + kFlyer + "' --out /tmp/x", std::string("bench coupled")}) {
+    for (const std::string& cmd : {"run '" + kFlyer + "'", "build '" + kFlyer + "' --out /tmp/x", std::string("bench thermo")}) {
         INFO(cmd);
         const auto r = run_on_ranks(2, cmd);
         CHECK(r.exit_code == 2);
         CHECK(r.out.empty());
-        CHECK(occurrences(r.err, "runs on one rank (only 'bench mechanics' decomposes a simulation over MPI ranks") == 1);
+        CHECK(occurrences(r.err, "runs on one rank (only 'bench mechanics' and 'bench coupled --steps' decompose") == 1);
     }
 }
 
@@ -203,4 +203,31 @@ TEST_CASE("the help text under mpirun is printed once by rank 0", "[cli][mpi]") 
     const auto r = run_on_ranks(2, "hugoniot --help");
     CHECK(r.exit_code == 0);
     CHECK(occurrences(r.out, "Usage:") == 1);
+}
+
+TEST_CASE("bench coupled --steps decomposed over 2 and 3 ranks ends in one process's state, to the bit", "[cli][mpi]") {
+    // The transition on: the element model works on each rank's owned elements (dem::Simulation::element_particles),
+    // the ghosts take their owners' lambda, radius and temperature after each step. The digest adds lambda, T and p.
+    // The study's flyer plate at 1000 m/s (two waves, half the target transforming) and the coarse polycrystal at
+    // 700 m/s (grain boundaries, breaking bonds, the mirror wall).
+    const std::string poly = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/poly_coarse.toml";
+    for (const std::string& work : {std::string("--steps 800"), "--deck '" + poly + "' --speed 700 --steps 600"}) {
+        INFO(work);
+        const std::string args = "bench coupled " + work + " --threads 1 --format csv";
+        const auto one = run_shockdem(args);
+        REQUIRE(one.exit_code == 0);
+        CHECK(std::stod(bench_column(one.out, "transformed_fraction")) > 0.01);  // the transition ran
+        for (const int n : {2, 3}) {
+            INFO(n << " ranks");
+            const auto r = run_on_ranks(n, args);
+            INFO(r.err);
+            REQUIRE(r.exit_code == 0);
+            CHECK(bench_column(r.out, "state_digest_on") == bench_column(one.out, "state_digest_on"));
+            CHECK(bench_column(r.out, "state_digest_off") == bench_column(one.out, "state_digest_off"));
+            CHECK(bench_column(r.out, "contact_builds_on") == bench_column(one.out, "contact_builds_on"));
+        }
+    }
+    const auto refused = run_on_ranks(2, "bench coupled --format csv");
+    CHECK(refused.exit_code == 2);
+    CHECK(occurrences(refused.err, "give --steps") == 1);
 }
