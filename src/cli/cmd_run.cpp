@@ -5,6 +5,7 @@
 #include "cli/common_options.hpp"
 #include "io/deck.hpp"
 #include "io/table.hpp"
+#include "ranks/ranks.hpp"
 #include "run/runner.hpp"
 
 #include <cmath>
@@ -32,7 +33,10 @@ void run_command(const RunArgs& a) {
     if (!a.restart.empty()) opt.restart_from = a.restart;
     opt.quiet = a.quiet;
     opt.handle_signals = true;
+    // Under mpirun on several ranks: one simulation decomposed over them (rank 0 writes and prints).
+    opt.decompose = ranks::distributed();
     const run::RunResult r = run::run_deck(deck, opt);
+    if (ranks::rank() != 0) return;
     const double e0 = io::require_finite(r.initial.energy(), "the initial energy");
     const double e1 = io::require_finite(r.final.energy(), "the final energy");
     io::require_finite(r.final.px, "the final momentum");
@@ -59,9 +63,10 @@ void run_command(const RunArgs& a) {
                                  io::require_finite(m.waves[k].v_over_v0, "V/V0 behind the wave"), m.snapshots_used, m.t_first_s * 1e6, m.t_last_s * 1e6);
     if (m.waves.empty()) std::cout << "  no shock front found: " << m.note << '\n';
     else if (!m.refused.empty()) std::cout << "  not a Hugoniot state: " << m.refused << '\n';
-    std::cout << fmt::format("  {:.3g} M particle-steps/s, {:.2f} s; output in {}/ (particles.xdmf, timeseries.csv, "
-                             "checkpoint.h5)\n",
-                             r.particle_steps_per_s * 1e-6, r.wall_s, opt.out_dir.string());
+    std::cout << fmt::format("  {:.3g} M particle-steps/s, {:.2f} s{}; output in {}/ (particles.xdmf, timeseries.csv{})\n",
+                             r.particle_steps_per_s * 1e-6, r.wall_s,
+                             opt.decompose ? fmt::format(" on {} ranks", ranks::size()) : std::string(),
+                             opt.out_dir.string(), opt.decompose ? "" : ", checkpoint.h5");
     if (a.plot) {
         // As hugoniot --plot: the run's files are written first; a missing matplotlib is exit 1 naming where they are.
         const std::string dir = opt.out_dir.string(), kept = fmt::format("the run's files are in {}", dir);

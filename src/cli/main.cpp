@@ -70,9 +70,10 @@ void check_ranks(int argc, char** argv) {
         std::string next;  // a sub-command's own word
         for (int k = i + 1; k < argc && next.empty(); ++k)
             if (argv[k][0] != '-') next = argv[k];
-        if (word == "bench" && (next == "mechanics" || next == "coupled")) return;  // one simulation decomposed
-        throw shockdem::InputError(fmt::format("'{}' runs on one rank (only 'bench mechanics' and 'bench coupled --steps' "
-                                               "decompose a simulation over MPI ranks so far): start it without mpirun or with -n 1; hugoniot, "
+        if (word == "run" || (word == "bench" && (next == "mechanics" || next == "coupled")))
+            return;  // one simulation decomposed over the ranks
+        throw shockdem::InputError(fmt::format("'{}' runs on one rank (only run, 'bench mechanics' and 'bench coupled "
+                                               "--steps' decompose a simulation over MPI ranks so far): start it without mpirun or with -n 1; hugoniot, "
                                                "ramp, poly and converge spread their runs over {} ranks (docs/mpi.md)",
                                                word == "bench" && !next.empty() ? "bench " + next : word,
                                                shockdem::ranks::size()));

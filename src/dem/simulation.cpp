@@ -616,6 +616,9 @@ void Simulation::advance_steps(std::int64_t n_steps, const UniaxialStrainRamp* r
         vx[i] = vx[i] + hdt * (fx[i] * im[i]);
         vy[i] = vy[i] + hdt * (fy[i] * im[i]);
     }
+    // The ghosts' closing kick lacked their pairs beyond the ghost layer: their owners' velocities at t, for what reads
+    // the state between steps (the diagnostics' damping term).
+    if (domain_ != nullptr) domain_->update_ghost_kinematics(p_);
 }
 
 std::vector<Simulation::MemoryPart> Simulation::memory_use() const {
@@ -686,8 +689,6 @@ Totals Simulation::totals() const {
 }
 
 ElementDiagnostics Simulation::element_diagnostics() const {
-    if (domain_ != nullptr)
-        throw std::logic_error("Simulation::element_diagnostics: not available on a decomposed simulation yet");
     const std::size_t n = p_.size();
     ElementDiagnostics d;
     pair_virial_sums(law_, forces_.terms(), p_, {box_, bonds_, contacts_, params_.wall}, d.sxx, d.syy, d.sxy);

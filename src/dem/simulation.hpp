@@ -149,7 +149,8 @@ public:
 
     // Energies (potential by one pass over the pairs) and momentum.
     Totals totals() const;
-    // Stress, J and EOS pressure per element (Particles::pressure is left to the caller / the coupling).
+    // Stress, J and EOS pressure per element (Particles::pressure is left to the caller / the coupling). A decomposed
+    // simulation's are right for its owned elements (all their pairs are here), not for the ghosts.
     ElementDiagnostics element_diagnostics() const;
 
     // Checkpointing: v(name, value&) for std::vector<double|int32_t|uint32_t|int64_t>&, double& and

@@ -16,6 +16,10 @@ StabilityWatchdog::StabilityWatchdog(const Simulation& sim, double end_time_s) {
         lo = std::min(lo, x);
         hi = std::max(hi, x);
     }
+    if (const Domain* d = sim.domain()) {  // the whole model's extent (collective)
+        lo = d->min_over_processes(lo);
+        hi = d->max_over_processes(hi);
+    }
     const double margin = (hi - lo) + sim.wave_speed() * end_time_s;
     x_lo_ = lo - margin;
     x_hi_ = hi + margin;

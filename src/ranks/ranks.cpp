@@ -72,6 +72,13 @@ bool mpi_built() {
 #endif
 }
 
+void abort_all(int exit_code) {
+#ifdef SHOCKDEM_HAVE_MPI
+    if (distributed()) MPI_Abort(MPI_COMM_WORLD, exit_code);
+#endif
+    std::exit(exit_code);
+}
+
 std::uint64_t sum_over_ranks(std::uint64_t mine) {
     if (!distributed()) return mine;
 #ifdef SHOCKDEM_HAVE_MPI

@@ -32,6 +32,10 @@ int launcher_size();
 // Collective: the sum over every rank (modulo 2^64: exact, so the same whatever the order).
 std::uint64_t sum_over_ranks(std::uint64_t mine);
 
+// Ends every rank of the launch with this exit code (MPI_Abort): a rank that failed inside one decomposed simulation
+// must not leave the others waiting in its next exchange. Outside a launch: std::exit.
+[[noreturn]] void abort_all(int exit_code);
+
 // Collective: every rank passes its bytes; rank 0 receives them all in rank order, the others an empty vector.
 std::vector<std::string> gather_to_root(const std::string& mine);
 

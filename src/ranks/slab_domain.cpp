@@ -49,6 +49,7 @@ std::size_t local_slot(const std::vector<std::uint32_t>& gid, std::uint32_t g) {
 SlabDomain::SlabDomain(const dem::Configuration& whole) : rank_(ranks::rank()), size_(ranks::size()) {
     const dem::Particles& p = whole.particles;
     const std::size_t n = p.size();
+    whole_size_ = n;
     if (n > std::numeric_limits<std::uint32_t>::max() / 2) throw InputError("domain: too many elements");
     if (static_cast<std::size_t>(size_) > n) throw InputError(fmt::format("domain: {} ranks for {} elements", size_, n));
     for (const std::int64_t id : p.id)
@@ -127,6 +128,48 @@ void SlabDomain::max_over_processes(std::span<double> v) const {
     check(MPI_Allreduce(MPI_IN_PLACE, v.data(), count_of(v.size(), "a reduction"), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD),
           "MPI_Allreduce");
 #endif
+}
+
+std::vector<std::vector<double>> SlabDomain::gather_owned(std::span<const std::vector<double>* const> fields) const {
+    const std::size_t nf = fields.size();
+    for (const auto* f : fields)
+        if (f->size() != gid_.size()) throw std::logic_error("SlabDomain::gather_owned: not a per-element array");
+    // Records of (global slot, the fields) for the owned elements.
+    std::vector<double> mine;
+    for (std::size_t s = 0; s < gid_.size(); ++s) {
+        if (!owned_[s]) continue;
+        mine.push_back(static_cast<double>(gid_[s]));
+        for (const auto* f : fields) mine.push_back((*f)[s]);
+    }
+    std::vector<double> all;
+    if (size_ == 1) {
+        all = std::move(mine);
+    } else {
+#ifdef SHOCKDEM_HAVE_MPI
+        const int n = count_of(mine.size(), "a gather");
+        std::vector<int> counts(rank_ == 0 ? static_cast<std::size_t>(size_) : 0), at(counts.size());
+        check(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
+        std::size_t total = 0;
+        for (std::size_t r = 0; r < counts.size(); ++r) {
+            at[r] = count_of(total, "a gather");
+            total += static_cast<std::size_t>(counts[r]);
+        }
+        all.resize(total);
+        check(MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), at.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD),
+              "MPI_Gatherv");
+#endif
+    }
+    std::vector<std::vector<double>> whole;
+    if (rank_ != 0) return whole;
+    whole.assign(nf, std::vector<double>(whole_size_, 0.0));
+    const std::size_t rec = nf + 1;
+    if (all.size() != rec * whole_size_) throw std::logic_error("SlabDomain::gather_owned: the ranks do not own every element once");
+    for (std::size_t k = 0; k < whole_size_; ++k) {
+        const double* r = all.data() + k * rec;
+        const auto g = static_cast<std::size_t>(r[0]);
+        for (std::size_t f = 0; f < nf; ++f) whole[f][g] = r[1 + f];
+    }
+    return whole;
 }
 
 void SlabDomain::sum_over_processes(std::span<double> v) const {

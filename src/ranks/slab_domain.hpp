@@ -33,6 +33,10 @@ public:
 
     using dem::Domain::max_over_processes;  // the one-value form
     void max_over_processes(std::span<double> v) const override;
+    // Collective: the owned elements' values of each per-local-slot array, on rank 0 as whole-model arrays in global
+    // order (the undecomposed configuration's slots); empty on the other ranks.
+    std::vector<std::vector<double>> gather_owned(std::span<const std::vector<double>* const> fields) const;
+    std::size_t whole_size() const { return whole_size_; }
     void sum_over_processes(std::span<double> v) const override;
     void update_ghost_kinematics(dem::Particles& p) override;
     using dem::Domain::update_ghosts;  // the one-array form
@@ -47,6 +51,7 @@ private:
     void exchange(std::size_t fields, Pack&& pack, Unpack&& unpack);
 
     int rank_ = 0, size_ = 1;
+    std::size_t whole_size_ = 0;  // elements of the whole model
     std::vector<std::uint32_t> gid_;    // per local slot, increasing
     std::vector<std::uint8_t> owned_;   // per local slot
     // The bonds with an owned end, by global slot (i < j, sorted by (i, j)), with their reference vectors.

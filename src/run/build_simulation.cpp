@@ -104,7 +104,7 @@ dem::BondLawMaterial bond_law_material(const io::Deck& d) {
     return m;
 }
 
-BuiltSimulation build_simulation(const io::Deck& d) {
+BuiltSimulation build_simulation(const io::Deck& d, bool decompose) {
     // A Vinet / BM3 phase runs in the DEM with Option A' (its bond law is calibrated on the phase's cold curve); Option A
     // (the Murnaghan closed form) refuses it in dem::make_bond_law, and the study's Eqs. 9-10 (Murnaghan only) are
     // refused by thermo::Phase, so a non-Murnaghan phase always comes with the Mie-Grueneisen coupling.
@@ -122,16 +122,25 @@ BuiltSimulation build_simulation(const io::Deck& d) {
     BuiltConfiguration c = build_configuration(d);
     b.analysed_body = c.analysed_body;
     b.polycrystal = std::move(c.polycrystal);
+    b.face = analysis::FreeSurfaceProbe(c.config.particles, b.analysed_body, 0.51 * d.geometry.element_diameter_m);
     const dem::BondLawMaterial m = bond_law_material(d);
     try {
-        b.sim = std::make_unique<dem::Simulation>(std::move(c.config), m, simulation_params(d));
+        if (decompose) {
+            b.domain = std::make_unique<ranks::SlabDomain>(c.config);
+            dem::Configuration mine = b.domain->owned_configuration(c.config);
+            c.config = dem::Configuration{};  // the whole model is no longer needed
+            b.sim = std::make_unique<dem::Simulation>(std::move(mine), m, simulation_params(d), b.domain.get());
+        } else {
+            b.sim = std::make_unique<dem::Simulation>(std::move(c.config), m, simulation_params(d));
+        }
     } catch (const InputError& e) {
         rethrow_with_key(d, e);
     }
     if (d.material.transition) {
+        // On the elements the model works on (a decomposed simulation: the owned ones; dem/simulation.hpp).
         b.coupling = std::make_unique<coupling::TransitionCoupling>(d.material.data.material, transition_params(d),
-                                                                    b.sim->particles());
-        b.coupling->initialise(b.sim->particles());
+                                                                    b.sim->element_particles());
+        b.coupling->initialise(b.sim->element_particles());
         b.sim->set_element_model(b.coupling.get());
         b.sim->refresh();
     }

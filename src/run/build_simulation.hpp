@@ -1,10 +1,12 @@
 #pragma once
 // Turns a validated deck into a DEM simulation through the mechanics API (dem::build_flyer_plate /
 // build_wall_impact, dem::Simulation). The only place that maps deck vocabulary onto mechanics parameters.
+#include "analysis/free_surface.hpp"
 #include "coupling/transition_coupling.hpp"
 #include "dem/geometry/polycrystal.hpp"
 #include "dem/simulation.hpp"
 #include "io/deck.hpp"
+#include "ranks/slab_domain.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -12,6 +14,8 @@
 namespace shockdem::run {
 
 struct BuiltSimulation {
+    // A decomposed simulation's domain (ranks/slab_domain.hpp; null: one process), before `sim`: it outlives it.
+    std::unique_ptr<ranks::SlabDomain> domain;
     std::unique_ptr<dem::Simulation> sim;
     std::unique_ptr<coupling::TransitionCoupling> coupling;  // the transition (material.transition = true), else null
     double rho0_kg_m3 = 0.0;      // initial phase density
@@ -19,9 +23,14 @@ struct BuiltSimulation {
     double impact_speed_m_s = 0.0;
     // setup = "polycrystal": the builder's grains, flags and statistics (its config moved into sim), else null.
     std::shared_ptr<const dem::PolycrystalModel> polycrystal;
+    // The analysed body's rear free face, chosen in the whole model's initial configuration (its slots: the global
+    // order of a decomposed simulation).
+    analysis::FreeSurfaceProbe face;
 };
 
-BuiltSimulation build_simulation(const io::Deck& deck);
+// decompose: one simulation over the MPI ranks of this launch (every rank builds the whole model and steps its slab;
+// ranks/slab_domain.hpp), else the whole model here.
+BuiltSimulation build_simulation(const io::Deck& deck, bool decompose = false);
 
 // The deck's configuration alone (its builder; the Simulation not yet made): what a decomposed run spreads over ranks.
 struct BuiltConfiguration {

@@ -5,6 +5,7 @@
 #include "io/hdf5_snapshot_writer.hpp"
 #include "io/timeseries_writer.hpp"
 #include "run/build_simulation.hpp"
+#include "ranks/ranks.hpp"
 #include "dem/watchdog.hpp"
 #include "run/checkpoint.hpp"
 #include "run/interrupt.hpp"
@@ -40,36 +41,103 @@ const std::vector<std::string> kSeriesColumns = {
 // below the 2^63 where the step arithmetic of the schedule would overflow.
 constexpr double kMaxSteps = 1.0e11;
 
-std::vector<double> series_row(const dem::Simulation& sim, const coupling::TransitionCoupling* c, const dem::Totals& t) {
+// The whole model's counts and the coupling's ledger, over ranks for a decomposed simulation (sums: their last bits
+// depend on the rank count; broken bonds are counted by the rank of their first end, exactly).
+struct RunSums {
+    double broken_bonds = 0.0, transformed_fraction = 0.0;
+    coupling::TransitionLedger ledger;
+};
+
+RunSums run_sums(const BuiltSimulation& b) {
+    const dem::Simulation& sim = *b.sim;
+    const coupling::TransitionCoupling* c = b.coupling.get();
+    RunSums r;
+    if (!b.domain) {
+        r.broken_bonds = static_cast<double>(sim.broken_bonds());
+        r.transformed_fraction = c ? c->transformed_fraction(sim.particles()) : 0.0;
+        if (c) r.ledger = c->ledger();
+        return r;
+    }
+    const dem::Particles& v = sim.element_particles();  // the owned elements
+    double m = 0.0, ml = 0.0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        m += v.mass[i];
+        ml += v.mass[i] * v.lambda[i];
+    }
     const coupling::TransitionLedger L = c ? c->ledger() : coupling::TransitionLedger{};
-    return {static_cast<double>(sim.step_index()), sim.time(), t.kinetic, t.potential, t.dissipated, t.piston_work,
-            t.model_work, t.energy(), t.px, t.py, static_cast<double>(sim.broken_bonds()),
-            c ? c->transformed_fraction(sim.particles()) : 0.0, L.transformation_enthalpy_J, L.heat_conducted_J,
-            L.heating_J};
+    double s[8] = {static_cast<double>(sim.broken_bonds()), m, ml, L.transformation_enthalpy_J, L.heat_conducted_J,
+                   L.heat_conducted_net_J, L.heating_J, L.thermal_work_J};
+    b.domain->sum_over_processes(s);
+    r.broken_bonds = s[0];
+    r.transformed_fraction = c && s[1] > 0.0 ? s[2] / s[1] : 0.0;
+    r.ledger = {s[3], s[4], s[5], s[6], s[7]};
+    return r;
 }
 
-// Everything a snapshot writes, computed once from the simulation.
+std::vector<double> series_row(const BuiltSimulation& b, const dem::Totals& t) {
+    const dem::Simulation& sim = *b.sim;
+    const RunSums r = run_sums(b);
+    const coupling::TransitionLedger& L = r.ledger;
+    return {static_cast<double>(sim.step_index()), sim.time(), t.kinetic, t.potential, t.dissipated, t.piston_work,
+            t.model_work, t.energy(), t.px, t.py, r.broken_bonds, r.transformed_fraction, L.transformation_enthalpy_J,
+            L.heat_conducted_J, L.heating_J};
+}
+
+// Everything a snapshot writes, computed once from the whole model's elements and their diagnostics.
 struct SnapshotFields {
     dem::ElementDiagnostics diag;
     std::vector<double> density;
     analysis::Profile all, analysed;
 };
 
-SnapshotFields snapshot_fields(const dem::Simulation& sim, std::int32_t analysed_body, double bin_m) {
+SnapshotFields snapshot_fields(const dem::Particles& p, dem::ElementDiagnostics diag, double thickness, double time_s,
+                               std::int32_t analysed_body, double bin_m) {
     SnapshotFields f;
-    // The const overload: output must not change the state (Particles::pressure belongs to the coupling).
-    f.diag = sim.element_diagnostics();
-    const auto& p = sim.particles();
+    f.diag = std::move(diag);
     const std::size_t n = p.size();
     f.density.resize(n);
-    for (std::size_t i = 0; i < n; ++i) f.density[i] = p.mass[i] / (p.cell_area[i] * f.diag.J[i] * sim.thickness());
+    for (std::size_t i = 0; i < n; ++i) f.density[i] = p.mass[i] / (p.cell_area[i] * f.diag.J[i] * thickness);
     const analysis::ElementColumns cols{p.x,       p.vx,           p.mass,   f.diag.sxx,
                                         f.density, f.diag.pressure, p.lambda, p.temperature};
-    f.all = analysis::bin_along_x(cols, bin_m, sim.time());
+    f.all = analysis::bin_along_x(cols, bin_m, time_s);
     std::unique_ptr<bool[]> mask(new bool[n]);
     for (std::size_t i = 0; i < n; ++i) mask[i] = p.body[i] == analysed_body;
-    f.analysed = analysis::bin_along_x(cols, bin_m, sim.time(), std::span<const bool>(mask.get(), n));
+    f.analysed = analysis::bin_along_x(cols, bin_m, time_s, std::span<const bool>(mask.get(), n));
     return f;
+}
+
+// A decomposed simulation's elements and diagnostics on rank 0, gathered in the whole model's order (the fields a
+// snapshot writes); the other ranks get nothing (false).
+bool gather_whole(const BuiltSimulation& b, dem::Particles& whole, dem::ElementDiagnostics& diag) {
+    const dem::Simulation& sim = *b.sim;
+    const dem::Particles& p = sim.particles();
+    dem::ElementDiagnostics d = sim.element_diagnostics();  // the owned elements' are right (their pairs are all here)
+    const std::vector<double> body(p.body.begin(), p.body.end()), grain(p.grain.begin(), p.grain.end());
+    std::vector<double> id(p.id.size());
+    for (std::size_t i = 0; i < id.size(); ++i) id[i] = static_cast<double>(p.id[i]);  // exact below 2^53 (slab_domain.cpp)
+    const std::vector<double>* fields[] = {&p.x, &p.y, &p.vx, &p.vy, &p.mass, &p.cell_area, &p.radius, &p.lambda,
+                                           &p.temperature, &p.thermal_pressure, &p.dissipated_energy,
+                                           &p.dissipated_power, &body, &grain, &id, &d.sxx, &d.syy, &d.sxy, &d.J,
+                                           &d.pressure};
+    std::vector<std::vector<double>> w = b.domain->gather_owned(fields);
+    if (w.empty()) return false;
+    const std::size_t n = b.domain->whole_size();
+    whole.resize(n);
+    std::vector<double>* to[] = {&whole.x, &whole.y, &whole.vx, &whole.vy, &whole.mass, &whole.cell_area, &whole.radius,
+                                 &whole.lambda, &whole.temperature, &whole.thermal_pressure, &whole.dissipated_energy,
+                                 &whole.dissipated_power};
+    for (std::size_t f = 0; f < std::size(to); ++f) *to[f] = std::move(w[f]);
+    for (std::size_t i = 0; i < n; ++i) {
+        whole.body[i] = static_cast<std::int32_t>(w[12][i]);
+        whole.grain[i] = static_cast<std::int32_t>(w[13][i]);
+        whole.id[i] = static_cast<std::int64_t>(w[14][i]);
+    }
+    diag.sxx = std::move(w[15]);
+    diag.syy = std::move(w[16]);
+    diag.sxy = std::move(w[17]);
+    diag.J = std::move(w[18]);
+    diag.pressure = std::move(w[19]);
+    return true;
 }
 
 void add_profile(std::vector<io::NamedArray>& out, const std::string& prefix, const analysis::Profile& p) {
@@ -83,11 +151,11 @@ void add_profile(std::vector<io::NamedArray>& out, const std::string& prefix, co
     out.push_back({prefix + "temperature_K", p.temperature_K});
 }
 
-void write_snapshot(io::SnapshotSeries& series, const dem::Simulation& sim, const SnapshotFields& f) {
-    const auto& p = sim.particles();
+void write_snapshot(io::SnapshotSeries& series, const dem::Particles& p, double time_s, std::int64_t step,
+                    const SnapshotFields& f) {
     io::SnapshotData s;
-    s.time_s = sim.time();
-    s.step = sim.step_index();
+    s.time_s = time_s;
+    s.step = step;
     s.x = p.x;
     s.y = p.y;
     s.vx = p.vx;
@@ -169,18 +237,53 @@ std::vector<std::int64_t> snapshot_steps(const io::Deck& deck, double dt) {
     return s;
 }
 
+namespace {
+// The free face's sample of a decomposed simulation: each rank's owned face elements, summed over ranks.
+analysis::FreeSurfaceSample face_over_ranks(const analysis::FreeSurfaceProbe& face, const ranks::SlabDomain& dom,
+                                            const dem::Simulation& sim) {
+    const dem::Particles& p = sim.particles();
+    const auto& gid = dom.global_slots();
+    const auto& own = dom.owned();
+    double s[3] = {0.0, 0.0, 0.0};  // mass, mass vx, x
+    for (const std::uint32_t g : face.layer()) {
+        const auto it = std::lower_bound(gid.begin(), gid.end(), g);
+        if (it == gid.end() || *it != g) continue;
+        const std::size_t i = static_cast<std::size_t>(it - gid.begin());
+        if (!own[i]) continue;
+        s[0] += p.mass[i];
+        s[1] += p.mass[i] * p.vx[i];
+        s[2] += p.x[i];
+    }
+    dom.sum_over_processes(s);
+    analysis::FreeSurfaceSample r;
+    r.t_s = sim.time();
+    if (face.layer().empty() || !(s[0] > 0.0)) return r;
+    r.u_m_s = s[1] / s[0];
+    r.x_m = s[2] / static_cast<double>(face.layer().size());
+    return r;
+}
+} // namespace
+
 RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     const auto t_setup = std::chrono::steady_clock::now();
     // Installed first: a signal while the simulation is built is acted on after the first stretch of steps.
     std::optional<SignalGuard> signals;
     if (opt.handle_signals) signals.emplace();
     check_memory(estimate_memory(deck), 1.0, deck.where("geometry.element_diameter"));
-    BuiltSimulation built = build_simulation(deck);
+    const bool decomposed = opt.decompose && ranks::distributed();
+    if (decomposed) {
+        if (opt.restart_from) throw InputError("restart: a run decomposed over MPI ranks has no checkpoints yet (run it on one rank)");
+        if (opt.on_snapshot || opt.stop_after_snapshot)
+            throw std::logic_error("run_deck: on_snapshot / stop_after_snapshot on a decomposed run");
+    }
+    BuiltSimulation built = build_simulation(deck, decomposed);
     dem::Simulation& sim = *built.sim;
-    // The rear free face, from the built (initial) configuration, before a restart moves the elements.
-    const analysis::FreeSurfaceProbe face(sim.particles(), built.analysed_body, 0.51 * deck.geometry.element_diameter_m);
+    ranks::SlabDomain* const dom = built.domain.get();
+    const bool root = dom == nullptr || dom->rank() == 0;  // writes the files and reports progress
+    // The rear free face, chosen in the built (initial) configuration, before a restart moves the elements.
+    const analysis::FreeSurfaceProbe& face = built.face;
     RunCounters counters;
-    const std::size_t n_particles = sim.particles().size();
+    const std::size_t n_particles = dom ? dom->whole_size() : sim.particles().size();
     const double deck_dt = sim.dt();
     if (opt.restart_from) {
         io::CheckpointReader r(*opt.restart_from);
@@ -217,7 +320,7 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     res.wave_speed_m_s = sim.wave_speed();
     res.initial = sim.totals();
 
-    const bool files = !opt.out_dir.empty();
+    const bool files = !opt.out_dir.empty() && root;
     std::unique_ptr<io::SnapshotSeries> series;
     std::unique_ptr<io::TimeSeriesWriter> ts, surface;
     const std::filesystem::path ckpt = opt.out_dir / "checkpoint.h5";
@@ -254,9 +357,19 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         opt.restart_from ? std::upper_bound(snaps.begin(), snaps.end(), sim.step_index()) - snaps.begin() : 0);
     std::size_t taken = 0;
     auto take_snapshot = [&] {
-        SnapshotFields f = snapshot_fields(sim, built.analysed_body, bin);
+        dem::Particles gathered;
+        dem::ElementDiagnostics diag;
+        if (dom && !gather_whole(built, gathered, diag)) {  // a decomposed run: rank 0 takes the snapshot
+            ++next_snapshot;
+            ++taken;
+            return;
+        }
+        // (The const element_diagnostics: output must not change the state; Particles::pressure is the coupling's.)
+        const dem::Particles& p = dom ? gathered : sim.particles();
+        SnapshotFields f = snapshot_fields(p, dom ? std::move(diag) : sim.element_diagnostics(), sim.thickness(),
+                                           sim.time(), built.analysed_body, bin);
         if (files) {
-            write_snapshot(*series, sim, f);
+            write_snapshot(*series, p, sim.time(), sim.step_index(), f);
             counters.snapshots_written = static_cast<std::int64_t>(series->size());
         }
         res.analysed_profiles.push_back(std::move(f.analysed));
@@ -266,24 +379,32 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     };
     const dem::StabilityWatchdog watchdog(sim, deck.run.end_time_s);
     auto sample_face = [&] {
-        const analysis::FreeSurfaceSample s = face.sample(sim.particles(), sim.time());
+        const analysis::FreeSurfaceSample s = dom ? face_over_ranks(face, *dom, sim) : face.sample(sim.particles(), sim.time());
         res.surface.push_back(s);
         if (surface) surface->append({static_cast<double>(sim.step_index()), s.t_s * 1e9, s.u_m_s, s.x_m});
     };
     if (!opt.restart_from) {
-        if (ts) ts->append(series_row(sim, built.coupling.get(), sim.totals()));
+        const dem::Totals t0 = sim.totals();  // (collective on a decomposed run: every rank takes it)
+        const std::vector<double> row = series_row(built, t0);
+        if (ts) ts->append(row);
         sample_face();
         take_snapshot();
     }
 
     ProgressReporter progress(sim.step_index(), n_total, n_particles, static_cast<double>(deck.run.progress_every_s),
-                              opt.quiet, opt.progress ? *opt.progress : std::cerr);
-    if (built.coupling) {
+                              opt.quiet || !root, opt.progress ? *opt.progress : std::cerr);
+    if (built.coupling && !dom) {  // (a decomposed run's fraction is a sum over ranks: not on one rank's clock)
         const coupling::TransitionCoupling* c = built.coupling.get();
         progress.set_extra([c, &sim] { return fmt::format("eps {:.1f} %", 100.0 * c->transformed_fraction(sim.particles())); });
     }
     const std::int64_t first_step = sim.step_index();
-    const std::int64_t ts_every = deck.run.timeseries_every_steps, ck_every = deck.run.checkpoint_every_steps;
+    // A decomposed run writes no checkpoint yet (said once, by rank 0): its snapshots and series are its record.
+    if (dom && root && deck.run.checkpoint_every_steps > 0 && !opt.quiet)
+        (opt.progress ? *opt.progress : std::cerr)
+            << fmt::format("{}: no checkpoints: a run decomposed over MPI ranks writes none yet (its snapshots and time "
+                           "series are written as it goes)\n",
+                           deck.where("run.checkpoint_every"));
+    const std::int64_t ts_every = deck.run.timeseries_every_steps, ck_every = dom ? 0 : deck.run.checkpoint_every_steps;
     const std::int64_t sf_every = deck.run.surface_every_steps;
     bool checkpoint_current = false;
     while (sim.step_index() < n_total) {
@@ -296,42 +417,59 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         // Keep progress lines coming on long stretches without events.
         next = std::min(next, s + std::max<std::int64_t>(1, 2000000 / static_cast<std::int64_t>(std::max<std::size_t>(1, n_particles))));
         const auto t_step = std::chrono::steady_clock::now();
-        sim.advance(next - s);
+        try {
+            sim.advance(next - s);
+            // The watchdog looks before anything of this step is written: output stays free of a diverged state.
+            watchdog.check_state(sim);
+        } catch (const std::exception& e) {
+            // A decomposed run: the failing rank must not leave the others waiting in their next exchange (the
+            // element named is this rank's own; mpirun reports the abort after this line).
+            if (!dom) throw;
+            std::cerr << fmt::format("shockdem: rank {} of {}: {}", dom->rank(), dom->ranks(), e.what()) << std::endl;
+            ranks::abort_all(dynamic_cast<const InputError*>(&e) ? 2 : 1);
+        }
         res.stepping_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_step).count();
         const std::int64_t now = sim.step_index();
         checkpoint_current = false;
-        // The watchdog looks before anything of this step is written: output stays free of a diverged state.
-        watchdog.check_state(sim);
         const bool row_due = now % ts_every == 0 || now == n_total;
         if (row_due) {
             const dem::Totals t = sim.totals();
             watchdog.check_energy(sim, t);
-            if (ts) ts->append(series_row(sim, built.coupling.get(), t));
+            const std::vector<double> row = series_row(built, t);
+            if (ts) ts->append(row);
         }
         if (now % sf_every == 0 || now == n_total) sample_face();
         const bool snapshot_now = next_snapshot < snaps.size() && now == snaps[next_snapshot];
         if (snapshot_now) take_snapshot();
-        const int sig = (signals || opt.stop_on_signal) ? SignalGuard::pending() : 0;
-        if (files && (sig != 0 || (ck_every > 0 && now % ck_every == 0))) {
+        int sig = (signals || opt.stop_on_signal) ? SignalGuard::pending() : 0;
+        if (dom) sig = static_cast<int>(dom->max_over_processes(static_cast<double>(sig)));  // every rank stops alike
+        if ((files || dom) && !opt.out_dir.empty() && (sig != 0 || (ck_every > 0 && now % ck_every == 0))) {
             if (sig != 0 && !snapshot_now) {
                 // The last state, as a row and a snapshot (a restart drops both as off its schedule).
-                if (ts && !row_due) ts->append(series_row(sim, built.coupling.get(), sim.totals()));
+                if (!row_due) {
+                    const std::vector<double> row = series_row(built, sim.totals());
+                    if (ts) ts->append(row);
+                }
                 take_snapshot();
             }
-            write_checkpoint(ckpt, sim, counters, built.coupling.get());
+            if (!dom) write_checkpoint(ckpt, sim, counters, built.coupling.get());
             checkpoint_current = true;
         }
         if (snapshot_now && sig == 0 && opt.stop_after_snapshot && opt.stop_after_snapshot()) break;
         if (sig != 0)
             throw Interrupted(sig, fmt::format("interrupted by signal {} at step {} of {} (t = {:.6g} us){}", sig, now, n_total,
                                                sim.time() * 1e6,
-                                               files ? fmt::format("; checkpoint and last snapshot written in {} (continue "
-                                                                   "with --restart {})",
-                                                                   opt.out_dir.string(), ckpt.string())
-                                                     : std::string()));
+                                               dom && !opt.out_dir.empty()
+                                                   ? fmt::format("; last snapshot written in {} (a run decomposed over "
+                                                                 "MPI ranks writes no checkpoint yet)",
+                                                                 opt.out_dir.string())
+                                               : files ? fmt::format("; checkpoint and last snapshot written in {} (continue "
+                                                                     "with --restart {})",
+                                                                     opt.out_dir.string(), ckpt.string())
+                                                       : std::string()));
         progress.update(now, sim.time());
     }
-    if (files && !checkpoint_current) write_checkpoint(ckpt, sim, counters, built.coupling.get());
+    if (files && !dom && !checkpoint_current) write_checkpoint(ckpt, sim, counters, built.coupling.get());
     progress.finish(sim.step_index(), sim.time());
     res.final = sim.totals();
     res.steps = sim.step_index() - first_step;
@@ -341,10 +479,11 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     res.particle_steps_per_s = progress.particle_steps_per_s(sim.step_index());
     res.snapshots = taken;
     res.contact_builds = sim.contacts().builds;
-    res.broken_bonds = sim.broken_bonds();
+    const RunSums sums = run_sums(built);
+    res.broken_bonds = static_cast<std::int64_t>(sums.broken_bonds);
     if (built.coupling) {
-        res.transformed_fraction = built.coupling->transformed_fraction(sim.particles());
-        res.ledger = built.coupling->ledger();
+        res.transformed_fraction = sums.transformed_fraction;
+        res.ledger = sums.ledger;
         res.coupling_timings = built.coupling->timings();
         res.kinetics_totals = built.coupling->engine().totals();
     }

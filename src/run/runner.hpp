@@ -41,6 +41,12 @@ struct RunOptions {
     // The same stop for a run inside a command that owns the handlers (a SignalGuard of its own, e.g. `poly`): a
     // recorded signal stops this run after its current stretch with shockdem::Interrupted (in memory: nothing written).
     bool stop_on_signal = false;
+    // One simulation decomposed over the MPI ranks of this launch (`shockdem run` under mpirun; dem/domain.hpp): the
+    // state and the snapshots are those of one process to the bit (the snapshots gathered to rank 0, which writes
+    // every file); the time series' and the surface record's sums are taken over ranks (their last bits depend on the
+    // rank count). No checkpoints yet (run.checkpoint_every is left out with a note, restart_from refused), no
+    // on_snapshot.
+    bool decompose = false;
 };
 
 struct RunResult {

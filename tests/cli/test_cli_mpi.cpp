@@ -6,8 +6,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -134,12 +137,12 @@ TEST_CASE("converge runs on 2 ranks: the same study as one process", "[cli][mpi]
 }
 
 TEST_CASE("commands that do not spread over ranks are refused under mpirun", "[cli][mpi]") {
-    for (const std::string& cmd : {"run '" + kFlyer + "'", "build '" + kFlyer + "' --out /tmp/x", std::string("bench thermo")}) {
+    for (const std::string& cmd : {"build '" + kFlyer + "' --out /tmp/x", std::string("bench thermo")}) {
         INFO(cmd);
         const auto r = run_on_ranks(2, cmd);
         CHECK(r.exit_code == 2);
         CHECK(r.out.empty());
-        CHECK(occurrences(r.err, "runs on one rank (only 'bench mechanics' and 'bench coupled --steps' decompose") == 1);
+        CHECK(occurrences(r.err, "runs on one rank (only run, 'bench mechanics' and 'bench coupled --steps' decompose") == 1);
     }
 }
 
@@ -230,4 +233,84 @@ TEST_CASE("bench coupled --steps decomposed over 2 and 3 ranks ends in one proce
     const auto refused = run_on_ranks(2, "bench coupled --format csv");
     CHECK(refused.exit_code == 2);
     CHECK(occurrences(refused.err, "give --steps") == 1);
+}
+
+namespace {
+// The numbers of a CSV file (header skipped), row by row.
+std::vector<std::vector<double>> csv_numbers(const std::string& text) {
+    std::vector<std::vector<double>> rows;
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+        std::vector<double> row;
+        std::istringstream cells(line);
+        for (std::string c; std::getline(cells, c, ',');) row.push_back(std::stod(c));
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+// The summary lines of `run` that carry physics (its last line names the speed, the rank count and the files; the
+// heat's "net" is a sum of terms that cancel to ~1e-25 J, its rounding is the rank count's).
+std::string physics_lines(const std::string& out) {
+    std::istringstream in(out);
+    std::string line, kept;
+    while (std::getline(in, line)) {
+        if (line.find("particle-steps/s") != std::string::npos) continue;
+        const auto net = line.find(" (net ");
+        kept += (net == std::string::npos ? line : line.substr(0, net)) + "\n";
+    }
+    return kept;
+}
+} // namespace
+
+TEST_CASE("run decomposed over 2 ranks writes one process's snapshots and prints its summary", "[cli][mpi]") {
+    // The flyer plate cut short (two waves) and the coarse polycrystal to 0.1 us (transforming at the wall; too early
+    // for a shock measurement). Snapshots gathered to rank 0 in the
+    // whole model's order: every particles_*.h5 byte for byte (state, stresses, J, profiles); the summary's waves,
+    // energies and fraction alike. The time series and the surface record are sums over ranks: the same within
+    // 1e-12 of each column's scale (their last bits depend on the rank count).
+    const std::string poly = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/poly_coarse.toml";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"flyer", "run '" + kFlyer + "' --set geometry.flyer_length=600um --set geometry.target_length=1000um "
+                  "--set run.end_time=0.15us --set run.snapshot_interval=25ns"},
+        {"poly", "run '" + poly + "' --set geometry.impact_speed=700m/s --set run.end_time=0.1us "
+                 "--set run.snapshot_interval=25ns"}};
+    for (const auto& [name, cmd] : cases) {
+        INFO(name);
+        const auto dir = scratch("run_" + name);
+        const auto one = run_shockdem(cmd + " --threads 1 --quiet --out '" + (dir / "one").string() + "'");
+        REQUIRE(one.exit_code == 0);
+        const auto two = run_on_ranks(2, cmd + " --threads 1 --quiet --out '" + (dir / "two").string() + "'");
+        INFO(two.err);
+        REQUIRE(two.exit_code == 0);
+        CHECK(physics_lines(two.out).find(name == "flyer" ? "wave 1: Us" : "epsilon mass fraction") != std::string::npos);
+        CHECK(physics_lines(two.out) == physics_lines(one.out));
+        CHECK(two.out.find("on 2 ranks") != std::string::npos);
+        int snapshots = 0;
+        for (const auto& e : std::filesystem::directory_iterator(dir / "one")) {
+            const std::string f = e.path().filename().string();
+            if (f.rfind("particles_", 0) != 0) continue;
+            ++snapshots;
+            INFO(f);
+            CHECK(slurp((dir / "two" / f).string()) == slurp(e.path().string()));
+        }
+        CHECK(snapshots >= 5);
+        CHECK(!std::filesystem::exists(dir / "two" / "checkpoint.h5"));  // none yet (the note says so)
+        for (const std::string series : {"timeseries.csv", "surface_velocity.csv"}) {
+            INFO(series);
+            const auto a = csv_numbers(slurp((dir / "one" / series).string()));
+            const auto b = csv_numbers(slurp((dir / "two" / series).string()));
+            REQUIRE(a.size() == b.size());
+            REQUIRE(a.size() > 3);
+            for (std::size_t col = 0; col < a[0].size(); ++col) {
+                double scale = 0.0;
+                for (const auto& r : a) scale = std::max(scale, std::abs(r[col]));
+                // (+1e-20: a column that is zero in physics, py, holds rounding noise of ~1e-26 kg m/s; every physical
+                // value here is above 1e-9: energies ~1e-3 J, px ~1e-6 kg m/s, times ~1e-8 s)
+                for (std::size_t r = 0; r < a.size(); ++r) CHECK(std::abs(a[r][col] - b[r][col]) <= 1e-12 * scale + 1e-20);
+            }
+        }
+    }
 }

@@ -77,5 +77,4 @@ TEST_CASE("a decomposed simulation refuses the physics it does not support yet",
     CHECK_THROWS_AS(dem::Simulation(domain.owned_configuration(whole), test::iron_eos(), sp, &domain), InputError);
     dem::Simulation sim(domain.owned_configuration(whole), test::iron_eos(), impact_params(), &domain);
     CHECK_THROWS_AS(sim.advance_prescribed(1, {0.0, 1e6, 0.0}), InputError);
-    CHECK_THROWS_AS(sim.element_diagnostics(), std::logic_error);
 }
