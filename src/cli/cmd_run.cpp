@@ -63,9 +63,10 @@ void run_command(const RunArgs& a) {
                                  io::require_finite(m.waves[k].v_over_v0, "V/V0 behind the wave"), m.snapshots_used, m.t_first_s * 1e6, m.t_last_s * 1e6);
     if (m.waves.empty()) std::cout << "  no shock front found: " << m.note << '\n';
     else if (!m.refused.empty()) std::cout << "  not a Hugoniot state: " << m.refused << '\n';
-    std::cout << fmt::format("  {:.3g} M particle-steps/s, {:.2f} s{}; output in {}/ (particles.xdmf, timeseries.csv{})\n",
+    std::cout << fmt::format("  {:.3g} M particle-steps/s, {:.2f} s{} ({:.2f} s of it in snapshots); output in {}/ "
+                             "(particles.xdmf, timeseries.csv{})\n",
                              r.particle_steps_per_s * 1e-6, r.wall_s,
-                             opt.decompose ? fmt::format(" on {} ranks", ranks::size()) : std::string(),
+                             opt.decompose ? fmt::format(" on {} ranks", ranks::size()) : std::string(), r.snapshot_s,
                              opt.out_dir.string(), opt.decompose ? "" : ", checkpoint.h5");
     if (a.plot) {
         // As hugoniot --plot: the run's files are written first; a missing matplotlib is exit 1 naming where they are.

@@ -357,6 +357,12 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         opt.restart_from ? std::upper_bound(snaps.begin(), snaps.end(), sim.step_index()) - snaps.begin() : 0);
     std::size_t taken = 0;
     auto take_snapshot = [&] {
+        const auto t_snap = std::chrono::steady_clock::now();
+        struct Clock {  // adds the snapshot's time however the lambda returns
+            double& total;
+            std::chrono::steady_clock::time_point t0;
+            ~Clock() { total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+        } clock{res.snapshot_s, t_snap};
         dem::Particles gathered;
         dem::ElementDiagnostics diag;
         if (dom && !gather_whole(built, gathered, diag)) {  // a decomposed run: rank 0 takes the snapshot

@@ -66,6 +66,7 @@ struct RunResult {
     double particle_steps_per_s = 0.0;
     double setup_s = 0.0;            // building the model and the simulation (and reading a checkpoint)
     double stepping_s = 0.0;         // inside Simulation::advance only (no snapshots, analysis or output)
+    double snapshot_s = 0.0;         // taking the snapshots: diagnostics, (a decomposed run's gather,) profiles, files
     std::size_t snapshots = 0;
     std::int64_t contact_builds = 0;  // contact-list rebuilds over the run (from the build, restarts included)
     std::int64_t broken_bonds = 0;    // bonds broken over the run
