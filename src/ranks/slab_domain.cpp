@@ -64,12 +64,13 @@ SlabDomain::SlabDomain(const dem::Configuration& whole) : rank_(ranks::rank()), 
     gid_.assign(order.begin() + static_cast<std::ptrdiff_t>(lo), order.begin() + static_cast<std::ptrdiff_t>(hi));
     std::sort(gid_.begin(), gid_.end());
     owned_.assign(gid_.size(), 1);
+    std::vector<std::uint8_t> mine_flag(n, 0);  // (the whole model is here anyway)
+    for (const std::uint32_t g : gid_) mine_flag[g] = 1;
     // The bonds with an owned end, oriented i < j and sorted (the Simulation's order, simulation.cpp sort_bonds).
     const dem::BondList& b = whole.bonds;
     std::vector<std::size_t> mine;
     for (std::size_t k = 0; k < b.size(); ++k)
-        if (local_slot(gid_, b.i[k]) != static_cast<std::size_t>(-1) || local_slot(gid_, b.j[k]) != static_cast<std::size_t>(-1))
-            mine.push_back(k);
+        if (mine_flag[b.i[k]] || mine_flag[b.j[k]]) mine.push_back(k);
     const auto first = [&](std::size_t k) { return std::min(b.i[k], b.j[k]); };
     const auto second = [&](std::size_t k) { return std::max(b.i[k], b.j[k]); };
     std::sort(mine.begin(), mine.end(), [&](std::size_t u, std::size_t v) {
@@ -375,10 +376,18 @@ bool SlabDomain::rehalo(dem::Particles& p, dem::BondList& bonds, double halo_m) 
         for (std::size_t k = 0; k * kRecord < out[r].size(); ++k)
             send_[r].push_back(static_cast<std::uint32_t>(local_slot(gid, static_cast<std::uint32_t>(out[r][k * kRecord]))));
     }
-    // 5: the owned elements' bonds on the new slots (sorted by global slot: a monotone map keeps them sorted).
+    // 5: the owned elements' bonds on the new slots (sorted by global slot: a monotone map keeps them sorted). The
+    // first ends increase: found by walking the slots; the second by a search.
     dem::BondList nb;
+    nb.i.reserve(bond_i_.size());
+    nb.j.reserve(bond_i_.size());
+    nb.ref_dx.reserve(bond_i_.size());
+    nb.ref_dy.reserve(bond_i_.size());
+    std::size_t walk = 0;
     for (std::size_t k = 0; k < bond_i_.size(); ++k) {
-        const std::size_t i = local_slot(gid, bond_i_[k]), j = local_slot(gid, bond_j_[k]);
+        while (walk < gid.size() && gid[walk] < bond_i_[k]) ++walk;
+        const std::size_t i = walk < gid.size() && gid[walk] == bond_i_[k] ? walk : static_cast<std::size_t>(-1);
+        const std::size_t j = local_slot(gid, bond_j_[k]);
         if (i == static_cast<std::size_t>(-1) || j == static_cast<std::size_t>(-1)) {
             const std::size_t known = i == static_cast<std::size_t>(-1) ? j : i;
             throw SolverError(fmt::format("domain: element id {} on rank {} is bonded to an element beyond its ghost layer "
