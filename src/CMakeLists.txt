@@ -106,6 +106,7 @@ add_library(shockdem_dem STATIC
   dem/model_work.cpp
   dem/plastic_relaxation.cpp
   dem/simulation.cpp
+  dem/simulation_whole_state.cpp
   dem/simd_kernels.cpp
   dem/threads.cpp
   dem/watchdog.cpp
@@ -141,6 +142,7 @@ endif()
 add_library(shockdem_run STATIC
   run/build_simulation.cpp
   run/runner.cpp
+  run/decomposed_checkpoint.cpp
   run/shock_acceptance.cpp
   run/parallel_runs.cpp
   run/progress.cpp

@@ -325,7 +325,7 @@ bool ContactSearch::stale(const Particles& p, const Box& box, const ContactSearc
             stale = v[0] > 0.0;
             slack = -v[1];
         }
-        if (promote && !stale) promote_near_pairs(p, box, skin, hot, c);
+        if (promote && !stale) promote_near_pairs(p, box, skin, hot, dom ? dom->owned().data() : nullptr, c);
     }
     if (stale) return true;
     c.slack = slack;
@@ -334,7 +334,7 @@ bool ContactSearch::stale(const Particles& p, const Box& box, const ContactSearc
 }
 
 void ContactSearch::promote_near_pairs(const Particles& p, const Box& box, double skin, const std::uint8_t* hot,
-                                       ContactList& c) {
+                                       const std::uint8_t* owned, ContactList& c) {
     // Serial, in near-list order (the same list for any thread count); rare: a few pairs per event.
     std::vector<std::uint32_t> pi, pj;
     std::size_t kept = 0;
@@ -355,7 +355,9 @@ void ContactSearch::promote_near_pairs(const Particles& p, const Box& box, doubl
     c.near_j.resize(kept);
     add_pairs(pi, pj, c);
     c.index.build(c.i, c.j, p.size());
-    c.promoted += static_cast<std::int64_t>(pi.size());
+    std::int64_t counted = static_cast<std::int64_t>(pi.size());
+    if (owned) counted = std::count_if(pi.begin(), pi.end(), [&](std::uint32_t i) { return owned[i] != 0; });
+    c.promoted += counted;
 }
 
 void ContactSearch::add_pairs(const std::vector<std::uint32_t>& I, const std::vector<std::uint32_t>& J, ContactList& c) {

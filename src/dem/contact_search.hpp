@@ -77,9 +77,10 @@ public:
 
 private:
     // The near pairs with a hot end that are closer than the skin now join the candidates (the list stays sorted by
-    // i; its index is rebuilt) and leave the near list.
+    // i; its index is rebuilt) and leave the near list. owned (a decomposed simulation's; else null): ContactList::
+    // promoted counts the pairs whose first end is owned (each pair on one process).
     static void promote_near_pairs(const Particles& p, const Box& box, double skin, const std::uint8_t* hot,
-                                   ContactList& c);
+                                   const std::uint8_t* owned, ContactList& c);
     // One block of the search: its candidate pairs in search order, how many of them each of its elements leads
     // (for the CSR offsets), its wall candidates and its smallest reach.
     struct Block {

@@ -53,6 +53,13 @@ public:
     // same bits.)
     virtual void bonds_broken(const std::vector<std::uint32_t>& i, const std::vector<std::uint32_t>& j) = 0;
 
+    // The first process (rank 0): where whole-model output is gathered.
+    virtual bool first() const = 0;
+    // The whole model's slot of each local slot (increasing).
+    virtual const std::vector<std::uint32_t>& global_slots() const = 0;
+    // Collective: every process's values, concatenated in process order, on the first process (empty elsewhere).
+    virtual std::vector<double> gather_to_first(const std::vector<double>& mine) const = 0;
+
     // Per local slot: 1 for the elements this process owns (integrates and reports), 0 for ghosts.
     virtual const std::vector<std::uint8_t>& owned() const = 0;
 

@@ -95,23 +95,25 @@ Simulation::Simulation(Configuration config, const BondLawMaterial& material, co
                                          FourierConduction::for_lattice(params.thermal_conductivity_W_mK, thickness_)});
     derive_caches();
     refresh();
-    if (domain_ != nullptr) {
-        // The element model's view: the owned elements as they are now (their slots after the first rehalo).
-        Particles& v = model_view_;
-        v.resize(owned_slots_.size());
-        for (std::size_t k = 0; k < owned_slots_.size(); ++k) {
-            const std::size_t s = owned_slots_[k];
-            for (auto [to, from] : {std::pair{&v.x, &p_.x}, {&v.y, &p_.y}, {&v.vx, &p_.vx}, {&v.vy, &p_.vy}, {&v.fx, &p_.fx},
-                                    {&v.fy, &p_.fy}, {&v.mass, &p_.mass}, {&v.cell_area, &p_.cell_area},
-                                    {&v.radius, &p_.radius}, {&v.radius0, &p_.radius0}, {&v.lambda, &p_.lambda},
-                                    {&v.temperature, &p_.temperature}, {&v.pressure, &p_.pressure},
-                                    {&v.thermal_pressure, &p_.thermal_pressure}, {&v.dissipated_power, &p_.dissipated_power},
-                                    {&v.dissipated_energy, &p_.dissipated_energy}, {&v.heat_power, &p_.heat_power}})
-                (*to)[k] = (*from)[s];
-            v.body[k] = p_.body[s];
-            v.grain[k] = p_.grain[s];
-            v.id[k] = p_.id[s];
-        }
+    if (domain_ != nullptr) fill_model_view();
+}
+
+void Simulation::fill_model_view() {
+    // The element model's view: the owned elements as they are now (their slots after the last rehalo).
+    Particles& v = model_view_;
+    v.resize(owned_slots_.size());
+    for (std::size_t k = 0; k < owned_slots_.size(); ++k) {
+        const std::size_t s = owned_slots_[k];
+        for (auto [to, from] : {std::pair{&v.x, &p_.x}, {&v.y, &p_.y}, {&v.vx, &p_.vx}, {&v.vy, &p_.vy}, {&v.fx, &p_.fx},
+                                {&v.fy, &p_.fy}, {&v.mass, &p_.mass}, {&v.cell_area, &p_.cell_area},
+                                {&v.radius, &p_.radius}, {&v.radius0, &p_.radius0}, {&v.lambda, &p_.lambda},
+                                {&v.temperature, &p_.temperature}, {&v.pressure, &p_.pressure},
+                                {&v.thermal_pressure, &p_.thermal_pressure}, {&v.dissipated_power, &p_.dissipated_power},
+                                {&v.dissipated_energy, &p_.dissipated_energy}, {&v.heat_power, &p_.heat_power}})
+            (*to)[k] = (*from)[s];
+        v.body[k] = p_.body[s];
+        v.grain[k] = p_.grain[s];
+        v.id[k] = p_.id[s];
     }
 }
 
@@ -384,7 +386,12 @@ void Simulation::break_bonds() {
             if (broken(b) && !bonds_.is_dead(static_cast<std::uint32_t>(b))) gone.push_back(static_cast<std::uint32_t>(b));
     }
     if (gone.empty()) return;
-    broken_bonds_ += static_cast<std::int64_t>(gone.size());
+    if (domain_ == nullptr) {
+        broken_bonds_ += static_cast<std::int64_t>(gone.size());
+    } else {  // each bond on one process: its first end's (both holding processes break it)
+        const auto& own = domain_->owned();
+        for (const std::uint32_t b : gone) broken_bonds_ += own[bonds_.i[b]];
+    }
     const auto [bi, bj] = pair_elements(bonds_, gone);  // the broken pairs: they become contact candidates
     if (domain_ != nullptr) domain_->bonds_broken(bi, bj);
     // Dead from now on (pairs.hpp, BondList::dead): J's reference shapes of their elements without them (strain.hpp).
@@ -583,6 +590,7 @@ void Simulation::advance_steps(std::int64_t n_steps, const UniaxialStrainRamp* r
             const long nblk = static_cast<long>((n + kBlock - 1) / kBlock);  // (n of this step's rebuild)
             dissipation_part_.resize(static_cast<std::size_t>(nblk));
             double* part = dissipation_part_.data();
+            const std::uint8_t* own = domain_ != nullptr ? domain_->owned().data() : nullptr;  // the total: owned only
 #pragma omp parallel for schedule(static) if (par)
             for (long blk = 0; blk < nblk; ++blk) {
                 const std::size_t lo = static_cast<std::size_t>(blk) * kBlock, hi = std::min(n, lo + kBlock);
@@ -590,7 +598,7 @@ void Simulation::advance_steps(std::int64_t n_steps, const UniaxialStrainRamp* r
                 for (std::size_t i = lo; i < hi; ++i) {
                     const double w = pw[i] * dt;
                     de[i] += w;
-                    s += w;
+                    if (own == nullptr || own[i]) s += w;
                 }
                 part[blk] = s;
             }

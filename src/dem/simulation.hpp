@@ -55,6 +55,8 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 namespace shockdem::dem {
@@ -191,6 +193,24 @@ public:
         v("thermal_work", thermal_work_);
         v("thermal/volume_ratio_previous", volume_ratio_previous_);  // J at t - dt (empty without a thermal pressure)
     }
+    // A decomposed simulation's checkpoint (collective; simulation_whole_state.cpp): the whole model's state under
+    // visit_state()'s names, as one process would hold it. On the first process: the owned elements' values of every
+    // per-element array in the whole model's order, the bonds and the contact lists as one process lists them (each
+    // pair taken from the process of its first end), the accumulated energies and counts summed over processes (their
+    // last bits depend on the process count), the rest as every process has it; empty on the others.
+    using StateValue = std::variant<std::vector<double>, std::vector<std::int32_t>, std::vector<std::uint32_t>,
+                                    std::vector<std::int64_t>, double, std::int64_t>;
+    using NamedState = std::vector<std::pair<std::string, StateValue>>;
+    NamedState gather_whole_state();
+    // The inverse, on a decomposed simulation built from that whole state's elements and bonds: this process's part of
+    // it (its elements' values, the contact lists' pairs with an owned end in the whole list's order, the sums on the
+    // first process and zero elsewhere, the rest as given), then state_restored(). InputError where the whole state
+    // does not fit (sizes, indices).
+    void take_whole_state(const NamedState& whole);
+    // The whole model's slot of each of element_particles() (a decomposed simulation's owned elements; one process:
+    // 0 .. n-1).
+    std::vector<std::uint32_t> element_global_slots() const;
+
     // Heap bytes by structure (capacities; `bench mechanics --memory`): the element state, the bonds and contacts with
     // their indices, and each pass's caches. The element model's own memory (the coupling, the kinetics) is not here.
     struct MemoryPart {
@@ -248,6 +268,7 @@ private:
     ContactList view_contacts_;
     void advance_owned_model(bool wants_J);
     void publish_model_fields();  // the view's lambda, radius, T, p, p_th to the owned slots; the ghosts' from them
+    void fill_model_view();       // every field of the owned slots to the view
     // caches
     std::vector<double> inv_mass_;
     ContactSearch search_;

@@ -131,6 +131,25 @@ void SlabDomain::max_over_processes(std::span<double> v) const {
 #endif
 }
 
+std::vector<double> SlabDomain::gather_to_first(const std::vector<double>& mine) const {
+    if (size_ == 1) return mine;
+    std::vector<double> all;
+#ifdef SHOCKDEM_HAVE_MPI
+    const int n = count_of(mine.size(), "a gather");
+    std::vector<int> counts(rank_ == 0 ? static_cast<std::size_t>(size_) : 0), at(counts.size());
+    check(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
+    std::size_t total = 0;
+    for (std::size_t r = 0; r < counts.size(); ++r) {
+        at[r] = count_of(total, "a gather");
+        total += static_cast<std::size_t>(counts[r]);
+    }
+    all.resize(total);
+    check(MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), at.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD),
+          "MPI_Gatherv");
+#endif
+    return all;
+}
+
 std::vector<std::vector<double>> SlabDomain::gather_owned(std::span<const std::vector<double>* const> fields) const {
     const std::size_t nf = fields.size();
     for (const auto* f : fields)
@@ -142,24 +161,7 @@ std::vector<std::vector<double>> SlabDomain::gather_owned(std::span<const std::v
         mine.push_back(static_cast<double>(gid_[s]));
         for (const auto* f : fields) mine.push_back((*f)[s]);
     }
-    std::vector<double> all;
-    if (size_ == 1) {
-        all = std::move(mine);
-    } else {
-#ifdef SHOCKDEM_HAVE_MPI
-        const int n = count_of(mine.size(), "a gather");
-        std::vector<int> counts(rank_ == 0 ? static_cast<std::size_t>(size_) : 0), at(counts.size());
-        check(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
-        std::size_t total = 0;
-        for (std::size_t r = 0; r < counts.size(); ++r) {
-            at[r] = count_of(total, "a gather");
-            total += static_cast<std::size_t>(counts[r]);
-        }
-        all.resize(total);
-        check(MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), at.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD),
-              "MPI_Gatherv");
-#endif
-    }
+    const std::vector<double> all = gather_to_first(mine);
     std::vector<std::vector<double>> whole;
     if (rank_ != 0) return whole;
     whole.assign(nf, std::vector<double>(whole_size_, 0.0));

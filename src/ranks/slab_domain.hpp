@@ -25,8 +25,9 @@ public:
     // This rank's owned elements (in global order) and the bonds between them: what its Simulation is built from
     // before Simulation::set_domain adds the ghosts.
     dem::Configuration owned_configuration(const dem::Configuration& whole) const;
-    // The whole model's slot of each local slot (increasing).
-    const std::vector<std::uint32_t>& global_slots() const { return gid_; }
+    const std::vector<std::uint32_t>& global_slots() const override { return gid_; }
+    bool first() const override { return rank_ == 0; }
+    std::vector<double> gather_to_first(const std::vector<double>& mine) const override;
     std::size_t ghost_count() const;
     int rank() const { return rank_; }
     int ranks() const { return size_; }

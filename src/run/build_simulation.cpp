@@ -104,7 +104,8 @@ dem::BondLawMaterial bond_law_material(const io::Deck& d) {
     return m;
 }
 
-BuiltSimulation build_simulation(const io::Deck& d, bool decompose) {
+BuiltSimulation build_simulation(const io::Deck& d, bool decompose,
+                                 const std::function<void(dem::Configuration&)>& edit_config) {
     // A Vinet / BM3 phase runs in the DEM with Option A' (its bond law is calibrated on the phase's cold curve); Option A
     // (the Murnaghan closed form) refuses it in dem::make_bond_law, and the study's Eqs. 9-10 (Murnaghan only) are
     // refused by thermo::Phase, so a non-Murnaghan phase always comes with the Mie-Grueneisen coupling.
@@ -123,6 +124,7 @@ BuiltSimulation build_simulation(const io::Deck& d, bool decompose) {
     b.analysed_body = c.analysed_body;
     b.polycrystal = std::move(c.polycrystal);
     b.face = analysis::FreeSurfaceProbe(c.config.particles, b.analysed_body, 0.51 * d.geometry.element_diameter_m);
+    if (edit_config) edit_config(c.config);
     const dem::BondLawMaterial m = bond_law_material(d);
     try {
         if (decompose) {

@@ -9,6 +9,7 @@
 #include "ranks/slab_domain.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 namespace shockdem::run {
@@ -30,7 +31,10 @@ struct BuiltSimulation {
 
 // decompose: one simulation over the MPI ranks of this launch (every rank builds the whole model and steps its slab;
 // ranks/slab_domain.hpp), else the whole model here.
-BuiltSimulation build_simulation(const io::Deck& deck, bool decompose = false);
+// edit_config (may be empty): changes the built configuration before the simulation is made from it (a decomposed
+// restart puts the checkpoint's elements and bonds there); the free face is chosen before it.
+BuiltSimulation build_simulation(const io::Deck& deck, bool decompose = false,
+                                 const std::function<void(dem::Configuration&)>& edit_config = {});
 
 // The deck's configuration alone (its builder; the Simulation not yet made): what a decomposed run spreads over ranks.
 struct BuiltConfiguration {

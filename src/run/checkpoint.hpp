@@ -9,6 +9,7 @@
 #include "dem/simulation.hpp"
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 namespace shockdem::run {
@@ -27,9 +28,9 @@ struct RunCounters {
     std::int64_t fingerprint_hash = 0;
 };
 
-// `coupling` (may be null): the transition's state (kinetics engine, coupling bookkeeping).
+// The run's own counters (the part of every checkpoint that is not the simulation's).
 template <class Archive>
-void serialize(Archive& ar, dem::Simulation& sim, RunCounters& c, coupling::TransitionCoupling* coupling = nullptr) {
+void serialize_counters(Archive& ar, RunCounters& c) {
     ar("run/format", c.format);
     if constexpr (Archive::reading)
         if (c.format != kCheckpointFormat)
@@ -39,8 +40,26 @@ void serialize(Archive& ar, dem::Simulation& sim, RunCounters& c, coupling::Tran
     ar("deck_text", c.deck_text);
     ar("run/fingerprint_text", c.fingerprint_text);
     ar("run/fingerprint", c.fingerprint_hash);
+}
+
+// `coupling` (may be null): the transition's state (kinetics engine, coupling bookkeeping).
+template <class Archive>
+void serialize(Archive& ar, dem::Simulation& sim, RunCounters& c, coupling::TransitionCoupling* coupling = nullptr) {
+    serialize_counters(ar, c);
     sim.visit_state([&](const char* name, auto& value) { ar(name, value); });
     if (coupling) coupling->visit_state([&](const char* name, auto& value) { ar(name, value); });
 }
+
+// A decomposed run's checkpoint is the one a single process writes (run/decomposed_checkpoint.cpp), so one file serves
+// any rank count. write: collective; rank 0 writes `file`. A restart on any rank count reads the file into the whole
+// model on every rank (serialize, as one process restores it), takes its named state (named_state), builds the
+// decomposed simulation from the restored elements and bonds, and gives it its part (take_decomposed_state,
+// collective).
+void write_decomposed_checkpoint(const std::filesystem::path& file, dem::Simulation& sim, RunCounters& c,
+                                 coupling::TransitionCoupling* coupling);
+dem::Simulation::NamedState named_state(dem::Simulation& whole);
+dem::Simulation::NamedState named_state(coupling::TransitionCoupling& whole);
+void take_decomposed_state(const dem::Simulation::NamedState& sim_state, const dem::Simulation::NamedState& model_state,
+                           dem::Simulation& sim, coupling::TransitionCoupling* coupling);
 
 } // namespace shockdem::run

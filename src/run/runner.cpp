@@ -271,38 +271,61 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     if (opt.handle_signals) signals.emplace();
     check_memory(estimate_memory(deck), 1.0, deck.where("geometry.element_diameter"));
     const bool decomposed = opt.decompose && ranks::distributed();
-    if (decomposed) {
-        if (opt.restart_from) throw InputError("restart: a run decomposed over MPI ranks has no checkpoints yet (run it on one rank)");
-        if (opt.on_snapshot || opt.stop_after_snapshot)
-            throw std::logic_error("run_deck: on_snapshot / stop_after_snapshot on a decomposed run");
-    }
-    BuiltSimulation built = build_simulation(deck, decomposed);
-    dem::Simulation& sim = *built.sim;
-    ranks::SlabDomain* const dom = built.domain.get();
-    const bool root = dom == nullptr || dom->rank() == 0;  // writes the files and reports progress
-    // The rear free face, chosen in the built (initial) configuration, before a restart moves the elements.
-    const analysis::FreeSurfaceProbe& face = built.face;
+    if (decomposed && (opt.on_snapshot || opt.stop_after_snapshot))
+        throw std::logic_error("run_deck: on_snapshot / stop_after_snapshot on a decomposed run");
     RunCounters counters;
-    const std::size_t n_particles = dom ? dom->whole_size() : sim.particles().size();
-    const double deck_dt = sim.dt();
-    if (opt.restart_from) {
+    // A restart reads the checkpoint into the whole model as one process does (checks included); a decomposed one then
+    // builds its simulation from the restored elements and bonds and gives each rank its part (run/checkpoint.hpp).
+    const auto restore_whole = [&](BuiltSimulation& b) {
+        dem::Simulation& w = *b.sim;
+        const std::size_t n = w.particles().size();
+        const double deck_dt = w.dt();
         io::CheckpointReader r(*opt.restart_from);
         try {
-            serialize(r, sim, counters, built.coupling.get());
+            serialize(r, w, counters, b.coupling.get());
             check_same_deck(deck, counters, r.file_name());
-            if (sim.particles().size() != n_particles)
+            if (w.particles().size() != n)
                 throw InputError(fmt::format("checkpoint has {} elements but the deck builds {}: not this deck's run",
-                                             sim.particles().size(), n_particles));
-            check_restored_state(sim, built.coupling.get(), deck_dt, r.file_name());
-            sim.state_restored();
-            if (built.coupling) built.coupling->state_restored(sim.particles());
+                                             w.particles().size(), n));
+            check_restored_state(w, b.coupling.get(), deck_dt, r.file_name());
+            w.state_restored();
+            if (b.coupling) b.coupling->state_restored(w.particles());
         } catch (const InputError& e) {
             // Name the file in every message about it (the state's own checks do not know it).
             const std::string what = e.what();
             if (what.rfind(r.file_name(), 0) == 0) throw;
             throw InputError(fmt::format("{}: {}", r.file_name(), what));
         }
+    };
+    BuiltSimulation built;
+    if (decomposed && opt.restart_from) {
+        dem::Simulation::NamedState sim_state, model_state;
+        dem::Configuration restored;
+        {
+            BuiltSimulation whole = build_simulation(deck, false);
+            restore_whole(whole);
+            sim_state = named_state(*whole.sim);
+            if (whole.coupling) model_state = named_state(*whole.coupling);
+            restored.particles = whole.sim->particles();
+            restored.bonds = whole.sim->bonds();
+            restored.box = whole.sim->box();
+        }
+        built = build_simulation(deck, true, [&](dem::Configuration& c) {
+            c.particles = std::move(restored.particles);
+            c.bonds = std::move(restored.bonds);
+            c.box = restored.box;
+        });
+        take_decomposed_state(sim_state, model_state, *built.sim, built.coupling.get());
+    } else {
+        built = build_simulation(deck, decomposed);
+        if (opt.restart_from) restore_whole(built);
     }
+    dem::Simulation& sim = *built.sim;
+    ranks::SlabDomain* const dom = built.domain.get();
+    const bool root = dom == nullptr || dom->rank() == 0;  // writes the files and reports progress
+    // The rear free face, chosen in the built (initial) configuration, before a restart moves the elements.
+    const analysis::FreeSurfaceProbe& face = built.face;
+    const std::size_t n_particles = dom ? dom->whole_size() : sim.particles().size();
     // The record of the deck this run uses (a restart continues under the current deck's text).
     counters.deck_text = deck.text;
     stamp_fingerprint(deck, counters);
@@ -320,7 +343,8 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     res.wave_speed_m_s = sim.wave_speed();
     res.initial = sim.totals();
 
-    const bool files = !opt.out_dir.empty() && root;
+    const bool outputs = !opt.out_dir.empty();  // (a decomposed run's checkpoint is written by every rank together)
+    const bool files = outputs && root;
     std::unique_ptr<io::SnapshotSeries> series;
     std::unique_ptr<io::TimeSeriesWriter> ts, surface;
     const std::filesystem::path ckpt = opt.out_dir / "checkpoint.h5";
@@ -404,13 +428,11 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         progress.set_extra([c, &sim] { return fmt::format("eps {:.1f} %", 100.0 * c->transformed_fraction(sim.particles())); });
     }
     const std::int64_t first_step = sim.step_index();
-    // A decomposed run writes no checkpoint yet (said once, by rank 0): its snapshots and series are its record.
-    if (dom && root && deck.run.checkpoint_every_steps > 0 && !opt.quiet)
-        (opt.progress ? *opt.progress : std::cerr)
-            << fmt::format("{}: no checkpoints: a run decomposed over MPI ranks writes none yet (its snapshots and time "
-                           "series are written as it goes)\n",
-                           deck.where("run.checkpoint_every"));
-    const std::int64_t ts_every = deck.run.timeseries_every_steps, ck_every = dom ? 0 : deck.run.checkpoint_every_steps;
+    const auto checkpoint = [&] {
+        if (dom) write_decomposed_checkpoint(ckpt, sim, counters, built.coupling.get());  // collective; rank 0 writes
+        else write_checkpoint(ckpt, sim, counters, built.coupling.get());
+    };
+    const std::int64_t ts_every = deck.run.timeseries_every_steps, ck_every = deck.run.checkpoint_every_steps;
     const std::int64_t sf_every = deck.run.surface_every_steps;
     bool checkpoint_current = false;
     while (sim.step_index() < n_total) {
@@ -449,7 +471,7 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         if (snapshot_now) take_snapshot();
         int sig = (signals || opt.stop_on_signal) ? SignalGuard::pending() : 0;
         if (dom) sig = static_cast<int>(dom->max_over_processes(static_cast<double>(sig)));  // every rank stops alike
-        if ((files || dom) && !opt.out_dir.empty() && (sig != 0 || (ck_every > 0 && now % ck_every == 0))) {
+        if (outputs && (sig != 0 || (ck_every > 0 && now % ck_every == 0))) {
             if (sig != 0 && !snapshot_now) {
                 // The last state, as a row and a snapshot (a restart drops both as off its schedule).
                 if (!row_due) {
@@ -458,24 +480,20 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
                 }
                 take_snapshot();
             }
-            if (!dom) write_checkpoint(ckpt, sim, counters, built.coupling.get());
+            checkpoint();
             checkpoint_current = true;
         }
         if (snapshot_now && sig == 0 && opt.stop_after_snapshot && opt.stop_after_snapshot()) break;
         if (sig != 0)
             throw Interrupted(sig, fmt::format("interrupted by signal {} at step {} of {} (t = {:.6g} us){}", sig, now, n_total,
                                                sim.time() * 1e6,
-                                               dom && !opt.out_dir.empty()
-                                                   ? fmt::format("; last snapshot written in {} (a run decomposed over "
-                                                                 "MPI ranks writes no checkpoint yet)",
-                                                                 opt.out_dir.string())
-                                               : files ? fmt::format("; checkpoint and last snapshot written in {} (continue "
-                                                                     "with --restart {})",
+                                               outputs ? fmt::format("; checkpoint and last snapshot written in {} "
+                                                                     "(continue with --restart {})",
                                                                      opt.out_dir.string(), ckpt.string())
                                                        : std::string()));
         progress.update(now, sim.time());
     }
-    if (files && !dom && !checkpoint_current) write_checkpoint(ckpt, sim, counters, built.coupling.get());
+    if (outputs && !checkpoint_current) checkpoint();
     progress.finish(sim.step_index(), sim.time());
     res.final = sim.totals();
     res.steps = sim.step_index() - first_step;

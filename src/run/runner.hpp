@@ -44,8 +44,8 @@ struct RunOptions {
     // One simulation decomposed over the MPI ranks of this launch (`shockdem run` under mpirun; dem/domain.hpp): the
     // state and the snapshots are those of one process to the bit (the snapshots gathered to rank 0, which writes
     // every file); the time series' and the surface record's sums are taken over ranks (their last bits depend on the
-    // rank count). No checkpoints yet (run.checkpoint_every is left out with a note, restart_from refused), no
-    // on_snapshot.
+    // rank count). Its checkpoint is the file one process writes (run/checkpoint.hpp), so a restart on any rank count
+    // (one included) continues it. No on_snapshot.
     bool decompose = false;
 };
 

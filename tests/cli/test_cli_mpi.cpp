@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -265,6 +266,24 @@ std::string physics_lines(const std::string& out) {
 }
 } // namespace
 
+namespace {
+// The datasets in which two checkpoints differ (h5diff's report), each within 1e-12 of its value (h5diff -p).
+std::set<std::string> checkpoint_differences(const std::filesystem::path& a, const std::filesystem::path& b) {
+    const auto dir = a.parent_path();
+    const std::string report = (dir / "h5diff.txt").string();
+    const std::string cmd = "h5diff '" + a.string() + "' '" + b.string() + "' > '" + report + "' 2>&1";
+    (void)std::system(cmd.c_str());
+    std::set<std::string> names;
+    std::istringstream in(slurp(report));
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("dataset: <", 0) == 0) names.insert(line.substr(10, line.find('>') - 10));
+    // Within relative 1e-12 (h5diff -p: exit 0 when every difference is below it).
+    const std::string rel = "h5diff -p 1e-12 '" + a.string() + "' '" + b.string() + "' > /dev/null 2>&1";
+    CHECK(std::system(rel.c_str()) == 0);
+    return names;
+}
+} // namespace
+
 TEST_CASE("run decomposed over 2 ranks writes one process's snapshots and prints its summary", "[cli][mpi]") {
     // The flyer plate cut short (two waves) and the coarse polycrystal to 0.1 us (transforming at the wall; too early
     // for a shock measurement). Snapshots gathered to rank 0 in the
@@ -297,7 +316,11 @@ TEST_CASE("run decomposed over 2 ranks writes one process's snapshots and prints
             CHECK(slurp((dir / "two" / f).string()) == slurp(e.path().string()));
         }
         CHECK(snapshots >= 5);
-        CHECK(!std::filesystem::exists(dir / "two" / "checkpoint.h5"));  // none yet (the note says so)
+        // The checkpoint is the one a single process writes: the same datasets and values but for the accumulated sums
+        // (damping work, model work, the coupling's ledger), whose last bits are the rank count's.
+        CHECK(checkpoint_differences(dir / "one" / "checkpoint.h5", dir / "two" / "checkpoint.h5") ==
+              std::set<std::string>{"/dissipated_total", "/model_work", "/coupling/heat_conducted",
+                                    "/coupling/heat_conducted_net", "/coupling/heating", "/coupling/transformation_enthalpy"});
         for (const std::string series : {"timeseries.csv", "surface_velocity.csv"}) {
             INFO(series);
             const auto a = csv_numbers(slurp((dir / "one" / series).string()));
@@ -312,5 +335,38 @@ TEST_CASE("run decomposed over 2 ranks writes one process's snapshots and prints
                 for (std::size_t r = 0; r < a.size(); ++r) CHECK(std::abs(a[r][col] - b[r][col]) <= 1e-12 * scale + 1e-20);
             }
         }
+    }
+}
+
+TEST_CASE("a checkpoint written on 2 ranks continues on 3 ranks and on one process, to the bit", "[cli][mpi]") {
+    // The coarse polycrystal (bonds breaking, near pairs, the mirror wall, the transition): to 0.05 us on 2 ranks, then
+    // restarted to 0.1 us on 3 ranks and on one process; every snapshot of both equals the straight 0.1 us run's.
+    const std::string poly = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/poly_coarse.toml";
+    const std::string cmd = "run '" + poly + "' --set geometry.impact_speed=700m/s --set run.snapshot_interval=25ns "
+                            "--threads 1 --quiet";
+    const auto dir = scratch("restart_ranks");
+    const auto straight = run_shockdem(cmd + " --set run.end_time=0.1us --out '" + (dir / "straight").string() + "'");
+    REQUIRE(straight.exit_code == 0);
+    const auto half = run_on_ranks(2, cmd + " --set run.end_time=0.05us --out '" + (dir / "half").string() + "'");
+    INFO(half.err);
+    REQUIRE(half.exit_code == 0);
+    for (const auto& [name, ranks] : {std::pair<std::string, int>{"three", 3}, {"one", 1}}) {
+        INFO(name);
+        std::filesystem::copy(dir / "half", dir / name, std::filesystem::copy_options::recursive);
+        const std::string rest = cmd + " --set run.end_time=0.1us --out '" + (dir / name).string() + "' --restart '" +
+                                 (dir / name / "checkpoint.h5").string() + "'";
+        const auto r = ranks == 1 ? run_shockdem(rest) : run_on_ranks(ranks, rest);
+        INFO(r.err);
+        REQUIRE(r.exit_code == 0);
+        int snapshots = 0;
+        for (const auto& e : std::filesystem::directory_iterator(dir / "straight")) {
+            const std::string f = e.path().filename().string();
+            if (f.rfind("particles_", 0) != 0) continue;
+            ++snapshots;
+            INFO(f);
+            CHECK(slurp((dir / name / f).string()) == slurp(e.path().string()));
+        }
+        CHECK(snapshots == 5);  // 0, 25, 50 (the restart's start), 75, 100 ns
+        CHECK(slurp((dir / name / "particles.xdmf").string()) == slurp((dir / "straight" / "particles.xdmf").string()));
     }
 }
