@@ -107,6 +107,7 @@ add_library(shockdem_dem STATIC
   dem/plastic_relaxation.cpp
   dem/simulation.cpp
   dem/simulation_whole_state.cpp
+  dem/simulation_domain.cpp
   dem/simd_kernels.cpp
   dem/threads.cpp
   dem/watchdog.cpp

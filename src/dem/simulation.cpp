@@ -98,25 +98,6 @@ Simulation::Simulation(Configuration config, const BondLawMaterial& material, co
     if (domain_ != nullptr) fill_model_view();
 }
 
-void Simulation::fill_model_view() {
-    // The element model's view: the owned elements as they are now (their slots after the last rehalo).
-    Particles& v = model_view_;
-    v.resize(owned_slots_.size());
-    for (std::size_t k = 0; k < owned_slots_.size(); ++k) {
-        const std::size_t s = owned_slots_[k];
-        for (auto [to, from] : {std::pair{&v.x, &p_.x}, {&v.y, &p_.y}, {&v.vx, &p_.vx}, {&v.vy, &p_.vy}, {&v.fx, &p_.fx},
-                                {&v.fy, &p_.fy}, {&v.mass, &p_.mass}, {&v.cell_area, &p_.cell_area},
-                                {&v.radius, &p_.radius}, {&v.radius0, &p_.radius0}, {&v.lambda, &p_.lambda},
-                                {&v.temperature, &p_.temperature}, {&v.pressure, &p_.pressure},
-                                {&v.thermal_pressure, &p_.thermal_pressure}, {&v.dissipated_power, &p_.dissipated_power},
-                                {&v.dissipated_energy, &p_.dissipated_energy}, {&v.heat_power, &p_.heat_power}})
-            (*to)[k] = (*from)[s];
-        v.body[k] = p_.body[s];
-        v.grain[k] = p_.grain[s];
-        v.id[k] = p_.id[s];
-    }
-}
-
 
 void Simulation::fill_bond_damping() {
     bonds_.damping.resize(bonds_.size());
@@ -132,50 +113,6 @@ void Simulation::set_element_model(ElementModel* m) {
     model_ = m;
     if (domain_ != nullptr) publish_model_fields();
     derive_caches();
-}
-
-void Simulation::publish_model_fields() {
-    const Particles& v = model_view_;
-    for (std::size_t k = 0; k < owned_slots_.size(); ++k) {
-        const std::size_t s = owned_slots_[k];
-        p_.lambda[s] = v.lambda[k];
-        p_.radius[s] = v.radius[k];
-        p_.temperature[s] = v.temperature[k];
-        p_.pressure[s] = v.pressure[k];
-        p_.thermal_pressure[s] = v.thermal_pressure[k];
-    }
-    std::vector<double>* pair_inputs[3] = {&p_.lambda, &p_.radius, &p_.temperature};  // mixed laws, rest lengths, heat
-    domain_->update_ghosts(pair_inputs);
-}
-
-void Simulation::advance_owned_model(bool wants_J) {
-    const std::size_t m = owned_slots_.size();
-    Particles& v = model_view_;
-    view_damping_.resize(m);
-    view_J_.resize(wants_J ? m : 0);
-    for (std::size_t k = 0; k < m; ++k) {
-        const std::size_t s = owned_slots_[k];
-        v.dissipated_power[k] = view_damping_[k] = p_.dissipated_power[s];
-        v.dissipated_energy[k] = p_.dissipated_energy[s];
-        v.heat_power[k] = p_.heat_power[s];
-        if (wants_J) view_J_[k] = volume_ratio_[s];
-    }
-    model_->advance({time_, dt_, step_, box_, view_bonds_, view_contacts_, view_J_, view_damping_, {}}, v);
-    publish_model_fields();
-}
-
-GridFrame Simulation::domain_frame() const {
-    // The whole model's smallest x and y, largest y and radius: one reduction (min by negation).
-    double v[4] = {std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest(),
-                   std::numeric_limits<double>::lowest(), 0.0};
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-        v[0] = std::max(v[0], -p_.x[i]);
-        v[1] = std::max(v[1], -p_.y[i]);
-        v[2] = std::max(v[2], p_.y[i]);
-        v[3] = std::max(v[3], p_.radius[i]);
-    }
-    domain_->max_over_processes(v);
-    return {true, -v[0], -v[1], v[2], v[3]};
 }
 
 void Simulation::derive_caches() {
@@ -646,9 +583,10 @@ std::vector<Simulation::MemoryPart> Simulation::memory_use() const {
 Totals Simulation::totals() const {
     if (domain_ != nullptr) {
         // Over the owned elements and, for the pairs, half per owned end; summed over processes (diagnostics: the
-        // rounding of the sums depends on the process count). The damping work from the per-element accounts.
+        // rounding of the sums depends on the process count). The accumulated damping and model work are this
+        // process's shares (the owned elements' damping work, the ledger's half a pair per owned end).
         const std::uint8_t* own = domain_->owned().data();
-        double v[7] = {0, 0, 0, 0, 0, 0, 0};
+        double v[7] = {0, 0, 0, 0, dissipated_total_, 0, model_work_};
         for (std::size_t i = 0; i < p_.size(); ++i) {
             if (!own[i]) continue;
             const double m = p_.mass[i];
@@ -656,12 +594,10 @@ Totals Simulation::totals() const {
             v[1] += m * p_.vx[i];
             v[2] += m * p_.vy[i];
             v[3] += m;
-            v[4] += p_.dissipated_energy[i];
         }
         PairScene scene{box_, bonds_, contacts_, params_.wall};
         scene.owned = own;
         v[5] = pair_potential_energy(law_, thickness_, p_, scene);
-        v[6] = model_work_;  // (this process's share: the ledger counts half a pair per owned end)
         domain_->sum_over_processes(v);
         Totals t;
         t.kinetic = v[0];

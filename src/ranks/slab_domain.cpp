@@ -123,10 +123,13 @@ std::size_t SlabDomain::ghost_count() const {
     return static_cast<std::size_t>(std::count(owned_.begin(), owned_.end(), std::uint8_t{0}));
 }
 
-void SlabDomain::max_over_processes(std::span<double> v) const {
+void SlabDomain::max_over_processes(std::span<double> v) const { allreduce(v, true); }
+
+void SlabDomain::allreduce(std::span<double> v, [[maybe_unused]] bool max) const {
     if (size_ == 1 || v.empty()) return;
 #ifdef SHOCKDEM_HAVE_MPI
-    check(MPI_Allreduce(MPI_IN_PLACE, v.data(), count_of(v.size(), "a reduction"), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD),
+    check(MPI_Allreduce(MPI_IN_PLACE, v.data(), count_of(v.size(), "a reduction"), MPI_DOUBLE, max ? MPI_MAX : MPI_SUM,
+                        MPI_COMM_WORLD),
           "MPI_Allreduce");
 #endif
 }
@@ -175,13 +178,7 @@ std::vector<std::vector<double>> SlabDomain::gather_owned(std::span<const std::v
     return whole;
 }
 
-void SlabDomain::sum_over_processes(std::span<double> v) const {
-    if (size_ == 1 || v.empty()) return;
-#ifdef SHOCKDEM_HAVE_MPI
-    check(MPI_Allreduce(MPI_IN_PLACE, v.data(), count_of(v.size(), "a reduction"), MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD),
-          "MPI_Allreduce");
-#endif
-}
+void SlabDomain::sum_over_processes(std::span<double> v) const { allreduce(v, false); }
 
 template <class Pack, class Unpack>
 void SlabDomain::exchange(std::size_t fields, Pack&& pack, Unpack&& unpack) {

@@ -50,6 +50,7 @@ private:
     // The ghosts take `fields` doubles per element from their owners: pack(slot, out) / unpack(slot, in).
     template <class Pack, class Unpack>
     void exchange(std::size_t fields, Pack&& pack, Unpack&& unpack);
+    void allreduce(std::span<double> v, bool max) const;  // in place: max, else sum
 
     int rank_ = 0, size_ = 1;
     std::size_t whole_size_ = 0;  // elements of the whole model

@@ -267,6 +267,20 @@ std::string physics_lines(const std::string& out) {
 } // namespace
 
 namespace {
+// Checks every snapshot file of run directory `a` (particles_*.h5) against the same file of `b`, byte for byte;
+// returns how many there are.
+int same_snapshots(const std::filesystem::path& a, const std::filesystem::path& b) {
+    int snapshots = 0;
+    for (const auto& e : std::filesystem::directory_iterator(a)) {
+        const std::string f = e.path().filename().string();
+        if (f.rfind("particles_", 0) != 0) continue;
+        ++snapshots;
+        INFO(f);
+        CHECK(slurp((b / f).string()) == slurp(e.path().string()));
+    }
+    return snapshots;
+}
+
 // The datasets in which two checkpoints differ (h5diff's report), each within 1e-12 of its value (h5diff -p).
 std::set<std::string> checkpoint_differences(const std::filesystem::path& a, const std::filesystem::path& b) {
     const auto dir = a.parent_path();
@@ -307,15 +321,7 @@ TEST_CASE("run decomposed over 2 ranks writes one process's snapshots and prints
         CHECK(physics_lines(two.out).find(name == "flyer" ? "wave 1: Us" : "epsilon mass fraction") != std::string::npos);
         CHECK(physics_lines(two.out) == physics_lines(one.out));
         CHECK(two.out.find("on 2 ranks") != std::string::npos);
-        int snapshots = 0;
-        for (const auto& e : std::filesystem::directory_iterator(dir / "one")) {
-            const std::string f = e.path().filename().string();
-            if (f.rfind("particles_", 0) != 0) continue;
-            ++snapshots;
-            INFO(f);
-            CHECK(slurp((dir / "two" / f).string()) == slurp(e.path().string()));
-        }
-        CHECK(snapshots >= 5);
+        CHECK(same_snapshots(dir / "one", dir / "two") >= 5);
         // The checkpoint is the one a single process writes: the same datasets and values but for the accumulated sums
         // (damping work, model work, the coupling's ledger), whose last bits are the rank count's.
         CHECK(checkpoint_differences(dir / "one" / "checkpoint.h5", dir / "two" / "checkpoint.h5") ==
@@ -358,15 +364,7 @@ TEST_CASE("a checkpoint written on 2 ranks continues on 3 ranks and on one proce
         const auto r = ranks == 1 ? run_shockdem(rest) : run_on_ranks(ranks, rest);
         INFO(r.err);
         REQUIRE(r.exit_code == 0);
-        int snapshots = 0;
-        for (const auto& e : std::filesystem::directory_iterator(dir / "straight")) {
-            const std::string f = e.path().filename().string();
-            if (f.rfind("particles_", 0) != 0) continue;
-            ++snapshots;
-            INFO(f);
-            CHECK(slurp((dir / name / f).string()) == slurp(e.path().string()));
-        }
-        CHECK(snapshots == 5);  // 0, 25, 50 (the restart's start), 75, 100 ns
+        CHECK(same_snapshots(dir / "straight", dir / name) == 5);  // 0, 25, 50 (the restart's start), 75, 100 ns
         CHECK(slurp((dir / name / "particles.xdmf").string()) == slurp((dir / "straight" / "particles.xdmf").string()));
     }
 }

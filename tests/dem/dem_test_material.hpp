@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "dem/bond_law.hpp"
 #include "dem/geometry/lattice.hpp"
+#include "dem/geometry/polycrystal.hpp"
 #include "thermo/murnaghan.hpp"
 
 #include <any>
@@ -64,5 +65,18 @@ struct MemoryCheckpoint {
         else data[name] = v;
     }
 };
+
+// A small polycrystal (4 grains, 400 x 126 um, d = 9 um: the wall layer tiles the period) moving into the wall at
+// 700 m/s: unequal radii, grain-boundary gaps, a few thousand elements.
+inline dem::PolycrystalParams small_polycrystal_params() {
+    dem::PolycrystalParams q;
+    q.length = 400e-6;
+    q.width = 126e-6;  // 14 d
+    q.grains = 4;
+    q.seed = 3;
+    q.density = 7870.0;
+    q.impact_speed = 700.0;
+    return q;
+}
 
 } // namespace shockdem::test

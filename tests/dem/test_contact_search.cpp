@@ -179,13 +179,7 @@ TEST_CASE("the contact rebuild finds the brute-force search's pairs and reaches"
 }
 
 TEST_CASE("in a polycrystal's impact every touching pair is a contact candidate at every step", "[dem][contacts]") {
-    dem::PolycrystalParams q;
-    q.length = 400e-6;
-    q.width = 126e-6;  // 14 d: the wall layer tiles the period
-    q.grains = 4;
-    q.seed = 3;
-    q.density = 7870.0;
-    q.impact_speed = 700.0;
+    const dem::PolycrystalParams q = test::small_polycrystal_params();
     dem::SimulationParams sp;
     sp.wall.kind = dem::WallKind::Mirror;
     sp.damping_fraction = 0.1;

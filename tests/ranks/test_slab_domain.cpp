@@ -16,16 +16,7 @@ using namespace shockdem;
 namespace {
 
 // A small polycrystal into a mirror wall, damped, bonds breaking: contacts, near pairs and unequal radii.
-dem::Configuration small_polycrystal() {
-    dem::PolycrystalParams q;
-    q.length = 400e-6;
-    q.width = 126e-6;  // 14 d: the wall layer tiles the period
-    q.grains = 4;
-    q.seed = 3;
-    q.density = 7870.0;
-    q.impact_speed = 700.0;
-    return dem::build_polycrystal(q).config;
-}
+dem::Configuration small_polycrystal() { return dem::build_polycrystal(test::small_polycrystal_params()).config; }
 
 dem::SimulationParams impact_params() {
     dem::SimulationParams sp;
