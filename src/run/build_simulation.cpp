@@ -120,6 +120,20 @@ BuiltSimulation build_simulation(const io::Deck& d, bool decompose,
     BuiltSimulation b;
     b.rho0_kg_m3 = phase.data().rho0_kg_m3;
     b.impact_speed_m_s = d.geometry.impact_speed_m_s;
+    if (decompose) {
+        // What a decomposed simulation does not support yet (dem/simulation.hpp), named by its key before anything is
+        // built.
+        const auto refuse = [&](const char* key, const char* what) {
+            throw InputError(fmt::format("{}: {} on a run decomposed over MPI ranks is not supported yet (run it on one "
+                                         "rank)",
+                                         d.where(key), what));
+        };
+        if (d.bond_law.plastic_relaxation) refuse("bond_law.plastic_relaxation", "plastic relaxation");
+        if (d.boundary.left == io::LeftBoundary::Piston) refuse("boundary.left", "a piston");
+        if (d.material.transition &&
+            d.material.data.material.parent.thermal().model != thermo::ThermalModel::StudyEqs9_10)
+            refuse("material.file", "a thermal pressure (a Mie-Grueneisen material)");
+    }
     BuiltConfiguration c = build_configuration(d);
     b.analysed_body = c.analysed_body;
     b.polycrystal = std::move(c.polycrystal);
