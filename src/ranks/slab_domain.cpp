@@ -278,9 +278,15 @@ bool SlabDomain::rehalo(dem::Particles& p, dem::BondList& bonds, double halo_m) 
         }
     max_over_processes(range);
     // 2: does every rank hold as ghosts the elements of this one within the halo of its range? Both lists increase.
+    // Only the ranks whose widened range meets this one's owned range can need any (the neighbouring slabs): the others
+    // cost a comparison, not a pass over the elements.
+    const double my_lo = -range[2 * me], my_hi = range[2 * me + 1];
+    const auto beyond = [&](std::size_t r, double widen) {
+        return -range[2 * r] - widen > my_hi || range[2 * r + 1] + widen < my_lo;
+    };
     int short_of = first_ ? 1 : 0;
     for (std::size_t r = 0; r < P && !short_of; ++r) {
-        if (r == me) continue;
+        if (r == me || beyond(r, halo_m)) continue;  // none of this rank's elements is within its halo
         const double lo = -range[2 * r] - halo_m, hi = range[2 * r + 1] + halo_m;
         std::size_t k = 0;
         for (std::size_t s = 0; s < p.size() && !short_of; ++s) {
@@ -296,7 +302,7 @@ bool SlabDomain::rehalo(dem::Particles& p, dem::BondList& bonds, double halo_m) 
     const auto fields = double_fields(p);
     std::vector<std::vector<double>> out(P);
     for (std::size_t r = 0; r < P; ++r) {
-        if (r == me) continue;
+        if (r == me || beyond(r, wide)) continue;
         const double lo = -range[2 * r] - wide, hi = range[2 * r + 1] + wide;
         for (std::size_t s = 0; s < p.size(); ++s) {
             if (!owned_[s] || !(p.x[s] >= lo && p.x[s] <= hi)) continue;
