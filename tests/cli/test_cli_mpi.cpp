@@ -344,6 +344,14 @@ TEST_CASE("run decomposed over 2 ranks writes one process's snapshots and prints
     }
 }
 
+TEST_CASE("run on 2 ranks refuses what a decomposed simulation does not support yet, naming the deck key", "[cli][mpi]") {
+    const std::string relaxed = std::string(SHOCKDEM_SOURCE_DIR) + "/cases/flyer_plate_relaxed.toml";
+    const auto r = run_on_ranks(2, "run '" + relaxed + "' --quiet --out '" + scratch("refused").string() + "'");
+    CHECK(r.exit_code == 2);
+    CHECK(r.out.empty());
+    CHECK(occurrences(r.err, "key 'bond_law.plastic_relaxation': plastic relaxation on a run decomposed over MPI ranks") == 1);
+}
+
 TEST_CASE("a checkpoint written on 2 ranks continues on 3 ranks and on one process, to the bit", "[cli][mpi]") {
     // The coarse polycrystal (bonds breaking, near pairs, the mirror wall, the transition): to 0.05 us on 2 ranks, then
     // restarted to 0.1 us on 3 ranks and on one process; every snapshot of both equals the straight 0.1 us run's.
