@@ -144,6 +144,7 @@ add_library(shockdem_run STATIC
   run/build_simulation.cpp
   run/runner.cpp
   run/decomposed_checkpoint.cpp
+  run/load_balance.cpp
   run/shock_acceptance.cpp
   run/parallel_runs.cpp
   run/progress.cpp

@@ -66,7 +66,9 @@ void run_command(const RunArgs& a) {
     std::cout << fmt::format("  {:.3g} M particle-steps/s, {:.2f} s{} ({:.2f} s of it in snapshots); output in {}/ "
                              "(particles.xdmf, timeseries.csv, checkpoint.h5)\n",
                              r.particle_steps_per_s * 1e-6, r.wall_s,
-                             opt.decompose ? fmt::format(" on {} ranks", ranks::size()) : std::string(), r.snapshot_s,
+                             opt.decompose ? fmt::format(" on {} ranks, {} load balance(s)", ranks::size(), r.rebalances)
+                                           : std::string(),
+                             r.snapshot_s,
                              opt.out_dir.string());
     if (a.plot) {
         // As hugoniot --plot: the run's files are written first; a missing matplotlib is exit 1 naming where they are.

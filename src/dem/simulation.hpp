@@ -207,6 +207,14 @@ public:
     // first process and zero elsewhere, the rest as given), then state_restored(). InputError where the whole state
     // does not fit (sizes, indices).
     void take_whole_state(const NamedState& whole);
+    // The elements and bonds of a whole state (what a decomposed simulation is partitioned from: its particles, its
+    // bond list with the reference vectors, its box; diameter, thickness and density this simulation's).
+    Configuration configuration_of(const NamedState& whole) const;
+    // After the domain was repartitioned (its local set: the new owned elements alone), this process's part of the
+    // whole state it was repartitioned from: the owned elements, then the ghosts and bonds of a rehalo, then
+    // take_whole_state(). Collective; the state is the same to the bit (a load balance moves no physics). An element
+    // model must be set again afterwards on element_particles() (its elements changed).
+    void adopt_whole_state(const NamedState& whole);
     // The whole model's slot of each of element_particles() (a decomposed simulation's owned elements; one process:
     // 0 .. n-1).
     std::vector<std::uint32_t> element_global_slots() const;
@@ -269,6 +277,7 @@ private:
     void advance_owned_model(bool wants_J);
     void publish_model_fields();  // the view's lambda, radius, T, p, p_th to the owned slots; the ghosts' from them
     void fill_model_view();       // every field of the owned slots to the view
+    void take_whole_fields(const NamedState& whole, bool particles_only);  // take_whole_state() without its restore
     // caches
     std::vector<double> inv_mass_;
     ContactSearch search_;

@@ -179,6 +179,66 @@ Simulation::NamedState Simulation::gather_whole_state() {
 }
 
 void Simulation::take_whole_state(const NamedState& whole) {
+    take_whole_fields(whole, false);
+    state_restored();
+    fill_model_view();  // the element model's view of the restored owned elements
+}
+
+Configuration Simulation::configuration_of(const NamedState& whole) const {
+    std::map<std::string, const StateValue*> by_name;
+    for (const auto& [name, value] : whole) by_name[name] = &value;
+    const auto get = [&](const std::string& name, auto& out) {
+        using V = std::decay_t<decltype(out)>;
+        const auto it = by_name.find(name);
+        const V* v = it == by_name.end() ? nullptr : std::get_if<V>(it->second);
+        if (!v) throw InputError(fmt::format("whole state: no {} of its type", name));
+        out = *v;
+    };
+    Configuration c;
+    Particles& q = c.particles;
+    for (auto [name, field] : {std::pair{"particles/x", &q.x}, {"particles/y", &q.y}, {"particles/vx", &q.vx},
+                               {"particles/vy", &q.vy}, {"particles/fx", &q.fx}, {"particles/fy", &q.fy},
+                               {"particles/mass", &q.mass}, {"particles/cell_area", &q.cell_area},
+                               {"particles/radius", &q.radius}, {"particles/radius0", &q.radius0},
+                               {"particles/lambda", &q.lambda}, {"particles/temperature", &q.temperature},
+                               {"particles/pressure", &q.pressure}, {"particles/thermal_pressure", &q.thermal_pressure},
+                               {"particles/dissipated_power", &q.dissipated_power},
+                               {"particles/dissipated_energy", &q.dissipated_energy},
+                               {"particles/heat_power", &q.heat_power}})
+        get(name, *field);
+    get("particles/body", q.body);
+    get("particles/grain", q.grain);
+    get("particles/id", q.id);
+    get("bonds/i", c.bonds.i);
+    get("bonds/j", c.bonds.j);
+    get("bonds/ref_dx", c.bonds.ref_dx);
+    get("bonds/ref_dy", c.bonds.ref_dy);
+    c.box = box_;
+    get("box/y_lo", c.box.y_lo);
+    get("box/y_hi", c.box.y_hi);
+    c.diameter = diameter_;
+    c.thickness = thickness_;
+    c.density = density_;
+    return c;
+}
+
+void Simulation::adopt_whole_state(const NamedState& whole) {
+    if (domain_ == nullptr) throw std::logic_error("Simulation::adopt_whole_state: not a decomposed simulation");
+    take_whole_fields(whole, true);  // the new owned elements (the domain's local set now)
+    bonds_.clear();
+    const ContactSearchParams sp = search_params(true);
+    domain_->rehalo(p_, bonds_, 2.0 * sp.frame.r_max + sp.range);  // (the first after a repartition: always)
+    fill_bond_damping();
+    owned_slots_.clear();
+    const auto& own = domain_->owned();
+    for (std::size_t s = 0; s < own.size(); ++s)
+        if (own[s]) owned_slots_.push_back(static_cast<std::uint32_t>(s));
+    volume_ratio_calc_ = VolumeRatioCalculator{};  // its shapes were of the old slots
+    derive_caches();
+    take_whole_state(whole);
+}
+
+void Simulation::take_whole_fields(const NamedState& whole, bool particles_only) {
     if (domain_ == nullptr) throw std::logic_error("Simulation::take_whole_state: not a decomposed simulation");
     std::map<std::string, const StateValue*> by_name;
     for (const auto& [name, value] : whole) by_name[name] = &value;
@@ -217,6 +277,7 @@ void Simulation::take_whole_state(const NamedState& whole) {
         const Kind kind = kind_of(name);
         using V = std::decay_t<decltype(value)>;
         if (kind == Kind::Bond) return;  // the domain's, from the whole state's bonds this simulation was built from
+        if (particles_only && name.rfind("particles/", 0) != 0) return;
         const auto* w = std::get_if<V>(&find(name));
         if (!w) throw InputError(fmt::format("checkpoint: {} has another type", name));
         if constexpr (std::is_arithmetic_v<V>) {
@@ -246,8 +307,6 @@ void Simulation::take_whole_state(const NamedState& whole) {
             }
         }
     });
-    state_restored();
-    fill_model_view();  // the element model's view of the restored owned elements
 }
 
 } // namespace shockdem::dem

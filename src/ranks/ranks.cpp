@@ -90,6 +90,20 @@ std::uint64_t sum_over_ranks(std::uint64_t mine) {
 #endif
 }
 
+void broadcast_from_root([[maybe_unused]] std::string& bytes) {
+    if (!distributed()) return;
+#ifdef SHOCKDEM_HAVE_MPI
+    unsigned long long n = bytes.size();
+    check(MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD), "MPI_Bcast");
+    bytes.resize(n);
+    constexpr unsigned long long kPiece = 1ull << 30;
+    for (unsigned long long at = 0; at < n; at += kPiece) {
+        const int count = static_cast<int>(std::min<unsigned long long>(kPiece, n - at));
+        check(MPI_Bcast(bytes.data() + at, count, MPI_BYTE, 0, MPI_COMM_WORLD), "MPI_Bcast");
+    }
+#endif
+}
+
 std::vector<std::string> gather_to_root(const std::string& mine) {
     if (!distributed()) return {mine};
 #ifdef SHOCKDEM_HAVE_MPI

@@ -36,6 +36,9 @@ std::uint64_t sum_over_ranks(std::uint64_t mine);
 // must not leave the others waiting in its next exchange. Outside a launch: std::exit.
 [[noreturn]] void abort_all(int exit_code);
 
+// Collective: rank 0's bytes to every rank (in pieces of at most 1 GiB).
+void broadcast_from_root(std::string& bytes);
+
 // Collective: every rank passes its bytes; rank 0 receives them all in rank order, the others an empty vector.
 std::vector<std::string> gather_to_root(const std::string& mine);
 

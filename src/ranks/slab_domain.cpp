@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -30,6 +31,19 @@ int count_of(std::size_t n, const char* what) {
 }
 #endif
 
+// Adds the seconds of its scope to a total (communication_s()).
+class Clock {
+public:
+    explicit Clock(double& total) : total_(total), t0_(std::chrono::steady_clock::now()) {}
+    ~Clock() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+    Clock(const Clock&) = delete;
+    Clock& operator=(const Clock&) = delete;
+
+private:
+    double& total_;
+    std::chrono::steady_clock::time_point t0_;
+};
+
 // The per-element double arrays of Particles, in one order (an element's record when it becomes a ghost).
 std::array<std::vector<double>*, 17> double_fields(dem::Particles& p) {
     return {&p.x, &p.y, &p.vx, &p.vy, &p.fx, &p.fy, &p.mass, &p.cell_area, &p.radius, &p.radius0, &p.lambda,
@@ -47,20 +61,42 @@ std::size_t local_slot(const std::vector<std::uint32_t>& gid, std::uint32_t g) {
 } // namespace
 
 SlabDomain::SlabDomain(const dem::Configuration& whole) : rank_(ranks::rank()), size_(ranks::size()) {
+    partition(whole, {});
+}
+
+void SlabDomain::partition(const dem::Configuration& whole, std::span<const double> weights) {
     const dem::Particles& p = whole.particles;
     const std::size_t n = p.size();
     whole_size_ = n;
     if (n > std::numeric_limits<std::uint32_t>::max() / 2) throw InputError("domain: too many elements");
     if (static_cast<std::size_t>(size_) > n) throw InputError(fmt::format("domain: {} ranks for {} elements", size_, n));
+    if (!weights.empty() && weights.size() != n) throw std::logic_error("SlabDomain::partition: a weight per element");
     for (const std::int64_t id : p.id)
         if (std::abs(static_cast<double>(id)) >= 9007199254740992.0)
             throw InputError(fmt::format("domain: element id {} beyond 2^53", id));
-    // Slabs of equal counts in order of x (ties by slot).
+    // Slabs of equal weight (equal counts without weights) in order of x (ties by slot): rank r takes the elements
+    // whose weight before them lies in [W r / P, W (r + 1) / P), at least one each.
     std::vector<std::uint32_t> order(n);
     std::iota(order.begin(), order.end(), 0u);
     std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return p.x[a] < p.x[b]; });
-    const std::size_t lo = n * static_cast<std::size_t>(rank_) / static_cast<std::size_t>(size_);
-    const std::size_t hi = n * static_cast<std::size_t>(rank_ + 1) / static_cast<std::size_t>(size_);
+    const auto P = static_cast<std::size_t>(size_), r = static_cast<std::size_t>(rank_);
+    std::size_t lo = n * r / P, hi = n * (r + 1) / P;
+    if (!weights.empty()) {
+        double total = 0.0;
+        for (const double w : weights) total += w;
+        std::vector<std::size_t> cut(P + 1, n);
+        cut[0] = 0;
+        double before = 0.0;
+        std::size_t next = 1;
+        for (std::size_t k = 0; k < n && next < P; ++k) {
+            while (next < P && before >= total * static_cast<double>(next) / static_cast<double>(P)) cut[next++] = k;
+            before += weights[order[k]];
+        }
+        for (std::size_t q = 1; q <= P; ++q) cut[q] = std::clamp(cut[q], cut[q - 1] + 1, n - (P - q));  // none empty
+        cut[P] = n;
+        lo = cut[r];
+        hi = cut[r + 1];
+    }
     gid_.assign(order.begin() + static_cast<std::ptrdiff_t>(lo), order.begin() + static_cast<std::ptrdiff_t>(hi));
     std::sort(gid_.begin(), gid_.end());
     owned_.assign(gid_.size(), 1);
@@ -76,6 +112,10 @@ SlabDomain::SlabDomain(const dem::Configuration& whole) : rank_(ranks::rank()), 
     std::sort(mine.begin(), mine.end(), [&](std::size_t u, std::size_t v) {
         return first(u) != first(v) ? first(u) < first(v) : second(u) < second(v);
     });
+    bond_i_.clear();
+    bond_j_.clear();
+    bond_dx_.clear();
+    bond_dy_.clear();
     for (const std::size_t k : mine) {
         const double s = b.i[k] < b.j[k] ? 1.0 : -1.0;
         bond_i_.push_back(first(k));
@@ -83,10 +123,11 @@ SlabDomain::SlabDomain(const dem::Configuration& whole) : rank_(ranks::rank()), 
         bond_dx_.push_back(s * b.ref_dx[k]);
         bond_dy_.push_back(s * b.ref_dy[k]);
     }
-    send_.resize(static_cast<std::size_t>(size_));
-    recv_.resize(static_cast<std::size_t>(size_));
-    send_buf_.resize(static_cast<std::size_t>(size_));
-    recv_buf_.resize(static_cast<std::size_t>(size_));
+    send_.assign(P, {});
+    recv_.assign(P, {});
+    send_buf_.assign(P, {});
+    recv_buf_.assign(P, {});
+    first_ = true;
 }
 
 dem::Configuration SlabDomain::owned_configuration(const dem::Configuration& whole) const {
@@ -128,6 +169,7 @@ void SlabDomain::max_over_processes(std::span<double> v) const { allreduce(v, tr
 void SlabDomain::allreduce(std::span<double> v, [[maybe_unused]] bool max) const {
     if (size_ == 1 || v.empty()) return;
 #ifdef SHOCKDEM_HAVE_MPI
+    const Clock clock(comm_s_);
     check(MPI_Allreduce(MPI_IN_PLACE, v.data(), count_of(v.size(), "a reduction"), MPI_DOUBLE, max ? MPI_MAX : MPI_SUM,
                         MPI_COMM_WORLD),
           "MPI_Allreduce");
@@ -205,7 +247,10 @@ void SlabDomain::exchange(std::size_t fields, Pack&& pack, Unpack&& unpack) {
         check(MPI_Isend(buf.data(), count_of(buf.size(), "a ghost update"), MPI_DOUBLE, r, 1, MPI_COMM_WORLD, &req.back()),
               "MPI_Isend");
     }
-    check(MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
+    {
+        const Clock clock(comm_s_);
+        check(MPI_Waitall(static_cast<int>(req.size()), req.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
+    }
     for (int r = 0; r < size_; ++r) {
         const auto ru = static_cast<std::size_t>(r);
         for (std::size_t k = 0; k < recv_[ru].size(); ++k) unpack(recv_[ru][k], recv_buf_[ru].data() + fields * k);

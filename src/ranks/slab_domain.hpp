@@ -22,6 +22,11 @@ public:
     // Collective in spirit (every rank passes the same configuration; no message is sent here).
     explicit SlabDomain(const dem::Configuration& whole);
 
+    // The elements change hands (collective in spirit: every rank passes the same whole model, e.g. a decomposed
+    // simulation's gathered state): slabs of equal total weight (one per element) along x. The local set is then the
+    // owned elements alone, as after construction; the next rehalo takes the ghosts (Simulation::adopt_whole_state).
+    void repartition(const dem::Configuration& whole, std::span<const double> weights) { partition(whole, weights); }
+
     // This rank's owned elements (in global order) and the bonds between them: what its Simulation is built from
     // before Simulation::set_domain adds the ghosts.
     dem::Configuration owned_configuration(const dem::Configuration& whole) const;
@@ -38,6 +43,9 @@ public:
     // order (the undecomposed configuration's slots); empty on the other ranks.
     std::vector<std::vector<double>> gather_owned(std::span<const std::vector<double>* const> fields) const;
     std::size_t whole_size() const { return whole_size_; }
+    // Seconds this rank spent in the domain's messages and reductions so far (mostly waiting for the others: the
+    // ranks meet every step, so a rank's stepping time less this is its own work; run/load_balance.hpp).
+    double communication_s() const { return comm_s_; }
     void sum_over_processes(std::span<double> v) const override;
     void update_ghost_kinematics(dem::Particles& p) override;
     using dem::Domain::update_ghosts;  // the one-array form
@@ -51,6 +59,7 @@ private:
     template <class Pack, class Unpack>
     void exchange(std::size_t fields, Pack&& pack, Unpack&& unpack);
     void allreduce(std::span<double> v, bool max) const;  // in place: max, else sum
+    void partition(const dem::Configuration& whole, std::span<const double> weights);  // empty weights: equal counts
 
     int rank_ = 0, size_ = 1;
     std::size_t whole_size_ = 0;  // elements of the whole model
@@ -64,6 +73,7 @@ private:
     std::vector<std::vector<std::uint32_t>> send_, recv_;
     std::vector<std::vector<double>> send_buf_, recv_buf_;
     bool first_ = true;  // no ghosts taken yet
+    mutable double comm_s_ = 0.0;  // communication_s()
     // The ghost layer is taken this much wider than asked (a fraction of the halo), so that most rebuilds find it
     // still covers the halo and keep the local arrays as they are.
     static constexpr double kHaloMargin = 0.5;

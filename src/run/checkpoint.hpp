@@ -61,5 +61,10 @@ dem::Simulation::NamedState named_state(dem::Simulation& whole);
 dem::Simulation::NamedState named_state(coupling::TransitionCoupling& whole);
 void take_decomposed_state(const dem::Simulation::NamedState& sim_state, const dem::Simulation::NamedState& model_state,
                            dem::Simulation& sim, coupling::TransitionCoupling* coupling);
+// The transition's part of it: gathered to rank 0 (collective), and a rank's part given to a coupling built on
+// sim.element_particles() (then its state_restored()).
+dem::Simulation::NamedState gather_model_state(const dem::Simulation& sim, coupling::TransitionCoupling& c);
+void take_model_state(const dem::Simulation::NamedState& model_state, const dem::Simulation& sim,
+                      coupling::TransitionCoupling& c);
 
 } // namespace shockdem::run

@@ -21,7 +21,9 @@ using StateValue = dem::Simulation::StateValue;
 // on every rank.
 bool is_sum(const std::string& name) { return name.rfind("coupling/", 0) == 0; }
 
-NamedState gather_model(const dem::Simulation& sim, coupling::TransitionCoupling& c) {
+} // namespace
+
+NamedState gather_model_state(const dem::Simulation& sim, coupling::TransitionCoupling& c) {
     const dem::Domain& d = *sim.domain();
     const std::vector<std::uint32_t> g = sim.element_global_slots();
     NamedState local = named_state(c), whole;
@@ -57,6 +59,7 @@ NamedState gather_model(const dem::Simulation& sim, coupling::TransitionCoupling
     return whole;
 }
 
+namespace {
 template <class Archive>
 void write_named(Archive& ar, NamedState& s) {
     for (auto& [name, value] : s) std::visit([&](auto& v) { ar(name, v); }, value);
@@ -79,7 +82,7 @@ NamedState named_state(coupling::TransitionCoupling& whole) {
 void write_decomposed_checkpoint(const std::filesystem::path& file, dem::Simulation& sim, RunCounters& c,
                                  coupling::TransitionCoupling* coupling) {
     NamedState s = sim.gather_whole_state();
-    NamedState m = coupling ? gather_model(sim, *coupling) : NamedState{};
+    NamedState m = coupling ? gather_model_state(sim, *coupling) : NamedState{};
     if (!sim.domain()->first()) return;
     io::CheckpointWriter w(file);
     serialize_counters(w, c);
@@ -91,12 +94,15 @@ void write_decomposed_checkpoint(const std::filesystem::path& file, dem::Simulat
 void take_decomposed_state(const NamedState& sim_state, const NamedState& model_state, dem::Simulation& sim,
                            coupling::TransitionCoupling* coupling) {
     sim.take_whole_state(sim_state);
-    if (!coupling) return;
+    if (coupling) take_model_state(model_state, sim, *coupling);
+}
+
+void take_model_state(const NamedState& model_state, const dem::Simulation& sim, coupling::TransitionCoupling& c) {
     std::map<std::string, const StateValue*> by_name;
     for (const auto& [name, value] : model_state) by_name[name] = &value;
     const std::vector<std::uint32_t> g = sim.element_global_slots();
     const bool first = sim.domain()->first();
-    coupling->visit_state([&](const char* name_c, auto& value) {
+    c.visit_state([&](const char* name_c, auto& value) {
         const std::string name = name_c;
         using V = std::decay_t<decltype(value)>;
         const auto it = by_name.find(name);
@@ -112,7 +118,7 @@ void take_decomposed_state(const NamedState& sim_state, const NamedState& model_
             }
         }
     });
-    coupling->state_restored(sim.element_particles());
+    c.state_restored(sim.element_particles());
 }
 
 } // namespace shockdem::run

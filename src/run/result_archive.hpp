@@ -138,7 +138,7 @@ namespace shockdem::run {
 
 static_assert(sizeof(RunResult) == sizeof(std::vector<analysis::Profile>) + sizeof(std::vector<analysis::FreeSurfaceSample>) +
                                        2 * sizeof(dem::Totals) + 2 * sizeof(std::int64_t) + 11 * sizeof(double) +
-                                       2 * sizeof(std::size_t) + 2 * sizeof(std::int64_t) +
+                                       2 * sizeof(std::size_t) + 3 * sizeof(std::int64_t) +
                                        sizeof(coupling::TransitionLedger) + sizeof(coupling::TransitionTimings) +
                                        sizeof(kinetics::KineticsStats),
               "RunResult changed: update serialize()");
@@ -147,7 +147,7 @@ template <class Archive>
 void serialize(Archive& ar, RunResult& r) {
     ar(r.analysed_profiles, r.surface, r.initial, r.final, r.steps, r.final_step, r.dt_s, r.final_time_s, r.particles,
        r.rho0_kg_m3, r.impact_speed_m_s, r.wave_speed_m_s, r.wall_s, r.particle_steps_per_s, r.setup_s, r.stepping_s,
-       r.snapshot_s, r.snapshots, r.contact_builds, r.broken_bonds, r.transformed_fraction, r.ledger, r.coupling_timings,
+       r.snapshot_s, r.rebalances, r.snapshots, r.contact_builds, r.broken_bonds, r.transformed_fraction, r.ledger, r.coupling_timings,
        r.kinetics_totals);
 }
 

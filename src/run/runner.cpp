@@ -9,6 +9,7 @@
 #include "dem/watchdog.hpp"
 #include "run/checkpoint.hpp"
 #include "run/interrupt.hpp"
+#include "run/load_balance.hpp"
 #include "run/memory_estimate.hpp"
 #include "run/progress.hpp"
 #include "run/restart_checks.hpp"
@@ -238,6 +239,9 @@ std::vector<std::int64_t> snapshot_steps(const io::Deck& deck, double dt) {
 }
 
 namespace {
+// Ranks whose stepping times differ by more than this (largest over mean) are balanced again.
+constexpr double kRebalanceAbove = 1.1;
+
 // The free face's sample of a decomposed simulation: each rank's owned face elements, summed over ranks.
 analysis::FreeSurfaceSample face_over_ranks(const analysis::FreeSurfaceProbe& face, const ranks::SlabDomain& dom,
                                             const dem::Simulation& sim) {
@@ -435,6 +439,9 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
     const std::int64_t ts_every = deck.run.timeseries_every_steps, ck_every = deck.run.checkpoint_every_steps;
     const std::int64_t sf_every = deck.run.surface_every_steps;
     bool checkpoint_current = false;
+    double busy_at_balance = 0.0;  // a decomposed rank's own stepping work at the last load-balance look
+    double transformed_weight = kTransformedWeight;  // its fitted cost of a transforming element (load_balance.hpp)
+    double balance_cost_s = 0.0;                     // what the last load balance took (the slowest rank's)
     while (sim.step_index() < n_total) {
         const std::int64_t s = sim.step_index();
         std::int64_t next = n_total;
@@ -469,6 +476,24 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         if (now % sf_every == 0 || now == n_total) sample_face();
         const bool snapshot_now = next_snapshot < snaps.size() && now == snaps[next_snapshot];
         if (snapshot_now) take_snapshot();
+        if (dom && snapshot_now) {
+            // A decomposed run's load balance, looked at each snapshot: when the ranks' own work (stepping less the
+            // time in messages, mostly waiting) since the last look differs by more than kRebalanceAbove, the slabs move to equal estimated cost (run/load_balance.hpp; the
+            // state stays the same to the bit).
+            const double busy = res.stepping_s - dom->communication_s();  // this rank's own work so far
+            const BalanceLook look = look_at_balance(built, busy - busy_at_balance, transformed_weight);
+            transformed_weight = look.weight;
+            // Worth it when the time the slowest rank loses over a few intervals (a balance lasts several: the front
+            // moves a few slab widths per run) exceeds what the last balance cost.
+            if (look.imbalance > kRebalanceAbove && 4.0 * look.lost_s > balance_cost_s) {
+                const auto t_balance = std::chrono::steady_clock::now();
+                rebalance(built, deck, transformed_weight);
+                ++res.rebalances;
+                balance_cost_s = dom->max_over_processes(
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t_balance).count());
+            }
+            busy_at_balance = res.stepping_s - dom->communication_s();
+        }
         int sig = (signals || opt.stop_on_signal) ? SignalGuard::pending() : 0;
         if (dom) sig = static_cast<int>(dom->max_over_processes(static_cast<double>(sig)));  // every rank stops alike
         if (outputs && (sig != 0 || (ck_every > 0 && now % ck_every == 0))) {

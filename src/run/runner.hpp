@@ -67,6 +67,7 @@ struct RunResult {
     double setup_s = 0.0;            // building the model and the simulation (and reading a checkpoint)
     double stepping_s = 0.0;         // inside Simulation::advance only (no snapshots, analysis or output)
     double snapshot_s = 0.0;         // taking the snapshots: diagnostics, (a decomposed run's gather,) profiles, files
+    std::int64_t rebalances = 0;     // a decomposed run's load balances (run/load_balance.hpp)
     std::size_t snapshots = 0;
     std::int64_t contact_builds = 0;  // contact-list rebuilds over the run (from the build, restarts included)
     std::int64_t broken_bonds = 0;    // bonds broken over the run

@@ -321,12 +321,20 @@ TEST_CASE("run decomposed over 2 ranks writes one process's snapshots and prints
         CHECK(physics_lines(two.out).find(name == "flyer" ? "wave 1: Us" : "epsilon mass fraction") != std::string::npos);
         CHECK(physics_lines(two.out) == physics_lines(one.out));
         CHECK(two.out.find("on 2 ranks") != std::string::npos);
+        // The polycrystal is balanced on the way (run/load_balance.hpp: at the first snapshot every transforming element
+        // sits in slab 0, the ranks' work differs by ~1.8 against the 1.1 that triggers it): the snapshots below hold
+        // across the moves.
+        if (name == "poly") CHECK(two.out.find(", 0 load balance(s)") == std::string::npos);
         CHECK(same_snapshots(dir / "one", dir / "two") >= 5);
         // The checkpoint is the one a single process writes: the same datasets and values but for the accumulated sums
-        // (damping work, model work, the coupling's ledger), whose last bits are the rank count's.
-        CHECK(checkpoint_differences(dir / "one" / "checkpoint.h5", dir / "two" / "checkpoint.h5") ==
-              std::set<std::string>{"/dissipated_total", "/model_work", "/coupling/heat_conducted",
-                                    "/coupling/heat_conducted_net", "/coupling/heating", "/coupling/transformation_enthalpy"});
+        // (damping work, model work, the coupling's ledger), whose last bits may be the rank count's.
+        const std::set<std::string> sums = {"/dissipated_total", "/model_work", "/coupling/heat_conducted",
+                                            "/coupling/heat_conducted_net", "/coupling/heating",
+                                            "/coupling/transformation_enthalpy"};
+        for (const std::string& d : checkpoint_differences(dir / "one" / "checkpoint.h5", dir / "two" / "checkpoint.h5")) {
+            INFO(d);
+            CHECK(sums.count(d) == 1);  // (a sum may also come out equal)
+        }
         for (const std::string series : {"timeseries.csv", "surface_velocity.csv"}) {
             INFO(series);
             const auto a = csv_numbers(slurp((dir / "one" / series).string()));
