@@ -250,18 +250,19 @@ void Simulation::rebuild_contacts() {
     // A decomposed simulation: the ghosts the owned elements need now (every element within reach of a candidate or
     // near pair of an owned one: 2 r_max + range between centres) and the bonds of the owned elements on the new slots.
     const ContactSearchParams sp = search_params(true);
-    if (domain_ != nullptr) {
-        if (domain_->rehalo(p_, bonds_, 2.0 * sp.frame.r_max + sp.range)) {
-            fill_bond_damping();
-            owned_slots_.clear();
-            const auto& own = domain_->owned();
-            for (std::size_t s = 0; s < own.size(); ++s)
-                if (own[s]) owned_slots_.push_back(static_cast<std::uint32_t>(s));
-            volume_ratio_calc_ = VolumeRatioCalculator{};  // its shapes were of the old slots
-            derive_caches();
-        }
-    }
+    if (domain_ != nullptr) take_ghosts(sp);
     search_.rebuild(p_, box_, bonds_, bonds_.index.start, sp, contacts_);
+}
+
+void Simulation::take_ghosts(const ContactSearchParams& sp) {
+    if (!domain_->rehalo(p_, bonds_, 2.0 * sp.frame.r_max + sp.range)) return;  // the ghost layer still serves
+    fill_bond_damping();
+    owned_slots_.clear();
+    const auto& own = domain_->owned();
+    for (std::size_t s = 0; s < own.size(); ++s)
+        if (own[s]) owned_slots_.push_back(static_cast<std::uint32_t>(s));
+    volume_ratio_calc_ = VolumeRatioCalculator{};  // its shapes were of the old slots
+    derive_caches();
 }
 
 ForceScene Simulation::force_scene() const {

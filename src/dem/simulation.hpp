@@ -234,6 +234,9 @@ private:
     void compute_forces();  // every force (and damping power / heat when enabled)
     ForceScene force_scene() const;
     void rebuild_contacts();
+    // A decomposed simulation's ghosts for a rebuild with these search parameters (Domain::rehalo); when they changed,
+    // the slots' derived state follows (bond damping, the owned slots, J's shapes, the caches).
+    void take_ghosts(const ContactSearchParams& sp);
     ContactSearchParams search_params(bool with_range) const;
     void break_bonds();
     void remove_dead_bonds();  // the dead bonds out of the list (pairs.hpp, BondList::dead)

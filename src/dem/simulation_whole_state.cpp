@@ -226,15 +226,7 @@ void Simulation::adopt_whole_state(const NamedState& whole) {
     if (domain_ == nullptr) throw std::logic_error("Simulation::adopt_whole_state: not a decomposed simulation");
     take_whole_fields(whole, true);  // the new owned elements (the domain's local set now)
     bonds_.clear();
-    const ContactSearchParams sp = search_params(true);
-    domain_->rehalo(p_, bonds_, 2.0 * sp.frame.r_max + sp.range);  // (the first after a repartition: always)
-    fill_bond_damping();
-    owned_slots_.clear();
-    const auto& own = domain_->owned();
-    for (std::size_t s = 0; s < own.size(); ++s)
-        if (own[s]) owned_slots_.push_back(static_cast<std::uint32_t>(s));
-    volume_ratio_calc_ = VolumeRatioCalculator{};  // its shapes were of the old slots
-    derive_caches();
+    take_ghosts(search_params(true));  // (the first rehalo after a repartition always takes them)
     take_whole_state(whole);
 }
 
