@@ -16,7 +16,9 @@ using NamedState = dem::Simulation::NamedState;
 using StateValue = dem::Simulation::StateValue;
 
 // A named state as bytes (this process's memory layout: it only travels between ranks of one launch).
-void put(std::string& out, const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); }
+void put(std::string& out, const void* p, std::size_t n) {
+    if (n > 0) out.append(static_cast<const char*>(p), n);  // (an empty vector's data may be null)
+}
 
 void pack(const NamedState& s, std::string& out) {
     const std::uint64_t count = s.size();
@@ -46,7 +48,7 @@ public:
     explicit Reader(const std::string& b) : b_(b) {}
     void get(void* p, std::size_t n) {
         if (at_ + n > b_.size()) throw std::logic_error("load balance: a truncated state");
-        std::memcpy(p, b_.data() + at_, n);
+        if (n > 0) std::memcpy(p, b_.data() + at_, n);
         at_ += n;
     }
     template <class T>
