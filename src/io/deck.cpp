@@ -364,6 +364,7 @@ void read_run(const TomlTable& root, const GeometryDeck& g, RunDeck& r) {
     r.surface_every_steps = count("surface_every", r.surface_every_steps, 1);
     r.checkpoint_every_steps = count("checkpoint_every", r.checkpoint_every_steps, 0);
     r.progress_every_s = count("progress_every_seconds", r.progress_every_s, 1);
+    r.load_balance = t.optional_boolean("load_balance").value_or(true);
     r.profile_bin_m = optional_positive(t, "profile_bin", Dimension::Length, "profile bin width").value_or(3.0 * g.element_diameter_m);
     // Bins narrower than a tenth of an element hold no element (and 1e-300 m overflows the bin count).
     in_range(t, "profile_bin", r.profile_bin_m,
@@ -389,8 +390,14 @@ std::string Deck::where(const std::string& dotted) const {
     return fmt::format("{}: key '{}'", file, dotted);
 }
 
-const std::set<std::string> kRestartMayChange = {"title", "run.end_time", "run.snapshot_interval", "run.timeseries_every",
-                                                  "run.checkpoint_every", "run.progress_every_seconds", "run.surface_every"};
+const std::set<std::string> kRestartMayChange = {"title",
+                                                  "run.end_time",
+                                                  "run.snapshot_interval",
+                                                  "run.timeseries_every",
+                                                  "run.checkpoint_every",
+                                                  "run.progress_every_seconds",
+                                                  "run.surface_every",
+                                                  "run.load_balance"};
 
 std::string_view setup_name(SetupKind k) {
     return k == SetupKind::FlyerPlate ? "flyer_plate" : k == SetupKind::RigidWall ? "rigid_wall" : "polycrystal";

@@ -104,6 +104,7 @@ struct RunDeck {
     long long checkpoint_every_steps = 0;  // 0: only at the end
     double profile_bin_m = 0.0;       // default: 3 element diameters
     long long progress_every_s = 2;   // seconds between progress lines (runs longer than that)
+    bool load_balance = true;         // a run decomposed over MPI ranks balances at its snapshots (run/load_balance.hpp)
 };
 
 struct Deck {

@@ -476,7 +476,7 @@ RunResult run_deck(const io::Deck& deck, const RunOptions& opt) {
         if (now % sf_every == 0 || now == n_total) sample_face();
         const bool snapshot_now = next_snapshot < snaps.size() && now == snaps[next_snapshot];
         if (snapshot_now) take_snapshot();
-        if (dom && snapshot_now) {
+        if (dom && snapshot_now && deck.run.load_balance) {
             // A decomposed run's load balance, looked at each snapshot: when the ranks' own work (stepping less the
             // time in messages, mostly waiting) since the last look differs by more than kRebalanceAbove, the slabs move to equal estimated cost (run/load_balance.hpp; the
             // state stays the same to the bit).

@@ -124,6 +124,12 @@ TEST_CASE("command-line overrides (--set) are validated like the file and named 
     expect_error(deck_text(), "expected key=value", {"geometry.impact_speed"});
 }
 
+TEST_CASE("run.load_balance: on by default, off by the key, a boolean only", "[deck][mpi]") {
+    CHECK(load(deck_text()).run.load_balance);
+    CHECK_FALSE(load(deck_text(), {"run.load_balance=false"}).run.load_balance);
+    expect_error(deck_text(), "key 'run.load_balance': expected true or false", {"run.load_balance=2"});
+}
+
 TEST_CASE("the [transition] keys are strict and need transition = true", "[deck][transition]") {
     const io::Deck d = io::load_deck(kCases / "flyer_plate.toml");
     CHECK(d.material.transition);
