@@ -3,18 +3,14 @@
 namespace shockdem::dem {
 
 void Particles::resize(std::size_t n) {
-    for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &mass, &cell_area, &radius, &radius0, &lambda, &temperature, &pressure,
-                    &thermal_pressure, &dissipated_power, &dissipated_energy, &heat_power})
-        v->resize(n, 0.0);
+    for (auto* v : double_arrays()) v->resize(n, 0.0);
     body.resize(n, 0);
     grain.resize(n, 0);
     id.resize(n, 0);
 }
 
 void Particles::reserve(std::size_t n) {
-    for (auto* v : {&x, &y, &vx, &vy, &fx, &fy, &mass, &cell_area, &radius, &radius0, &lambda, &temperature, &pressure,
-                    &thermal_pressure, &dissipated_power, &dissipated_energy, &heat_power})
-        v->reserve(n);
+    for (auto* v : double_arrays()) v->reserve(n);
     body.reserve(n);
     grain.reserve(n);
     id.reserve(n);

@@ -7,6 +7,7 @@
 // [n_owned, size()), so kernels loop over [0, size()) and integrators over [0, n_owned()). Today every slot is owned.
 #include "core/heap_bytes.hpp"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -44,6 +45,18 @@ struct Particles {
     std::vector<double> dissipated_energy;  // [J] accumulated damping work, half of each pair's
     std::vector<double> heat_power;         // [W] heat conducted into the element at the last force evaluation
                                             // (pair conduction sub-model, heat_conduction.hpp; 0 when off)
+
+    // Every per-element double array, in one order (resize, a decomposed simulation's records and views).
+    std::array<std::vector<double>*, 17> double_arrays() {
+        return {&x, &y, &vx, &vy, &fx, &fy, &mass, &cell_area, &radius, &radius0, &lambda, &temperature, &pressure,
+                &thermal_pressure, &dissipated_power, &dissipated_energy, &heat_power};
+    }
+    std::array<const std::vector<double>*, 17> double_arrays() const {
+        auto a = const_cast<Particles*>(this)->double_arrays();
+        std::array<const std::vector<double>*, 17> c;
+        for (std::size_t k = 0; k < a.size(); ++k) c[k] = a[k];
+        return c;
+    }
 
     std::size_t size() const { return x.size(); }
     std::size_t memory_bytes() const {

@@ -27,15 +27,11 @@ void Simulation::fill_model_view() {
     // The element model's view: the owned elements as they are now (their slots after the last rehalo).
     Particles& v = model_view_;
     v.resize(owned_slots_.size());
+    const auto to = v.double_arrays();
+    const auto from = p_.double_arrays();
     for (std::size_t k = 0; k < owned_slots_.size(); ++k) {
         const std::size_t s = owned_slots_[k];
-        for (auto [to, from] : {std::pair{&v.x, &p_.x}, {&v.y, &p_.y}, {&v.vx, &p_.vx}, {&v.vy, &p_.vy}, {&v.fx, &p_.fx},
-                                {&v.fy, &p_.fy}, {&v.mass, &p_.mass}, {&v.cell_area, &p_.cell_area},
-                                {&v.radius, &p_.radius}, {&v.radius0, &p_.radius0}, {&v.lambda, &p_.lambda},
-                                {&v.temperature, &p_.temperature}, {&v.pressure, &p_.pressure},
-                                {&v.thermal_pressure, &p_.thermal_pressure}, {&v.dissipated_power, &p_.dissipated_power},
-                                {&v.dissipated_energy, &p_.dissipated_energy}, {&v.heat_power, &p_.heat_power}})
-            (*to)[k] = (*from)[s];
+        for (std::size_t f = 0; f < to.size(); ++f) (*to[f])[k] = (*from[f])[s];
         v.body[k] = p_.body[s];
         v.grain[k] = p_.grain[s];
         v.id[k] = p_.id[s];

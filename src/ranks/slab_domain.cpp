@@ -44,12 +44,8 @@ private:
     std::chrono::steady_clock::time_point t0_;
 };
 
-// The per-element double arrays of Particles, in one order (an element's record when it becomes a ghost).
-std::array<std::vector<double>*, 17> double_fields(dem::Particles& p) {
-    return {&p.x, &p.y, &p.vx, &p.vy, &p.fx, &p.fy, &p.mass, &p.cell_area, &p.radius, &p.radius0, &p.lambda,
-            &p.temperature, &p.pressure, &p.thermal_pressure, &p.dissipated_power, &p.dissipated_energy, &p.heat_power};
-}
-// The record: the global slot, the 17 doubles, body, grain and id (integers below 2^53: exact as doubles).
+// An element's record when it becomes a ghost: the global slot, Particles::double_arrays() (17), body, grain and id
+// (integers below 2^53: exact as doubles).
 constexpr std::size_t kRecord = 1 + 17 + 3;
 
 // Where global slot g is among the local slots (sorted), or npos.
@@ -139,9 +135,8 @@ dem::Configuration SlabDomain::owned_configuration(const dem::Configuration& who
     const std::size_t n = gid_.size();
     dem::Particles& q = c.particles;
     q.resize(n);
-    auto& w = const_cast<dem::Particles&>(whole.particles);  // read only: double_fields takes non-const
-    const auto from = double_fields(w);
-    const auto to = double_fields(q);
+    const auto from = whole.particles.double_arrays();
+    const auto to = q.double_arrays();
     for (std::size_t f = 0; f < from.size(); ++f)
         for (std::size_t s = 0; s < n; ++s) (*to[f])[s] = (*from[f])[gid_[s]];
     for (std::size_t s = 0; s < n; ++s) {
@@ -344,7 +339,7 @@ bool SlabDomain::rehalo(dem::Particles& p, dem::BondList& bonds, double halo_m) 
     first_ = false;
     // 3: each rank gets the owned elements within the wider halo of its range, as records in increasing global slot.
     const double wide = (1.0 + kHaloMargin) * halo_m;
-    const auto fields = double_fields(p);
+    const auto fields = p.double_arrays();
     std::vector<std::vector<double>> out(P);
     for (std::size_t r = 0; r < P; ++r) {
         if (r == me || beyond(r, wide)) continue;
@@ -398,7 +393,7 @@ bool SlabDomain::rehalo(dem::Particles& p, dem::BondList& bonds, double halo_m) 
     std::sort(all.begin(), all.end(), [](const Entry& a, const Entry& b) { return a.gid < b.gid; });
     dem::Particles q;
     q.resize(all.size());
-    const auto to = double_fields(q);
+    const auto to = q.double_arrays();
     std::vector<std::uint32_t> gid(all.size());
     std::vector<std::uint8_t> owned(all.size());
     for (auto& v : recv_) v.clear();
